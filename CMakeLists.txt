@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+project(wetshear VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(WETSHEAR_WERROR "Treat warnings as errors" OFF)
+option(WETSHEAR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WETSHEAR_NATIVE "Optimise for the build machine (-march=native)" OFF)
+option(WETSHEAR_TESTS "Build the tests" ON)
+
+include(cmake/Dependencies.cmake)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(WETSHEAR_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(WETSHEAR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(WETSHEAR_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# Version string: project version plus git description when available.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE WETSHEAR_GIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT WETSHEAR_GIT)
+  set(WETSHEAR_GIT "unknown")
+endif()
+configure_file(common/version.hpp.in ${CMAKE_BINARY_DIR}/generated/wetshear_version.hpp @ONLY)
+
+add_subdirectory(common)
+add_subdirectory(dem)
+add_subdirectory(calibrate)
+add_subdirectory(continuum)
+
+if(WETSHEAR_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

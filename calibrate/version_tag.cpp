@@ -1,0 +1,1 @@
+// calibration library (SPEC §7)

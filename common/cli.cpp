@@ -1,0 +1,35 @@
+#include "common/cli.hpp"
+
+#include <fmt/format.h>
+
+#include <exception>
+#include <iostream>
+
+#include "common/error.hpp"
+#include "common/h5.hpp"
+#include "wetshear_version.hpp"
+
+namespace ws::cli {
+
+std::string version_string(const std::string& program) {
+  return fmt::format("{} {} (git {})", program, kVersion, kGitDescribe);
+}
+
+int guarded_main(const std::string& program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    const auto& msgs = e.messages();
+    std::cerr << program << ": " << msgs.size() << (msgs.size() == 1 ? " error" : " errors") << " in the input:\n";
+    for (const auto& m : msgs) std::cerr << "  " << m << '\n';
+    return kExitBadInput;
+  } catch (const h5::IncompleteFile& e) {
+    std::cerr << program << ": " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}
+
+}  // namespace ws::cli

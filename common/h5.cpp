@@ -1,0 +1,234 @@
+#include "common/h5.hpp"
+
+#include <unistd.h>
+
+#include <cstring>
+
+#include <fmt/format.h>
+
+namespace ws::h5 {
+namespace {
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw Error("HDF5: " + what + " failed");
+}
+
+/// Silence HDF5's own error stack printing: we throw with our own message.
+struct QuietErrors {
+  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const QuietErrors quiet_errors_once;
+
+Handle string_type(std::size_t len) {
+  Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
+  check(H5Tset_size(t.get(), std::max<std::size_t>(len, 1)), "H5Tset_size");
+  check(H5Tset_strpad(t.get(), H5T_STR_NULLTERM), "H5Tset_strpad");
+  return t;
+}
+
+void write_scalar_attr(hid_t obj, const std::string& name, hid_t mem_type, hid_t file_type, const void* value) {
+  if (H5Aexists(obj, name.c_str()) > 0) check(H5Adelete(obj, name.c_str()), "H5Adelete " + name);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
+  Handle a(H5Acreate2(obj, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+           "H5Acreate " + name);
+  check(H5Awrite(a.get(), mem_type, value), "H5Awrite " + name);
+}
+
+}  // namespace
+
+Handle::Handle(hid_t id, Closer closer, const std::string& what) : id_(id), closer_(closer) {
+  if (id < 0) throw Error("HDF5: " + what + " failed");
+}
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    reset();
+    id_ = o.id_;
+    closer_ = o.closer_;
+    o.id_ = H5I_INVALID_HID;
+  }
+  return *this;
+}
+
+void Handle::reset() {
+  if (id_ >= 0 && closer_) closer_(id_);
+  id_ = H5I_INVALID_HID;
+}
+
+Group Group::create_group(const std::string& name) {
+  return Group(Handle(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                      "create group " + name));
+}
+
+Group Group::open_group(const std::string& name) const {
+  if (!has(name)) throw Error("HDF5: no group '" + name + "'");
+  return Group(Handle(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), H5Gclose, "open group " + name));
+}
+
+bool Group::has(const std::string& name) const { return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0; }
+bool Group::has_attr(const std::string& name) const { return H5Aexists(id(), name.c_str()) > 0; }
+
+void Group::attr(const std::string& name, double value, const std::string& unit) {
+  write_scalar_attr(id(), name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, &value);
+  if (!unit.empty()) attr(name + "_unit", unit);
+}
+
+void Group::attr(const std::string& name, long long value, const std::string& unit) {
+  const std::int64_t v = value;
+  write_scalar_attr(id(), name, H5T_NATIVE_INT64, H5T_STD_I64LE, &v);
+  if (!unit.empty()) attr(name + "_unit", unit);
+}
+
+void Group::attr(const std::string& name, const std::string& value) {
+  Handle t = string_type(value.size() + 1);
+  write_scalar_attr(id(), name, t.get(), t.get(), value.c_str());
+}
+
+double Group::attr_real(const std::string& name) const {
+  if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
+  Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+  double v = 0;
+  check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+  return v;
+}
+
+long long Group::attr_int(const std::string& name) const {
+  if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
+  Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+  std::int64_t v = 0;
+  check(H5Aread(a.get(), H5T_NATIVE_INT64, &v), "read attribute " + name);
+  return v;
+}
+
+std::string Group::attr_string(const std::string& name) const {
+  if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
+  Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+  Handle ft(H5Aget_type(a.get()), H5Tclose, "attribute type " + name);
+  if (H5Tget_class(ft.get()) != H5T_STRING) throw Error("HDF5: attribute '" + name + "' is not a string");
+  const std::size_t n = H5Tget_size(ft.get());
+  std::string buf(n, '\0');
+  Handle mt = string_type(n);
+  check(H5Aread(a.get(), mt.get(), buf.data()), "read attribute " + name);
+  buf.resize(std::strlen(buf.c_str()));
+  return buf;
+}
+
+std::vector<std::string> Group::attr_names() const {
+  std::vector<std::string> names;
+  H5O_info_t info;
+  check(H5Oget_info2(id(), &info, H5O_INFO_NUM_ATTRS), "H5Oget_info");
+  for (hsize_t i = 0; i < info.num_attrs; ++i) {
+    const ssize_t n = H5Aget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    std::string s(static_cast<std::size_t>(n) + 1, '\0');
+    H5Aget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), s.size(), H5P_DEFAULT);
+    s.resize(static_cast<std::size_t>(n));
+    names.push_back(s);
+  }
+  return names;
+}
+
+namespace {
+template <class T>
+void write_array(hid_t group, const std::string& name, const T* data, std::size_t count,
+                 const std::vector<std::size_t>& dims, hid_t mem_type, hid_t file_type) {
+  std::size_t n = 1;
+  std::vector<hsize_t> hd;
+  for (auto d : dims) {
+    n *= d;
+    hd.push_back(d);
+  }
+  if (n != count) throw Error(fmt::format("HDF5: dataset '{}' has {} values but dims give {}", name, count, n));
+  if (H5Lexists(group, name.c_str(), H5P_DEFAULT) > 0) check(H5Ldelete(group, name.c_str(), H5P_DEFAULT), "delete " + name);
+  Handle space(H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr), H5Sclose, "dataspace " + name);
+  Handle ds(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+            "create dataset " + name);
+  if (n > 0) check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+}
+
+template <class T>
+std::vector<T> read_array(hid_t group, const std::string& name, std::vector<std::size_t>* dims, hid_t mem_type) {
+  if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0) throw Error("HDF5: no dataset '" + name + "'");
+  Handle ds(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+  Handle space(H5Dget_space(ds.get()), H5Sclose, "dataspace " + name);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space.get(), hd.data(), nullptr);
+  std::size_t n = 1;
+  if (dims) dims->clear();
+  for (auto d : hd) {
+    n *= d;
+    if (dims) dims->push_back(d);
+  }
+  std::vector<T> out(n);
+  if (n > 0) check(H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read dataset " + name);
+  return out;
+}
+}  // namespace
+
+void Group::write_nd(const std::string& name, std::span<const double> data, const std::vector<std::size_t>& dims,
+                     const std::string& unit, const std::string& description) {
+  write_array(id(), name, data.data(), data.size(), dims, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  Group ds(Handle(H5Oopen(id(), name.c_str(), H5P_DEFAULT), H5Oclose, "open " + name));
+  ds.attr("unit", unit.empty() ? std::string("1") : unit);
+  if (!description.empty()) ds.attr("description", description);
+}
+
+void Group::write_int(const std::string& name, std::span<const std::int64_t> data, const std::vector<std::size_t>& dims,
+                      const std::string& description) {
+  write_array(id(), name, data.data(), data.size(), dims, H5T_NATIVE_INT64, H5T_STD_I64LE);
+  Group ds(Handle(H5Oopen(id(), name.c_str(), H5P_DEFAULT), H5Oclose, "open " + name));
+  ds.attr("unit", "1");
+  if (!description.empty()) ds.attr("description", description);
+}
+
+std::vector<double> Group::read(const std::string& name, std::vector<std::size_t>* dims) const {
+  return read_array<double>(id(), name, dims, H5T_NATIVE_DOUBLE);
+}
+
+std::vector<std::int64_t> Group::read_int(const std::string& name, std::vector<std::size_t>* dims) const {
+  return read_array<std::int64_t>(id(), name, dims, H5T_NATIVE_INT64);
+}
+
+std::string Group::dataset_unit(const std::string& name) const {
+  Group ds(Handle(H5Oopen(id(), name.c_str(), H5P_DEFAULT), H5Oclose, "open " + name));
+  return ds.attr_string("unit");
+}
+
+Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path)) {
+  tmp_ = final_;
+  tmp_ += fmt::format(".partial-{}", static_cast<long>(::getpid()));
+  if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
+  file_ = Handle(H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                 "create file " + tmp_.string());
+  root_ = std::make_unique<Group>(Handle(H5Gopen2(file_.get(), "/", H5P_DEFAULT), H5Gclose, "open root"));
+}
+
+Writer::~Writer() {
+  if (committed_) return;
+  root_.reset();
+  file_.reset();
+  std::error_code ec;
+  std::filesystem::remove(tmp_, ec);
+}
+
+void Writer::commit() {
+  if (committed_) throw Error("HDF5: file committed twice: " + final_.string());
+  root_->attr(kCompleteAttr, 1LL);
+  root_.reset();
+  check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flush " + tmp_.string());
+  file_.reset();
+  std::filesystem::rename(tmp_, final_);
+  committed_ = true;
+}
+
+Reader::Reader(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw Error("no such file: " + path.string());
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw IncompleteFile(path.string() + ": not a readable HDF5 file (incomplete or corrupt)");
+  file_ = Handle(f, H5Fclose, "open file");
+  root_ = std::make_unique<Group>(Handle(H5Gopen2(file_.get(), "/", H5P_DEFAULT), H5Gclose, "open root"));
+  if (!root_->has_attr(kCompleteAttr) || root_->attr_int(kCompleteAttr) != 1)
+    throw IncompleteFile(path.string() + ": the writer did not finish this file (no completion mark); refusing to read it");
+}
+
+}  // namespace ws::h5

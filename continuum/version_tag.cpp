@@ -1,0 +1,1 @@
+// continuum library (SPEC §8)

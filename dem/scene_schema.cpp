@@ -1,0 +1,66 @@
+#include "dem/scene_schema.hpp"
+
+namespace ws::dem {
+
+const config::Schema& scene_schema() {
+  using config::Range;
+  static const config::Schema schema = [] {
+    config::Schema s("wetshear-dem scene");
+    // --- scene
+    s.choice("scene.type", {"split-bottom"}, "split-bottom", "scene to simulate (SPEC §10)");
+    s.string("scene.name", "custom", "label stored in the run file");
+    // --- particles (SPEC §3, §4.2)
+    s.real("particles.d_mean", "m", "2.2e-3", Range::open_closed(0, 1), "mean particle diameter d_p");
+    s.real("particles.size_ratio", "1", "2.0", Range::closed(1, 10),
+           "d_max/d_min of the uniform diameter distribution (1 = monodisperse)");
+    s.real("particles.density", "kg/m^3", "2000", Range::open_closed(0, 1e5), "particle density rho");
+    // --- contact (SPEC §5)
+    s.choice("contact.model", {"dry", "liquid", "linear"}, "liquid",
+             "adhesion law: dry (none), liquid (Willett bridge, E3-E5), linear (irreversible, E6)");
+    s.real("contact.k", "N/m", "120", Range::open_closed(0, 1e9), "normal elastic stiffness k (E2)");
+    s.real("contact.gamma0", "kg/s", "0.5e-3", Range::closed(0, 1e3), "normal viscous damping gamma_0 (E2)");
+    s.real("contact.kt_over_k", "1", "1.0", Range::closed(0, 10), "tangential stiffness k_t / k (§5.2)");
+    s.real("contact.gammat_over_gamma0", "1", "1.0", Range::closed(0, 10),
+           "tangential damping gamma_t / gamma_0 (§5.2)");
+    s.real("contact.mu_p", "1", "0.01", Range::closed(0, 10), "sliding friction coefficient mu_p (§5.2)");
+    s.real("liquid.gamma", "N/m", "0.020", Range::closed(0, 10), "surface tension gamma (E3)");
+    s.real("liquid.vb_nl", "nl", "14", Range::closed(0, 1e5), "liquid bridge volume V_b in nanolitres (E4, E5)");
+    s.real("liquid.theta_deg", "deg", "20", Range::closed_open(0, 90), "contact angle theta (E3, E4)");
+    s.real("linear.kc", "N/m", "1.0", Range::positive(), "adhesive stiffness k_c of the linear model (E6); inf: adhesion only while touching", true);
+    s.real("linear.fmax", "N", "auto", Range::non_negative(),
+           "maximum adhesive force f_max^lin (E6); auto: the liquid model's f_max (E3) from liquid.gamma", false, true);
+    // --- geometry (SPEC §4.1)
+    s.real("geometry.R_o", "m", "0.110", Range::open_closed(0, 10), "outer cylinder radius R_o");
+    s.real("geometry.R_i", "m", "0.0147", Range::closed(0, 10), "inner cylinder radius R_i");
+    s.real("geometry.R_s", "m", "0.085", Range::open_closed(0, 10), "radius of the split in the bottom R_s");
+    s.real("geometry.H", "m", "0.040", Range::open_closed(0, 10), "fill height H");
+    s.real("geometry.phi_deg", "deg", "30", Range::open_closed(0, 360), "wedge angle Phi (360 = full ring, no seam)");
+    s.real("geometry.scale", "1", "1.0", Range::open_closed(0, 10),
+           "geometry scale factor applied to R_o, R_i, R_s and H (reduced cells)");
+    // --- drive and protocol (SPEC §4.3)
+    s.real("drive.f_rot", "1/s", "0.01", Range::closed(0, 100), "rotation frequency of the outer part f_rot");
+    s.real("time.dt_over_tcol", "1", "0.02", Range::open_closed(0, 1),
+           "time step as a fraction of the collision time t_col (§5.5)");
+    s.real("time.t_end", "s", "200", Range::non_negative(), "simulated shear time after the start of rotation");
+    s.real("fill.ke_threshold", "1", "1e-5", Range::positive(),
+           "settling ends when the kinetic energy per particle falls below this times m g d_p");
+    s.real("fill.t_max", "s", "5", Range::positive(), "cap on simulated settling time (reported if hit)");
+    s.integer("run.seed", "1", Range::closed(0, 4294967295.0), "random seed for insertion and diameters");
+    s.integer("run.threads", "1", Range::closed(0, 1024), "OpenMP threads (0 = all cores)");
+    // --- output
+    s.real("output.ts_interval", "s", "0.1", Range::positive(), "simulated time between time-series rows");
+    s.real("output.snapshot_interval", "s", "0", Range::non_negative(),
+           "simulated time between particle snapshots (VTU); 0 = none");
+    s.real("output.checkpoint_interval", "s", "600", Range::positive(), "wall-clock time between checkpoints");
+    // --- coarse-graining (SPEC §6)
+    s.choice("cg.kernel", {"gaussian", "lucy"}, "gaussian", "coarse-graining kernel (Gaussian cut at 3w, or Lucy)");
+    s.real("cg.width", "d_p", "1.0", Range::open_closed(0, 10), "kernel width w in units of d_p");
+    s.real("cg.spacing", "d_p", "1.0", Range::open_closed(0, 10), "(r, z) grid spacing in units of d_p");
+    s.real("cg.t_start", "s", "80", Range::non_negative(), "start of the averaging window (time since rotation began)");
+    s.real("cg.interval", "s", "0.5", Range::positive(), "simulated time between coarse-graining snapshots");
+    return s;
+  }();
+  return schema;
+}
+
+}  // namespace ws::dem
