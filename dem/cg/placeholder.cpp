@@ -1,0 +1,1 @@
+// coarse-graining library (SPEC §6)

@@ -1,0 +1,4 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(sources)
+  ws_add_tests(test_cg ws_cg unit ${sources})
+endif()
