@@ -7,6 +7,7 @@
 #include "common/cli.hpp"
 #include "common/error.hpp"
 #include "dem/scene_schema.hpp"
+#include "dem/two_particle.hpp"
 
 int main(int argc, char** argv) {
   return ws::cli::guarded_main("wetshear-dem", [&]() -> int {
@@ -26,6 +27,22 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--out", out_file, "run file (HDF5) to write")->required();
     run_cmd->footer("\n" + ws::dem::scene_schema().help());
 
+    auto* contact_cmd = app.add_subcommand(
+        "contact", "two-particle scene: force-overlap loop of a contact law as CSV (delta,force,phase) on stdout");
+    ws::dem::TwoParticleOptions tp;
+    std::string kc_text = "1.0";
+    contact_cmd->add_option("--model", tp.model, "dry | liquid | linear")->capture_default_str();
+    contact_cmd->add_option("--diameter", tp.diameter, "sphere diameter [m]")->capture_default_str();
+    contact_cmd->add_option("--vb-nl", tp.vb_nl, "liquid bridge volume [nl]")->capture_default_str();
+    contact_cmd->add_option("--gamma", tp.gamma, "surface tension [N/m]")->capture_default_str();
+    contact_cmd->add_option("--theta-deg", tp.theta_deg, "contact angle [deg]")->capture_default_str();
+    contact_cmd->add_option("--kc", kc_text, "linear model adhesive stiffness [N/m], inf allowed")->capture_default_str();
+    contact_cmd->add_option("--fmax", tp.fmax, "linear model f_max [N] (default: the liquid f_max for --gamma)");
+    contact_cmd->add_option("--k", tp.k, "normal stiffness [N/m]")->capture_default_str();
+    contact_cmd->add_option("--gamma0", tp.gamma0, "normal damping [kg/s]")->capture_default_str();
+    contact_cmd->add_option("--speed", tp.speed, "relative speed [m/s]")->capture_default_str();
+    contact_cmd->add_option("--rows", tp.rows_per_phase, "rows per phase (>= 200)")->capture_default_str();
+
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -35,6 +52,18 @@ int main(int argc, char** argv) {
 
     if (*schema_cmd) {
       std::cout << (markdown ? ws::dem::scene_schema().markdown() : ws::dem::scene_schema().help());
+      return 0;
+    }
+    if (*contact_cmd) {
+      char* end = nullptr;
+      tp.kc = std::strtod(kc_text.c_str(), &end);
+      if (end == kc_text.c_str() || *end != '\0') throw ws::InputError("--kc " + kc_text + ": expected a number in N/m or inf");
+      const auto res = ws::dem::run_two_particle(tp);
+      std::cout << "delta,force,phase\n";
+      for (const auto& r : res.rows)
+        std::cout << fmt::format("{:.10e},{:.10e},{}\n", r.delta, r.force, r.approach ? "approach" : "separate");
+      std::cerr << fmt::format("adhesive_energy_J={:.10e}\n", res.adhesive_energy);
+      std::cerr << fmt::format("f_max_N={:.10e} rupture_distance_m={:.10e}\n", res.f_max, res.rupture_distance);
       return 0;
     }
     if (*run_cmd) {

@@ -1,1 +1,0 @@
-// continuum library (SPEC §8)

@@ -1,0 +1,228 @@
+#include "dem/neighbours.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace ws::dem {
+
+std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b, int image) {
+  return (static_cast<std::uint64_t>(id_a) << 33) | (static_cast<std::uint64_t>(id_b) << 2) |
+         static_cast<std::uint64_t>(image + 1);
+}
+
+namespace {
+
+/// Canonical orientation of "b's image rotated by s is near a": smaller id first.
+Pair canonical(const Particles& p, std::uint32_t a, std::uint32_t b, int s) {
+  if (a == b) return {a, a, static_cast<std::int8_t>(s >= 0 ? 1 : -1)};
+  if (p.id[a] < p.id[b]) return {a, b, static_cast<std::int8_t>(s)};
+  return {b, a, static_cast<std::int8_t>(-s)};
+}
+
+struct CellGrid {
+  Vec3 lo;
+  std::array<double, 3> inv{0, 0, 0};  ///< cells per metre in each direction
+  std::array<int, 3> n{1, 1, 1};
+
+  /// Cells at least `size` wide in every direction, over the particles' bounding box.
+  void setup(const Particles& p, double size) {
+    Vec3 hi{-1e300, -1e300, -1e300};
+    lo = {1e300, 1e300, 1e300};
+    for (const auto& x : p.pos) {
+      lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+      hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    }
+    if (p.size() == 0) lo = hi = Vec3{};
+    const double ext[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z};
+    double cs = size;
+    for (;;) {  // cap the number of cells: a pathological spread would exhaust memory
+      std::size_t total = 1;
+      for (int d = 0; d < 3; ++d) {
+        n[d] = std::max(1, static_cast<int>(std::floor(ext[d] / cs)));
+        total *= static_cast<std::size_t>(n[d]);
+      }
+      if (total <= 4 * p.size() + 64) break;
+      cs *= 1.26;
+    }
+    for (int d = 0; d < 3; ++d) inv[d] = ext[d] > 0 ? n[d] / ext[d] : 0.0;
+  }
+  std::array<int, 3> coords(const Vec3& x) const {
+    auto c = [](double v, double l, double iv, int nn) {
+      return std::clamp(static_cast<int>(std::floor((v - l) * iv)), 0, nn - 1);
+    };
+    return {c(x.x, lo.x, inv[0], n[0]), c(x.y, lo.y, inv[1], n[1]), c(x.z, lo.z, inv[2], n[2])};
+  }
+  std::uint32_t index(const std::array<int, 3>& c) const {
+    return static_cast<std::uint32_t>((c[2] * n[1] + c[1]) * n[0] + c[0]);
+  }
+  std::size_t count() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
+};
+
+double max_radius(const Particles& p) {
+  double r = 0;
+  for (double x : p.radius) r = std::max(r, x);
+  return r;
+}
+
+}  // namespace
+
+void NeighbourList::build(Particles& p, const Periodicity& per) {
+  const std::size_t n = p.size();
+  // 1. Wrap moving particles into the wedge; remember the rotation applied (t = -1, 0, 1).
+  wrap_.assign(n, 0);
+  if (per.periodic()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.kind[i] == Kind::Fixed) continue;
+      const int t = per.wrap_sign(p.pos[i]);
+      if (t == 0) continue;
+      const RotZ R = per.rotation(t);
+      p.pos[i] = R(p.pos[i]);
+      p.vel[i] = R(p.vel[i]);
+      p.omega[i] = R(p.omega[i]);
+      p.ref_pos[i] = R(p.ref_pos[i]);
+      wrap_[i] = static_cast<std::int8_t>(t);
+    }
+  }
+  // 2. Carry non-empty histories by persistent ids; images and springs follow the wrap:
+  //    new image = old image + t_a - t_b, spring rotated with a's frame.
+  carried_.clear();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (history[k].empty()) continue;
+    const Pair& q = pairs[k];
+    const int s = q.image + wrap_[q.a] - wrap_[q.b];
+    if (s < -1 || s > 1) continue;
+    PairHistory h = history[k];
+    if (wrap_[q.a] != 0) h.xi = per.rotation(wrap_[q.a])(h.xi);
+    carried_.push_back({pair_key(p.id[q.a], p.id[q.b], s), h});
+  }
+  std::sort(carried_.begin(), carried_.end(), [](const Carried& x, const Carried& y) { return x.key < y.key; });
+
+  // 3. Cell grid; re-sort particles by cell for locality.
+  const double rmax = max_radius(p);
+  const double reach = s_.range_max + s_.skin;  // beyond contact
+  const double cell_size = 2.0 * rmax + reach;
+  CellGrid grid;
+  grid.setup(p, cell_size);
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cell_of_[i] = grid.index(grid.coords(p.pos[i]));
+  const std::size_t ncell = grid.count();
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  order_.resize(n);
+  {
+    thread_local std::vector<std::uint32_t> fill;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  if (s_.sort) {
+    p.permute(order_);
+    for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(k);
+    for (std::size_t i = 0; i < n; ++i) cell_of_[i] = grid.index(grid.coords(p.pos[i]));
+  }
+  // order_[cell_start_[c] .. cell_start_[c+1]) lists the particles of cell c.
+
+  // 4. Pairs: direct neighbours, then images across the seam (b near face Phi, a near face 0).
+  pairs.clear();
+  auto within = [&](std::uint32_t a, const Vec3& xb, std::uint32_t b) {
+    const double cut = p.radius[a] + p.radius[b] + reach;
+    return norm2(p.pos[a] - xb) < cut * cut;
+  };
+  for (std::uint32_t a = 0; a < n; ++a) {
+    const auto c = grid.coords(p.pos[a]);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::array<int, 3> cc{c[0] + dx, c[1] + dy, c[2] + dz};
+          if (cc[0] < 0 || cc[1] < 0 || cc[2] < 0 || cc[0] >= grid.n[0] || cc[1] >= grid.n[1] || cc[2] >= grid.n[2])
+            continue;
+          const std::uint32_t ci = grid.index(cc);
+          for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) {
+            const std::uint32_t b = order_[k];
+            if (b <= a) continue;
+            if (!p.is_free(a) && !p.is_free(b)) continue;
+            if (within(a, p.pos[b], b)) pairs.push_back(canonical(p, a, b, 0));
+          }
+        }
+  }
+  if (per.periodic()) {
+    const RotZ R = per.rotation(+1);
+    const double face_reach = 2.0 * rmax + reach;
+    for (std::uint32_t a = 0; a < n; ++a) {
+      if (Periodicity::distance_to_face0(p.pos[a]) >= face_reach) continue;
+      const Vec3 y = R(p.pos[a]);  // a's image beyond the face Phi
+      const auto c = grid.coords(y);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::array<int, 3> cc{c[0] + dx, c[1] + dy, c[2] + dz};
+            if (cc[0] < 0 || cc[1] < 0 || cc[2] < 0 || cc[0] >= grid.n[0] || cc[1] >= grid.n[1] || cc[2] >= grid.n[2])
+              continue;
+            const std::uint32_t ci = grid.index(cc);
+            for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) {
+              const std::uint32_t b = order_[k];
+              if (!p.is_free(a) && !p.is_free(b)) continue;
+              if (within(b, y, a)) pairs.push_back(canonical(p, b, a, +1));  // (b, a's image +Phi)
+            }
+          }
+    }
+  }
+  // 5. History lookup.
+  history.assign(pairs.size(), PairHistory{});
+  if (!carried_.empty()) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const std::uint64_t key = pair_key(p.id[pairs[k].a], p.id[pairs[k].b], pairs[k].image);
+      const auto it = std::lower_bound(carried_.begin(), carried_.end(), key,
+                                       [](const Carried& x, std::uint64_t v) { return x.key < v; });
+      if (it != carried_.end() && it->key == key) history[k] = it->h;
+    }
+  }
+  // 6. Gather index (fixed order).
+  gather_start.assign(n + 1, 0);
+  for (const auto& q : pairs) {
+    ++gather_start[q.a + 1];
+    ++gather_start[q.b + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) gather_start[i + 1] += gather_start[i];
+  gather_entry.resize(2 * pairs.size());
+  {
+    thread_local std::vector<std::uint32_t> fill;
+    fill.assign(gather_start.begin(), gather_start.end() - 1);
+    for (std::uint32_t k = 0; k < pairs.size(); ++k) {
+      gather_entry[fill[pairs[k].a]++] = 2 * k;
+      gather_entry[fill[pairs[k].b]++] = 2 * k + 1;
+    }
+  }
+  build_pos_ = p.pos;
+  ++builds;
+}
+
+bool NeighbourList::needs_rebuild(const Particles& p) const {
+  if (build_pos_.size() != p.size()) return true;
+  const double lim2 = 0.25 * s_.skin * s_.skin;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == Kind::Fixed) continue;
+    if (norm2(p.pos[i] - build_pos_[i]) > lim2) return true;
+  }
+  return false;
+}
+
+std::vector<Pair> NeighbourList::brute_force(const Particles& p, const Periodicity& per, double skin,
+                                             double range_max) {
+  std::vector<Pair> out;
+  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
+  const double reach = skin + range_max;
+  for (std::uint32_t a = 0; a < n; ++a)
+    for (std::uint32_t b = 0; b < n; ++b) {
+      if (!p.is_free(a) && !p.is_free(b)) continue;
+      const double cut = p.radius[a] + p.radius[b] + reach;
+      if (b > a && norm2(p.pos[a] - p.pos[b]) < cut * cut) out.push_back(canonical(p, a, b, 0));
+      if (per.periodic() && norm2(p.pos[b] - per.rotation(+1)(p.pos[a])) < cut * cut)
+        out.push_back(canonical(p, b, a, +1));
+    }
+  return out;
+}
+
+}  // namespace ws::dem

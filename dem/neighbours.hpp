@@ -1,0 +1,67 @@
+#pragma once
+// Neighbour search: linked cells plus a Verlet list with a skin (issue 3). The list is
+// rebuilt when the largest displacement since the last build exceeds half the skin. The
+// interaction range includes the largest rupture distance, so no bridge is lost at a
+// rebuild. Pair history (PairHistory) is carried across rebuilds, re-sorting and seam
+// wrapping by the particles' persistent ids.
+#include <cstdint>
+#include <vector>
+
+#include "dem/contact/pair.hpp"
+#include "dem/particles.hpp"
+#include "dem/periodicity.hpp"
+
+namespace ws::dem {
+
+/// A pair in canonical orientation: id[a] < id[b] (or a == b for a particle and its own
+/// image); b's position, velocity and spin are rotated by image * Phi into a's frame.
+struct Pair {
+  std::uint32_t a, b;
+  std::int8_t image;
+};
+
+class NeighbourList {
+ public:
+  struct Settings {
+    double skin = 0.0;       ///< Verlet skin [m]
+    double range_max = 0.0;  ///< largest interaction distance beyond contact (rupture) [m]
+    bool sort = true;        ///< re-sort particles by cell at each build (locality)
+  };
+
+  NeighbourList() = default;
+  explicit NeighbourList(Settings s) : s_(s) {}
+  const Settings& settings() const { return s_; }
+
+  /// Wrap particles into the wedge, optionally re-sort by cell, find pairs, carry history.
+  void build(Particles& p, const Periodicity& per);
+  /// Largest displacement since the last build exceeds skin / 2.
+  bool needs_rebuild(const Particles& p) const;
+
+  std::vector<Pair> pairs;
+  std::vector<PairHistory> history;  ///< parallel to pairs
+  /// Gather index: particle k's pairs are entries [start[k], start[k+1]) of `entry`,
+  /// each pair_index * 2 + role (role 0: k is a, role 1: k is b). Fixed order, so the
+  /// force sum per particle does not depend on the number of threads.
+  std::vector<std::uint32_t> gather_start, gather_entry;
+  std::size_t builds = 0;
+
+  /// Brute-force reference search (O(N^2), for tests): the same pairs as build().
+  static std::vector<Pair> brute_force(const Particles& p, const Periodicity& per, double skin, double range_max);
+
+ private:
+  Settings s_;
+  std::vector<Vec3> build_pos_;
+  // scratch, reused between builds (no allocation in steady state)
+  std::vector<std::uint32_t> cell_of_, cell_start_, order_;
+  std::vector<std::int8_t> wrap_;
+  struct Carried {
+    std::uint64_t key;
+    PairHistory h;
+  };
+  std::vector<Carried> carried_;
+};
+
+/// Canonical key of a pair for history lookup.
+std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b, int image);
+
+}  // namespace ws::dem
