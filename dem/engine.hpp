@@ -39,6 +39,9 @@ struct PairStats {
 template <class Law>
 class Engine {
  public:
+  /// Loops shorter than this run on one thread (thread start-up would cost more).
+  static constexpr std::size_t kParallelMin = 2048;
+
   Engine(Law law, Particles particles, Periodicity per, SmoothWalls walls, EngineSettings s)
       : law_(law), p_(std::move(particles)), per_(per), walls_(walls), s_(s),
         nl_({s.skin, max_range(), s.sort}) {
@@ -74,7 +77,7 @@ class Engine {
     const double dt = s_.dt, h = 0.5 * dt;
     const std::size_t n = p_.size();
     const Vec3 g = s_.gravity;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       if (p_.kind[i] != Kind::Free) continue;
       p_.vel[i] += h * (p_.inv_mass[i] * p_.force[i] + g);
@@ -86,7 +89,7 @@ class Engine {
     rotate_walls();
     if (nl_.needs_rebuild(p_)) rebuild();
     compute_forces();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       if (p_.kind[i] != Kind::Free) continue;
       p_.vel[i] += h * (p_.inv_mass[i] * p_.force[i] + g);
@@ -137,7 +140,7 @@ class Engine {
   void compute_forces() {
     const std::size_t npairs = nl_.pairs.size();
     const double dt = s_.dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (npairs > kParallelMin)
     for (std::size_t k = 0; k < npairs; ++k) {
       const Pair& q = nl_.pairs[k];
       const RotZ R = per_.rotation(q.image);
@@ -146,7 +149,7 @@ class Engine {
       results_[k] = law_.evaluate(st, nl_.history[k], dt);
     }
     const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f, t;
       for (std::uint32_t e = nl_.gather_start[i]; e < nl_.gather_start[i + 1]; ++e) {

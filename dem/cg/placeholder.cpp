@@ -1,1 +1,0 @@
-// coarse-graining library (SPEC §6)
