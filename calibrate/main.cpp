@@ -1,18 +1,105 @@
 // wetshear-calibrate: fits of the macroscopic laws (SPEC §7).
+//   run RUN.h5...            per-run analysis -> RUN.calib.json (or --out for one run)
+//   laws RUNS.calib.json...  across-run laws -> LAWS.json and LAWS.h5
+//   equivalence              linear-model stiffness equivalent to a liquid bridge (SPEC §5.4), CSV
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
+#include <iostream>
+#include <numbers>
+
+#include "calibrate/equivalence.hpp"
+#include "calibrate/json_io.hpp"
+#include "calibrate/laws.hpp"
+#include "calibrate/run_analysis.hpp"
 #include "common/cli.hpp"
 #include "common/error.hpp"
+
+namespace {
+
+std::filesystem::path default_calib_path(const std::filesystem::path& run) {
+  std::filesystem::path p = run;
+  p.replace_extension(".calib.json");
+  return p;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   return ws::cli::guarded_main("wetshear-calibrate", [&]() -> int {
     CLI::App app{"wetshear-calibrate: fit the yield law and the cohesion and torque laws from DEM run files"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-calibrate"));
+    app.require_subcommand(1);
+
+    // run
+    auto* run = app.add_subcommand("run", "analyse DEM run files: shear band, yield law (E8), torque, band shape");
+    std::vector<std::string> run_files;
+    std::string run_out, loss_text = "none";
+    ws::calib::RunOptions ropt;
+    double t_steady = -1.0;
+    run->add_option("RUN.h5", run_files, "DEM run files (docs/run-file.md)")->required()->check(CLI::ExistingFile);
+    run->add_option("--out", run_out, "output JSON (one run only; default RUN.calib.json beside each run file)");
+    run->add_option("--band-fraction", ropt.band_fraction, "band: gammadot >= this fraction of the height's maximum")
+        ->capture_default_str();
+    run->add_option("--p-min", ropt.p_min, "yield fit (E8) uses band points with P* > this")->capture_default_str();
+    run->add_option("--loss", loss_text, "yield-fit loss: none, huber[:SCALE], cauchy[:SCALE] (SCALE in units of tau*)")
+        ->capture_default_str();
+    run->add_option("--t-steady", t_steady, "start of the steady state for the torque [s] (default: fields t_start)");
+    run->add_option("--wall-margin", ropt.wall_margin, "bulk solid fraction: distance from walls, bottom and H [d_p]")
+        ->capture_default_str();
+
+    // laws
+    auto* laws = app.add_subcommand("laws", "fit the across-run laws (E10-E18, energy scaling) to per-run results");
+    std::vector<std::string> calib_files;
+    std::string laws_out;
+    ws::calib::LawsOptions lopt;
+    laws->add_option("RUNS.calib.json", calib_files, "per-run results of `wetshear-calibrate run`")
+        ->required()
+        ->check(CLI::ExistingFile);
+    laws->add_option("--out", laws_out, "output LAWS.json (arrays also in LAWS.h5 beside it)")->required();
+    laws->add_flag("--allow-partial", lopt.allow_partial,
+                   "write the document even if a law the continuum stage needs (mu, cohesion.p, "
+                   "cohesion.c0_over_gamma, density) could not be fitted");
+
+    // equivalence
+    auto* eq = app.add_subcommand("equivalence", "k_c of the linear model equivalent to a liquid bridge (SPEC §5.4), CSV");
+    double gamma = 0.0, diameter = 2.2e-3, density = 2000.0, theta_deg = 20.0;
+    std::vector<double> vb_nl;
+    eq->add_option("--gamma", gamma, "surface tension [N/m]")->required();
+    eq->add_option("--vb-nl", vb_nl, "bridge volumes [nl], comma separated")->required()->delimiter(',');
+    eq->add_option("--diameter", diameter, "particle diameter d_p [m]")->capture_default_str();
+    eq->add_option("--density", density, "particle density [kg/m^3]")->capture_default_str();
+    eq->add_option("--theta-deg", theta_deg, "contact angle [deg]")->capture_default_str();
+
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       const int rc = app.exit(e);
       return rc == 0 ? 0 : ws::kExitBadInput;
+    }
+
+    if (run->parsed()) {
+      ropt.loss = ws::calib::LossSpec::parse(loss_text);
+      if (t_steady >= 0.0) ropt.t_steady = t_steady;
+      if (!run_out.empty() && run_files.size() != 1)
+        throw ws::InputError(fmt::format("--out names one file but {} run files were given", run_files.size()));
+      for (const auto& f : run_files) {
+        const auto doc = ws::calib::analyse_run(ws::calib::read_run(f), ropt);
+        const std::filesystem::path out = run_out.empty() ? default_calib_path(f) : std::filesystem::path(run_out);
+        ws::calib::write_json_atomic(out, doc);
+        std::cout << out.string() << '\n';
+      }
+    } else if (laws->parsed()) {
+      std::vector<std::filesystem::path> files(calib_files.begin(), calib_files.end());
+      ws::calib::run_laws(files, laws_out, lopt);
+    } else if (eq->parsed()) {
+      if (!(theta_deg >= 0.0 && theta_deg < 90.0))
+        throw ws::InputError(fmt::format("--theta-deg {:g}: must be in [0, 90)", theta_deg));
+      if (!(density > 0.0)) throw ws::InputError(fmt::format("--density {:g}: must be > 0 kg/m^3", density));
+      ws::Scales sc;
+      sc.d_p = diameter;
+      sc.rho = density;
+      std::cout << ws::calib::equivalence_csv(gamma, theta_deg * std::numbers::pi / 180.0, vb_nl, sc);
     }
     return 0;
   });

@@ -1,0 +1,54 @@
+#include "calibrate/band.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "calibrate/least_squares.hpp"
+#include "common/error.hpp"
+
+namespace ws::calib {
+
+std::vector<double> Band::sample(const GridField& f) const {
+  std::vector<double> out;
+  out.reserve(ir.size());
+  for (std::size_t k = 0; k < ir.size(); ++k) out.push_back(f.at(ir[k], iz[k]));
+  return out;
+}
+
+Band detect_band(const GridField& gd, double fraction) {
+  if (!(fraction > 0.0 && fraction <= 1.0))
+    throw InputError(fmt::format("band fraction {:g} outside (0, 1]", fraction));
+  if (gd.v.size() != gd.r.size() * gd.z.size())
+    throw InputError(fmt::format("fields/gammadot has {} values for a {} x {} grid", gd.v.size(), gd.r.size(), gd.z.size()));
+  require_finite("fields/gammadot", gd.v);
+  Band b;
+  b.fraction = fraction;
+  for (std::size_t iz = 0; iz < gd.z.size(); ++iz) {
+    BandHeight h;
+    h.iz = iz;
+    h.z = gd.z[iz];
+    for (std::size_t ir = 0; ir < gd.r.size(); ++ir)
+      if (gd.at(ir, iz) > h.gammadot_max) {
+        h.gammadot_max = gd.at(ir, iz);
+        h.ir_max = ir;
+      }
+    if (!(h.gammadot_max > 0.0)) continue;  // no flow at this height (e.g. above the free surface)
+    const double threshold = fraction * h.gammadot_max;  // SPEC §7.1: 80 % of this height's maximum
+    h.r_min = gd.r[h.ir_max];
+    h.r_max = gd.r[h.ir_max];
+    for (std::size_t ir = 0; ir < gd.r.size(); ++ir)
+      if (gd.at(ir, iz) >= threshold) {
+        b.ir.push_back(ir);
+        b.iz.push_back(iz);
+        ++h.n_points;
+        h.r_min = std::min(h.r_min, gd.r[ir]);
+        h.r_max = std::max(h.r_max, gd.r[ir]);
+      }
+    b.heights.push_back(h);
+  }
+  if (b.heights.empty()) throw InputError("fields/gammadot: no flow anywhere (gammadot <= 0 at every point), no shear band");
+  return b;
+}
+
+}  // namespace ws::calib

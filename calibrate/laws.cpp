@@ -1,0 +1,443 @@
+#include "calibrate/laws.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "calibrate/json_io.hpp"
+#include "calibrate/least_squares.hpp"
+#include "calibrate/macro_torque.hpp"
+#include "common/cli.hpp"
+#include "common/error.hpp"
+#include "common/h5.hpp"
+
+namespace ws::calib {
+
+using nlohmann::json;
+
+namespace {
+
+double get(const json& doc, const std::string& source, const std::string& pointer) {
+  const json::json_pointer ptr(pointer);
+  if (!doc.contains(ptr) || !doc.at(ptr).is_number())
+    throw InputError(fmt::format("{}: missing number {} (is it a `wetshear-calibrate run` result?)", source, pointer));
+  return doc.at(ptr).get<double>();
+}
+
+std::string key(double v) { return fmt::format("{:.6g}", v); }
+
+bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
+/// Points of one law and the runs they came from.
+struct Points {
+  std::vector<double> x, y, sigma;
+  std::vector<std::string> runs;
+  std::vector<SharedError> shared;
+  void add(double xi, double yi, double si, const std::string& run) {
+    x.push_back(xi);
+    y.push_back(yi);
+    sigma.push_back(si);
+    runs.push_back(run);
+    for (auto& s : shared) s.sensitivity.push_back(0.0);
+  }
+};
+
+json not_fitted(const std::string& law, const std::string& reason) {
+  return {{"law", law}, {"status", "not fitted"}, {"reason", reason}};
+}
+
+json fitted(const std::string& law, const std::string& relation, const FitResult& f, const Points& pts) {
+  json j = {{"law", law}, {"relation", relation}, {"status", "fitted"}, {"n_points", f.n_points}};
+  json params = json::object();
+  for (const auto& p : f.params) params[p.name] = {{"value", number(p.value)}, {"stderr", number(p.se)}};
+  j["parameters"] = params;
+  if (f.params.size() == 1) {
+    j["value"] = number(f.params[0].value);
+    j["stderr"] = number(f.params[0].se);
+  }
+  j["residual"] = {{"rss", f.rss}, {"rms", f.rms}, {"dof", f.dof}};
+  j["runs"] = pts.runs;
+  j["data"] = {{"x", pts.x}, {"y", pts.y}, {"sigma", pts.sigma}};
+  return j;
+}
+
+/// Fit, or report the fit's InputError (too few points, degenerate x) as status "error".
+json attempt(const std::string& law, const std::string& relation, const Points& pts,
+             const std::function<FitResult(const Points&)>& fit) {
+  try {
+    return fitted(law, relation, fit(pts), pts);
+  } catch (const InputError& e) {
+    json j = {{"law", law}, {"relation", relation}, {"status", "error"}, {"reason", e.what()}, {"runs", pts.runs}};
+    return j;
+  }
+}
+
+json proportional(const std::string& law, const std::string& relation, const std::string& param, const Points& pts) {
+  return attempt(law, relation, pts, [&](const Points& p) {
+    return fit_proportional(law + " " + relation, param, p.x, p.y, p.sigma, p.shared);
+  });
+}
+
+json line(const std::string& law, const std::string& relation, const std::string& slope, const std::string& icpt,
+          const Points& pts) {
+  return attempt(law, relation, pts, [&](const Points& p) {
+    return fit_line(law + " " + relation, slope, icpt, p.x, p.y, p.sigma, {}, p.shared);
+  });
+}
+
+json mean_json(const std::string& law, const std::string& what, const std::vector<const RunSummary*>& rs,
+               const std::function<double(const RunSummary&)>& v, const std::function<double(const RunSummary&)>& s) {
+  std::vector<double> vals, sig;
+  std::vector<std::string> names;
+  for (const auto* r : rs) {
+    vals.push_back(v(*r));
+    sig.push_back(s(*r));
+    names.push_back(r->source);
+  }
+  try {
+    const WeightedMean m = weighted_mean(what, vals, sig);
+    return {{"law", law},          {"status", "fitted"},        {"method", "inverse-variance weighted mean"},
+            {"value", m.value},    {"stderr", number(m.se)},    {"n_points", m.n},
+            {"chi2_red", number(m.chi2_red)}, {"runs", names}, {"data", {{"y", vals}, {"sigma", sig}}}};
+  } catch (const InputError& e) {
+    return {{"law", law}, {"status", "error"}, {"reason", e.what()}, {"runs", names}};
+  }
+}
+
+bool is_fitted(const json& j) { return j.value("status", "") == "fitted"; }
+
+/// The laws of one adhesive family (liquid, linear, linear:<kind>).
+json family_laws(const std::string& family, const std::vector<const RunSummary*>& runs, double mu_macro, double M_star,
+                 std::vector<std::string>& missing_c0) {
+  json fam;
+  std::map<std::string, std::vector<const RunSummary*>> by_gamma, by_sc;
+  std::map<std::string, double> gamma_star_of;
+  for (const auto* r : runs) {
+    by_gamma[key(r->gamma)].push_back(r);
+    gamma_star_of[key(r->gamma)] = r->gamma_star;
+    by_sc[key(r->sc_star)].push_back(r);
+  }
+  fam["mu"] = mean_json("E8", family + " mu", runs, [](const RunSummary& r) { return r.mu; },
+                        [](const RunSummary& r) { return r.mu_se; });
+
+  // c0* per gamma: runs with S_c = 0 (V_b = 0 or k_c = inf): bridge only while touching.
+  // c_eq0* likewise from the torque (E16 with the macroscopic mu).
+  const auto c_eq = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, M_star, mu_macro, r.p_avg); };
+  const auto c_eq_se = [&](const RunSummary& r) { return r.torque_se / M_star; };
+  std::map<std::string, json> c0, ceq0;
+  json c0_json = json::object(), e10 = json::object(), e11 = json::object(), e13 = json::object(),
+       c_vs_e = json::object();
+  for (const auto& [g, rs] : by_gamma) {
+    std::vector<const RunSummary*> zero, wet;
+    for (const auto* r : rs) (r->sc_star == 0.0 ? zero : wet).push_back(r);
+    const std::string gl = "gamma=" + g;
+    if (zero.empty()) {
+      c0[g] = not_fitted("c0", fmt::format("no V_b = 0 (S_c = 0) run for gamma = {} N/m ({}): c0* needs one", g, family));
+      ceq0[g] = c0[g];
+      missing_c0.push_back(c0[g]["reason"]);
+    } else {
+      c0[g] = mean_json("c0", "c0*", zero, [](const RunSummary& r) { return r.c; },
+                        [](const RunSummary& r) { return r.c_se; });
+      ceq0[g] = mean_json("c_eq0", "c_eq0*", zero, c_eq, c_eq_se);
+    }
+    c0[g]["gamma_N_m"] = rs.front()->gamma;
+    c0[g]["gamma_star"] = rs.front()->gamma_star;
+    c0_json[gl] = c0[g];
+
+    // SPEC E10: c* - c0* = a S_c*, per surface tension.
+    if (!is_fitted(c0[g])) {
+      e10[gl] = not_fitted("E10", c0[g]["reason"]);
+    } else {
+      Points pts;
+      pts.shared.push_back({{}, c0[g]["stderr"].is_number() ? c0[g]["stderr"].get<double>() : 0.0});
+      for (const auto* r : wet) {
+        pts.add(r->sc_star, r->c - c0[g]["value"].get<double>(), r->c_se, r->source);
+        pts.shared[0].sensitivity.back() = -1.0;
+      }
+      e10[gl] = proportional("E10", "c* - c0* = a S_c*", "a", pts);
+    }
+
+    // Adhesive energy: c* = q E* + r per surface tension.
+    Points pe;
+    for (const auto* r : rs) pe.add(r->energy_star, r->c, r->c_se, r->source);
+    c_vs_e[gl] = line("energy", "c* = q E* + r", "q", "r", pe);
+  }
+  fam["c0"] = c0_json;
+  fam["E10"] = e10;
+
+  // SPEC E11: ln c* = alpha ln gamma* + k at fixed V_b (fixed S_c*), b = exp(k).
+  // SPEC E13: T_z* = l gamma* + t per bridge volume.
+  for (const auto& [s, rs] : by_sc) {
+    const std::string sl = "S_c_star=" + s;
+    Points pl, pt;
+    for (const auto* r : rs) {
+      if (r->c > 0.0) pl.add(std::log(r->gamma_star), std::log(r->c), r->c_se / r->c, r->source);
+      pt.add(r->gamma_star, r->torque, r->torque_se, r->source);
+    }
+    json j = line("E11", "ln c* = alpha ln gamma* + k", "alpha", "k", pl);
+    if (is_fitted(j)) {
+      const double k = j["parameters"]["k"]["value"], kse = j["parameters"]["k"]["stderr"].is_number()
+                                                               ? j["parameters"]["k"]["stderr"].get<double>()
+                                                               : NAN;
+      j["parameters"]["b"] = {{"value", std::exp(k)}, {"stderr", number(std::exp(k) * kse)}};  // b = exp(k)
+    }
+    j["vb_nl"] = rs.front()->vb_nl;
+    j["S_c_star"] = rs.front()->sc_star;
+    e11[sl] = j;
+    e13[sl] = line("E13", "T_z* = l gamma* + t", "l", "t", pt);
+    e13[sl]["vb_nl"] = rs.front()->vb_nl;
+    e13[sl]["S_c_star"] = rs.front()->sc_star;
+  }
+  fam["E11"] = e11;
+  fam["E13"] = e13;
+
+  // c0*/gamma*: line through the origin of c0* against gamma*.
+  {
+    Points p;
+    std::string reason;
+    for (const auto& [g, j] : c0)
+      if (is_fitted(j)) p.add(gamma_star_of[g], j["value"], j["stderr"].is_number() ? j["stderr"].get<double>() : NAN,
+                              fmt::format("c0 at gamma = {} N/m", g));
+      else reason = j["reason"];
+    // A single c0 point has no scatter; its own standard error is propagated instead.
+    json j = p.x.empty() ? not_fitted("c0_over_gamma", reason)
+                         : proportional("c0_over_gamma", "c0* = (c0/gamma) gamma*", "c0_over_gamma", p);
+    if (p.x.size() == 1 && is_fitted(j) && std::isfinite(p.sigma[0])) j["stderr"] = p.sigma[0] / p.x[0];
+    if (!reason.empty()) j["warning"] = reason;
+    fam["c0_over_gamma"] = j;
+  }
+
+  // SPEC E12 / E18 / E17 and the energy scaling: all surface tensions together.
+  Points p12, p17, pline, ppow;
+  std::map<std::string, std::size_t> shared_of;
+  for (const auto& [g, rs] : by_gamma) {
+    if (!is_fitted(c0[g])) continue;
+    const double c0v = c0[g]["value"], c0s = c0[g]["stderr"].is_number() ? c0[g]["stderr"].get<double>() : 0.0;
+    p12.shared.push_back({std::vector<double>(p12.x.size(), 0.0), c0s});
+    p17.shared.push_back({std::vector<double>(p17.x.size(), 0.0), ceq0[g]["stderr"].is_number() ? ceq0[g]["stderr"].get<double>() : 0.0});
+    for (const auto* r : rs) {
+      const double gs = r->gamma_star;
+      pline.add(r->energy_star / gs, r->c / gs, r->c_se / gs, r->source);
+      if (r->sc_star == 0.0) continue;
+      // SPEC E12: (c* - c0*) / gamma* = p S_c*
+      p12.add(r->sc_star, (r->c - c0v) / gs, r->c_se / gs, r->source);
+      p12.shared.back().sensitivity.back() = -1.0 / gs;
+      // SPEC E17: (c_eq* - c_eq0*) / gamma* = e S_c*
+      if (is_fitted(ceq0[g])) {
+        p17.add(r->sc_star, (c_eq(*r) - ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs, r->source);
+        p17.shared.back().sensitivity.back() = -1.0 / gs;
+      }
+      const double excess = (r->c - c0v) / gs;
+      if (r->energy_star > 0.0 && excess > 0.0)
+        ppow.add(std::log(r->energy_star / gs), std::log(excess), r->c_se / gs / excess, r->source);
+    }
+  }
+  const std::string no_c0 = missing_c0.empty() ? "no run with S_c > 0 and a c0*" : missing_c0.front();
+  fam["E12"] = p12.x.empty() ? not_fitted("E12", no_c0) : proportional("E12", "(c* - c0*) / gamma* = p S_c*", "p", p12);
+  fam["E18"] = p12.x.empty() ? not_fitted("E18", no_c0)
+                             : line("E18", "(c* - c0*) / gamma* = g S_c* + h", "g", "h", p12);
+  fam["E17"] = p17.x.empty() ? not_fitted("E17", no_c0)
+                             : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", p17);
+  json energy;
+  energy["c_vs_E"] = c_vs_e;
+  energy["scaling_line"] = line("energy", "c*/gamma* = u (E*/gamma*) + v", "u", "v", pline);
+  energy["scaling_power"] =
+      ppow.x.empty() ? not_fitted("energy", "no run with E* > 0 and c* > c0*")
+                     : line("energy", "ln((c* - c0*)/gamma*) = beta ln(E*/gamma*) + ln A", "beta", "lnA", ppow);
+  fam["energy"] = energy;
+  return fam;
+}
+
+}  // namespace
+
+RunSummary summary_from_json(const json& doc, const std::string& source) {
+  if (doc.value("schema", "") != "wetshear-calibrate/run/1")
+    throw InputError(fmt::format("{}: not a per-run result (schema '{}', expected wetshear-calibrate/run/1)", source,
+                                 doc.value("schema", "")));
+  RunSummary r;
+  r.source = source;
+  r.family = doc.at("model").value("family", "");
+  const auto G = [&](const std::string& p) { return get(doc, source, p); };
+  r.gamma = G("/model/gamma_N_m");
+  r.gamma_star = G("/model/gamma_star");
+  r.sc_star = G("/model/S_c_star");
+  r.vb_nl = G("/model/vb_nl");
+  r.energy_star = G("/model/energy_star");
+  r.f_max = G("/model/f_max_N");
+  r.mu = G("/yield/mu/value");
+  r.mu_se = G("/yield/mu/stderr");
+  r.c = G("/yield/c_star/value");
+  r.c_se = G("/yield/c_star/stderr");
+  r.torque = G("/torque/mean_star");
+  r.torque_se = G("/torque/stderr_star");
+  r.p_avg = G("/band/P_avg_star");
+  r.solid_fraction = G("/solid_fraction/value");
+  r.geometry = {G("/geometry/R_o_m"), G("/geometry/R_i_m"), G("/geometry/R_s_m"), G("/geometry/H_m"),
+                G("/geometry/Phi_rad")};
+  r.scales.d_p = G("/scales/d_p_m");
+  r.scales.rho = G("/scales/rho_kg_m3");
+  r.scales.g = G("/scales/g_m_s2");
+  return r;
+}
+
+json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
+  if (runs.empty()) throw InputError("laws: no runs given");
+  // One geometry and one set of scales for every fit.
+  const RunSummary& r0 = runs.front();
+  std::vector<std::string> errors;
+  for (const auto& r : runs) {
+    const auto& a = r0.geometry;
+    const auto& b = r.geometry;
+    if (!same(a.R_o, b.R_o) || !same(a.R_i, b.R_i) || !same(a.R_s, b.R_s) || !same(a.H, b.H) || !same(a.Phi, b.Phi))
+      errors.push_back(fmt::format(
+          "{}: different geometry from {} (R_o, R_i, R_s, H, Phi = {:g}, {:g}, {:g}, {:g}, {:g} vs {:g}, {:g}, {:g}, "
+          "{:g}, {:g}); runs with different geometry cannot be fitted together",
+          r.source, r0.source, b.R_o, b.R_i, b.R_s, b.H, b.Phi, a.R_o, a.R_i, a.R_s, a.H, a.Phi));
+    if (!same(r.scales.d_p, r0.scales.d_p) || !same(r.scales.rho, r0.scales.rho) || !same(r.scales.g, r0.scales.g))
+      errors.push_back(fmt::format("{}: different d_p, rho or g from {}; their scaled (*) values are not comparable",
+                                   r.source, r0.source));
+  }
+  if (!errors.empty()) throw InputError(errors);
+
+  const Scales& sc = r0.scales;
+  const auto& g = r0.geometry;
+  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // SPEC E15
+  const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
+
+  json doc;
+  doc["schema"] = "wetshear-calibrate/laws/1";
+  doc["version"] = cli::version_string("wetshear-calibrate");
+  std::vector<std::string> sources;
+  for (const auto& r : runs) sources.push_back(r.source);
+  doc["inputs"] = sources;
+  doc["scales"] = {{"d_p_m", sc.d_p},          {"rho_kg_m3", sc.rho},
+                   {"g_m_s2", sc.g},           {"f_g_N", sc.force()},
+                   {"stress_Pa", sc.stress()}, {"surface_tension_N_m", sc.surface_tension()},
+                   {"torque_N_m", sc.torque()}};
+  doc["geometry"] = {{"R_o_m", g.R_o}, {"R_i_m", g.R_i}, {"R_s_m", g.R_s}, {"H_m", g.H},
+                     {"Phi_rad", g.Phi}, {"M_m3", M},   {"M_star", M_star}};
+
+  std::vector<const RunSummary*> all;
+  for (const auto& r : runs) all.push_back(&r);
+  // Macroscopic friction: inverse-variance weighted mean of the per-run fits (E8) over all runs.
+  doc["mu"] = mean_json("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
+                        [](const RunSummary& r) { return r.mu_se; });
+
+  // Bulk solid fraction: plain mean over runs, standard error of the mean.
+  {
+    double s = 0, s2 = 0;
+    for (const auto& r : runs) s += r.solid_fraction;
+    const double n = static_cast<double>(runs.size()), m = s / n;
+    for (const auto& r : runs) s2 += (r.solid_fraction - m) * (r.solid_fraction - m);
+    const double se = runs.size() > 1 ? std::sqrt(s2 / (n - 1) / n) : NAN;
+    doc["density"] = {
+        {"solid_fraction", {{"value", m}, {"stderr", number(se)}, {"n_points", runs.size()}, {"runs", sources},
+                            {"method", "mean over runs of the bulk solid fraction"}}},
+        {"density_kg_m3", {{"value", m * sc.rho}, {"stderr", number(se * sc.rho)}}}};
+  }
+
+  const double mu_macro = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
+  std::map<std::string, std::vector<const RunSummary*>> fams;
+  for (const auto& r : runs) fams[r.family].push_back(&r);
+  json families = json::object();
+  std::vector<std::string> missing_liquid_c0;
+  for (const auto& [f, rs] : fams) {
+    if (f == "dry") {
+      families[f] = {{"mu", mean_json("E8", "dry mu", rs, [](const RunSummary& r) { return r.mu; },
+                                      [](const RunSummary& r) { return r.mu_se; })},
+                     {"c_star", mean_json("E8", "dry c*", rs, [](const RunSummary& r) { return r.c; },
+                                          [](const RunSummary& r) { return r.c_se; })},
+                     {"note", "dry model: no adhesion, the cohesion laws E10-E18 do not apply"}};
+      continue;
+    }
+    std::vector<std::string> missing;
+    families[f] = family_laws(f, rs, mu_macro, M_star, missing);
+    if (f == "liquid") missing_liquid_c0 = missing;
+  }
+  doc["families"] = families;
+
+  // Contract with the continuum stage: c*(V_b, gamma) = gamma* (c0_over_gamma + p S_c*(V_b)).
+  json cohesion;
+  if (families.contains("liquid")) {
+    cohesion["p"] = families["liquid"]["E12"];
+    cohesion["c0_over_gamma"] = families["liquid"]["c0_over_gamma"];
+  } else {
+    cohesion["p"] = not_fitted("E12", "no liquid-bridge runs");
+    cohesion["c0_over_gamma"] = not_fitted("c0_over_gamma", "no liquid-bridge runs");
+  }
+  cohesion["family"] = "liquid";
+  cohesion["relation"] = "c*(V_b, gamma) = gamma* (c0_over_gamma + p S_c*(V_b))";
+  doc["cohesion"] = cohesion;
+
+  if (!opt.allow_partial) {
+    std::vector<std::string> fail;
+    const auto need = [&](const std::string& name, const json& j) {
+      if (!is_fitted(j)) fail.push_back(fmt::format("{}: {}: {}", name, j.value("status", "?"), j.value("reason", "")));
+    };
+    need("mu", doc["mu"]);
+    need("cohesion.p (E12)", cohesion["p"]);
+    need("cohesion.c0_over_gamma", cohesion["c0_over_gamma"]);
+    for (const auto& m : missing_liquid_c0) fail.push_back("cohesion (E12, c0*): " + m);
+    if (!fail.empty()) {
+      fail.push_back("(the continuum stage needs these; --allow-partial writes the document anyway)");
+      throw InputError(fail);
+    }
+  }
+  return doc;
+}
+
+namespace {
+
+void write_h5_node(h5::Group& g, const json& j) {
+  for (const auto& [k, v] : j.items()) {
+    if (!v.is_object()) continue;
+    if (v.value("status", "") == "fitted" && v.contains("data")) {
+      h5::Group law = g.create_group(k);
+      law.attr("law", v.value("law", "").c_str());
+      if (v.contains("relation")) law.attr("relation", v["relation"].get<std::string>());
+      law.attr("n_points", static_cast<long long>(v.value("n_points", 0)));
+      if (v.contains("parameters"))
+        for (const auto& [pn, pv] : v["parameters"].items()) {
+          law.attr(pn, pv["value"].is_number() ? pv["value"].get<double>() : NAN);
+          law.attr(pn + "_stderr", pv["stderr"].is_number() ? pv["stderr"].get<double>() : NAN);
+        }
+      else
+        law.attr("value", v["value"].get<double>());
+      for (const auto& [dn, dv] : v["data"].items()) {
+        std::vector<double> a;
+        for (const auto& e : dv) a.push_back(e.is_number() ? e.get<double>() : NAN);
+        law.write(dn, a, "1");
+      }
+    } else if (!v.contains("status")) {
+      h5::Group sub = g.create_group(k);
+      write_h5_node(sub, v);
+    }
+  }
+}
+
+}  // namespace
+
+void write_laws_h5(const json& laws, const std::filesystem::path& path) {
+  h5::Writer w(path);
+  w.root().attr("schema", "wetshear-calibrate/laws/1");
+  w.root().attr("version", laws.value("version", "").c_str());
+  for (const auto& [k, v] : laws["scales"].items()) w.root().attr(k, v.get<double>());
+  write_h5_node(w.root(), json{{"mu", laws["mu"]}, {"cohesion", laws["cohesion"]}, {"families", laws["families"]}});
+  w.commit();
+}
+
+void run_laws(const std::vector<std::filesystem::path>& calib_files, const std::filesystem::path& out,
+              const LawsOptions& opt) {
+  std::vector<RunSummary> runs;
+  for (const auto& f : calib_files) runs.push_back(summary_from_json(read_json(f), f.string()));
+  const json doc = fit_laws(runs, opt);
+  std::filesystem::path h5 = out;
+  h5.replace_extension(".h5");
+  write_json_atomic(out, doc);
+  write_laws_h5(doc, h5);
+}
+
+}  // namespace ws::calib

@@ -1,0 +1,46 @@
+#pragma once
+// `wetshear-calibrate laws`: the across-run laws of SPEC §7.2 from per-run
+// results, grouped by model family and surface tension.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calibrate/run_file.hpp"
+
+namespace ws::calib {
+
+/// What the laws need from one per-run document (all * quantities as in SPEC §2).
+struct RunSummary {
+  std::string source;  ///< the per-run JSON (or a label in tests)
+  std::string family;  ///< dry, liquid, linear or linear:<equivalence>
+  double gamma = 0, gamma_star = 0, sc_star = 0, vb_nl = 0, energy_star = 0, f_max = 0;
+  double mu = 0, mu_se = 0, c = 0, c_se = 0;
+  double torque = 0, torque_se = 0;  ///< steady-state T_z*
+  double p_avg = 0;                  ///< P_avg* in the band
+  double solid_fraction = 0;
+  RunGeometry geometry;
+  Scales scales;
+};
+
+/// Read the fields the laws use from a per-run document; InputError naming the file and key.
+RunSummary summary_from_json(const nlohmann::json& doc, const std::string& source);
+
+struct LawsOptions {
+  bool allow_partial = false;  ///< do not fail when a contract law is not fitted
+};
+
+/// The LAWS.json document (schema "wetshear-calibrate/laws/1"). Throws InputError
+/// for runs of different geometry or scales, and (unless allow_partial) when mu,
+/// cohesion.p, cohesion.c0_over_gamma or density cannot be fitted.
+nlohmann::json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt = {});
+
+/// Write the arrays ("data" of every fitted law) and parameters into an HDF5 file.
+void write_laws_h5(const nlohmann::json& laws, const std::filesystem::path& path);
+
+/// Read the per-run files, fit, write LAWS.json and LAWS.h5 beside it.
+void run_laws(const std::vector<std::filesystem::path>& calib_files, const std::filesystem::path& out,
+              const LawsOptions& opt = {});
+
+}  // namespace ws::calib

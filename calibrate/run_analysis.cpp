@@ -1,0 +1,157 @@
+#include "calibrate/run_analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "calibrate/band.hpp"
+#include "calibrate/band_profile.hpp"
+#include "calibrate/block_average.hpp"
+#include "calibrate/json_io.hpp"
+#include "calibrate/macro_torque.hpp"
+#include "calibrate/yield_fit.hpp"
+#include "common/cli.hpp"
+#include "common/error.hpp"
+
+namespace ws::calib {
+
+namespace {
+
+nlohmann::json estimate(double value, double se) { return {{"value", number(value)}, {"stderr", number(se)}}; }
+
+nlohmann::json scales_json(const Scales& s) {
+  return {{"d_p_m", s.d_p},          {"rho_kg_m3", s.rho},
+          {"g_m_s2", s.g},           {"f_g_N", s.force()},
+          {"stress_Pa", s.stress()}, {"surface_tension_N_m", s.surface_tension()},
+          {"torque_N_m", s.torque()}};
+}
+
+/// Mean solid fraction in the bulk: margin d_p away from both cylinders, the bottom and the fill height.
+std::pair<double, std::size_t> bulk_solid_fraction(const RunData& run, double margin) {
+  const auto& g = run.par.geometry;
+  const double m = margin * run.par.scales.d_p;
+  const GridField& f = run.solid_fraction;
+  double s = 0.0;
+  std::size_t n = 0;
+  for (std::size_t ir = 0; ir < f.r.size(); ++ir)
+    for (std::size_t iz = 0; iz < f.z.size(); ++iz) {
+      const double r = f.r[ir], z = f.z[iz];
+      if (r < g.R_i + m || r > g.R_o - m || z < m || z > g.H - m) continue;
+      s += f.at(ir, iz);
+      ++n;
+    }
+  if (n == 0)
+    throw InputError(fmt::format("{}: no field point in the bulk region ({:g} d_p from the walls, bottom and H)",
+                                 run.path.string(), margin));
+  return {s / static_cast<double>(n), n};
+}
+
+}  // namespace
+
+nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
+  const RunParameters& p = run.par;
+  const Scales& sc = p.scales;
+  const std::string name = run.path.string();
+  nlohmann::json doc;
+  doc["schema"] = "wetshear-calibrate/run/1";
+  doc["version"] = cli::version_string("wetshear-calibrate");
+  doc["run_file"] = name;
+  doc["model"] = {{"contact_model", p.model},
+                  {"family", p.family},
+                  {"equivalence", p.equivalence},
+                  {"gamma_N_m", p.gamma},
+                  {"gamma_star", p.gamma / sc.surface_tension()},  // SPEC §2: gamma / (f_g / d_p)
+                  {"vb_nl", p.vb_nl},
+                  {"theta_rad", p.theta},
+                  {"kc_N_m", std::isinf(p.kc) ? nlohmann::json("inf") : nlohmann::json(p.kc)},
+                  {"f_max_N", p.f_max},
+                  {"S_c_m", p.s_c},
+                  {"S_c_star", p.s_c / sc.length()},  // SPEC §2
+                  {"energy_J", p.energy},
+                  {"energy_star", p.energy / sc.energy()}};  // SPEC §2: E / (f_g d_p)
+  doc["scales"] = scales_json(sc);
+  const auto& g = p.geometry;
+  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // SPEC E15
+  const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
+  doc["geometry"] = {{"R_o_m", g.R_o}, {"R_i_m", g.R_i}, {"R_s_m", g.R_s}, {"H_m", g.H},
+                     {"Phi_rad", g.Phi}, {"M_m3", M},   {"M_star", M_star}};
+
+  // Shear band (SPEC §7.1) and its (P*, tau*) points.
+  const Band band = detect_band(run.gammadot, opt.band_fraction);
+  std::vector<double> P = band.sample(run.pressure), tau = band.sample(run.shear_stress);
+  for (auto& v : P) v /= sc.stress();  // SPEC §2: P* = P / (f_g / d_p^2)
+  for (auto& v : tau) v /= sc.stress();
+  double p_avg = 0.0;
+  for (double v : P) p_avg += v;
+  p_avg /= static_cast<double>(P.size());
+
+  const auto profiles = fit_band_profiles(run.omega, band);
+  nlohmann::json heights = nlohmann::json::array();
+  for (std::size_t k = 0; k < band.heights.size(); ++k) {
+    const auto& h = band.heights[k];
+    const auto& bp = profiles[k];
+    nlohmann::json erf = {{"fitted", bp.fitted}};
+    if (bp.fitted) {
+      erf["centre_m"] = estimate(bp.centre, bp.centre_se);
+      erf["width_m"] = estimate(bp.width, bp.width_se);
+      erf["amplitude_rad_s"] = estimate(bp.amplitude, bp.amplitude_se);
+      erf["rms_rad_s"] = bp.rms;
+    } else {
+      erf["reason"] = bp.reason;
+    }
+    heights.push_back({{"z_m", h.z},
+                       {"z_star", h.z / sc.length()},
+                       {"gammadot_max_1_s", h.gammadot_max},
+                       {"n_points", h.n_points},
+                       {"r_min_m", h.r_min},
+                       {"r_max_m", h.r_max},
+                       {"erf", erf}});
+  }
+  doc["band"] = {{"fraction", band.fraction},
+                 {"n_points", P.size()},
+                 {"P_avg_star", p_avg},
+                 {"P_avg_Pa", p_avg * sc.stress()},
+                 {"heights", heights}};
+
+  // SPEC E8: tau* = mu P* + c*
+  const YieldFit y = fit_yield(P, tau, opt.p_min, opt.loss);
+  doc["yield"] = {{"law", "E8"},
+                  {"relation", "tau* = mu P* + c*"},
+                  {"P_min_star", opt.p_min},
+                  {"loss", y.fit.loss},
+                  {"n_points", y.fit.n_points},
+                  {"mu", estimate(y.mu, y.mu_se)},
+                  {"c_star", estimate(y.c, y.c_se)},
+                  {"c_Pa", estimate(y.c * sc.stress(), y.c_se * sc.stress())},
+                  {"residual", {{"rss", y.fit.rss}, {"rms", y.fit.rms}, {"dof", y.fit.dof}}}};
+
+  // Steady-state torque with a block-averaged standard error.
+  const double t0 = opt.t_steady.value_or(run.t_start);
+  std::vector<double> T;
+  for (std::size_t i = 0; i < run.t.size(); ++i)
+    if (run.t[i] >= t0) T.push_back(run.torque_net[i]);
+  if (T.size() < 8)
+    throw InputError(fmt::format("{}: {} torque samples at t >= {:g} s (steady state), need at least 8", name, T.size(), t0));
+  const BlockAverage ba = block_average(T);
+  const double T_star = ba.mean / sc.torque(), T_se_star = ba.se / sc.torque();  // SPEC §2: T / (f_g d_p)
+  doc["torque"] = {{"t_steady_s", t0},
+                   {"n_samples", ba.n},
+                   {"mean_N_m", ba.mean},
+                   {"stderr_N_m", ba.se},
+                   {"stderr_uncorrelated_N_m", ba.se_uncorrelated},
+                   {"n_effective", ba.n_effective},
+                   {"block_size", ba.levels[ba.plateau_level].block_size},
+                   {"plateau_found", ba.plateau_found},
+                   {"mean_star", T_star},
+                   {"stderr_star", T_se_star},
+                   {"macro_star", macro_torque(M_star, y.mu, p_avg, y.c)},              // SPEC E14
+                   {"c_eq_star", equivalent_cohesion(T_star, M_star, y.mu, p_avg)}};  // SPEC E16 (this run's mu)
+
+  const auto [phi, n_phi] = bulk_solid_fraction(run, opt.wall_margin);
+  doc["solid_fraction"] = {{"value", phi},
+                           {"n_points", n_phi},
+                           {"region", fmt::format("{:g} d_p from the cylinders, the bottom and H", opt.wall_margin)}};
+  return doc;
+}
+
+}  // namespace ws::calib

@@ -1,0 +1,24 @@
+#pragma once
+// `wetshear-calibrate run`: one DEM run file -> shear band, yield law (E8),
+// steady-state torque, band pressure, band centre and width, bulk solid fraction.
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "calibrate/least_squares.hpp"
+#include "calibrate/run_file.hpp"
+
+namespace ws::calib {
+
+struct RunOptions {
+  double band_fraction = 0.8;       ///< SPEC §7.1: 80 % of the height's maximum gammadot
+  double p_min = 4.42;              ///< SPEC §7.1: P*_min
+  LossSpec loss;                    ///< robust loss of the yield fit
+  std::optional<double> t_steady;   ///< start of the steady state [s]; default the fields' t_start
+  double wall_margin = 2.0;         ///< bulk region: this many d_p away from walls, bottom and H
+};
+
+/// The per-run JSON document (schema "wetshear-calibrate/run/1", docs/calibration-output.md).
+nlohmann::json analyse_run(const RunData& run, const RunOptions& opt = {});
+
+}  // namespace ws::calib

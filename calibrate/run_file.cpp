@@ -1,0 +1,126 @@
+#include "calibrate/run_file.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "calibrate/least_squares.hpp"
+#include "common/error.hpp"
+#include "common/h5.hpp"
+#include "dem/contact/adhesion.hpp"
+
+namespace ws::calib {
+
+namespace {
+
+struct Source {
+  const std::filesystem::path& path;
+  std::string item(const std::string& what) const { return fmt::format("{}: {}", path.string(), what); }
+};
+
+double real_attr(const Source& s, const h5::Group& g, const std::string& group, const std::string& name) {
+  try {
+    return g.attr_real(name);
+  } catch (const h5::Error&) {
+    throw InputError(s.item(fmt::format("missing numeric attribute {}/{}", group, name)));
+  }
+}
+
+GridField field(const Source& s, const h5::Group& f, const std::vector<double>& r, const std::vector<double>& z,
+                const std::string& name) {
+  GridField out;
+  out.r = r;
+  out.z = z;
+  std::vector<std::size_t> dims;
+  try {
+    out.v = f.read(name, &dims);
+  } catch (const h5::Error&) {
+    throw InputError(s.item("missing dataset fields/" + name));
+  }
+  if (dims.size() != 2 || dims[0] != r.size() || dims[1] != z.size())
+    throw InputError(s.item(fmt::format("fields/{} has shape {} but the grid is ({}, {})", name,
+                                        fmt::join(dims, " x "), r.size(), z.size())));
+  require_finite(s.item("fields/" + name), out.v);
+  return out;
+}
+
+std::vector<double> dataset(const Source& s, const h5::Group& g, const std::string& group, const std::string& name) {
+  try {
+    auto v = g.read(name);
+    require_finite(s.item(group + "/" + name), v);
+    return v;
+  } catch (const h5::Error&) {
+    throw InputError(s.item(fmt::format("missing dataset {}/{}", group, name)));
+  }
+}
+
+}  // namespace
+
+RunData read_run(const std::filesystem::path& path) {
+  const Source s{path};
+  h5::Reader reader(path);  // throws h5::IncompleteFile for an unfinished file
+  const auto& root = reader.root();
+  for (const char* g : {"parameters", "timeseries", "fields"})
+    if (!root.has(g)) throw InputError(s.item(fmt::format("missing group /{}", g)));
+  RunData run;
+  run.path = path;
+  const h5::Group par = root.open_group("parameters");
+  RunParameters& p = run.par;
+  try {
+    p.model = par.attr_string("contact.model");
+  } catch (const h5::Error&) {
+    throw InputError(s.item("missing string attribute parameters/contact.model"));
+  }
+  if (p.model != "dry" && p.model != "liquid" && p.model != "linear")
+    throw InputError(s.item(fmt::format("parameters/contact.model = '{}' (expected dry, liquid or linear)", p.model)));
+  if (par.has_attr("linear.equivalence")) p.equivalence = par.attr_string("linear.equivalence");
+  p.family = p.model == "linear" && !p.equivalence.empty() ? "linear:" + p.equivalence : p.model;
+  const auto R = [&](const std::string& n) { return real_attr(s, par, "parameters", n); };
+  p.scales.d_p = R("d_p");
+  p.scales.rho = R("rho");
+  p.scales.g = R("g");
+  p.geometry = {R("R_o"), R("R_i"), R("R_s"), R("H"), R("Phi")};
+  p.omega_rot = R("omega_rot");
+  p.theta = R("liquid.theta_deg") * std::numbers::pi / 180.0;
+  p.vb_nl = p.model == "liquid" ? R("liquid.vb_nl") : (par.has_attr("liquid.vb_nl") ? R("liquid.vb_nl") : 0.0);
+  p.gamma = p.model == "dry" ? 0.0 : R("liquid.gamma");
+  p.f_max = p.model == "dry" ? 0.0 : R("f_max");
+  p.s_c = p.model == "dry" ? 0.0 : R("S_c");
+  p.kc = p.model == "linear" ? R("linear.kc") : std::numeric_limits<double>::infinity();
+  namespace law = ws::dem::law;
+  if (p.model == "liquid")  // SPEC E7 for mean particles (r = d_p / 2, contact force f_max)
+    p.energy = law::capillary_energy(0.5 * p.scales.d_p, p.vb_nl * kNanolitre, p.theta, p.f_max);
+  else if (p.model == "linear")  // SPEC E6/E7: E_lin = f_max^2 / (2 k_c)
+    p.energy = law::linear_energy(p.f_max, p.kc);
+  for (double v : {p.scales.d_p, p.scales.rho, p.scales.g, p.geometry.R_o, p.geometry.H, p.geometry.Phi})
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw InputError(s.item("parameters: d_p, rho, g, R_o, H and Phi must be positive and finite"));
+  if (par.has_attr("f_g")) {
+    const double fg = par.attr_real("f_g");
+    if (std::abs(fg - p.scales.force()) > 1e-6 * p.scales.force())
+      throw InputError(s.item(fmt::format("parameters/f_g = {:g} N disagrees with rho g (pi/6) d_p^3 = {:g} N (SPEC §2)",
+                                          fg, p.scales.force())));
+  }
+
+  const h5::Group ts = root.open_group("timeseries");
+  run.t = dataset(s, ts, "timeseries", "t");
+  run.torque_net = dataset(s, ts, "timeseries", "torque_net");
+  if (run.t.size() != run.torque_net.size())
+    throw InputError(s.item("timeseries/t and timeseries/torque_net differ in length"));
+
+  const h5::Group f = root.open_group("fields");
+  const auto r = dataset(s, f, "fields", "r");
+  const auto z = dataset(s, f, "fields", "z");
+  run.t_start = real_attr(s, f, "fields", "t_start");
+  run.t_end = real_attr(s, f, "fields", "t_end");
+  run.gammadot = field(s, f, r, z, "gammadot");
+  run.pressure = field(s, f, r, z, "P");
+  run.shear_stress = field(s, f, r, z, "tau");
+  run.omega = field(s, f, r, z, "omega");
+  run.solid_fraction = field(s, f, r, z, "solid_fraction");
+  return run;
+}
+
+}  // namespace ws::calib

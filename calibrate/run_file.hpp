@@ -1,0 +1,44 @@
+#pragma once
+// Reading a DEM run file (docs/run-file.md) into the quantities the calibration
+// needs. Missing groups, datasets or attributes and NaN values are InputErrors
+// naming the file and the item; an unfinished file is h5::IncompleteFile.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "calibrate/band.hpp"
+#include "common/scaling.hpp"
+
+namespace ws::calib {
+
+struct RunGeometry {
+  double R_o = 0, R_i = 0, R_s = 0, H = 0, Phi = 0;  ///< [m], Phi [rad]
+};
+
+struct RunParameters {
+  std::string model;        ///< contact.model: dry, liquid, linear
+  std::string equivalence;  ///< linear.equivalence if recorded ("" otherwise)
+  std::string family;       ///< model, or "linear:<equivalence>"
+  double gamma = 0;         ///< surface tension [N/m] (0 for dry)
+  double vb_nl = 0;         ///< liquid.vb_nl [nl]
+  double theta = 0;         ///< contact angle [rad]
+  double kc = 0;            ///< linear.kc [N/m] (may be inf)
+  double f_max = 0;         ///< [N]
+  double s_c = 0;           ///< rupture / interaction distance for mean particles [m]
+  double energy = 0;        ///< adhesive energy E (E7 or E_lin) [J]
+  double omega_rot = 0;     ///< [rad/s]
+  Scales scales;
+  RunGeometry geometry;
+};
+
+struct RunData {
+  std::filesystem::path path;
+  RunParameters par;
+  GridField gammadot, pressure, shear_stress, omega, solid_fraction;  ///< SI
+  std::vector<double> t, torque_net;  ///< [s], [N m]
+  double t_start = 0, t_end = 0;      ///< averaging window of the fields [s]
+};
+
+RunData read_run(const std::filesystem::path& path);
+
+}  // namespace ws::calib

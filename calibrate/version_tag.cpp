@@ -1,1 +1,0 @@
-// calibration library (SPEC §7)

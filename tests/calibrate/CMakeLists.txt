@@ -1,0 +1,2 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+ws_add_tests(test_calibrate ws_calibrate unit ${sources})
