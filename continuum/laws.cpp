@@ -1,0 +1,77 @@
+#include "continuum/laws.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <vector>
+
+#include "common/error.hpp"
+#include "dem/contact/adhesion.hpp"
+
+namespace ws::continuum {
+
+nlohmann::json read_json_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
+  }
+}
+
+Laws parse_laws(const nlohmann::json& doc, const std::string& source) {
+  std::vector<std::string> errors;
+  const auto get = [&](const char* pointer, double lo, bool lo_inclusive) {
+    const nlohmann::json::json_pointer ptr(pointer);
+    if (!doc.contains(ptr) || !doc.at(ptr).is_number()) {
+      errors.push_back(fmt::format("{}: missing number {}", source, pointer));
+      return 0.0;
+    }
+    const double v = doc.at(ptr).get<double>();
+    if (!std::isfinite(v) || (lo_inclusive ? v < lo : v <= lo))
+      errors.push_back(fmt::format("{}: {} = {} must be {} {}", source, pointer, v, lo_inclusive ? ">=" : ">", lo));
+    return v;
+  };
+  Laws laws;
+  laws.source = source;
+  laws.mu = get("/mu/value", 0.0, false);
+  laws.mu_stderr = get("/mu/stderr", 0.0, true);
+  laws.p = get("/cohesion/p/value", 0.0, true);
+  laws.c0_over_gamma = get("/cohesion/c0_over_gamma/value", 0.0, true);
+  laws.solid_fraction = get("/density/solid_fraction/value", 0.0, false);
+  laws.scales.d_p = get("/scales/d_p_m", 0.0, false);
+  laws.scales.rho = get("/scales/rho_kg_m3", 0.0, false);
+  laws.scales.g = get("/scales/g_m_s2", 0.0, false);
+  const double f_g = get("/scales/f_g_N", 0.0, false);
+  const double stress = get("/scales/stress_Pa", 0.0, false);
+  if (laws.solid_fraction > 1.0)
+    errors.push_back(fmt::format("{}: /density/solid_fraction/value = {} exceeds 1", source, laws.solid_fraction));
+  if (errors.empty()) {
+    // The stored units must be those of SPEC §2 for the stored d_p, rho, g.
+    if (std::abs(f_g - laws.scales.force()) > 1e-6 * f_g)
+      errors.push_back(fmt::format("{}: /scales/f_g_N = {} differs from rho g (pi/6) d_p^3 = {}", source, f_g,
+                                   laws.scales.force()));
+    if (std::abs(stress - laws.scales.stress()) > 1e-6 * stress)
+      errors.push_back(fmt::format("{}: /scales/stress_Pa = {} differs from f_g / d_p^2 = {}", source, stress,
+                                   laws.scales.stress()));
+  }
+  if (!errors.empty()) throw InputError(errors);
+  return laws;
+}
+
+Laws read_laws(const std::filesystem::path& path) { return parse_laws(read_json_file(path), path.string()); }
+
+Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales) {
+  if (!(liquid.vb >= 0.0) || !(liquid.gamma >= 0.0))
+    throw InputError(fmt::format("liquid: V_b = {} m^3 and gamma = {} N/m must be >= 0", liquid.vb, liquid.gamma));
+  Cohesion c;
+  c.gamma_star = liquid.gamma / scales.surface_tension();                            // SPEC §2
+  c.sc_star = dem::law::rupture_distance(liquid.vb, liquid.theta) / scales.length();  // SPEC E4, §2
+  c.c_star = c.gamma_star * (laws.c0_over_gamma + laws.p * c.sc_star);               // SPEC E12
+  c.c = c.c_star * scales.stress();                                                  // SPEC §2
+  return c;
+}
+
+}  // namespace ws::continuum

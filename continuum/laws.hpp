@@ -1,0 +1,48 @@
+#pragma once
+// The calibrated macroscopic laws the continuum model consumes (contract with
+// wetshear-calibrate, docs/continuum.md): friction mu (E8), the cohesion law
+// c*(V_b, gamma) = gamma* (c0/gamma + p S_c*) (E12), the bulk solid fraction.
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "common/scaling.hpp"
+
+namespace ws::continuum {
+
+struct Laws {
+  double mu = 0.0;             ///< macroscopic friction (E8) [1]
+  double mu_stderr = 0.0;      ///< its standard error [1]
+  double p = 0.0;              ///< E12 slope: (c* - c0*) / gamma* = p S_c* [1]
+  double c0_over_gamma = 0.0;  ///< c0* / gamma* [1]
+  double solid_fraction = 0.0; ///< bulk solid fraction phi [1]
+  Scales scales;               ///< the scales the laws were calibrated with (SPEC §2)
+  std::string source;          ///< file name, for messages
+};
+
+/// Parse the laws document; InputError listing every missing or invalid entry.
+Laws parse_laws(const nlohmann::json& doc, const std::string& source);
+Laws read_laws(const std::filesystem::path& path);
+
+/// Liquid-bridge parameters of a prediction (SI).
+struct Liquid {
+  double vb = 0.0;     ///< bridge volume V_b [m^3]
+  double gamma = 0.0;  ///< surface tension [N/m]
+  double theta = 0.0;  ///< contact angle [rad]
+};
+
+struct Cohesion {
+  double gamma_star = 0.0;  ///< gamma / (f_g / d_p) (SPEC §2)
+  double sc_star = 0.0;     ///< S_c / d_p, S_c from E4
+  double c_star = 0.0;      ///< E12: gamma* (c0/gamma + p S_c*)
+  double c = 0.0;           ///< c* f_g / d_p^2 [Pa]
+};
+
+/// SPEC E12 with E4, scaled with `scales` (the predicted cell's particles).
+Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales);
+
+/// JSON file parsed with errors naming the file (InputError).
+nlohmann::json read_json_file(const std::filesystem::path& path);
+
+}  // namespace ws::continuum
