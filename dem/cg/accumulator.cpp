@@ -109,10 +109,9 @@ void Accumulator::for_each_node(const K& kernel, double rp, double zp, F&& f) {
       const double dz = grid_.z(b) - zp;
       KernelValue kv;
       if constexpr (K::kSeparable) {
-        if (dr2 + dz * dz >= kernel.cutoff2) continue;
-        const double g = fr * factor_z_[b];
-        kv.w = g - kernel.norm * kernel.shift;
-        kv.grad_factor = -2.0 * kernel.inv_2w2 * g;
+        const double s2 = dr2 + dz * dz;
+        if (s2 >= kernel.cutoff2) continue;
+        kv = kernel.finish(fr * factor_z_[b], s2);
       } else {
         kv = kernel.eval(dr, dz);
         if (kv.w == 0.0) continue;
@@ -237,6 +236,12 @@ Fields Accumulator::finish() const {
   for (std::size_t b = 0; b < nz_; ++b) f.z.push_back(grid_.z(b));
   for (const FieldInfo& fi : field_table()) (f.*fi.member).assign(nr_ * nz_, 0.0);
   const double phi = options_.wedge_angle, nsnap = static_cast<double>(n_snapshots_);
+  // Velocities, strain rates and per-particle counts only where the mass sum exceeds 1e-9 of
+  // its maximum: at the very edge of a kernel's support S ~ (1 - q)^3 while ∂S ~ (1 - q)^2,
+  // and the ratios would only amplify round-off.
+  double s_max = 0;
+  for (std::size_t i = 0; i < nr_ * nz_; ++i) s_max = std::max(s_max, sums_[i * kChannels + kMass]);
+  const double s_min = 1e-9 * s_max;
 
   for (std::size_t a = 0; a < nr_; ++a) {
     const double r = grid_.r(a);
@@ -247,7 +252,7 @@ Fields Accumulator::finish() const {
       const double S = s[kMass];
       f.density[i] = S * inv_vol;
       f.solid_fraction[i] = s[kVolume] * inv_vol;
-      if (!(S > 0)) continue;  // no free particle reaches this node: the rest stays 0
+      if (!(S > s_min)) continue;  // no free particle reaches this node: the rest stays 0
       // Velocity = time-averaged momentum / time-averaged density; v_phi = omega r with
       // omega the mass-weighted angular velocity (exact for a rigid rotation).
       const double vr = s[kMomR] / S, om = s[kMomOmega] / S, vz = s[kMomZ] / S, vphi = om * r;

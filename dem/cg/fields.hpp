@@ -23,7 +23,8 @@ struct Grid {
 /// Every 2-D field has nr * nz values, row-major, index [a * nz + b] for node (r_a, z_b).
 /// Fields describe the free (bulk) particles only; wall particles enter through the
 /// contact stress of their contacts with free particles. Where no free particle's kernel
-/// reaches a node (density 0), velocities, strain rates and per-particle counts are 0.
+/// reaches a node (mass sum below 1e-9 of its grid maximum), velocities, strain rates and
+/// per-particle counts are 0.
 struct Fields {
   std::size_t nr = 0, nz = 0;
   std::vector<double> r, z;  ///< node coordinates [m]

@@ -66,6 +66,50 @@ struct RingLattice {
         }
   }
   ParticleView view() const { return {pos, vel, mass, radius_, is_free, bridges}; }
+
+  /// Each free particle touches the one below it (a wall particle for layer 0), which
+  /// pushes it up with `force(l)` along z; the contact point is halfway.
+  std::vector<ContactView> vertical_contacts(const std::function<double(int)>& force) const {
+    std::vector<ContactView> cs;
+    for (int l = wall_below ? 0 : 1; l < layers; ++l)
+      for (int i = i0; i <= i1; ++i)
+        for (int j = 0; j < n_in_ring(i); ++j) {
+          ContactView c;
+          c.i = static_cast<std::uint32_t>(index(i, j, l));
+          c.j = static_cast<std::uint32_t>(index(i, j, l - 1));
+          c.xi = pos[c.i];
+          c.xj = pos[c.j];
+          c.contact_point = 0.5 * (c.xi + c.xj);
+          c.force = {0, 0, force(l)};
+          c.touching = true;
+          cs.push_back(c);
+        }
+    return cs;
+  }
+
+  /// Each free particle and its azimuthal neighbour at larger phi, across the periodic seam
+  /// for the last slot (the partner is then the image of slot 0 rotated by +Phi): a
+  /// repulsive force f_n along the branch plus f_t along z, not touching (a bridge).
+  std::vector<ContactView> ring_contacts(double f_n, double f_t) const {
+    std::vector<ContactView> cs;
+    const RotZ seam = RotZ::angle(phi);
+    for (int l = 0; l < layers; ++l)
+      for (int i = i0; i <= i1; ++i)
+        for (int j = 0; j < n_in_ring(i); ++j) {
+          ContactView c;
+          const bool wraps = j + 1 == n_in_ring(i);
+          c.i = static_cast<std::uint32_t>(index(i, j, l));
+          c.j = static_cast<std::uint32_t>(index(i, wraps ? 0 : j + 1, l));
+          c.xi = pos[c.i];
+          c.xj = wraps ? seam(pos[c.j]) : pos[c.j];
+          c.contact_point = 0.5 * (c.xi + c.xj);
+          const Vec3 b = c.xi - c.xj;
+          c.force = (f_n / norm(b)) * b + Vec3{0, 0, f_t};
+          c.touching = false;
+          cs.push_back(c);
+        }
+    return cs;
+  }
 };
 
 /// Numerical ∫ F Phi r dr dz over the grid nodes (midpoint/trapezoid rule; the kernels

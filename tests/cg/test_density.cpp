@@ -29,10 +29,15 @@ TEST(Kernel, UnitIntegralAndShape) {
   const double w = 2e-3;
   EXPECT_NEAR(plane_integral(GaussianKernel(w), w / 200), 1.0, 1e-6);
   EXPECT_NEAR(plane_integral(LucyKernel(w), w / 200), 1.0, 1e-6);
-  // Peak values: Gaussian (1 - e^-4.5) / (2 pi w^2 (1 - 5.5 e^-4.5)), Lucy 5 / (pi (3w)^2).
+  // Peak values: Gaussian (1 - 5.5 e^-4.5) / (2 pi w^2 (1 - 15.625 e^-4.5)), Lucy 5 / (pi (3w)^2).
   const double e45 = std::exp(-4.5);
-  EXPECT_NEAR(GaussianKernel(w).eval(0, 0).w * 2 * std::numbers::pi * w * w, (1 - e45) / (1 - 5.5 * e45), 1e-12);
-  EXPECT_NEAR(GaussianKernel(w).eval(2.999999 * w, 0).w, 0.0, 1e-5 * GaussianKernel(w).eval(0, 0).w);  // continuous
+  EXPECT_NEAR(GaussianKernel(w).eval(0, 0).w * 2 * std::numbers::pi * w * w, (1 - 5.5 * e45) / (1 - 15.625 * e45), 1e-12);
+  // C1 at the cut: value and slope vanish.
+  const double peak = GaussianKernel(w).eval(0, 0).w;
+  EXPECT_NEAR(GaussianKernel(w).eval(2.999 * w, 0).w, 0.0, 1e-7 * peak);
+  EXPECT_NEAR(GaussianKernel(w).eval(2.999 * w, 0).grad_factor * w * w, 0.0, 1e-4 * peak);
+  // Beyond s = w it is the Gaussian up to the small polynomial correction.
+  EXPECT_NEAR(GaussianKernel(w).eval(w, w).w / peak, (std::exp(-1.0) - 4.5 * e45) / (1 - 5.5 * e45), 1e-12);
   EXPECT_NEAR(LucyKernel(w).eval(0, 0).w * std::numbers::pi * 9 * w * w, 5.0, 1e-12);
   EXPECT_EQ(GaussianKernel(w).eval(3.01 * w, 0).w, 0.0);
   EXPECT_EQ(LucyKernel(w).eval(0, 3.0 * w).w, 0.0);
