@@ -24,6 +24,18 @@ struct EngineSettings {
   double omega_rot = 0.0;    ///< angular velocity of Rotating particles about z [rad/s]
   double skin = 0.0;         ///< Verlet skin [m]
   bool sort = true;          ///< re-sort particles by cell at rebuilds
+  double drag = 0.0;         ///< background viscous drag rate on free particles [1/s] (settling only)
+};
+
+/// Everything needed to continue a run bitwise identically (checkpoint restart).
+struct EngineState {
+  Particles particles;  ///< with forces and torques of the last step
+  std::vector<Pair> pairs;
+  std::vector<PairHistory> history;
+  std::vector<Vec3> build_pos;
+  std::vector<PairResult> results;
+  double t = 0.0, t_ref = 0.0;
+  std::uint64_t steps = 0;
 };
 
 /// Sums over the pairs at the current step.
@@ -46,7 +58,18 @@ class Engine {
       : law_(law), p_(std::move(particles)), per_(per), walls_(walls), s_(s),
         nl_({s.skin, max_range(), s.sort}) {
     rebuild();
+    rotate_walls();
     compute_forces();
+  }
+
+  /// Continue from a saved state (no rebuild, no force evaluation: history is not touched).
+  Engine(Law law, EngineState st, Periodicity per, SmoothWalls walls, EngineSettings s)
+      : law_(law), p_(std::move(st.particles)), per_(per), walls_(walls), s_(s), nl_({s.skin, max_range(), s.sort}),
+        results_(std::move(st.results)), t_(st.t), t_ref_(st.t_ref), steps_(st.steps) {
+    nl_.restore(std::move(st.pairs), std::move(st.history), std::move(st.build_pos), p_.size());
+  }
+  EngineState state() const {
+    return {p_, nl_.pairs, nl_.history, nl_.build_positions(), results_, t_, t_ref_, steps_};
   }
 
   const Law& law() const { return law_; }
@@ -59,9 +82,7 @@ class Engine {
   const EngineSettings& settings() const { return s_; }
   double time() const { return t_; }
   std::uint64_t steps() const { return steps_; }
-  /// Restore the clock (checkpoint restart); t_ref is the rotating walls' reference time.
-  void set_clock(double t, std::uint64_t steps, double t_ref) { t_ = t; steps_ = steps; t_ref_ = t_ref; }
-  double reference_time() const { return t_ref_; }
+  EngineSettings& settings() { return s_; }
   /// Change the rotation rate of the Rotating particles from now on.
   void set_omega_rot(double w) {
     rotate_walls();
@@ -77,10 +98,11 @@ class Engine {
     const double dt = s_.dt, h = 0.5 * dt;
     const std::size_t n = p_.size();
     const Vec3 g = s_.gravity;
+    const double drag = s_.drag;
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       if (p_.kind[i] != Kind::Free) continue;
-      p_.vel[i] += h * (p_.inv_mass[i] * p_.force[i] + g);
+      p_.vel[i] += h * (p_.inv_mass[i] * p_.force[i] + g - drag * p_.vel[i]);
       p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
       p_.pos[i] += dt * p_.vel[i];
     }
@@ -92,7 +114,7 @@ class Engine {
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       if (p_.kind[i] != Kind::Free) continue;
-      p_.vel[i] += h * (p_.inv_mass[i] * p_.force[i] + g);
+      p_.vel[i] += h * (p_.inv_mass[i] * p_.force[i] + g - drag * p_.vel[i]);
       p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
     }
   }

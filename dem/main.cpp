@@ -6,6 +6,7 @@
 
 #include "common/cli.hpp"
 #include "common/error.hpp"
+#include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
 #include "dem/two_particle.hpp"
 
@@ -25,7 +26,21 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--config", config_file, "scene file (TOML)")->check(CLI::ExistingFile);
     run_cmd->add_option("--set", sets, "override a key: --set contact.k=150 (repeatable)");
     run_cmd->add_option("--out", out_file, "run file (HDF5) to write")->required();
+    std::string packing_file;
+    bool no_resume = false, quiet = false;
+    run_cmd->add_option("--packing", packing_file, "settled packing from `wetshear-dem fill` (else fill first)")
+        ->check(CLI::ExistingFile);
+    run_cmd->add_flag("--no-resume", no_resume, "ignore an existing checkpoint OUT.ckpt and start afresh");
+    run_cmd->add_flag("--quiet", quiet, "no progress output");
     run_cmd->footer("\n" + ws::dem::scene_schema().help());
+
+    auto* fill_cmd = app.add_subcommand("fill", "fill and settle the cell; write the packing that runs start from");
+    std::string fill_config, fill_out;
+    std::vector<std::string> fill_sets;
+    fill_cmd->add_option("--config", fill_config, "scene file (TOML)")->check(CLI::ExistingFile);
+    fill_cmd->add_option("--set", fill_sets, "override a key (repeatable)");
+    fill_cmd->add_option("--out", fill_out, "packing file (HDF5) to write")->required();
+    fill_cmd->add_flag("--quiet", quiet, "no progress output");
 
     auto* contact_cmd = app.add_subcommand(
         "contact", "two-particle scene: force-overlap loop of a contact law as CSV (delta,force,phase) on stdout");
@@ -69,8 +84,18 @@ int main(int argc, char** argv) {
     if (*run_cmd) {
       const auto cfg = ws::dem::scene_schema().load(
           config_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(config_file), sets);
-      (void)cfg;
-      throw std::runtime_error("the split-bottom scene is not implemented yet");
+      ws::dem::scene::RunOptions ro;
+      ro.out = out_file;
+      if (!packing_file.empty()) ro.packing = packing_file;
+      ro.resume = !no_resume;
+      ro.progress = !quiet;
+      ws::dem::scene::run_split_bottom(cfg, ro);
+      return 0;
+    }
+    if (*fill_cmd) {
+      const auto cfg = ws::dem::scene_schema().load(
+          fill_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(fill_config), fill_sets);
+      ws::dem::scene::fill_split_bottom(cfg, fill_out, !quiet);
     }
     return 0;
   });

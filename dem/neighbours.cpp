@@ -179,7 +179,13 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
       if (it != carried_.end() && it->key == key) history[k] = it->h;
     }
   }
-  // 6. Gather index (fixed order).
+  build_gather(n);
+  build_pos_ = p.pos;
+  ++builds;
+}
+
+void NeighbourList::build_gather(std::size_t n) {
+  // Gather index in a fixed order: the force sum per particle is independent of threads.
   gather_start.assign(n + 1, 0);
   for (const auto& q : pairs) {
     ++gather_start[q.a + 1];
@@ -195,8 +201,14 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
       gather_entry[fill[pairs[k].b]++] = 2 * k + 1;
     }
   }
-  build_pos_ = p.pos;
-  ++builds;
+}
+
+void NeighbourList::restore(std::vector<Pair> p, std::vector<PairHistory> h, std::vector<Vec3> build_pos,
+                            std::size_t n) {
+  pairs = std::move(p);
+  history = std::move(h);
+  build_pos_ = std::move(build_pos);
+  build_gather(n);
 }
 
 bool NeighbourList::needs_rebuild(const Particles& p) const {

@@ -34,6 +34,9 @@ class NeighbourList {
 
   /// Wrap particles into the wedge, optionally re-sort by cell, find pairs, carry history.
   void build(Particles& p, const Periodicity& per);
+  /// Take over a saved list (checkpoint restart): pairs, histories, positions at the build.
+  void restore(std::vector<Pair> p, std::vector<PairHistory> h, std::vector<Vec3> build_pos, std::size_t n);
+  const std::vector<Vec3>& build_positions() const { return build_pos_; }
   /// Largest displacement since the last build exceeds skin / 2.
   bool needs_rebuild(const Particles& p) const;
 
@@ -50,6 +53,7 @@ class NeighbourList {
 
  private:
   Settings s_;
+  void build_gather(std::size_t n);
   std::vector<Vec3> build_pos_;
   // scratch, reused between builds (no allocation in steady state)
   std::vector<std::uint32_t> cell_of_, cell_start_, order_;

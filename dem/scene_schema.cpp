@@ -45,6 +45,9 @@ const config::Schema& scene_schema() {
     s.real("fill.ke_threshold", "1", "1e-5", Range::positive(),
            "settling ends when the kinetic energy per particle falls below this times m g d_p");
     s.real("fill.t_max", "s", "5", Range::positive(), "cap on simulated settling time (reported if hit)");
+    s.real("fill.drag", "1/s", "20", Range::non_negative(),
+           "background viscous drag rate on free particles while settling (speeds up the fill; none during shear)");
+    s.real("neighbours.skin", "d_p", "0.1", Range::open_closed(0, 2), "Verlet skin in units of d_p");
     s.integer("run.seed", "1", Range::closed(0, 4294967295.0), "random seed for insertion and diameters");
     s.integer("run.threads", "1", Range::closed(0, 1024), "OpenMP threads (0 = all cores)");
     // --- output

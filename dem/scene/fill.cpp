@@ -1,0 +1,284 @@
+#include "dem/scene/fill.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <tuple>
+#include <unordered_map>
+
+#include "common/error.hpp"
+#include "common/h5.hpp"
+#include "dem/engine.hpp"
+#include "dem/io/state_io.hpp"
+
+namespace ws::dem::scene {
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+/// Spatial hash for random sequential addition (cells of the largest diameter).
+class SpatialHash {
+ public:
+  SpatialHash(double cell, const Periodicity& per) : inv_(1.0 / cell), per_(per) {}
+  void insert(const Vec3& x, double r) {
+    pos_.push_back(x);
+    rad_.push_back(r);
+    cells_[key(x)].push_back(static_cast<std::uint32_t>(pos_.size() - 1));
+  }
+  /// No overlap with any stored sphere (nor with its images across the seam).
+  bool free(const Vec3& x, double r) const {
+    if (!free_direct(x, r)) return false;
+    if (!per_.periodic()) return true;
+    return free_direct(per_.rotation(+1)(x), r) && free_direct(per_.rotation(-1)(x), r);
+  }
+
+ private:
+  bool free_direct(const Vec3& x, double r) const {
+    const auto c = coords(x);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cells_.find(pack(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == cells_.end()) continue;
+          for (auto k : it->second) {
+            const double s = r + rad_[k];
+            if (norm2(pos_[k] - x) < s * s) return false;
+          }
+        }
+    return true;
+  }
+  std::array<long, 3> coords(const Vec3& x) const {
+    return {static_cast<long>(std::floor(x.x * inv_)), static_cast<long>(std::floor(x.y * inv_)),
+            static_cast<long>(std::floor(x.z * inv_))};
+  }
+  static std::int64_t pack(long a, long b, long c) {
+    return ((static_cast<std::int64_t>(a) + (1 << 20)) << 42) | ((static_cast<std::int64_t>(b) + (1 << 20)) << 21) |
+           (static_cast<std::int64_t>(c) + (1 << 20));
+  }
+  std::int64_t key(const Vec3& x) const {
+    const auto c = coords(x);
+    return pack(c[0], c[1], c[2]);
+  }
+  double inv_;
+  Periodicity per_;
+  std::vector<Vec3> pos_;
+  std::vector<double> rad_;
+  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
+};
+
+double mean_cube(double a, double b) {  // <d^3> of the uniform distribution on [a, b]
+  return b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a;
+}
+
+}  // namespace
+
+Particles build_walls(const SceneParams& sp, std::uint64_t seed) {
+  const auto& g = sp.geom;
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Periodicity per(g.Phi);
+  SpatialHash hash(sp.d_max, per);
+  Particles p;
+  auto diameter = [&] { return sp.d_min + (sp.d_max - sp.d_min) * u(rng); };
+  const double a_mean = kPi * 0.25 * sp.d_p * sp.d_p;  // projected area of a mean particle
+  auto place = [&](double area, auto&& sample) {
+    const long attempts = static_cast<long>(30.0 * area / a_mean) + 100;
+    for (long k = 0; k < attempts; ++k) {
+      const double r = 0.5 * diameter();
+      const auto [x, kind, group] = sample(r);
+      if (!hash.free(x, r)) continue;
+      hash.insert(x, r);
+      p.add(x, r, sp.rho, kind, group);
+    }
+  };
+  const double z_top = g.H + 2.0 * sp.d_max;  // the shells reach above the free surface
+  // Outer cylinder shell: rotates with the outer part.
+  place(g.Phi * g.R_o * z_top, [&](double) {
+    const double phi = g.Phi * u(rng), z = z_top * u(rng);
+    return std::tuple{Vec3{g.R_o * std::cos(phi), g.R_o * std::sin(phi), z}, Kind::Rotating, std::uint8_t{kOuter}};
+  });
+  // Inner cylinder shell: static.
+  if (g.R_i > 0)
+    place(g.Phi * g.R_i * z_top, [&](double) {
+      const double phi = g.Phi * u(rng), z = z_top * u(rng);
+      return std::tuple{Vec3{g.R_i * std::cos(phi), g.R_i * std::sin(phi), z}, Kind::Fixed, std::uint8_t{kInner}};
+    });
+  // Bottom: split at R_s.
+  place(0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i), [&](double) {
+    const double r = std::sqrt(g.R_i * g.R_i + u(rng) * (g.R_o * g.R_o - g.R_i * g.R_i));
+    const double phi = g.Phi * u(rng);
+    const bool outer = r > g.R_s;
+    return std::tuple{Vec3{r * std::cos(phi), r * std::sin(phi), 0.0}, outer ? Kind::Rotating : Kind::Fixed,
+                      std::uint8_t{outer ? kOuter : kInner}};
+  });
+  return p;
+}
+
+double bed_height(const Particles& p, const SceneParams& sp) {
+  // Columns of 2 d_p x 2 d_p in (r, r phi); the top of the highest free particle in each.
+  const auto& g = sp.geom;
+  const double w = 2.0 * sp.d_p;
+  const double r0 = g.R_i + 2 * sp.d_max, r1 = g.R_o - 2 * sp.d_max;  // away from the shells
+  std::unordered_map<long, double> top;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_free(i)) continue;
+    const double r = std::hypot(p.pos[i].x, p.pos[i].y);
+    if (r < r0 || r > r1) continue;
+    double phi = std::atan2(p.pos[i].y, p.pos[i].x);
+    if (phi < 0) phi += 2 * kPi;
+    const long a = static_cast<long>((r - r0) / w), b = static_cast<long>(phi * r / w);
+    const long key = a * 100000 + b;
+    const double t = p.pos[i].z + p.radius[i];
+    auto it = top.find(key);
+    if (it == top.end() || t > it->second) top[key] = t;
+  }
+  if (top.empty()) return 0.0;
+  double s = 0;
+  for (const auto& [k, t] : top) s += t;
+  return s / static_cast<double>(top.size());
+}
+
+double bulk_solid_fraction(const Particles& p, const SceneParams& sp) {
+  const auto& g = sp.geom;
+  // Away from the rough shells (2 d_p) and from the bottom and the surface (1.5 d_p).
+  const double r0 = g.R_i + 2 * sp.d_p, r1 = g.R_o - 2 * sp.d_p;
+  const double z0 = 1.5 * sp.d_p, z1 = g.H - 1.5 * sp.d_p;
+  if (r1 <= r0 || z1 <= z0) return 0.0;
+  double vol = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_free(i)) continue;
+    const double r = std::hypot(p.pos[i].x, p.pos[i].y);
+    if (r < r0 || r > r1 || p.pos[i].z < z0 || p.pos[i].z > z1) continue;
+    vol += 4.0 / 3.0 * kPi * std::pow(p.radius[i], 3);
+  }
+  return vol / (0.5 * g.Phi * (r1 * r1 - r0 * r0) * (z1 - z0));
+}
+
+Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
+  const auto& g = sp.geom;
+  std::mt19937_64 rng(sp.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Particles p = build_walls(sp, sp.seed);
+  const std::size_t n_wall = p.size();
+  // Number of free particles: a settled bed of solid fraction ~0.6 up to H, plus 10 % that
+  // the trim removes again so the surface is flat at H.
+  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
+  const auto n_target = static_cast<std::size_t>(std::ceil(1.10 * 0.60 * area * g.H / v_mean));
+  // Insert without overlap into a taller region (loose, solid fraction ~0.25).
+  const Periodicity per(g.Phi);
+  SpatialHash hash(sp.d_max, per);
+  for (std::size_t i = 0; i < p.size(); ++i) hash.insert(p.pos[i], p.radius[i]);
+  double z_top = sp.d_max + n_target * v_mean / (0.25 * area);
+  std::size_t inserted = 0;
+  long failures = 0;
+  while (inserted < n_target) {
+    const double r = 0.5 * (sp.d_min + (sp.d_max - sp.d_min) * u(rng));
+    const double rr = std::sqrt(std::pow(g.R_i + r, 2) + u(rng) * (std::pow(g.R_o - r, 2) - std::pow(g.R_i + r, 2)));
+    const double phi = g.Phi * u(rng);
+    const Vec3 x{rr * std::cos(phi), rr * std::sin(phi), sp.d_max + r + u(rng) * (z_top - sp.d_max - 2 * r)};
+    if (!hash.free(x, r)) {
+      if (++failures > 200 * static_cast<long>(n_target)) {
+        z_top *= 1.2;
+        failures = 0;
+      }
+      continue;
+    }
+    hash.insert(x, r);
+    p.add(x, r, sp.rho, Kind::Free, kBulk);
+    ++inserted;
+  }
+  // Settle with the dry law (packings are shared by runs that differ in adhesion).
+  EngineSettings es;
+  es.dt = sp.dt;
+  es.gravity = {0, 0, -kGravity};
+  es.skin = sp.skin;
+  es.drag = sp.fill_drag;
+  SmoothWalls walls{true, g.R_i, g.R_o, 0.0, sp.normal};
+  const double e_ref = sp.mass_mean() * kGravity * sp.d_p;
+  Packing pk;
+  auto settle = [&](Particles parts, double t_min, const std::string& stage) {
+    Engine<DryContact> e(DryContact{sp.normal, sp.tangential, {}}, std::move(parts), per, walls, es);
+    std::size_t nfree = 0;
+    for (auto k : e.particles().kind) nfree += k == Kind::Free;
+    for (;;) {
+      e.run(500);
+      const double ke = e.kinetic_energy() / static_cast<double>(std::max<std::size_t>(nfree, 1));
+      if (progress) progress(stage, std::min(1.0, e.time() / sp.fill_t_max));
+      if (e.time() >= t_min && ke < sp.ke_threshold * e_ref) break;
+      if (e.time() >= sp.fill_t_max) {
+        pk.hit_cap = true;
+        break;
+      }
+    }
+    pk.settle_time += e.time();
+    Particles out = e.particles();
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      out.vel[i] = out.kind[i] == Kind::Free ? Vec3{} : out.vel[i];
+      out.omega[i] = Vec3{};
+    }
+    return out;
+  };
+  const double t_fall = std::sqrt(2.0 * z_top / kGravity);
+  p = settle(std::move(p), t_fall, "settling");
+  // Trim: remove free particles reaching above H, then let the rest come to rest again.
+  std::vector<bool> drop(p.size(), false);
+  for (std::size_t i = 0; i < p.size(); ++i) drop[i] = p.is_free(i) && p.pos[i].z + p.radius[i] > g.H;
+  p.remove_if(drop);
+  p = settle(std::move(p), 0.02, "settling after trim");
+  pk.bed_height = bed_height(p, sp);
+  pk.solid_fraction = bulk_solid_fraction(p, sp);
+  pk.n_wall = n_wall;
+  pk.n_free = p.size() - n_wall;
+  pk.particles = std::move(p);
+  return pk;
+}
+
+void save_packing(const std::filesystem::path& path, const Packing& pk, const config::Config& cfg) {
+  h5::Writer w(path);
+  auto& root = w.root();
+  root.attr("kind", "wetshear settled packing");
+  root.attr("packing_keys", fingerprint(cfg, &defines_packing));
+  root.attr("bed_height", pk.bed_height, "m");
+  root.attr("solid_fraction", pk.solid_fraction, "1");
+  root.attr("settle_time", pk.settle_time, "s");
+  root.attr("hit_cap", static_cast<long long>(pk.hit_cap));
+  root.attr("n_free", static_cast<long long>(pk.n_free));
+  root.attr("n_wall", static_cast<long long>(pk.n_wall));
+  auto g = root.create_group("particles");
+  io::write_particles(g, pk.particles);
+  w.commit();
+}
+
+Packing load_packing(const std::filesystem::path& path, const config::Config& cfg) {
+  h5::Reader r(path);
+  const auto& root = r.root();
+  const std::string have = root.attr_string("packing_keys");
+  const std::string want = fingerprint(cfg, &defines_packing);
+  if (have != want) {
+    // Name the first differing key.
+    std::string diff;
+    std::istringstream a(have), b(want);
+    std::string la, lb;
+    while (std::getline(a, la) && std::getline(b, lb))
+      if (la != lb) {
+        diff = fmt::format("packing has {}, the scene has {}", la, lb);
+        break;
+      }
+    throw InputError(fmt::format("--packing {}: made for a different cell or particles ({}); make a new one with "
+                                 "`wetshear-dem fill`", path.string(), diff.empty() ? "keys differ" : diff));
+  }
+  Packing pk;
+  pk.bed_height = root.attr_real("bed_height");
+  pk.solid_fraction = root.attr_real("solid_fraction");
+  pk.settle_time = root.attr_real("settle_time");
+  pk.hit_cap = root.attr_int("hit_cap") != 0;
+  pk.n_free = static_cast<std::size_t>(root.attr_int("n_free"));
+  pk.n_wall = static_cast<std::size_t>(root.attr_int("n_wall"));
+  pk.particles = io::read_particles(root.open_group("particles"));
+  return pk;
+}
+
+}  // namespace ws::dem::scene

@@ -1,0 +1,39 @@
+#pragma once
+// Filling the split-bottom cell (SPEC §4.1, §4.3 step 1): rough walls of fixed particles,
+// seeded random insertion without overlap, settling under gravity, trimming to H.
+#include <filesystem>
+#include <functional>
+
+#include "common/config.hpp"
+#include "dem/particles.hpp"
+#include "dem/scene/params.hpp"
+
+namespace ws::dem::scene {
+
+struct Packing {
+  Particles particles;
+  double bed_height = 0;      ///< mean top of the highest particle per column [m]
+  double solid_fraction = 0;  ///< in the bulk, away from walls and surface [1]
+  double settle_time = 0;     ///< simulated settling time [s]
+  bool hit_cap = false;       ///< settling stopped at fill.t_max, not by the kinetic-energy criterion
+  std::size_t n_free = 0, n_wall = 0;
+};
+
+/// Progress callback: (stage text, fraction done in [0, 1]).
+using ProgressFn = std::function<void(const std::string&, double)>;
+
+/// Rough walls and bottom by random sequential addition of fixed particles (bulk size
+/// distribution) on the cylinder shells and the bottom; static inside R_s, rotating outside.
+Particles build_walls(const SceneParams& sp, std::uint64_t seed);
+
+/// Walls, insertion, settling, trimming to H, settling again.
+Packing make_packing(const SceneParams& sp, const ProgressFn& progress = {});
+
+double bed_height(const Particles& p, const SceneParams& sp);
+double bulk_solid_fraction(const Particles& p, const SceneParams& sp);
+
+void save_packing(const std::filesystem::path& path, const Packing& pk, const config::Config& cfg);
+/// Load a packing; InputError if it was made with different packing-defining keys.
+Packing load_packing(const std::filesystem::path& path, const config::Config& cfg);
+
+}  // namespace ws::dem::scene

@@ -1,0 +1,141 @@
+#include "dem/scene/params.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "common/error.hpp"
+#include "dem/timestep.hpp"
+
+namespace ws::dem::scene {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}
+
+double SceneParams::mass_mean() const { return rho * std::numbers::pi / 6.0 * d_p * d_p * d_p; }
+
+double SceneParams::max_range() const {
+  const double r = 0.5 * d_max;  // the largest effective radius
+  if (model == "liquid") return liquid.range(r);
+  if (model == "linear") return linear.range(r);
+  return 0.0;
+}
+
+double SceneParams::f_max() const {
+  if (model == "liquid") return liquid.contact_force(0.5 * d_p);
+  if (model == "linear") return linear.contact_force(0.5 * d_p);
+  return 0.0;
+}
+
+double SceneParams::rupture() const {
+  if (model == "liquid") return liquid.range(0.5 * d_p);
+  if (model == "linear") return linear.range(0.5 * d_p);
+  return 0.0;
+}
+
+SceneParams params_from(const config::Config& c) {
+  SceneParams s;
+  std::vector<std::string> errors;
+  const double scale = c.real("geometry.scale");
+  s.geom = {scale * c.real("geometry.R_o"), scale * c.real("geometry.R_i"), scale * c.real("geometry.R_s"),
+            scale * c.real("geometry.H"), c.real("geometry.phi_deg") * kDeg};
+  s.d_p = c.real("particles.d_mean");
+  const double ratio = c.real("particles.size_ratio");
+  s.d_min = 2.0 * s.d_p / (1.0 + ratio);  // uniform in [d_min, ratio d_min] with mean d_p (SPEC §4.2)
+  s.d_max = ratio * s.d_min;
+  s.rho = c.real("particles.density");
+  s.normal = {c.real("contact.k"), c.real("contact.gamma0")};
+  s.tangential = {c.real("contact.kt_over_k") * s.normal.k, c.real("contact.gammat_over_gamma0") * s.normal.gamma0,
+                  c.real("contact.mu_p")};
+  s.model = c.str("contact.model");
+  const double theta = c.real("liquid.theta_deg") * kDeg;
+  const double gamma = c.real("liquid.gamma");
+  s.liquid = {gamma, theta, c.real("liquid.vb_nl") * kNanolitre};
+  const double fmax = c.is_auto("linear.fmax") ? law::bridge_max_force(s.d_p, gamma, theta)  // SPEC E3
+                                               : c.real("linear.fmax");
+  s.linear = {fmax, c.real("linear.kc"), s.d_p};
+  s.omega_rot = 2.0 * std::numbers::pi * c.real("drive.f_rot");
+  s.skin = c.real("neighbours.skin") * s.d_p;
+  s.t_end = c.real("time.t_end");
+  s.ts_interval = c.real("output.ts_interval");
+  s.snapshot_interval = c.real("output.snapshot_interval");
+  s.checkpoint_wall = c.real("output.checkpoint_interval");
+  s.ke_threshold = c.real("fill.ke_threshold");
+  s.fill_t_max = c.real("fill.t_max");
+  s.fill_drag = c.real("fill.drag");
+  s.seed = static_cast<std::uint64_t>(c.integer("run.seed"));
+  s.threads = static_cast<int>(c.integer("run.threads"));
+  s.cg_kernel = c.str("cg.kernel");
+  s.cg_width = c.real("cg.width") * s.d_p;
+  s.cg_spacing = c.real("cg.spacing") * s.d_p;
+  s.cg_t_start = c.real("cg.t_start");
+  s.cg_interval = c.real("cg.interval");
+
+  const auto& g = s.geom;
+  if (!(g.R_i < g.R_s && g.R_s < g.R_o))
+    errors.push_back(fmt::format("geometry: need R_i < R_s < R_o, got R_i = {} m, R_s = {} m, R_o = {} m (after scale {})",
+                                 g.R_i, g.R_s, g.R_o, scale));
+  if (g.R_o - g.R_i < 4.0 * s.d_max)
+    errors.push_back(fmt::format("geometry: the gap R_o - R_i = {:.4g} m must hold at least 4 of the largest particles "
+                                 "({:.4g} m)", g.R_o - g.R_i, 4.0 * s.d_max));
+  if (g.H < 2.0 * s.d_p)
+    errors.push_back(fmt::format("geometry.H: fill height {:.4g} m (scaled) must be at least 2 d_p = {:.4g} m", g.H,
+                                 2.0 * s.d_p));
+  const double reach = s.d_max + s.max_range() + s.skin;
+  const bool periodic = g.Phi < 2.0 * std::numbers::pi - 1e-12;
+  if (periodic) {
+    // One periodic image must suffice: the wedge at the inner wall is wider than the reach.
+    const double chord = 2.0 * g.R_i * std::sin(0.5 * g.Phi);
+    if (g.Phi > std::numbers::pi || chord < reach)
+      errors.push_back(fmt::format(
+          "geometry.phi_deg: a {:.4g} deg wedge is {:.4g} m wide at R_i = {:.4g} m, narrower than the interaction reach "
+          "{:.4g} m (d_max + rupture distance + skin), or wider than 180 deg; use a wider wedge (<= 180 deg), a "
+          "larger R_i, or the full ring (360)",
+          g.Phi / kDeg, chord, g.R_i, reach));
+  }
+  s.t_col = collision_time(s.normal.k, s.normal.gamma0, 0.5 * s.mass_mean());  // SPEC §5.5, two mean particles
+  s.dt = c.real("time.dt_over_tcol") * s.t_col;
+  const double m_min = s.rho * std::numbers::pi / 6.0 * s.d_min * s.d_min * s.d_min;
+  s.dt_limit = stability_limit(s.normal.k, s.tangential.kt, s.normal.gamma0, m_min);
+  if (!(s.dt <= s.dt_limit))
+    errors.push_back(fmt::format(
+        "time.dt_over_tcol = {}: the time step {:.4g} s is above the stability limit {:.4g} s of the stiffest, lightest "
+        "pair (d_min = {:.4g} m); allowed time.dt_over_tcol <= {:.4g} (SPEC §5.5)",
+        c.real("time.dt_over_tcol"), s.dt, s.dt_limit, s.d_min, s.dt_limit / s.t_col));
+  if (s.model == "linear" && !(fmax > 0))
+    errors.push_back("linear.fmax: the linear model needs f_max > 0 (set linear.fmax or liquid.gamma > 0)");
+  if (s.cg_t_start > s.t_end)
+    errors.push_back(fmt::format("cg.t_start = {} s is after time.t_end = {} s: no averaging window", s.cg_t_start,
+                                 s.t_end));
+  if (!errors.empty()) throw InputError(errors);
+  return s;
+}
+
+AnyContact make_contact(const SceneParams& sp) {
+  if (sp.model == "liquid") return LiquidContact{sp.normal, sp.tangential, sp.liquid};
+  if (sp.model == "linear") return LinearContact{sp.normal, sp.tangential, sp.linear};
+  return DryContact{sp.normal, sp.tangential, {}};
+}
+
+bool defines_packing(const std::string& key) {
+  for (const char* prefix : {"geometry.", "particles.", "fill.", "scene."})
+    if (key.starts_with(prefix)) return key != "scene.name";
+  return key == "contact.k" || key == "contact.gamma0" || key == "contact.kt_over_k" ||
+         key == "contact.gammat_over_gamma0" || key == "contact.mu_p" || key == "run.seed" ||
+         key == "time.dt_over_tcol" || key == "neighbours.skin";
+}
+
+bool is_output_only(const std::string& key) {
+  return key.starts_with("output.") || key == "run.threads" || key == "scene.name";
+}
+
+std::string fingerprint(const config::Config& cfg, bool (*pick)(const std::string&)) {
+  std::string s;
+  for (const auto& [key, value] : cfg.values())
+    if (pick(key)) s += key + "=" + cfg.text(key) + "\n";
+  return s;
+}
+
+}  // namespace ws::dem::scene

@@ -1,0 +1,346 @@
+#include "dem/scene/run.hpp"
+
+#include <omp.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "common/error.hpp"
+#include "common/h5.hpp"
+#include "dem/cg/accumulator.hpp"
+#include "dem/engine.hpp"
+#include "dem/io/progress.hpp"
+#include "dem/io/state_io.hpp"
+#include "dem/io/vtu.hpp"
+#include "dem/scene/fill.hpp"
+#include "dem/scene/params.hpp"
+#include "dem/scene_schema.hpp"
+#include "wetshear_version.hpp"
+
+namespace ws::dem::scene {
+namespace {
+
+/// The run's time series (SPEC §9), one row every output.ts_interval.
+struct TimeSeries {
+  std::vector<double> t, angle, torque_outer, torque_inner, torque_net, kinetic_energy, mean_overlap;
+  std::vector<double> n_contacts, n_bridges;
+
+  struct Column {
+    const char* name;
+    std::vector<double> TimeSeries::*member;
+    const char* unit;
+    const char* description;
+  };
+  static const std::vector<Column>& columns() {
+    static const std::vector<Column> c = {
+        {"t", &TimeSeries::t, "s", "time since the rotation started"},
+        {"rotation_angle", &TimeSeries::angle, "rad", "angle turned by the outer part"},
+        {"torque_outer", &TimeSeries::torque_outer, "N m",
+         "z torque of the outer (rotating) wall particles on the material, scaled to the full ring (E9)"},
+        {"torque_inner", &TimeSeries::torque_inner, "N m",
+         "z torque of the inner (static) wall particles on the material, scaled to the full ring (E9)"},
+        {"torque_net", &TimeSeries::torque_net, "N m", "torque_outer - torque_inner (E9)"},
+        {"kinetic_energy", &TimeSeries::kinetic_energy, "J", "of the free particles in the simulated wedge"},
+        {"n_contacts", &TimeSeries::n_contacts, "1", "pairs with overlap >= 0"},
+        {"n_bridges", &TimeSeries::n_bridges, "1", "pairs with an adhesive bridge (C_L)"},
+        {"mean_overlap", &TimeSeries::mean_overlap, "m", "mean overlap of touching pairs"},
+    };
+    return c;
+  }
+  void write(h5::Group& g) const {
+    for (const auto& c : columns()) g.write(c.name, this->*c.member, c.unit, c.description);
+  }
+  void read(const h5::Group& g) {
+    for (const auto& c : columns()) this->*c.member = g.read(c.name);
+  }
+};
+
+template <class Law>
+void record_row(const Engine<Law>& e, const SceneParams& sp, TimeSeries& ts) {
+  const PairStats st = e.stats();
+  const double ring = 2.0 * std::numbers::pi / sp.geom.Phi;  // SPEC E9: scale to the full ring
+  ts.t.push_back(e.time());
+  ts.angle.push_back(sp.omega_rot * e.time());
+  ts.torque_outer.push_back(ring * st.wall_torque[kOuter]);
+  ts.torque_inner.push_back(ring * st.wall_torque[kInner]);
+  ts.torque_net.push_back(ring * (st.wall_torque[kOuter] - st.wall_torque[kInner]));
+  ts.kinetic_energy.push_back(e.kinetic_energy());
+  ts.n_contacts.push_back(static_cast<double>(st.contacts));
+  ts.n_bridges.push_back(static_cast<double>(st.bridges));
+  ts.mean_overlap.push_back(st.contacts ? st.overlap_sum / static_cast<double>(st.contacts) : 0.0);
+}
+
+/// Per-particle counts of touching contacts and bridges.
+template <class Law>
+void per_particle_counts(const Engine<Law>& e, std::vector<std::uint16_t>& coord, std::vector<std::uint16_t>& bridges) {
+  const auto& nl = e.neighbours();
+  const std::size_t n = e.particles().size();
+  coord.assign(n, 0);
+  bridges.assign(n, 0);
+  for (std::size_t k = 0; k < nl.pairs.size(); ++k) {
+    const auto& r = e.results()[k];
+    if (r.touching) {
+      ++coord[nl.pairs[k].a];
+      ++coord[nl.pairs[k].b];
+    }
+    if (nl.history[k].bridge) {
+      ++bridges[nl.pairs[k].a];
+      ++bridges[nl.pairs[k].b];
+    }
+  }
+}
+
+/// Hand one snapshot to the coarse-graining (SPEC §6): plain views, each pair once with
+/// a free particle as i, in i's frame.
+template <class Law>
+void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, std::vector<std::uint8_t>& is_free,
+                     std::vector<std::uint16_t>& coord, std::vector<std::uint16_t>& bridges,
+                     std::vector<cg::ContactView>& contacts) {
+  const auto& p = e.particles();
+  const auto& nl = e.neighbours();
+  const auto& per = e.periodicity();
+  is_free.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) is_free[i] = p.is_free(i) ? 1 : 0;
+  per_particle_counts(e, coord, bridges);
+  contacts.clear();
+  for (std::size_t k = 0; k < nl.pairs.size(); ++k) {
+    const PairResult& r = e.results()[k];
+    if (!r.interacting) continue;
+    const Pair& q = nl.pairs[k];
+    cg::ContactView c;
+    if (p.is_free(q.a)) {
+      c.i = q.a;
+      c.j = q.b;
+      c.xi = p.pos[q.a];
+      c.xj = per.rotation(q.image)(p.pos[q.b]);
+      c.contact_point = r.contact_point;
+      c.force = r.force;
+    } else {  // a is a wall particle: describe the pair from the free b, in b's frame
+      const RotZ R = per.rotation(-q.image);
+      c.i = q.b;
+      c.j = q.a;
+      c.xi = p.pos[q.b];
+      c.xj = R(p.pos[q.a]);
+      c.contact_point = R(r.contact_point);
+      c.force = -R(r.force);
+    }
+    c.touching = r.touching;
+    contacts.push_back(c);
+  }
+  cg::ParticleView view{p.pos, p.vel, p.mass, p.radius, is_free, bridges};
+  acc.add(view, contacts, e.time());
+}
+
+void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams& sp, const Packing& pk) {
+  const config::Schema& schema = scene_schema();
+  for (const auto& [key, value] : cfg.values()) {
+    const config::Key* k = schema.find(key);
+    if (k && (k->type == config::Type::Real || k->type == config::Type::Integer) && !value.is_auto) {
+      g.attr(key, cfg.real(key), k->unit);
+    } else {
+      g.attr(key, cfg.text(key));
+    }
+  }
+  g.attr("d_p", sp.d_p, "m");
+  g.attr("rho", sp.rho, "kg/m^3");
+  g.attr("g", kGravity, "m/s^2");
+  g.attr("f_g", sp.scales().force(), "N");
+  g.attr("R_o", sp.geom.R_o, "m");
+  g.attr("R_i", sp.geom.R_i, "m");
+  g.attr("R_s", sp.geom.R_s, "m");
+  g.attr("H", sp.geom.H, "m");
+  g.attr("Phi", sp.geom.Phi, "rad");
+  g.attr("omega_rot", sp.omega_rot, "rad/s");
+  g.attr("f_max", sp.f_max(), "N");
+  g.attr("S_c", sp.rupture(), "m");
+  g.attr("dt", sp.dt, "s");
+  g.attr("t_col", sp.t_col, "s");
+  g.attr("dt_limit", sp.dt_limit, "s");
+  g.attr("n_free", static_cast<long long>(pk.n_free));
+  g.attr("n_wall", static_cast<long long>(pk.n_wall));
+  g.attr("bed_height", pk.bed_height, "m");
+  g.attr("solid_fraction_settled", pk.solid_fraction, "1");
+  g.attr("settle_time", pk.settle_time, "s");
+  g.attr("settle_hit_cap", static_cast<long long>(pk.hit_cap));
+}
+
+cg::Grid cg_grid(const SceneParams& sp) {
+  return {sp.geom.R_i + 0.5 * sp.cg_spacing, sp.geom.R_o, 0.0, sp.geom.H + sp.d_p, sp.cg_spacing};
+}
+cg::Options cg_options(const SceneParams& sp) {
+  cg::Options o;
+  o.kernel = cg::kernel_from_name(sp.cg_kernel);
+  o.width = sp.cg_width;
+  o.wedge_angle = sp.geom.Phi;
+  o.t_start = sp.cg_t_start;
+  o.t_end = sp.t_end + 0.5 * sp.dt;
+  return o;
+}
+
+template <class Law>
+void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, const RunOptions& opts) {
+  const auto ckpt = checkpoint_path(opts.out);
+  const std::string fp = fingerprint(cfg, [](const std::string& k) { return !is_output_only(k); });
+  const Periodicity per(sp.geom.Phi);
+  const SmoothWalls walls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal};
+  EngineSettings es;
+  es.dt = sp.dt;
+  es.gravity = {0, 0, -kGravity};
+  es.omega_rot = sp.omega_rot;
+  es.skin = sp.skin;
+
+  const auto steps_of = [&](double interval) {
+    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / sp.dt)));
+  };
+  const std::uint64_t n_end = static_cast<std::uint64_t>(std::ceil(sp.t_end / sp.dt - 1e-9));
+  const std::uint64_t every_ts = steps_of(sp.ts_interval), every_cg = steps_of(sp.cg_interval);
+  const std::uint64_t every_snap = sp.snapshot_interval > 0 ? steps_of(sp.snapshot_interval) : 0;
+
+  std::optional<Engine<Law>> eng;
+  TimeSeries ts;
+  cg::Accumulator acc(cg_grid(sp), cg_options(sp));
+  Packing pk;
+  std::vector<std::pair<double, std::string>> snaps;
+  double wall_before = 0.0;  // wall time of earlier attempts (resumed runs)
+  if (opts.resume && std::filesystem::exists(ckpt)) {
+    h5::Reader r(ckpt);
+    const auto& root = r.root();
+    if (root.attr_string("fingerprint") != fp)
+      throw InputError(fmt::format("checkpoint {} belongs to a run with other parameters; delete it to start afresh",
+                                   ckpt.string()));
+    eng.emplace(law, io::read_state(root.open_group("state")), per, walls, es);
+    ts.read(root.open_group("timeseries"));
+    acc = cg::Accumulator::load(root.open_group("cg"));
+    pk.bed_height = root.attr_real("bed_height");
+    pk.solid_fraction = root.attr_real("solid_fraction");
+    pk.settle_time = root.attr_real("settle_time");
+    pk.hit_cap = root.attr_int("hit_cap") != 0;
+    pk.n_free = static_cast<std::size_t>(root.attr_int("n_free"));
+    pk.n_wall = static_cast<std::size_t>(root.attr_int("n_wall"));
+    wall_before = root.attr_real("wall_time");
+    if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), eng->time());
+  } else {
+    io::Progress fill_progress("fill", opts.progress);
+    pk = opts.packing ? load_packing(*opts.packing, cfg)
+                      : make_packing(sp, [&](const std::string&, double f) { fill_progress.update(f, 1.0, 0.0); });
+    if (opts.progress && pk.hit_cap)
+      std::cerr << fmt::format("warning: settling hit fill.t_max = {} s before the kinetic energy criterion\n",
+                               sp.fill_t_max);
+    Particles p = pk.particles;
+    for (auto& v : p.vel) v = Vec3{};
+    for (auto& w : p.omega) w = Vec3{};
+    eng.emplace(law, std::move(p), per, walls, es);
+    record_row(*eng, sp, ts);
+  }
+  Engine<Law>& e = *eng;
+
+  const auto vtu_dir = std::filesystem::path(opts.out.string() + "_vtu");
+  std::vector<std::uint8_t> is_free;
+  std::vector<std::uint16_t> coord, bridges;
+  std::vector<cg::ContactView> contacts;
+  io::Progress progress(opts.out.filename().string(), opts.progress);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_ckpt = t0;
+  auto write_checkpoint = [&]() {
+    h5::Writer w(ckpt);
+    auto& root = w.root();
+    root.attr("fingerprint", fp);
+    root.attr("bed_height", pk.bed_height, "m");
+    root.attr("solid_fraction", pk.solid_fraction, "1");
+    root.attr("settle_time", pk.settle_time, "s");
+    root.attr("hit_cap", static_cast<long long>(pk.hit_cap));
+    root.attr("n_free", static_cast<long long>(pk.n_free));
+    root.attr("n_wall", static_cast<long long>(pk.n_wall));
+    root.attr("wall_time", wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), "s");
+    auto sg = root.create_group("state");
+    io::write_state(sg, e.state());
+    auto tg = root.create_group("timeseries");
+    ts.write(tg);
+    auto cgg = root.create_group("cg");
+    acc.save(cgg);
+    w.commit();
+  };
+
+  const std::uint64_t start_steps = e.steps();
+  while (e.steps() < n_end) {
+    e.step();
+    const std::uint64_t k = e.steps();
+    if (k % every_ts == 0) record_row(e, sp, ts);
+    if (k % every_cg == 0 && e.time() >= sp.cg_t_start) add_cg_snapshot(e, acc, is_free, coord, bridges, contacts);
+    if (every_snap && k % every_snap == 0) {
+      std::filesystem::create_directories(vtu_dir);
+      per_particle_counts(e, coord, bridges);
+      const std::string name = fmt::format("snap_{:07d}.vtu", k / every_snap);
+      io::write_vtu(vtu_dir / name, e.particles(), coord, bridges);
+      snaps.push_back({e.time(), (vtu_dir.filename() / name).string()});
+      io::write_pvd(opts.out.string() + ".pvd", snaps);
+    }
+    if (opts.checkpoint_every_steps ? k % opts.checkpoint_every_steps == 0 : (k & 1023) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (opts.checkpoint_every_steps || std::chrono::duration<double>(now - last_ckpt).count() > sp.checkpoint_wall) {
+        write_checkpoint();
+        last_ckpt = now;
+      }
+      progress.update(static_cast<double>(k), static_cast<double>(n_end), e.time());
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double steps_done = static_cast<double>(e.steps() - start_steps);
+
+  // The run file: parameters, time series, fields; completion mark last (h5::Writer).
+  h5::Writer w(opts.out);
+  auto& root = w.root();
+  root.attr("wetshear_version", kVersion);
+  root.attr("git", kGitDescribe);
+  root.attr("scene", "split-bottom");
+  root.attr("scene_name", cfg.str("scene.name"));
+  root.attr("seed", cfg.integer("run.seed"));
+  root.attr("wall_time", wall_before + wall, "s");
+  root.attr("threads", static_cast<long long>(omp_get_max_threads()));
+  root.attr("particle_steps_per_s", steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
+            "1/s");
+  auto pg = root.create_group("parameters");
+  write_parameters(pg, cfg, sp, pk);
+  auto tg = root.create_group("timeseries");
+  ts.write(tg);
+  if (acc.n_snapshots() > 0) {
+    auto fg = root.create_group("fields");
+    cg::write_fields(fg, acc.finish());
+  } else if (opts.progress) {
+    std::cerr << "warning: no coarse-graining snapshot in [cg.t_start, time.t_end]; the run file has no /fields\n";
+  }
+  w.commit();
+  std::error_code ec;
+  std::filesystem::remove(ckpt, ec);
+  progress.finish(fmt::format("{} steps in {:.1f} s ({:.3g} particle-steps/s), wrote {}", e.steps(), wall,
+                              steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
+                              opts.out.string()));
+}
+
+}  // namespace
+
+std::filesystem::path checkpoint_path(const std::filesystem::path& out) { return out.string() + ".ckpt"; }
+
+void run_split_bottom(const config::Config& cfg, const RunOptions& opts) {
+  const SceneParams sp = params_from(cfg);
+  if (sp.threads > 0) omp_set_num_threads(sp.threads);
+  std::visit([&](const auto& law) { shear(law, cfg, sp, opts); }, make_contact(sp));
+}
+
+void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress) {
+  const SceneParams sp = params_from(cfg);
+  if (sp.threads > 0) omp_set_num_threads(sp.threads);
+  io::Progress pr("fill", progress);
+  const Packing pk = make_packing(sp, [&](const std::string&, double f) { pr.update(f, 1.0, 0.0); });
+  save_packing(out, pk, cfg);
+  pr.finish(fmt::format("{} free + {} wall particles, bed height {:.4g} m (H = {:.4g} m), bulk solid fraction {:.3f}, "
+                        "settled in {:.3g} s{}; wrote {}",
+                        pk.n_free, pk.n_wall, pk.bed_height, sp.geom.H, pk.solid_fraction, pk.settle_time,
+                        pk.hit_cap ? " (hit fill.t_max)" : "", out.string()));
+}
+
+}  // namespace ws::dem::scene
