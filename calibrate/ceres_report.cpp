@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -10,20 +11,50 @@
 
 namespace ws::calib {
 
+namespace {
+
+/// Scale-free first-order optimality: |J_j . r| <= 1e-7 |J_j| |r| for every column j.
+bool stationary(ceres::Problem& problem) {
+  ceres::Problem::EvaluateOptions eo;
+  std::vector<double> res;
+  ceres::CRSMatrix J;
+  problem.Evaluate(eo, nullptr, &res, nullptr, &J);
+  std::vector<double> dot(static_cast<std::size_t>(J.num_cols), 0.0), norm2(dot.size(), 0.0);
+  double rr = 0.0;
+  for (double v : res) rr += v * v;
+  for (int i = 0; i < J.num_rows; ++i)
+    for (int k = J.rows[static_cast<std::size_t>(i)]; k < J.rows[static_cast<std::size_t>(i) + 1]; ++k) {
+      const auto c = static_cast<std::size_t>(J.cols[static_cast<std::size_t>(k)]);
+      const double v = J.values[static_cast<std::size_t>(k)];
+      dot[c] += v * res[static_cast<std::size_t>(i)];
+      norm2[c] += v * v;
+    }
+  for (std::size_t c = 0; c < dot.size(); ++c)
+    if (std::abs(dot[c]) > 1e-7 * std::sqrt(norm2[c] * rr)) return false;
+  return true;
+}
+
+}  // namespace
+
 FitResult solve_and_report(const std::string& what, ceres::Problem& problem, const std::vector<Block>& blocks,
-                           std::size_t n_points) {
+                           std::size_t n_points, bool weighted) {
   ceres::Solver::Options opt;
   opt.linear_solver_type = ceres::DENSE_QR;
   opt.logging_type = ceres::SILENT;
   opt.minimizer_progress_to_stdout = false;
   opt.function_tolerance = 1e-15;
   opt.parameter_tolerance = 1e-15;
-  opt.gradient_tolerance = 1e-15;
+  opt.gradient_tolerance = 1e-16;
   opt.max_num_iterations = 200;
   opt.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(opt, &problem, &summary);
-  if (!summary.IsSolutionUsable())
+  // With tolerances near machine precision a converged problem can end with "consecutive
+  // invalid steps": no step lowers the cost in floating point any more. That is convergence
+  // when the residual is orthogonal to every Jacobian column (a stationary point).
+  const bool stalled_at_minimum = summary.termination_type == ceres::FAILURE &&
+                                  summary.message.find("invalid steps") != std::string::npos && stationary(problem);
+  if (!summary.IsSolutionUsable() && !stalled_at_minimum)
     throw NumericalError(fmt::format("{}: the Ceres solver failed: {}", what, summary.message));
 
   FitResult r;
@@ -49,7 +80,10 @@ FitResult solve_and_report(const std::string& what, ceres::Problem& problem, con
   if (!cov.Compute(pairs, &problem))
     throw NumericalError(fmt::format("{}: the covariance is singular (parameters not determined by the data)", what));
 
-  const double scale = r.dof > 0 ? r.rss / static_cast<double>(r.dof) : std::numeric_limits<double>::quiet_NaN();
+  // Unweighted: the noise level is estimated from the residual, s^2 = rss / dof.
+  // Weighted (PDG): the given sigmas are absolute, inflated by the Birge ratio when chi2/dof > 1.
+  const double chi2_red = r.dof > 0 ? r.rss / static_cast<double>(r.dof) : std::numeric_limits<double>::quiet_NaN();
+  const double scale = weighted ? (r.dof > 0 ? std::max(1.0, chi2_red) : 1.0) : chi2_red;
   r.covariance.assign(p * p, 0.0);
   std::size_t oa = 0;
   for (std::size_t a = 0; a < blocks.size(); ++a) {

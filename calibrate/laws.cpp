@@ -168,22 +168,18 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   fam["c0"] = c0_json;
   fam["E10"] = e10;
 
-  // SPEC E11: ln c* = alpha ln gamma* + k at fixed V_b (fixed S_c*), b = exp(k).
-  // SPEC E13: T_z* = l gamma* + t per bridge volume.
+  // SPEC E11: ln c* = alpha ln gamma* + k at fixed V_b (fixed S_c*), i.e. c* = b gamma*^alpha, b = exp(k);
+  // fitted as the power law in c* (see fit_power_law). SPEC E13: T_z* = l gamma* + t per bridge volume.
   for (const auto& [s, rs] : by_sc) {
     const std::string sl = "S_c_star=" + s;
     Points pl, pt;
     for (const auto* r : rs) {
-      if (r->c > 0.0) pl.add(std::log(r->gamma_star), std::log(r->c), r->c_se / r->c, r->source);
+      pl.add(r->gamma_star, r->c, r->c_se, r->source);
       pt.add(r->gamma_star, r->torque, r->torque_se, r->source);
     }
-    json j = line("E11", "ln c* = alpha ln gamma* + k", "alpha", "k", pl);
-    if (is_fitted(j)) {
-      const double k = j["parameters"]["k"]["value"], kse = j["parameters"]["k"]["stderr"].is_number()
-                                                               ? j["parameters"]["k"]["stderr"].get<double>()
-                                                               : NAN;
-      j["parameters"]["b"] = {{"value", std::exp(k)}, {"stderr", number(std::exp(k) * kse)}};  // b = exp(k)
-    }
+    json j = attempt("E11", "ln c* = alpha ln gamma* + k (c* = b gamma*^alpha, b = exp(k))", pl, [](const Points& q) {
+      return fit_power_law("E11 c* = b gamma*^alpha", q.x, q.y, q.sigma);
+    });
     j["vb_nl"] = rs.front()->vb_nl;
     j["S_c_star"] = rs.front()->sc_star;
     e11[sl] = j;
@@ -202,10 +198,8 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
       if (is_fitted(j)) p.add(gamma_star_of[g], j["value"], j["stderr"].is_number() ? j["stderr"].get<double>() : NAN,
                               fmt::format("c0 at gamma = {} N/m", g));
       else reason = j["reason"];
-    // A single c0 point has no scatter; its own standard error is propagated instead.
     json j = p.x.empty() ? not_fitted("c0_over_gamma", reason)
                          : proportional("c0_over_gamma", "c0* = (c0/gamma) gamma*", "c0_over_gamma", p);
-    if (p.x.size() == 1 && is_fitted(j) && std::isfinite(p.sigma[0])) j["stderr"] = p.sigma[0] / p.x[0];
     if (!reason.empty()) j["warning"] = reason;
     fam["c0_over_gamma"] = j;
   }
@@ -230,9 +224,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
         p17.add(r->sc_star, (c_eq(*r) - ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs, r->source);
         p17.shared.back().sensitivity.back() = -1.0 / gs;
       }
-      const double excess = (r->c - c0v) / gs;
-      if (r->energy_star > 0.0 && excess > 0.0)
-        ppow.add(std::log(r->energy_star / gs), std::log(excess), r->c_se / gs / excess, r->source);
+      if (r->energy_star > 0.0) ppow.add(r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs, r->source);
     }
   }
   const std::string no_c0 = missing_c0.empty() ? "no run with S_c > 0 and a c0*" : missing_c0.front();
@@ -245,8 +237,14 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   energy["c_vs_E"] = c_vs_e;
   energy["scaling_line"] = line("energy", "c*/gamma* = u (E*/gamma*) + v", "u", "v", pline);
   energy["scaling_power"] =
-      ppow.x.empty() ? not_fitted("energy", "no run with E* > 0 and c* > c0*")
-                     : line("energy", "ln((c* - c0*)/gamma*) = beta ln(E*/gamma*) + ln A", "beta", "lnA", ppow);
+      ppow.x.empty() ? not_fitted("energy", "no run with E* > 0")
+                     : attempt("energy", "(c* - c0*)/gamma* = A (E*/gamma*)^beta, A = exp(lnA)", ppow, [](const Points& q) {
+                         FitResult f = fit_power_law("energy scaling (c* - c0*)/gamma* = A (E*/gamma*)^beta", q.x, q.y, q.sigma);
+                         f.params[0].name = "beta";
+                         f.params[1].name = "lnA";
+                         f.params[2].name = "A";
+                         return f;
+                       });
   fam["energy"] = energy;
   return fam;
 }

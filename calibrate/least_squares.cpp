@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -99,6 +100,33 @@ FitResult fit_linear(const std::string& what, const std::vector<std::string>& na
       if (!(sigma[i] > 0.0) || !std::isfinite(sigma[i]))
         throw InputError(fmt::format("{}: uncertainty of point {} is {} (must be positive)", what, i, sigma[i]));
   }
+  if (!shared.empty()) {
+    // Correlated errors: V = diag(sigma^2) + sum_m s_m^2 k_m k_m^T. Generalised least squares by
+    // whitening with the Cholesky factor L of V (V = L L^T): fit L^-1 y = L^-1 X p with unit sigmas.
+    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      const double si = sigma.empty() ? 1.0 : sigma[i];
+      V(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = si * si;
+    }
+    for (const auto& sh : shared) {
+      if (sh.sensitivity.size() != n) throw std::logic_error(what + ": shared error has the wrong size");
+      const Eigen::Map<const Eigen::VectorXd> k(sh.sensitivity.data(), static_cast<Eigen::Index>(n));
+      V += sh.sigma * sh.sigma * k * k.transpose();
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(V);
+    if (llt.info() != Eigen::Success) throw NumericalError(what + ": the error covariance is not positive definite");
+    Eigen::MatrixXd Xw = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        X.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p));
+    Eigen::VectorXd yw = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(n));
+    llt.matrixL().solveInPlace(Xw);
+    llt.matrixL().solveInPlace(yw);
+    std::vector<double> Xv(n * p), yv(yw.data(), yw.data() + n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < p; ++j) Xv[i * p + j] = Xw(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    FitResult r = fit_linear(what, names, Xv, yv, std::vector<double>(n, 1.0), loss);
+    r.rss_note = "generalised least squares: residuals whitened by the error covariance";
+    return r;
+  }
   Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Xm(
       X.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p));
   Eigen::VectorXd w = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(n));
@@ -122,21 +150,9 @@ FitResult fit_linear(const std::string& what, const std::vector<std::string>& na
   for (std::size_t i = 0; i < n; ++i)
     problem.AddResidualBlock(new LinearResidual(&X[i * p], p, y[i], sigma.empty() ? 1.0 : sigma[i]), make_loss(loss),
                              theta.data());
-  FitResult r = solve_and_report(what, problem, {{theta.data(), names}}, n);
+  FitResult r = solve_and_report(what, problem, {{theta.data(), names}}, n, !sigma.empty());
   r.loss = loss.to_string();
 
-  // Shared error sources: d theta / d q = -(X'WX)^-1 X'W k  (linear estimator).
-  if (!shared.empty()) {
-    const Eigen::MatrixXd A = (Xm.transpose() * w.asDiagonal() * Xm).inverse() * Xm.transpose() * w.asDiagonal();
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> C(
-        r.covariance.data(), static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
-    for (const auto& s : shared) {
-      if (s.sensitivity.size() != n) throw std::logic_error(what + ": shared error has the wrong size");
-      const Eigen::VectorXd g = A * Eigen::Map<const Eigen::VectorXd>(s.sensitivity.data(), static_cast<Eigen::Index>(n));
-      if (r.dof > 0) C += s.sigma * s.sigma * g * g.transpose();
-    }
-    for (std::size_t j = 0; j < p; ++j) r.params[j].se = std::sqrt(C(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j)));
-  }
   return r;
 }
 
@@ -161,6 +177,59 @@ FitResult fit_proportional(const std::string& what, const std::string& slope, co
   return fit_linear(what, {slope}, x, y, sigma, {}, shared);
 }
 
+namespace {
+
+/// y = exp(k) x^alpha, residual (y - model) / sigma.
+struct PowerResidual {
+  double x, y, inv;
+  template <typename T>
+  bool operator()(const T* const p, T* res) const {
+    using std::exp;
+    using std::pow;
+    res[0] = (T(y) - exp(p[1]) * pow(T(x), p[0])) * T(inv);
+    return true;
+  }
+};
+
+}  // namespace
+
+FitResult fit_power_law(const std::string& what, const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& sigma) {
+  require_finite(what + " (x)", x);
+  require_finite(what + " (y)", y);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(x[i] > 0.0)) throw InputError(fmt::format("{}: x = {:g} at point {} (a power law needs x > 0)", what, x[i], i));
+    if (!(sigma[i] > 0.0) || !std::isfinite(sigma[i]))
+      throw InputError(fmt::format("{}: uncertainty of point {} is {} (must be positive)", what, i, sigma[i]));
+  }
+  // Start from the line in log-log space over the points with y > 0.
+  std::vector<double> lx, ly;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (y[i] > 0.0) {
+      lx.push_back(std::log(x[i]));
+      ly.push_back(std::log(y[i]));
+    }
+  if (x.size() < 2)
+    throw InputError(fmt::format("{}: {} point{} for 2 parameters (fewer points than parameters)", what, x.size(),
+                                 x.size() == 1 ? "" : "s"));
+  double p[2] = {1.0, 0.0};
+  if (lx.size() >= 2) {
+    const FitResult start = fit_line(what, "alpha", "k", lx, ly);
+    p[0] = start.params[0].value;
+    p[1] = start.params[1].value;
+  } else {
+    throw InputError(fmt::format("{}: fewer than 2 points with y > 0 (fewer points than parameters)", what));
+  }
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PowerResidual, 1, 2>(new PowerResidual{x[i], y[i], 1.0 / sigma[i]}), nullptr, p);
+  FitResult r = solve_and_report(what, problem, {{p, {"alpha", "k"}}}, x.size(), true);
+  const double b = std::exp(r.params[1].value);
+  r.params.push_back({"b", b, b * r.params[1].se});  // b = exp(k)
+  return r;
+}
+
 WeightedMean weighted_mean(const std::string& what, const std::vector<double>& values, const std::vector<double>& sigma) {
   if (values.empty()) throw InputError(what + ": no values to average");
   require_finite(what, values);
@@ -181,7 +250,7 @@ WeightedMean weighted_mean(const std::string& what, const std::vector<double>& v
     double chi2 = 0.0;
     for (std::size_t i = 0; i < values.size(); ++i) chi2 += std::pow((values[i] - m.value) / sigma[i], 2);
     m.chi2_red = chi2 / static_cast<double>(m.n - 1);
-    m.se *= std::sqrt(m.chi2_red);
+    m.se *= std::sqrt(std::max(1.0, m.chi2_red));
   }
   return m;
 }

@@ -4,11 +4,17 @@
 // residual; a fit on too few or degenerate points is an error, not a number).
 //
 // Convention for the standard errors (documented in docs/calibration-output.md):
-// the covariance is ceres::Covariance of the (weighted) problem, scaled by the
-// reduced chi-square rss / (n - p) ("unknown variance": the sigmas act as relative
-// weights). With n == p there are no degrees of freedom and the standard errors
-// are NaN (reported as null). Optional shared error sources (a quantity such as
-// c0* subtracted from several points) add their propagated covariance on top.
+// the covariance is ceres::Covariance of the problem, and
+// - without per-point sigmas it is scaled by s^2 = rss / (n - p) (the noise is
+//   estimated from the scatter); with n == p the standard errors are NaN (null);
+// - with per-point sigmas (across-run fits: each point's own standard error) the
+//   sigmas are taken as absolute and the covariance is inflated by the Birge ratio
+//   max(1, chi2 / (n - p)) (as the PDG does), so scatter beyond the quoted errors
+//   is never hidden and the quoted errors are never shrunk.
+// Optional shared error sources (a quantity such as c0* subtracted from several
+// points) make the point errors correlated; the fit is then generalised least
+// squares (residuals whitened by the full error covariance), so both the
+// estimate and its chi-square account for them.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -39,6 +45,7 @@ struct FitResult {
   double rss = 0.0;  ///< sum of squared (weighted) residuals, without the robust loss
   double rms = 0.0;  ///< sqrt(rss / n)
   std::string loss = "none";
+  std::string rss_note;  ///< how rss was formed when not plain (e.g. GLS)
   const Estimate& operator[](const std::string& name) const;
 };
 
@@ -63,13 +70,19 @@ FitResult fit_line(const std::string& what, const std::string& slope, const std:
                    const std::vector<double>& sigma = {}, const LossSpec& loss = {},
                    const std::vector<SharedError>& shared = {});
 
+/// y = b x^alpha with b = exp(k), fitted in y (not in ln y, which would bias the
+/// fit for noisy small y). Parameters "alpha", "k", "b" (b last, derived: its
+/// standard error is b * stderr(k)). Needs x > 0.
+FitResult fit_power_law(const std::string& what, const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& sigma);
+
 /// y = slope x (a line through the origin).
 FitResult fit_proportional(const std::string& what, const std::string& slope, const std::vector<double>& x,
                            const std::vector<double>& y, const std::vector<double>& sigma = {},
                            const std::vector<SharedError>& shared = {});
 
-/// Inverse-variance weighted mean. Standard error: 1/sqrt(sum w), scaled by
-/// sqrt(chi2/(n-1)) when n > 1 (same convention as the fits).
+/// Inverse-variance weighted mean. Standard error: 1/sqrt(sum w), inflated by
+/// sqrt(max(1, chi2/(n-1))) when n > 1 (same convention as the weighted fits).
 struct WeightedMean {
   double value = 0.0;
   double se = 0.0;

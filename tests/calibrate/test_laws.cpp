@@ -1,0 +1,225 @@
+// Across-run laws (SPEC §7.2) on synthetic per-run results from known parameters plus noise.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <numbers>
+#include <random>
+
+#include "calibrate/laws.hpp"
+#include "calibrate/macro_torque.hpp"
+#include "common/error.hpp"
+#include "dem/contact/adhesion.hpp"
+#include "stats.hpp"
+
+using namespace ws::calib;
+using nlohmann::json;
+
+namespace {
+
+const double kTheta = 20.0 * std::numbers::pi / 180.0;
+const std::vector<double> kGammas{0.01, 0.02, 0.04, 0.06, 0.10};
+const std::vector<double> kVolumes{0, 1, 2, 4.2, 8, 14, 20, 75, 140, 200};
+
+struct Truth {
+  double mu = 0.16, c0g = 1.0, p = 3.0, p_avg = 8.0;
+  double u = 4.0, v = 1.1;  ///< energy data set: c* = v gamma* + u E*
+};
+
+double m_star() {
+  const ws::Scales sc;
+  return geometric_factor(0.110, 0.0147, 0.085, 0.040) / std::pow(sc.d_p, 3);
+}
+
+std::string key(double v) { return fmt::format("{:.6g}", v); }
+
+/// One sweep of liquid runs; energy = true draws c* from the energy law instead of E12.
+std::vector<RunSummary> sweep(unsigned seed, double sigma_c, bool energy = false, const Truth& t = {}) {
+  const ws::Scales sc;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> N(0.0, 1.0);
+  const double sigma_mu = 0.01, M = m_star(), sigma_T = sigma_c * M;
+  std::vector<RunSummary> out;
+  for (double g : kGammas)
+    for (double vb : kVolumes) {
+      RunSummary r;
+      r.source = fmt::format("g{}_v{}", g, vb);
+      r.family = "liquid";
+      r.gamma = g;
+      r.gamma_star = g / sc.surface_tension();
+      r.vb_nl = vb;
+      r.sc_star = ws::dem::law::rupture_distance(vb * ws::kNanolitre, kTheta) / sc.d_p;
+      r.f_max = ws::dem::law::bridge_max_force(sc.d_p, g, kTheta);
+      r.energy_star = ws::dem::law::capillary_energy(0.5 * sc.d_p, vb * ws::kNanolitre, kTheta, r.f_max) / sc.energy();
+      const double c = energy ? t.v * r.gamma_star + t.u * r.energy_star : r.gamma_star * (t.c0g + t.p * r.sc_star);
+      r.c = c + sigma_c * N(rng);
+      r.c_se = sigma_c;
+      r.mu = t.mu + sigma_mu * N(rng);
+      r.mu_se = sigma_mu;
+      r.p_avg = t.p_avg;
+      r.torque = macro_torque(M, t.mu, t.p_avg, c) + sigma_T * N(rng);  // SPEC E14
+      r.torque_se = sigma_T;
+      r.solid_fraction = 0.6;
+      r.geometry = {0.110, 0.0147, 0.085, 0.040, std::numbers::pi / 6};
+      out.push_back(r);
+    }
+  return out;
+}
+
+struct Check {
+  std::string pointer;  ///< to a {"value", "stderr"} object
+  double truth;
+};
+
+std::vector<Check> checks(bool energy, const Truth& t = {}) {
+  const ws::Scales sc;
+  std::vector<Check> c;
+  const std::string L = "/families/liquid";
+  if (energy) {
+    for (double g : kGammas) {
+      c.push_back({L + "/energy/c_vs_E/gamma=" + key(g) + "/parameters/q", t.u});
+      c.push_back({L + "/energy/c_vs_E/gamma=" + key(g) + "/parameters/r", t.v * g / sc.surface_tension()});
+    }
+    c.push_back({L + "/energy/scaling_line/parameters/u", t.u});
+    c.push_back({L + "/energy/scaling_line/parameters/v", t.v});
+    return c;
+  }
+  c.push_back({"/mu", t.mu});
+  c.push_back({"/cohesion/p", t.p});
+  c.push_back({"/cohesion/c0_over_gamma", t.c0g});
+  c.push_back({L + "/E18/parameters/g", t.p});
+  c.push_back({L + "/E18/parameters/h", 0.0});
+  c.push_back({L + "/E17", t.p});
+  const double M = m_star();
+  for (double g : kGammas) {
+    const double gs = g / sc.surface_tension();
+    c.push_back({L + "/c0/gamma=" + key(g), t.c0g * gs});
+    c.push_back({L + "/E10/gamma=" + key(g), gs * t.p});
+  }
+  for (double vb : {0.0, 4.2, 200.0}) {
+    const double s = ws::dem::law::rupture_distance(vb * ws::kNanolitre, kTheta) / sc.d_p;
+    c.push_back({L + "/E11/S_c_star=" + key(s) + "/parameters/alpha", 1.0});
+    c.push_back({L + "/E11/S_c_star=" + key(s) + "/parameters/k", std::log(t.c0g + t.p * s)});
+    c.push_back({L + "/E13/S_c_star=" + key(s) + "/parameters/l", M * (t.c0g + t.p * s)});
+    c.push_back({L + "/E13/S_c_star=" + key(s) + "/parameters/t", M * t.mu * t.p_avg});
+  }
+  return c;
+}
+
+std::pair<double, double> estimate(const json& doc, const std::string& pointer) {
+  const json& j = doc.at(json::json_pointer(pointer));
+  return {j.at("value").get<double>(), j.at("stderr").get<double>()};
+}
+
+}  // namespace
+
+TEST(Laws, RecoverKnownParametersWithinThreeStderr) {
+  for (bool energy : {false, true})
+    for (const auto& [seed, noise] : std::vector<std::pair<unsigned, double>>{{1, 0.002}, {3, 0.002}, {3, 0.05}, {4, 0.05}}) {
+      const json doc = fit_laws(sweep(seed, noise, energy));
+      for (const auto& c : checks(energy)) {
+        const auto [v, se] = estimate(doc, c.pointer);
+        EXPECT_NEAR(v, c.truth, 3.0 * se) << c.pointer << " seed " << seed << " noise " << noise;
+        EXPECT_GT(se, 0.0) << c.pointer;
+        // at low noise also a tight absolute bound: a factor of two or a sign cannot hide behind a stderr
+        if (noise < 0.01) {
+          EXPECT_NEAR(v, c.truth, 0.03 * std::abs(c.truth) + 0.01) << c.pointer;
+        }
+      }
+      EXPECT_EQ(doc["cohesion"]["p"]["n_points"].get<int>(), 45);  // 5 gammas x 9 wet volumes
+      EXPECT_NEAR(doc["density"]["solid_fraction"]["value"].get<double>(), 0.6, 1e-12);
+    }
+}
+
+TEST(Laws, StderrMatchesScatterOverSeeds) {
+  for (bool energy : {false, true})
+    for (double noise : {0.002, 0.05}) {
+      std::map<std::string, std::vector<double>> est, se;
+      std::size_t beyond3 = 0, total = 0;
+      for (unsigned seed = 100; seed < 260; ++seed) {
+        const json doc = fit_laws(sweep(seed, noise, energy));
+        for (const auto& c : checks(energy)) {
+          const auto [v, s] = estimate(doc, c.pointer);
+          est[c.pointer].push_back(v);
+          se[c.pointer].push_back(s);
+          beyond3 += std::abs(v - c.truth) > 3.0 * s ? 1 : 0;
+          ++total;
+        }
+      }
+      for (const auto& c : checks(energy)) {
+        const double ratio = test::stats(se[c.pointer]).mean / test::stats(est[c.pointer]).sd;
+        std::printf("laws, noise %g: %-55s stderr/scatter %.3f\n", noise, c.pointer.c_str(), ratio);
+        EXPECT_NEAR(ratio, 1.0, 0.3) << c.pointer << " noise " << noise;
+      }
+      // Gaussian: 0.27 % beyond 3 sigma
+      std::printf("laws, noise %g: %zu of %zu estimates beyond 3 stderr\n", noise, beyond3, total);
+      EXPECT_LT(static_cast<double>(beyond3), 0.01 * static_cast<double>(total));
+    }
+}
+
+TEST(Laws, DifferentGeometryIsAnError) {
+  auto runs = sweep(1, 0.01);
+  runs[7].geometry.H = 0.03;
+  try {
+    fit_laws(runs);
+    FAIL();
+  } catch (const ws::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("different geometry"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(runs[7].source), std::string::npos);
+  }
+}
+
+TEST(Laws, MissingZeroVolumeRunIsAnErrorUnlessPartial) {
+  auto runs = sweep(1, 0.01);
+  std::erase_if(runs, [](const RunSummary& r) { return r.gamma == 0.04 && r.vb_nl == 0.0; });
+  try {
+    fit_laws(runs);
+    FAIL();
+  } catch (const ws::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no V_b = 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0.04"), std::string::npos) << e.what();
+  }
+  const json doc = fit_laws(runs, {.allow_partial = true});
+  EXPECT_EQ(doc["families"]["liquid"]["c0"]["gamma=0.04"]["status"], "not fitted");
+  EXPECT_EQ(doc["families"]["liquid"]["E10"]["gamma=0.04"]["status"], "not fitted");
+  EXPECT_FALSE(doc["families"]["liquid"]["E10"]["gamma=0.04"].contains("value"));
+  EXPECT_EQ(doc["families"]["liquid"]["E10"]["gamma=0.02"]["status"], "fitted");
+  EXPECT_EQ(doc["cohesion"]["p"]["n_points"].get<int>(), 36);  // the 0.04 runs left out
+}
+
+TEST(Laws, DegenerateLawIsReportedNotNumbered) {
+  const auto keep = [](std::vector<std::pair<double, double>> which) {
+    auto runs = sweep(1, 0.01);
+    std::erase_if(runs, [&](const RunSummary& r) {
+      for (const auto& [g, v] : which)
+        if (r.gamma == g && r.vb_nl == v) return false;
+      return true;
+    });
+    return runs;
+  };
+  const std::string s14 = "S_c_star=" + key(ws::dem::law::rupture_distance(14e-12, kTheta) / 2.2e-3);
+  {
+    // two gammas, one wet volume: E18 (a line in S_c*) sees a single x -> degenerate
+    const json doc = fit_laws(keep({{0.02, 0}, {0.04, 0}, {0.02, 14}, {0.04, 14}}));
+    const json& e18 = doc["families"]["liquid"]["E18"];
+    EXPECT_EQ(e18["status"], "error");
+    EXPECT_NE(e18["reason"].get<std::string>().find("degenerate x"), std::string::npos) << e18["reason"];
+    EXPECT_FALSE(e18.contains("parameters"));
+    EXPECT_EQ(doc["families"]["liquid"]["E11"][s14]["status"], "fitted");  // 2 points, 2 parameters
+  }
+  {
+    // one gamma, one wet volume: E11 at that volume has one point for two parameters
+    const json doc = fit_laws(keep({{0.02, 0}, {0.02, 14}}));
+    const json& e11 = doc["families"]["liquid"]["E11"][s14];
+    EXPECT_EQ(e11["status"], "error");
+    EXPECT_NE(e11["reason"].get<std::string>().find("fewer points than parameters"), std::string::npos);
+    EXPECT_EQ(doc["families"]["liquid"]["E18"]["status"], "error");
+    // E12 with one point: no degrees of freedom, the point's own (absolute) errors are propagated
+    const json& p = doc["cohesion"]["p"];
+    EXPECT_EQ(p["status"], "fitted");
+    EXPECT_EQ(p["n_points"], 1);
+    const double gs = 0.02 / ws::Scales{}.surface_tension(), sc = ws::dem::law::rupture_distance(14e-12, kTheta) / 2.2e-3;
+    EXPECT_NEAR(p["stderr"].get<double>(), std::sqrt(2.0) * 0.01 / gs / sc, 1e-9);  // c* and c0* errors, 0.01 each
+  }
+}
