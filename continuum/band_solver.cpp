@@ -188,12 +188,6 @@ class ShootingNewton {
   sun::DenseLinearSolver ls_;
 };
 
-struct Trial {
-  double r_c = 0.0;
-  Shot shot;
-  double residual() const { return shot.r_bottom - 0.0; }
-};
-
 /// Brackets [a, b] of surface radii where r(0) - R_s changes sign, scanning (lo, hi].
 std::vector<std::pair<double, double>> brackets(Shooter& shooter, double R_s, double lo, double hi, int n) {
   std::vector<std::pair<double, double>> out;
