@@ -18,3 +18,18 @@ inline Stats stats(const std::vector<double>& v) {
 }
 
 }  // namespace ws::calib::test
+
+#include <sstream>
+#include <string>
+
+namespace ws::calib::test {
+
+/// The lines of a text (CSV output).
+inline std::vector<std::string> lines(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+}  // namespace ws::calib::test

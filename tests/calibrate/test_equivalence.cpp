@@ -10,6 +10,7 @@
 
 #include "calibrate/equivalence.hpp"
 #include "common/error.hpp"
+#include "stats.hpp"
 
 using namespace ws::calib;
 
@@ -78,13 +79,11 @@ TEST(Equivalence, ReferenceNumbers) {
 
 TEST(Equivalence, CsvHasInfForZeroVolume) {
   const std::string csv = equivalence_csv(0.02, 20.0 * std::numbers::pi / 180.0, {0.0, 14.0}, ws::Scales{});
-  std::istringstream in(csv);
-  std::string header, zero, fourteen;
-  std::getline(in, header);
-  std::getline(in, zero);
-  std::getline(in, fourteen);
-  EXPECT_EQ(header, "vb_nl,sc_star,kc_equal_distance,kc_equal_energy,energy_star");
-  EXPECT_EQ(zero, "0,0,inf,inf,0");
+  const auto rows = test::lines(csv);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0], "vb_nl,sc_star,kc_equal_distance,kc_equal_energy,energy_star");
+  EXPECT_EQ(rows[1], "0,0,inf,inf,0");
+  const std::string& fourteen = rows[2];
   EXPECT_EQ(fourteen.substr(0, 3), "14,");
   EXPECT_THROW(equivalence(-0.1, 0.3, 1e-12, ws::Scales{}), ws::InputError);
 }
