@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--no-resume", no_resume, "ignore an existing checkpoint OUT.ckpt and start afresh");
     run_cmd->add_flag("--quiet", quiet, "no progress output");
+    std::uint64_t ckpt_steps = 0;
+    run_cmd->add_option("--checkpoint-steps", ckpt_steps,
+                        "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
     run_cmd->footer("\n" + ws::dem::scene_schema().help());
 
     auto* fill_cmd = app.add_subcommand("fill", "fill and settle the cell; write the packing that runs start from");
@@ -89,6 +92,7 @@ int main(int argc, char** argv) {
       if (!packing_file.empty()) ro.packing = packing_file;
       ro.resume = !no_resume;
       ro.progress = !quiet;
+      ro.checkpoint_every_steps = ckpt_steps;
       ws::dem::scene::run_split_bottom(cfg, ro);
       return 0;
     }

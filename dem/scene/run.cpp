@@ -307,6 +307,10 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   write_parameters(pg, cfg, sp, pk);
   auto tg = root.create_group("timeseries");
   ts.write(tg);
+  auto fin = root.create_group("final");
+  fin.attr("description", "particle state at the end of the run (SI; kind 0 free, 1 fixed, 2 rotating)");
+  fin.attr("t", e.time(), "s");
+  io::write_particles(fin, e.particles());
   if (acc.n_snapshots() > 0) {
     auto fg = root.create_group("fields");
     cg::write_fields(fg, acc.finish());

@@ -1,0 +1,328 @@
+// Split-bottom scene tests on the tiny preset (issue 4): seam, packing, kinematics near the
+// split, torque balance, wedge-angle invariance, checkpoint restart bitwise.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <thread>
+
+#include "common/error.hpp"
+#include "common/h5.hpp"
+#include "dem/engine.hpp"
+#include "dem/io/state_io.hpp"
+#include "dem/scene/fill.hpp"
+#include "dem/scene/params.hpp"
+#include "dem/scene/run.hpp"
+#include "dem/scene_schema.hpp"
+
+namespace fs = std::filesystem;
+using namespace ws::dem;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+const std::string kTiny = std::string(WS_SOURCE_DIR) + "/pipelines/scenes/tiny.toml";
+
+fs::path workdir() {
+  const fs::path d = fs::temp_directory_path() / ("ws_scene_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+ws::config::Config tiny(std::vector<std::string> sets = {}) {
+  return scene_schema().load(fs::path(kTiny), sets);
+}
+
+/// Run a tiny scene once per set of overrides (cached for the test binary).
+fs::path run_tiny(const std::string& name, const std::vector<std::string>& sets) {
+  const fs::path out = workdir() / (name + ".h5");
+  if (!fs::exists(out)) {
+    scene::RunOptions ro;
+    ro.out = out;
+    ro.progress = false;
+    scene::run_split_bottom(tiny(sets), ro);
+  }
+  return out;
+}
+
+/// Mean and standard error with block averaging (blocks of `b` rows) over rows t >= t0.
+std::pair<double, double> block_mean(const std::vector<double>& t, const std::vector<double>& y, double t0,
+                                     std::size_t b) {
+  std::vector<double> blocks;
+  double acc = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    if (t[i] < t0) continue;
+    acc += y[i];
+    if (++n == b) {
+      blocks.push_back(acc / b);
+      acc = 0;
+      n = 0;
+    }
+  }
+  double m = 0, v = 0;
+  for (double x : blocks) m += x;
+  m /= blocks.size();
+  for (double x : blocks) v += (x - m) * (x - m);
+  v /= (blocks.size() - 1);
+  return {m, std::sqrt(v / blocks.size())};
+}
+}  // namespace
+
+TEST(Seam, ParticleThroughTheSeamKeepsSpeedAndAngularMomentum) {
+  const double phi = kPi / 6;
+  Particles p;
+  const double r = 0.03;
+  p.add({r * std::cos(phi - 0.01), r * std::sin(phi - 0.01), 0.01}, 1e-3, 2000);
+  const Vec3 er{std::cos(phi - 0.01), std::sin(phi - 0.01), 0}, ephi{-er.y, er.x, 0};
+  p.vel[0] = 0.2 * ephi + Vec3{0, 0, 0.01} + 0.05 * er;
+  p.omega[0] = {1, 2, 3};
+  EngineSettings s;
+  s.dt = 1e-5;
+  s.gravity = {};
+  s.skin = 1e-4;
+  Engine<DryContact> e({{120, 0}, {120, 0, 0.1}, {}}, p, Periodicity(phi), {}, s);
+  const auto& q = e.particles();
+  const double speed0 = norm(q.vel[0]);
+  const double Lz0 = cross(q.pos[0], q.vel[0]).z;
+  const double rho0 = std::hypot(q.pos[0].x, q.pos[0].y);
+  bool wrapped = false;
+  for (int k = 0; k < 5000; ++k) {
+    e.step();
+    const double a = std::atan2(q.pos[0].y, q.pos[0].x);
+    if (a < 0.05) wrapped = true;  // re-entered through the face phi = 0
+  }
+  ASSERT_TRUE(wrapped);
+  EXPECT_NEAR(norm(q.vel[0]), speed0, 1e-14);
+  EXPECT_NEAR(cross(q.pos[0], q.vel[0]).z, Lz0, 1e-12 * std::abs(Lz0));
+  EXPECT_NEAR(norm(q.omega[0]), std::sqrt(14.0), 1e-13);
+  EXPECT_NEAR(q.omega[0].z, 3.0, 1e-13);  // the spin is rotated about z, its z part kept
+  EXPECT_GT(std::hypot(q.pos[0].x, q.pos[0].y), rho0);  // still moving outwards
+}
+
+TEST(Seam, PairStraddlingTheSeamFeelsExactlyTheRotatedForces) {
+  const double phi = kPi / 6, r = 0.03;
+  // a just inside face 0, b just inside face Phi; they touch across the seam.
+  auto make = [&](double shift) {
+    Particles p;
+    const double aa = 0.001 + shift, ab = phi - 0.03 + shift;
+    p.add({r * std::cos(aa), r * std::sin(aa), 0.01}, 0.5e-3, 2000);
+    p.add({r * std::cos(ab), r * std::sin(ab), 0.0101}, 0.45e-3, 2000);
+    p.vel[0] = {0.01, -0.02, 0.003};
+    p.omega[1] = {5, -3, 2};
+    return p;
+  };
+  EngineSettings s;
+  s.dt = 1e-6;
+  s.gravity = {};
+  s.skin = 1e-4;
+  const LiquidContact law{{120, 0.5e-3}, {120, 0.5e-3, 0.3}, {0.02, 20 * kPi / 180, 14e-12}};
+  Engine<LiquidContact> seam(law, make(0.0), Periodicity(phi), {}, s);
+  // The same pair away from the seam: rotate b's image by -Phi... i.e. b at angle ab - Phi,
+  // then the whole pair by +Phi/2, in a full ring with no seam.
+  Particles away = make(0.0);
+  const RotZ back = RotZ::angle(-phi), half = RotZ::angle(phi / 2);
+  away.pos[1] = back(away.pos[1]);
+  away.vel[1] = back(away.vel[1]);
+  away.omega[1] = back(away.omega[1]);
+  for (std::size_t i = 0; i < 2; ++i) {
+    away.pos[i] = half(away.pos[i]);
+    away.vel[i] = half(away.vel[i]);
+    away.omega[i] = half(away.omega[i]);
+  }
+  Engine<LiquidContact> ring(law, away, Periodicity(2 * kPi), {}, s);
+  ASSERT_EQ(seam.stats().contacts, 1u);
+  for (int step = 0; step < 50; ++step) {
+    seam.step();
+    ring.step();
+  }
+  // Map the seam run's particles into the ring frame and compare forces and torques.
+  const auto& ps = seam.particles();
+  const auto& pr = ring.particles();
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::size_t is = ps.id[0] == k ? 0 : 1, ir = pr.id[0] == k ? 0 : 1;
+    RotZ map = half;
+    if (k == 1) map = RotZ::angle(phi / 2 - phi);
+    const Vec3 f = map(ps.force[is]), t = map(ps.torque[is]);
+    const double scale = norm(pr.force[ir]);
+    ASSERT_GT(scale, 0.0);
+    EXPECT_NEAR(f.x, pr.force[ir].x, 1e-9 * scale);
+    EXPECT_NEAR(f.y, pr.force[ir].y, 1e-9 * scale);
+    EXPECT_NEAR(f.z, pr.force[ir].z, 1e-9 * scale);
+    EXPECT_NEAR(norm(t - pr.torque[ir]), 0.0, 1e-9 * norm(pr.torque[ir]) + 1e-18);
+  }
+}
+
+TEST(Packing, SettledBedReachesHAndHasADensePackingFraction) {
+  const auto cfg = tiny();
+  const auto sp = scene::params_from(cfg);
+  const auto pk = scene::make_packing(sp);
+  std::printf("tiny packing: %zu free + %zu wall particles, bed height %.5f m (H = %.5f m), bulk solid fraction %.3f, "
+              "settled in %.3f s%s\n",
+              pk.n_free, pk.n_wall, pk.bed_height, sp.geom.H, pk.solid_fraction, pk.settle_time,
+              pk.hit_cap ? " (hit cap)" : "");
+  EXPECT_NEAR(pk.bed_height, sp.geom.H, sp.d_p) << "bed height within one diameter of H";
+  EXPECT_GT(pk.solid_fraction, 0.55);
+  EXPECT_LT(pk.solid_fraction, 0.66);
+  EXPECT_FALSE(pk.hit_cap);
+  EXPECT_GT(pk.n_wall, 50u);
+  // No free particle overlaps the walls' smooth backing or starts outside the cell.
+  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+    if (!pk.particles.is_free(i)) continue;
+    const auto& x = pk.particles.pos[i];
+    const double rr = std::hypot(x.x, x.y);
+    EXPECT_GT(rr, sp.geom.R_i);
+    EXPECT_LT(rr, sp.geom.R_o);
+    EXPECT_GT(x.z, 0.0);
+  }
+}
+
+TEST(Scene, MassConservedAcrossTheSeamAndNoParticleLeavesTheCell) {
+  const auto out = run_tiny("liquid", {});
+  ws::h5::Reader r(out);
+  const auto sp = scene::params_from(tiny());
+  const auto fin = io::read_particles(r.root().open_group("final"));
+  const long long n_free = r.root().open_group("parameters").attr_int("n_free");
+  long long count = 0;
+  const double slack = sp.skin;  // particles wrap into the wedge at the next rebuild
+  for (std::size_t i = 0; i < fin.size(); ++i) {
+    if (!fin.is_free(i)) continue;
+    ++count;
+    const auto& x = fin.pos[i];
+    const double rr = std::hypot(x.x, x.y);
+    double a = std::atan2(x.y, x.x);
+    EXPECT_GT(rr, sp.geom.R_i);
+    EXPECT_LT(rr, sp.geom.R_o);
+    EXPECT_GT(x.z, 0.0);
+    EXPECT_LT(x.z, sp.geom.H + 4 * sp.d_p);
+    EXPECT_GT(a * rr, -slack);
+    EXPECT_LT(a * rr, sp.geom.Phi * rr + slack);
+  }
+  EXPECT_EQ(count, n_free);
+}
+
+TEST(Scene, DryBedMovesWithTheBottomOutsideTheSplitAndRestsInside) {
+  const auto out = run_tiny("dry", {"contact.model=dry"});
+  ws::h5::Reader r(out);
+  const auto f = r.root().open_group("fields");
+  std::vector<std::size_t> dims;
+  const auto omega = f.read("omega", &dims);
+  const auto rr = f.read("r"), zz = f.read("z");
+  const auto rho = f.read("density");
+  const auto sp = scene::params_from(tiny({"contact.model=dry"}));
+  const std::size_t nz = dims[1];
+  // The lowest node row with material above the rough bottom.
+  double outside = 0, inside = 0;
+  int n_out = 0, n_in = 0;
+  for (std::size_t a = 0; a < dims[0]; ++a) {
+    const std::size_t b = 1;  // z = 1 d_p
+    if (rho[a * nz + b] < 500) continue;
+    if (rr[a] > sp.geom.R_s + 2 * sp.d_p && rr[a] < sp.geom.R_o - 2 * sp.d_p) {
+      outside += omega[a * nz + b];
+      ++n_out;
+    }
+    if (rr[a] < sp.geom.R_s - 2 * sp.d_p && rr[a] > sp.geom.R_i + 2 * sp.d_p) {
+      inside += omega[a * nz + b];
+      ++n_in;
+    }
+  }
+  ASSERT_GT(n_out, 0);
+  ASSERT_GT(n_in, 0);
+  outside /= n_out;
+  inside /= n_in;
+  std::printf("near the bottom (z = %.4f m): omega = %.3f rad/s outside R_s, %.3f inside; 2 pi f_rot = %.3f\n", zz[1],
+              outside, inside, sp.omega_rot);
+  EXPECT_NEAR(outside, sp.omega_rot, 0.25 * sp.omega_rot);
+  EXPECT_LT(std::abs(inside), 0.15 * sp.omega_rot);
+}
+
+TEST(Scene, TorquesOnOuterAndInnerWallsBalance) {
+  const auto out = run_tiny("liquid", {});
+  ws::h5::Reader r(out);
+  const auto ts = r.root().open_group("timeseries");
+  const auto t = ts.read("t");
+  const auto [mo, so] = block_mean(t, ts.read("torque_outer"), 0.15, 8);
+  const auto [mi, si] = block_mean(t, ts.read("torque_inner"), 0.15, 8);
+  std::printf("torque outer %.4g +- %.2g N m, inner %.4g +- %.2g N m\n", mo, so, mi, si);
+  EXPECT_GT(mo, 0.0) << "the rotating walls drive the material";
+  EXPECT_LT(mi, 0.0) << "the static walls hold it back";
+  EXPECT_LT(std::abs(mo + mi), 3.0 * std::hypot(so, si)) << "angular momentum balance";
+}
+
+TEST(Scene, ScaledTorqueIndependentOfWedgeAngle) {
+  const auto a = run_tiny("liquid", {});
+  const auto b = run_tiny("liquid60", {"geometry.phi_deg=60"});
+  auto net = [](const fs::path& p) {
+    ws::h5::Reader r(p);
+    const auto ts = r.root().open_group("timeseries");
+    return block_mean(ts.read("t"), ts.read("torque_net"), 0.15, 8);
+  };
+  const auto [m30, s30] = net(a);
+  const auto [m60, s60] = net(b);
+  std::printf("full-ring torque: 30 deg %.4g +- %.2g N m, 60 deg %.4g +- %.2g N m\n", m30, s30, m60, s60);
+  EXPECT_LT(std::abs(m30 - m60), 3.0 * std::hypot(s30, s60));
+  EXPECT_GT(m30, 5 * s30) << "the torque is resolved";
+}
+
+TEST(Scene, KilledRunResumesBitwiseIdentical) {
+  const fs::path dir = workdir();
+  const fs::path pack = dir / "pack.h5", a = dir / "uninterrupted.h5", b = dir / "killed.h5";
+  const auto cfg = tiny({"time.t_end=0.3"});
+  if (!fs::exists(pack)) scene::fill_split_bottom(cfg, pack, false);
+  scene::RunOptions ro;
+  ro.out = a;
+  ro.packing = pack;
+  ro.progress = false;
+  scene::run_split_bottom(cfg, ro);
+  // Run the CLI in a child, kill it with SIGKILL after a checkpoint exists, resume.
+  const std::string bin = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::execl(bin.c_str(), bin.c_str(), "run", "--config", kTiny.c_str(), "--set", "time.t_end=0.3", "--packing",
+            pack.c_str(), "--out", b.c_str(), "--quiet", "--checkpoint-steps", "700", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto ckpt = scene::checkpoint_path(b);
+  for (int k = 0; k < 3000 && !fs::exists(ckpt); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  ASSERT_FALSE(fs::exists(b)) << "a killed run leaves no run file";
+  ASSERT_TRUE(fs::exists(ckpt));
+  ro.out = b;
+  scene::run_split_bottom(cfg, ro);  // resumes from the checkpoint
+  EXPECT_FALSE(fs::exists(ckpt)) << "the checkpoint is removed after a complete run";
+  ws::h5::Reader ra(a), rb(b);
+  for (const char* group : {"timeseries", "fields", "final"}) {
+    const auto ga = ra.root().open_group(group), gb = rb.root().open_group(group);
+    for (const char* name : {"t", "torque_outer", "torque_inner", "kinetic_energy", "n_bridges", "density", "tau",
+                             "gammadot", "pos", "vel", "omega"}) {
+      if (!ga.has(name)) continue;
+      const auto va = ga.read(name), vb = gb.read(name);
+      ASSERT_EQ(va.size(), vb.size()) << group << "/" << name;
+      for (std::size_t i = 0; i < va.size(); ++i)
+        ASSERT_EQ(std::memcmp(&va[i], &vb[i], sizeof(double)), 0) << group << "/" << name << "[" << i << "]";
+    }
+  }
+}
+
+TEST(Scene, BadGeometryIsRefusedWithTheKeys) {
+  try {
+    scene::params_from(tiny({"geometry.R_s=0.05", "geometry.phi_deg=5", "time.dt_over_tcol=0.9"}));
+    FAIL();
+  } catch (const ws::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("R_i < R_s < R_o"), std::string::npos) << m;
+    EXPECT_NE(m.find("geometry.phi_deg"), std::string::npos) << m;
+    EXPECT_NE(m.find("stability limit"), std::string::npos) << m;
+    EXPECT_EQ(e.messages().size(), 3u);
+  }
+}
