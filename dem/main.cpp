@@ -6,6 +6,8 @@
 
 #include "common/cli.hpp"
 #include "common/error.hpp"
+#include "common/h5.hpp"
+#include "dem/cg/snapshot.hpp"
 #include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
 #include "dem/two_particle.hpp"
@@ -61,6 +63,17 @@ int main(int argc, char** argv) {
     contact_cmd->add_option("--speed", tp.speed, "relative speed [m/s]")->capture_default_str();
     contact_cmd->add_option("--rows", tp.rows_per_phase, "rows per phase (>= 200)")->capture_default_str();
 
+    auto* cg_cmd = app.add_subcommand(
+        "cg", "recompute the coarse-grained fields of a run that kept its snapshots (output.keep_snapshots = true)");
+    std::string cg_run, cg_out, cg_window, cg_kernel = "gaussian";
+    double cg_width = 1.0;
+    cg_cmd->add_option("run", cg_run, "complete run file (HDF5)")->required()->check(CLI::ExistingFile);
+    cg_cmd->add_option("--width", cg_width, "kernel width w in units of d_p")->capture_default_str();
+    cg_cmd->add_option("--kernel", cg_kernel, "gaussian | lucy")->capture_default_str();
+    cg_cmd->add_option("--window", cg_window, "averaging window t0,t1 in s (time since the rotation started)")
+        ->required();
+    cg_cmd->add_option("--out", cg_out, "output file (default RUN.cg-w<W>.h5)");
+
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -70,6 +83,28 @@ int main(int argc, char** argv) {
 
     if (*schema_cmd) {
       std::cout << (markdown ? ws::dem::scene_schema().markdown() : ws::dem::scene_schema().help());
+      return 0;
+    }
+    if (*cg_cmd) {
+      const auto comma = cg_window.find(',');
+      char* e1 = nullptr;
+      char* e2 = nullptr;
+      const double t0 = comma == std::string::npos ? NAN : std::strtod(cg_window.substr(0, comma).c_str(), &e1);
+      const double t1 = comma == std::string::npos ? NAN : std::strtod(cg_window.substr(comma + 1).c_str(), &e2);
+      if (!(t1 > t0)) throw ws::InputError("--window " + cg_window + ": expected t0,t1 in s with t1 > t0");
+      if (!(cg_width > 0)) throw ws::InputError(fmt::format("--width {}: must be > 0 (units of d_p)", cg_width));
+      const double d_p = ws::h5::Reader(cg_run).root().open_group("parameters").attr_real("d_p");
+      ws::dem::cg::Options o;
+      o.kernel = ws::dem::cg::kernel_from_name(cg_kernel);
+      o.width = cg_width * d_p;
+      o.wedge_angle = 0.0;  // from the run's /parameters
+      if (cg_out.empty()) {
+        std::string stem = cg_run;
+        if (stem.ends_with(".h5")) stem.resize(stem.size() - 3);
+        cg_out = fmt::format("{}.cg-w{:g}.h5", stem, cg_width);
+      }
+      ws::dem::cg::recompute(cg_run, o, t0, t1, cg_out);
+      std::cerr << "wrote " << cg_out << "\n";
       return 0;
     }
     if (*contact_cmd) {

@@ -54,6 +54,9 @@ const config::Schema& scene_schema() {
     s.real("output.ts_interval", "s", "0.1", Range::positive(), "simulated time between time-series rows");
     s.real("output.snapshot_interval", "s", "0", Range::non_negative(),
            "simulated time between particle snapshots (VTU); 0 = none");
+    s.boolean("output.keep_snapshots", "false",
+              "store every coarse-graining snapshot (particles and contacts) in the run file, so that "
+              "`wetshear-dem cg` can recompute the fields with another width or window (large files)");
     s.real("output.checkpoint_interval", "s", "600", Range::positive(), "wall-clock time between checkpoints");
     // --- coarse-graining (SPEC §6)
     s.choice("cg.kernel", {"gaussian", "lucy"}, "gaussian", "coarse-graining kernel (Gaussian cut at 3w, or Lucy)");

@@ -67,6 +67,7 @@ SceneParams params_from(const config::Config& c) {
   s.fill_drag = c.real("fill.drag");
   s.seed = static_cast<std::uint64_t>(c.integer("run.seed"));
   s.threads = static_cast<int>(c.integer("run.threads"));
+  s.keep_snapshots = c.boolean("output.keep_snapshots");
   s.cg_kernel = c.str("cg.kernel");
   s.cg_width = c.real("cg.width") * s.d_p;
   s.cg_spacing = c.real("cg.spacing") * s.d_p;

@@ -12,6 +12,7 @@
 #include "common/error.hpp"
 #include "common/h5.hpp"
 #include "dem/cg/accumulator.hpp"
+#include "dem/cg/snapshot.hpp"
 #include "dem/engine.hpp"
 #include "dem/io/progress.hpp"
 #include "dem/io/state_io.hpp"
@@ -99,7 +100,7 @@ void per_particle_counts(const Engine<Law>& e, std::vector<std::uint16_t>& coord
 template <class Law>
 void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, std::vector<std::uint8_t>& is_free,
                      std::vector<std::uint16_t>& coord, std::vector<std::uint16_t>& bridges,
-                     std::vector<cg::ContactView>& contacts) {
+                     std::vector<cg::ContactView>& contacts, const std::optional<std::filesystem::path>& keep_dir) {
   const auto& p = e.particles();
   const auto& nl = e.neighbours();
   const auto& per = e.periodicity();
@@ -132,7 +133,13 @@ void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, std::vector<std
     contacts.push_back(c);
   }
   cg::ParticleView view{p.pos, p.vel, p.mass, p.radius, is_free, bridges};
-  acc.add(view, contacts, e.time());
+  if (acc.add(view, contacts, e.time()) && keep_dir) {
+    // One small file per snapshot, written atomically; gathered into the run file at the end.
+    std::filesystem::create_directories(*keep_dir);
+    h5::Writer w(*keep_dir / (cg::snapshot_name(static_cast<std::size_t>(acc.n_snapshots() - 1)) + ".h5"));
+    cg::write_snapshot(w.root(), view, contacts, e.time());
+    w.commit();
+  }
 }
 
 void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams& sp, const Packing& pk) {
@@ -239,6 +246,8 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   Engine<Law>& e = *eng;
 
   const auto vtu_dir = std::filesystem::path(opts.out.string() + "_vtu");
+  std::optional<std::filesystem::path> keep_dir;
+  if (sp.keep_snapshots) keep_dir = opts.out.string() + "_snapshots";
   std::vector<std::uint8_t> is_free;
   std::vector<std::uint16_t> coord, bridges;
   std::vector<cg::ContactView> contacts;
@@ -270,7 +279,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     e.step();
     const std::uint64_t k = e.steps();
     if (k % every_ts == 0) record_row(e, sp, ts);
-    if (k % every_cg == 0 && e.time() >= sp.cg_t_start) add_cg_snapshot(e, acc, is_free, coord, bridges, contacts);
+    if (k % every_cg == 0 && e.time() >= sp.cg_t_start) add_cg_snapshot(e, acc, is_free, coord, bridges, contacts, keep_dir);
     if (every_snap && k % every_snap == 0) {
       std::filesystem::create_directories(vtu_dir);
       per_particle_counts(e, coord, bridges);
@@ -317,9 +326,20 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   } else if (opts.progress) {
     std::cerr << "warning: no coarse-graining snapshot in [cg.t_start, time.t_end]; the run file has no /fields\n";
   }
+  if (keep_dir) {
+    auto sg = root.create_group("snapshots");
+    for (long long k = 0; k < acc.n_snapshots(); ++k) {
+      const std::string name = cg::snapshot_name(static_cast<std::size_t>(k));
+      h5::Reader r(*keep_dir / (name + ".h5"));
+      const cg::Snapshot snap = cg::read_snapshot(r.root());
+      auto g = sg.create_group(name);
+      cg::write_snapshot(g, snap.view(), snap.contacts, snap.time);
+    }
+  }
   w.commit();
   std::error_code ec;
   std::filesystem::remove(ckpt, ec);
+  if (keep_dir) std::filesystem::remove_all(*keep_dir, ec);
   progress.finish(fmt::format("{} steps in {:.1f} s ({:.3g} particle-steps/s), wrote {}", e.steps(), wall,
                               steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
                               opts.out.string()));

@@ -326,3 +326,27 @@ TEST(Scene, BadGeometryIsRefusedWithTheKeys) {
     EXPECT_EQ(e.messages().size(), 3u);
   }
 }
+
+TEST(Scene, KeptSnapshotsRecomputeTheRunsFields) {
+  const auto out = run_tiny("kept", {"output.keep_snapshots=true", "time.t_end=0.3"});
+  const fs::path again = workdir() / "kept.cg.h5";
+  const std::string bin = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem";
+  const std::string cmd = bin + " cg " + out.string() + " --width 1 --window 0.2,0.3 --out " + again.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ws::h5::Reader a(out), b(again);
+  const auto fa = a.root().open_group("fields"), fb = b.root().open_group("fields");
+  EXPECT_EQ(fa.attr_int("n_snapshots"), fb.attr_int("n_snapshots"));
+  for (const char* name : {"density", "v_phi", "P", "tau", "gammadot"}) {
+    const auto va = fa.read(name), vb = fb.read(name);
+    ASSERT_EQ(va.size(), vb.size());
+    double scale = 0;
+    for (double x : va) scale = std::max(scale, std::abs(x));
+    ASSERT_GT(scale, 0.0) << name;
+    for (std::size_t i = 0; i < va.size(); ++i) EXPECT_NEAR(va[i], vb[i], 1e-12 * scale) << name << "[" << i << "]";
+  }
+  // A run without kept snapshots is refused with exit code 2.
+  const auto plain = run_tiny("liquid", {});
+  const std::string bad = bin + " cg " + plain.string() + " --window 0.2,0.3 --out " + (workdir() / "x.h5").string() +
+                          " 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+}
