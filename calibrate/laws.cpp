@@ -211,6 +211,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     if (!is_fitted(c0[g])) continue;
     const double c0v = c0[g]["value"], c0s = c0[g]["stderr"].is_number() ? c0[g]["stderr"].get<double>() : 0.0;
     p12.shared.push_back({std::vector<double>(p12.x.size(), 0.0), c0s});
+    ppow.shared.push_back({std::vector<double>(ppow.x.size(), 0.0), c0s});
     p17.shared.push_back({std::vector<double>(p17.x.size(), 0.0), ceq0[g]["stderr"].is_number() ? ceq0[g]["stderr"].get<double>() : 0.0});
     for (const auto* r : rs) {
       const double gs = r->gamma_star;
@@ -224,7 +225,10 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
         p17.add(r->sc_star, (c_eq(*r) - ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs, r->source);
         p17.shared.back().sensitivity.back() = -1.0 / gs;
       }
-      if (r->energy_star > 0.0) ppow.add(r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs, r->source);
+      if (r->energy_star > 0.0) {
+        ppow.add(r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs, r->source);
+        ppow.shared.back().sensitivity.back() = -1.0 / gs;
+      }
     }
   }
   const std::string no_c0 = missing_c0.empty() ? "no run with S_c > 0 and a c0*" : missing_c0.front();
@@ -239,11 +243,8 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   energy["scaling_power"] =
       ppow.x.empty() ? not_fitted("energy", "no run with E* > 0")
                      : attempt("energy", "(c* - c0*)/gamma* = A (E*/gamma*)^beta, A = exp(lnA)", ppow, [](const Points& q) {
-                         FitResult f = fit_power_law("energy scaling (c* - c0*)/gamma* = A (E*/gamma*)^beta", q.x, q.y, q.sigma);
-                         f.params[0].name = "beta";
-                         f.params[1].name = "lnA";
-                         f.params[2].name = "A";
-                         return f;
+                         return fit_power_law("energy scaling (c* - c0*)/gamma* = A (E*/gamma*)^beta", q.x, q.y,
+                                              q.sigma, {"beta", "lnA", "A"}, q.shared);
                        });
   fam["energy"] = energy;
   return fam;
@@ -339,7 +340,8 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
 
   const double mu_macro = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
   std::map<std::string, std::vector<const RunSummary*>> fams;
-  for (const auto& r : runs) fams[r.family].push_back(&r);
+  // SPEC §5.3: gamma = 0 is the plain dry model, whatever contact.model says.
+  for (const auto& r : runs) fams[r.gamma == 0.0 ? std::string("dry") : r.family].push_back(&r);
   json families = json::object();
   std::vector<std::string> missing_liquid_c0;
   for (const auto& [f, rs] : fams) {

@@ -61,6 +61,25 @@ void require_finite(const std::string& what, const std::vector<double>& v) {
 
 namespace {
 
+/// Error covariance V = diag(sigma^2) + sum_m s_m^2 k_m k_m^T and its Cholesky factor.
+Eigen::LLT<Eigen::MatrixXd> error_covariance(const std::string& what, const std::vector<double>& sigma,
+                                             const std::vector<SharedError>& shared, std::size_t n) {
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double si = sigma.empty() ? 1.0 : sigma[i];
+    V(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = si * si;
+  }
+  for (const auto& sh : shared) {
+    if (sh.sensitivity.size() != n) throw std::logic_error(what + ": shared error has the wrong size");
+    const Eigen::Map<const Eigen::VectorXd> k(sh.sensitivity.data(), static_cast<Eigen::Index>(n));
+    V += sh.sigma * sh.sigma * k * k.transpose();
+  }
+  Eigen::LLT<Eigen::MatrixXd> llt(V);
+  if (llt.info() != Eigen::Success) throw NumericalError(what + ": the error covariance is not positive definite");
+  return llt;
+}
+
+
 /// One point of a linear model: r = (y - sum_j p_j x_j) / sigma.
 class LinearResidual final : public ceres::CostFunction {
  public:
@@ -103,18 +122,7 @@ FitResult fit_linear(const std::string& what, const std::vector<std::string>& na
   if (!shared.empty()) {
     // Correlated errors: V = diag(sigma^2) + sum_m s_m^2 k_m k_m^T. Generalised least squares by
     // whitening with the Cholesky factor L of V (V = L L^T): fit L^-1 y = L^-1 X p with unit sigmas.
-    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) {
-      const double si = sigma.empty() ? 1.0 : sigma[i];
-      V(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = si * si;
-    }
-    for (const auto& sh : shared) {
-      if (sh.sensitivity.size() != n) throw std::logic_error(what + ": shared error has the wrong size");
-      const Eigen::Map<const Eigen::VectorXd> k(sh.sensitivity.data(), static_cast<Eigen::Index>(n));
-      V += sh.sigma * sh.sigma * k * k.transpose();
-    }
-    const Eigen::LLT<Eigen::MatrixXd> llt(V);
-    if (llt.info() != Eigen::Success) throw NumericalError(what + ": the error covariance is not positive definite");
+    const Eigen::LLT<Eigen::MatrixXd> llt = error_covariance(what, sigma, shared, n);
     Eigen::MatrixXd Xw = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
         X.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p));
     Eigen::VectorXd yw = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(n));
@@ -179,54 +187,74 @@ FitResult fit_proportional(const std::string& what, const std::string& slope, co
 
 namespace {
 
-/// y = exp(k) x^alpha, residual (y - model) / sigma.
-struct PowerResidual {
-  double x, y, inv;
-  template <typename T>
-  bool operator()(const T* const p, T* res) const {
-    using std::exp;
-    using std::pow;
-    res[0] = (T(y) - exp(p[1]) * pow(T(x), p[0])) * T(inv);
+/// y = exp(k) x^alpha with residuals whitened by the error covariance: r = L^-1 (y - model).
+class WhitenedPowerLaw final : public ceres::CostFunction {
+ public:
+  WhitenedPowerLaw(std::vector<double> x, std::vector<double> y, Eigen::MatrixXd Linv)
+      : x_(std::move(x)), y_(std::move(y)), Linv_(std::move(Linv)) {
+    set_num_residuals(static_cast<int>(x_.size()));
+    mutable_parameter_block_sizes()->push_back(2);
+  }
+  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    const auto n = static_cast<Eigen::Index>(x_.size());
+    const double alpha = params[0][0], b = std::exp(params[0][1]);
+    Eigen::VectorXd d(n), da(n), dk(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double f = b * std::pow(x_[static_cast<std::size_t>(i)], alpha);
+      d[i] = y_[static_cast<std::size_t>(i)] - f;
+      da[i] = -f * std::log(x_[static_cast<std::size_t>(i)]);  // d(y - f)/d alpha
+      dk[i] = -f;                                              // d(y - f)/d k
+    }
+    Eigen::Map<Eigen::VectorXd>(residuals, n) = Linv_ * d;
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      const Eigen::VectorXd ja = Linv_ * da, jk = Linv_ * dk;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        jacobians[0][2 * i] = ja[i];
+        jacobians[0][2 * i + 1] = jk[i];
+      }
+    }
     return true;
   }
+
+ private:
+  std::vector<double> x_, y_;
+  Eigen::MatrixXd Linv_;
 };
 
 }  // namespace
 
 FitResult fit_power_law(const std::string& what, const std::vector<double>& x, const std::vector<double>& y,
-                        const std::vector<double>& sigma) {
+                        const std::vector<double>& sigma, const std::array<std::string, 3>& names,
+                        const std::vector<SharedError>& shared) {
   require_finite(what + " (x)", x);
   require_finite(what + " (y)", y);
+  if (x.size() < 2)
+    throw InputError(fmt::format("{}: {} point{} for 2 parameters (fewer points than parameters)", what, x.size(),
+                                 x.size() == 1 ? "" : "s"));
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!(x[i] > 0.0)) throw InputError(fmt::format("{}: x = {:g} at point {} (a power law needs x > 0)", what, x[i], i));
     if (!(sigma[i] > 0.0) || !std::isfinite(sigma[i]))
       throw InputError(fmt::format("{}: uncertainty of point {} is {} (must be positive)", what, i, sigma[i]));
   }
-  // Start from the line in log-log space over the points with y > 0.
+  // Start from the line in log-log space over the points with y > 0 (this also rejects a single x).
   std::vector<double> lx, ly;
   for (std::size_t i = 0; i < x.size(); ++i)
     if (y[i] > 0.0) {
       lx.push_back(std::log(x[i]));
       ly.push_back(std::log(y[i]));
     }
-  if (x.size() < 2)
-    throw InputError(fmt::format("{}: {} point{} for 2 parameters (fewer points than parameters)", what, x.size(),
-                                 x.size() == 1 ? "" : "s"));
-  double p[2] = {1.0, 0.0};
-  if (lx.size() >= 2) {
-    const FitResult start = fit_line(what, "alpha", "k", lx, ly);
-    p[0] = start.params[0].value;
-    p[1] = start.params[1].value;
-  } else {
+  if (lx.size() < 2)
     throw InputError(fmt::format("{}: fewer than 2 points with y > 0 (fewer points than parameters)", what));
-  }
+  const FitResult start = fit_line(what, names[0], names[1], lx, ly);
+  double p[2] = {start.params[0].value, start.params[1].value};
+  const auto n = static_cast<Eigen::Index>(x.size());
+  const Eigen::MatrixXd Linv = error_covariance(what, sigma, shared, x.size()).matrixL().solve(Eigen::MatrixXd::Identity(n, n));
   ceres::Problem problem;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<PowerResidual, 1, 2>(new PowerResidual{x[i], y[i], 1.0 / sigma[i]}), nullptr, p);
-  FitResult r = solve_and_report(what, problem, {{p, {"alpha", "k"}}}, x.size(), true);
+  problem.AddResidualBlock(new WhitenedPowerLaw(x, y, Linv), nullptr, p);
+  FitResult r = solve_and_report(what, problem, {{p, {names[0], names[1]}}}, x.size(), true);
   const double b = std::exp(r.params[1].value);
-  r.params.push_back({"b", b, b * r.params[1].se});  // b = exp(k)
+  r.params.push_back({names[2], b, b * r.params[1].se});  // b = exp(k)
+  if (!shared.empty()) r.rss_note = "generalised least squares: residuals whitened by the error covariance";
   return r;
 }
 

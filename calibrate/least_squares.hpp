@@ -15,6 +15,7 @@
 // points) make the point errors correlated; the fit is then generalised least
 // squares (residuals whitened by the full error covariance), so both the
 // estimate and its chi-square account for them.
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -73,8 +74,12 @@ FitResult fit_line(const std::string& what, const std::string& slope, const std:
 /// y = b x^alpha with b = exp(k), fitted in y (not in ln y, which would bias the
 /// fit for noisy small y). Parameters "alpha", "k", "b" (b last, derived: its
 /// standard error is b * stderr(k)). Needs x > 0.
+/// `names` renames (alpha, k, b). Residuals are whitened by the error covariance
+/// (sigma and shared errors), as in fit_linear.
 FitResult fit_power_law(const std::string& what, const std::vector<double>& x, const std::vector<double>& y,
-                        const std::vector<double>& sigma);
+                        const std::vector<double>& sigma,
+                        const std::array<std::string, 3>& names = {"alpha", "k", "b"},
+                        const std::vector<SharedError>& shared = {});
 
 /// y = slope x (a line through the origin).
 FitResult fit_proportional(const std::string& what, const std::string& slope, const std::vector<double>& x,

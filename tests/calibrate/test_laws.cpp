@@ -83,6 +83,8 @@ std::vector<Check> checks(bool energy, const Truth& t = {}) {
     }
     c.push_back({L + "/energy/scaling_line/parameters/u", t.u});
     c.push_back({L + "/energy/scaling_line/parameters/v", t.v});
+    c.push_back({L + "/energy/scaling_power/parameters/beta", 1.0});
+    c.push_back({L + "/energy/scaling_power/parameters/lnA", std::log(t.u)});
     return c;
   }
   c.push_back({"/mu", t.mu});
@@ -222,4 +224,30 @@ TEST(Laws, DegenerateLawIsReportedNotNumbered) {
     const double gs = 0.02 / ws::Scales{}.surface_tension(), sc = ws::dem::law::rupture_distance(14e-12, kTheta) / 2.2e-3;
     EXPECT_NEAR(p["stderr"].get<double>(), std::sqrt(2.0) * 0.01 / gs / sc, 1e-9);  // c* and c0* errors, 0.01 each
   }
+}
+
+TEST(Laws, FamiliesAreFittedApart) {
+  auto runs = sweep(5, 0.002);
+  // linear runs (equal-energy equivalence) with twice the cohesion slope, and dry runs
+  auto lin = sweep(6, 0.002, false, Truth{.p = 6.0});
+  for (auto& r : lin) r.family = "linear:energy";
+  runs.insert(runs.end(), lin.begin(), lin.end());
+  for (unsigned k = 0; k < 3; ++k) {
+    RunSummary d = runs.front();
+    d.source = "dry" + std::to_string(k);
+    d.family = "liquid";  // gamma = 0 makes it dry whatever the model says
+    d.gamma = d.gamma_star = d.sc_star = d.energy_star = 0.0;
+    d.c = 0.01 * k;
+    runs.push_back(d);
+  }
+  const json doc = fit_laws(runs);
+  const auto& f = doc["families"];
+  EXPECT_TRUE(f.contains("liquid") && f.contains("linear:energy") && f.contains("dry"));
+  EXPECT_NEAR(f["liquid"]["E12"]["value"].get<double>(), 3.0, 0.05);
+  EXPECT_NEAR(f["linear:energy"]["E12"]["value"].get<double>(), 6.0, 0.1);
+  EXPECT_NEAR(doc["cohesion"]["p"]["value"].get<double>(), 3.0, 0.05);  // the contract is the liquid family
+  EXPECT_NEAR(f["dry"]["c_star"]["value"].get<double>(), 0.01, 0.005);
+  EXPECT_FALSE(f["dry"].contains("E12"));
+  EXPECT_EQ(doc["mu"]["n_points"].get<int>(), 103);  // mu over all runs of all families
+  EXPECT_EQ(f["liquid"]["mu"]["n_points"].get<int>(), 50);
 }
