@@ -50,5 +50,8 @@ pipeline: build
 bench: build
 	$(MAKE) -f pipelines/bench.mk BIN=$(abspath $(BUILD))/bin
 
+docs: build
+	$(BUILD)/bin/wetshear-dem schema --markdown > docs/config-reference.md
+
 clean:
 	rm -rf $(BUILD) build-sanitize

@@ -1,0 +1,63 @@
+// The generated configuration reference in docs/ must match the schema table.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "dem/scene_schema.hpp"
+
+TEST(SchemaDoc, ConfigReferenceIsUpToDate) {
+  const std::string cmd = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem schema --markdown";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string generated;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) generated += buf.data();
+  ASSERT_EQ(::pclose(pipe), 0);
+  std::ifstream in(std::string(WS_SOURCE_DIR) + "/docs/config-reference.md");
+  std::stringstream committed;
+  committed << in.rdbuf();
+  EXPECT_EQ(committed.str(), generated) << "docs/config-reference.md is stale: run `make docs`";
+  for (const auto& k : ws::dem::scene_schema().keys()) EXPECT_NE(generated.find("`" + k.name + "`"), std::string::npos);
+}
+
+TEST(SchemaDoc, RunHelpListsEveryKeyWithUnitDefaultAndRange) {
+  const std::string cmd = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem run --help";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string help;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) help += buf.data();
+  ::pclose(pipe);
+  for (const auto& k : ws::dem::scene_schema().keys()) EXPECT_NE(help.find(k.name), std::string::npos) << k.name;
+  EXPECT_NE(help.find("[N/m] default 120 range (0, 1e+09]"), std::string::npos) << help;
+}
+
+TEST(SchemaDoc, BadSceneFileGivesAllErrorsExitCode2AndNoOutput) {
+  const std::string dir = ::testing::TempDir();
+  const std::string scene = dir + "/bad_scene.toml", out = dir + "/bad_run.h5";
+  {
+    std::ofstream f(scene);
+    f << "[contact]\nmodle = \"dry\"\nk = -5\n[particles]\ndensity = \"heavy\"\n";
+  }
+  std::remove(out.c_str());
+  const std::string cmd = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem run --quiet --config " + scene +
+                          " --out " + out + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string msg;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) msg += buf.data();
+  const int status = ::pclose(pipe);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << msg;
+  EXPECT_NE(msg.find("3 errors"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad_scene.toml:2: unknown key 'contact.modle' (did you mean 'contact.model'?)"), std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("bad_scene.toml:3: contact.k = -5: out of range, allowed (0, 1e+09] N/m"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad_scene.toml:5: particles.density = \"heavy\": expected a real number in kg/m^3"),
+            std::string::npos)
+      << msg;
+  EXPECT_FALSE(std::ifstream(out).good()) << "no output file";
+}
