@@ -76,6 +76,7 @@ RunData read_run(const std::filesystem::path& path) {
   if (p.model != "dry" && p.model != "liquid" && p.model != "linear")
     throw InputError(s.item(fmt::format("parameters/contact.model = '{}' (expected dry, liquid or linear)", p.model)));
   if (par.has_attr("linear.equivalence")) p.equivalence = par.attr_string("linear.equivalence");
+  if (p.equivalence == "none") p.equivalence.clear();  // the scene key's default: no stated equivalence
   p.family = p.model == "linear" && !p.equivalence.empty() ? "linear:" + p.equivalence : p.model;
   const auto R = [&](const std::string& n) { return real_attr(s, par, "parameters", n); };
   p.scales.d_p = R("d_p");

@@ -7,3 +7,4 @@ target_link_libraries(ws_dem PUBLIC ws_cg ws_common OpenMP::OpenMP_CXX GSL::gsl)
 
 add_executable(wetshear-dem main.cpp)
 target_link_libraries(wetshear-dem PRIVATE ws_dem CLI11::CLI11)
+target_compile_definitions(wetshear-dem PRIVATE WS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

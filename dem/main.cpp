@@ -7,6 +7,7 @@
 #include "common/cli.hpp"
 #include "common/error.hpp"
 #include "common/h5.hpp"
+#include "dem/bench.hpp"
 #include "dem/cg/snapshot.hpp"
 #include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
@@ -74,6 +75,22 @@ int main(int argc, char** argv) {
         ->required();
     cg_cmd->add_option("--out", cg_out, "output file (default RUN.cg-w<W>.h5)");
 
+    auto* bench_cmd = app.add_subcommand("bench", "throughput of the sheared split-bottom cell (particle-steps/s)");
+    std::string bench_preset = "paper", bench_config, bench_packing, bench_model = "liquid";
+    std::vector<std::string> bench_sets;
+    std::uint64_t bench_steps = 2000, bench_warmup = 200;
+    int bench_threads = 1;
+    bench_cmd->add_option("--preset", bench_preset, "scene preset in pipelines/scenes (paper, quick, tiny)")
+        ->capture_default_str();
+    bench_cmd->add_option("--config", bench_config, "scene file instead of a preset")->check(CLI::ExistingFile);
+    bench_cmd->add_option("--set", bench_sets, "override a key (repeatable)");
+    bench_cmd->add_option("--model", bench_model, "dry | liquid | linear")->capture_default_str();
+    bench_cmd->add_option("--packing", bench_packing, "settled packing of the scene (else filled first)")
+        ->check(CLI::ExistingFile);
+    bench_cmd->add_option("--steps", bench_steps, "timed steps")->capture_default_str();
+    bench_cmd->add_option("--warmup", bench_warmup, "steps before timing")->capture_default_str();
+    bench_cmd->add_option("--threads", bench_threads, "OpenMP threads")->capture_default_str();
+
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -93,6 +110,24 @@ int main(int argc, char** argv) {
       } else {
         std::cout << ws::dem::scene_schema().help();
       }
+      return 0;
+    }
+    if (*bench_cmd) {
+      const std::filesystem::path scene =
+          bench_config.empty() ? std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes" / (bench_preset + ".toml")
+                               : std::filesystem::path(bench_config);
+      if (!std::filesystem::exists(scene)) throw ws::InputError("--preset " + bench_preset + ": no scene file " + scene.string());
+      bench_sets.push_back("contact.model=" + bench_model);
+      const auto cfg = ws::dem::scene_schema().load(scene, bench_sets);
+      const auto r = ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
+                                                                   : std::optional<std::filesystem::path>(bench_packing),
+                                        bench_steps, bench_warmup, bench_threads);
+      std::cout << fmt::format("model={} threads={} particles={} free={} steps={} seconds={:.4g} rebuilds={} "
+                               "contacts_per_particle={:.3f}\n",
+                               bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,
+                               r.rebuilds, r.contacts / r.particles);
+      std::cout << fmt::format("particle_steps_per_s={:.6g} contact_updates_per_s={:.6g} pairs_per_particle={:.4g}\n",
+                               r.particle_steps_per_s(), r.contact_updates_per_s(), r.pairs_per_particle());
       return 0;
     }
     if (*cg_cmd) {

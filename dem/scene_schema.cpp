@@ -29,6 +29,9 @@ const config::Schema& scene_schema() {
     s.real("linear.kc", "N/m", "1.0", Range::positive(), "adhesive stiffness k_c of the linear model (E6); inf: adhesion only while touching", true);
     s.real("linear.fmax", "N", "auto", Range::non_negative(),
            "maximum adhesive force f_max^lin (E6); auto: the liquid model's f_max (E3) from liquid.gamma", false, true);
+    s.choice("linear.equivalence", {"none", "equal-distance", "equal-energy"}, "none",
+             "which liquid-bridge equivalence chose linear.kc (SPEC §5.4); recorded so the calibration fits each "
+             "family apart");
     // --- geometry (SPEC §4.1)
     s.real("geometry.R_o", "m", "0.110", Range::open_closed(0, 10), "outer cylinder radius R_o");
     s.real("geometry.R_i", "m", "0.0147", Range::closed(0, 10), "inner cylinder radius R_i");

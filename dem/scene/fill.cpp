@@ -206,7 +206,7 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
     for (;;) {
       e.run(500);
       const double ke = e.kinetic_energy() / static_cast<double>(std::max<std::size_t>(nfree, 1));
-      if (progress) progress(stage, std::min(1.0, e.time() / sp.fill_t_max));
+      if (progress) progress(stage, pk.settle_time + e.time());
       if (e.time() >= t_min && ke < sp.ke_threshold * e_ref) break;
       if (e.time() >= sp.fill_t_max) {
         pk.hit_cap = true;

@@ -19,7 +19,7 @@ struct Packing {
   std::size_t n_free = 0, n_wall = 0;
 };
 
-/// Progress callback: (stage text, fraction done in [0, 1]).
+/// Progress callback: (stage text, simulated settling time so far [s]); fill.t_max caps it.
 using ProgressFn = std::function<void(const std::string&, double)>;
 
 /// Rough walls and bottom by random sequential addition of fixed particles (bulk size

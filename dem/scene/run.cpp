@@ -231,9 +231,10 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     wall_before = root.attr_real("wall_time");
     if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), eng->time());
   } else {
-    io::Progress fill_progress("fill", opts.progress);
-    pk = opts.packing ? load_packing(*opts.packing, cfg)
-                      : make_packing(sp, [&](const std::string&, double f) { fill_progress.update(f, 1.0, 0.0); });
+    io::Progress fill_progress("fill (settling, capped at fill.t_max)", opts.progress, "sim s/s");
+    pk = opts.packing ? load_packing(*opts.packing, cfg) : make_packing(sp, [&](const std::string&, double t) {
+      fill_progress.update(t, sp.fill_t_max, t);
+    });
     if (opts.progress && pk.hit_cap)
       std::cerr << fmt::format("warning: settling hit fill.t_max = {} s before the kinetic energy criterion\n",
                                sp.fill_t_max);
@@ -358,8 +359,8 @@ void run_split_bottom(const config::Config& cfg, const RunOptions& opts) {
 void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress) {
   const SceneParams sp = params_from(cfg);
   if (sp.threads > 0) omp_set_num_threads(sp.threads);
-  io::Progress pr("fill", progress);
-  const Packing pk = make_packing(sp, [&](const std::string&, double f) { pr.update(f, 1.0, 0.0); });
+  io::Progress pr("fill (settling, capped at fill.t_max)", progress, "sim s/s");
+  const Packing pk = make_packing(sp, [&](const std::string&, double t) { pr.update(t, sp.fill_t_max, t); });
   save_packing(out, pk, cfg);
   pr.finish(fmt::format("{} free + {} wall particles, bed height {:.4g} m (H = {:.4g} m), bulk solid fraction {:.3f}, "
                         "settled in {:.3g} s{}; wrote {}",

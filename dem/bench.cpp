@@ -1,0 +1,61 @@
+#include "dem/bench.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+
+#include "dem/engine.hpp"
+#include "dem/scene/fill.hpp"
+#include "dem/scene/params.hpp"
+
+namespace ws::dem {
+namespace {
+
+template <class Law>
+BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles p, std::uint64_t steps,
+                        std::uint64_t warmup) {
+  EngineSettings es;
+  es.dt = sp.dt;
+  es.gravity = {0, 0, -kGravity};
+  es.omega_rot = sp.omega_rot;
+  es.skin = sp.skin;
+  Engine<Law> e(law, std::move(p), Periodicity(sp.geom.Phi), SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal},
+                es);
+  e.run(warmup);
+  BenchResult r;
+  r.particles = e.particles().size();
+  for (auto k : e.particles().kind) r.free_particles += k == Kind::Free;
+  const std::size_t builds0 = e.neighbours().builds;
+  double pair_sum = 0, contact_sum = 0;
+  const std::uint64_t chunk = std::max<std::uint64_t>(1, steps / 20);
+  std::uint64_t done = 0;
+  double seconds = 0;
+  while (done < steps) {
+    const std::uint64_t n = std::min(chunk, steps - done);
+    const auto t0 = std::chrono::steady_clock::now();
+    e.run(n);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    pair_sum += static_cast<double>(e.neighbours().pairs.size()) * n;  // sampled, outside the timing
+    contact_sum += static_cast<double>(e.stats().contacts) * n;
+    done += n;
+  }
+  r.steps = steps;
+  r.seconds = seconds;
+  r.pairs = pair_sum / steps;
+  r.contacts = contact_sum / steps;
+  r.rebuilds = e.neighbours().builds - builds0;
+  return r;
+}
+
+}  // namespace
+
+BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
+                      std::uint64_t steps, std::uint64_t warmup, int threads) {
+  const auto sp = scene::params_from(cfg);
+  omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
+  const scene::Packing pk = packing ? scene::load_packing(*packing, cfg) : scene::make_packing(sp);
+  return std::visit([&](const auto& law) { return time_engine(law, sp, pk.particles, steps, warmup); },
+                    scene::make_contact(sp));
+}
+
+}  // namespace ws::dem

@@ -1,0 +1,27 @@
+#pragma once
+// DEM throughput benchmark (issue 8): a settled split-bottom packing sheared for N steps
+// after a warm-up; rates of particle steps and contact (pair) updates.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include "common/config.hpp"
+
+namespace ws::dem {
+
+struct BenchResult {
+  std::size_t particles = 0, free_particles = 0;
+  double pairs = 0;                ///< mean pairs in the Verlet list
+  double contacts = 0;             ///< mean touching pairs
+  double seconds = 0;              ///< wall time of the timed steps
+  std::uint64_t steps = 0, rebuilds = 0;
+  double particle_steps_per_s() const { return static_cast<double>(particles) * steps / seconds; }
+  double contact_updates_per_s() const { return pairs * steps / seconds; }
+  double pairs_per_particle() const { return pairs / static_cast<double>(particles); }
+};
+
+/// cfg: the scene; packing: a settled packing of it (made by fill when absent).
+BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
+                      std::uint64_t steps, std::uint64_t warmup, int threads);
+
+}  // namespace ws::dem
