@@ -167,29 +167,31 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
   const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
   const auto n_target = static_cast<std::size_t>(std::ceil(1.10 * 0.60 * area * g.H / v_mean));
-  // Insert without overlap into a taller region (loose, solid fraction ~0.25).
+  // Insert without overlap into a loose region (solid fraction ~0.25) between z_lo and
+  // z_lo + height. Each diameter is drawn once and kept until a free spot is found, so the
+  // accepted sizes follow the distribution (retrying with a new diameter would favour small
+  // ones).
   const Periodicity per(g.Phi);
-  SpatialHash hash(sp.d_max, per);
-  for (std::size_t i = 0; i < p.size(); ++i) hash.insert(p.pos[i], p.radius[i]);
-  double z_top = sp.d_max + n_target * v_mean / (0.25 * area);
-  std::size_t inserted = 0;
-  long failures = 0;
-  while (inserted < n_target) {
-    const double r = 0.5 * (sp.d_min + (sp.d_max - sp.d_min) * u(rng));
-    const double rr = std::sqrt(std::pow(g.R_i + r, 2) + u(rng) * (std::pow(g.R_o - r, 2) - std::pow(g.R_i + r, 2)));
-    const double phi = g.Phi * u(rng);
-    const Vec3 x{rr * std::cos(phi), rr * std::sin(phi), sp.d_max + r + u(rng) * (z_top - sp.d_max - 2 * r)};
-    if (!hash.free(x, r)) {
-      if (++failures > 200 * static_cast<long>(n_target)) {
-        z_top *= 1.2;
-        failures = 0;
+  auto insert = [&](Particles& parts, std::size_t count, double z_lo) {
+    SpatialHash hash(sp.d_max, per);
+    for (std::size_t i = 0; i < parts.size(); ++i) hash.insert(parts.pos[i], parts.radius[i]);
+    double height = count * v_mean / (0.25 * area);
+    for (std::size_t k = 0; k < count; ++k) {
+      const double r = 0.5 * (sp.d_min + (sp.d_max - sp.d_min) * u(rng));
+      for (long tries = 0;; ++tries) {
+        if (tries > 0 && tries % 20000 == 0) height *= 1.2;  // crowded: use a taller region
+        const double rr = std::sqrt(std::pow(g.R_i + r, 2) + u(rng) * (std::pow(g.R_o - r, 2) - std::pow(g.R_i + r, 2)));
+        const double phi = g.Phi * u(rng);
+        const Vec3 x{rr * std::cos(phi), rr * std::sin(phi), z_lo + r + u(rng) * height};
+        if (!hash.free(x, r)) continue;
+        hash.insert(x, r);
+        parts.add(x, r, sp.rho, Kind::Free, kBulk);
+        break;
       }
-      continue;
     }
-    hash.insert(x, r);
-    p.add(x, r, sp.rho, Kind::Free, kBulk);
-    ++inserted;
-  }
+  };
+  insert(p, n_target, sp.d_max);
+  const double z_top = sp.d_max + n_target * v_mean / (0.25 * area);
   // Settle with the dry law (packings are shared by runs that differ in adhesion).
   EngineSettings es;
   es.dt = sp.dt;
@@ -223,6 +225,14 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   };
   const double t_fall = std::sqrt(2.0 * z_top / kGravity);
   p = settle(std::move(p), t_fall, "settling");
+  // Top up if the settled bed stays below H (denser packing than estimated).
+  for (int round = 0; round < 3; ++round) {
+    const double h = bed_height(p, sp);
+    if (h >= g.H + 0.5 * sp.d_p) break;
+    const auto extra = static_cast<std::size_t>(std::ceil(0.65 * area * (g.H + sp.d_p - h) / v_mean)) + 1;
+    insert(p, extra, h + sp.d_max);
+    p = settle(std::move(p), std::sqrt(2.0 * (extra * v_mean / (0.25 * area)) / kGravity), "settling (top-up)");
+  }
   // Trim: remove free particles reaching above H, then let the rest come to rest again.
   std::vector<bool> drop(p.size(), false);
   for (std::size_t i = 0; i < p.size(); ++i) drop[i] = p.is_free(i) && p.pos[i].z + p.radius[i] > g.H;

@@ -167,8 +167,10 @@ TEST(Packing, SettledBedReachesHAndHasADensePackingFraction) {
               pk.n_free, pk.n_wall, pk.bed_height, sp.geom.H, pk.solid_fraction, pk.settle_time,
               pk.hit_cap ? " (hit cap)" : "");
   EXPECT_NEAR(pk.bed_height, sp.geom.H, sp.d_p) << "bed height within one diameter of H";
-  EXPECT_GT(pk.solid_fraction, 0.55);
-  EXPECT_LT(pk.solid_fraction, 0.66);
+  // Nearly frictionless (mu_p = 0.01) polydisperse spheres pack between random loose and
+  // random close packing of a size ratio 2 mixture.
+  EXPECT_GT(pk.solid_fraction, 0.58);
+  EXPECT_LT(pk.solid_fraction, 0.70);
   EXPECT_FALSE(pk.hit_cap);
   EXPECT_GT(pk.n_wall, 50u);
   // No free particle overlaps the walls' smooth backing or starts outside the cell.
