@@ -44,8 +44,11 @@ test-sanitize: deps
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-sanitize -L unit --output-on-failure -j $(JOBS) --timeout 1800
 
+PIPELINE_JOBS ?= $(JOBS)
 pipeline: build
-	$(MAKE) -f pipelines/Makefile SWEEP=$(SWEEP) BIN=$(abspath $(BUILD))/bin
+	@/usr/bin/python3 pipelines/sweep.py pipelines/sweeps/$(SWEEP).toml --bin $(abspath $(BUILD))/bin --out results/$(SWEEP)
+	@$(MAKE) --no-print-directory -j $(PIPELINE_JOBS) -f results/$(SWEEP)/sweep.mk $(if $(DRY),-n) all
+	@echo "report: results/$(SWEEP)/report/report.md"
 
 bench: build
 	$(MAKE) -f pipelines/bench.mk BIN=$(abspath $(BUILD))/bin

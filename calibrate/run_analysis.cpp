@@ -111,7 +111,9 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                  {"n_points", P.size()},
                  {"P_avg_star", p_avg},
                  {"P_avg_Pa", p_avg * sc.stress()},
-                 {"heights", heights}};
+                 {"heights", heights},
+                 // The band's points, for plots of tau* against P* (the fit uses P* > P*_min).
+                 {"points", {{"P_star", P}, {"tau_star", tau}}}};
 
   // SPEC E8: tau* = mu P* + c*
   const YieldFit y = fit_yield(P, tau, opt.p_min, opt.loss);

@@ -1,0 +1,351 @@
+#!/usr/bin/python3
+"""Report of a sweep: one PNG per relation of SPEC §7 and report.md with every fitted constant.
+
+Usage: report.py results/NAME   (reads manifest.json, laws.json, runs/*.calib.json,
+runs/*.pred.json, runs/*.h5, contact/*.csv; writes report/*.png and report/report.md)
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+OUT = sys.argv[1]
+REP = f"{OUT}/report"
+os.makedirs(REP, exist_ok=True)
+man = json.load(open(f"{OUT}/manifest.json"))
+laws = json.load(open(f"{OUT}/laws.json"))
+runs = man["runs"]
+for r in runs:
+    base = f"{OUT}/runs/{r['name']}"
+    r["calib"] = json.load(open(f"{base}.calib.json"))
+    r["pred"] = json.load(open(f"{base}.pred.json")) if os.path.exists(f"{base}.pred.json") else None
+    r["h5"] = f"{base}.h5"
+    r["family"] = r["calib"]["model"]["family"]
+sc = laws["scales"]
+figs = []
+
+
+def val(x, key="value"):
+    v = x.get(key) if isinstance(x, dict) else None
+    return float("nan") if v is None or isinstance(v, str) else float(v)
+
+
+def fitted(law):
+    return isinstance(law, dict) and law.get("status") == "fitted"
+
+
+def save(fig, name, title):
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    path = f"{REP}/{name}.png"
+    fig.savefig(path + ".partial.png", dpi=110)
+    os.replace(path + ".partial.png", path)
+    plt.close(fig)
+    figs.append((name, title))
+
+
+def not_fitted(ax, law, what):
+    reason = law.get("reason", "not in the sweep") if isinstance(law, dict) else "not in the sweep"
+    ax.text(0.5, 0.5, f"{what}: not fitted\n{reason}", ha="center", va="center", wrap=True, fontsize=8,
+            transform=ax.transAxes)
+
+
+def law_plot(ax, law, kind, label, what, color=None):
+    """Data (x, y, sigma) of a law object and its fitted line."""
+    if not fitted(law):
+        not_fitted(ax, law, what)
+        return
+    d = law["data"]
+    x, y = np.array(d["x"], float), np.array(d["y"], float)
+    s = np.array([np.nan if v is None else v for v in d.get("sigma", [np.nan] * len(x))], float)
+    ax.errorbar(x, y, yerr=s, fmt="o", ms=4, capsize=2, color=color, label=f"{label} data")
+    p = law["parameters"]
+    xs = np.linspace(min(0.0, x.min()), x.max() * 1.05 if x.max() > 0 else 1.0, 100)
+    if kind == "prop":
+        (name,) = p.keys()
+        ys, txt = p[name]["value"] * xs, f"{name} = {p[name]['value']:.4g} ± {val(p[name], 'stderr'):.2g}"
+    elif kind == "line":
+        k = list(p.keys())
+        ys = p[k[0]]["value"] * xs + p[k[1]]["value"]
+        txt = ", ".join(f"{n} = {p[n]['value']:.4g} ± {val(p[n], 'stderr'):.2g}" for n in k[:2])
+    else:  # power law: first parameter the exponent, last the prefactor
+        k = list(p.keys())
+        xs = np.geomspace(x[x > 0].min() * 0.8, x.max() * 1.2, 100)
+        ys = p[k[-1]]["value"] * xs ** p[k[0]]["value"]
+        txt = f"{k[0]} = {p[k[0]]['value']:.4g} ± {val(p[k[0]], 'stderr'):.2g}"
+    ax.plot(xs, ys, "-", color=color, label=f"{label}: {txt}")
+    ax.legend(fontsize=7)
+
+
+def family_law(fam, key):
+    return laws.get("families", {}).get(fam, {}).get(key, {})
+
+
+# 1. Force-overlap loops (wetshear-dem contact).
+def read_loop(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return (np.array([float(r["delta"]) for r in rows]), np.array([float(r["force"]) for r in rows]),
+            [r["phase"] for r in rows])
+
+
+fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+d_p, f_g = sc["d_p_m"], sc["f_g_N"]
+for vb in man["contact_vb_nl"]:
+    path = f"{OUT}/contact/liquid_v{vb:g}.csv"
+    if os.path.exists(path):
+        x, fo, ph = read_loop(path)
+        axs[0].plot(x / d_p, fo / f_g, label=f"liquid V_b = {vb:g} nl")
+axs[0].set(xlabel="overlap δ/d_p", ylabel="normal force F/f_g", title=f"liquid bridge, γ = {man['contact_gamma']} N/m")
+axs[0].axhline(0, color="k", lw=0.5)
+axs[0].legend(fontsize=7)
+vb_show = next((v for v in man["contact_vb_nl"] if v > 0 and os.path.exists(f"{OUT}/contact/linear-ed_v{v:g}.csv")), None)
+if vb_show is not None:
+    for tag, lab in (("liquid", "liquid"), ("linear-ed", "linear, equal distance"), ("linear-ee", "linear, equal energy")):
+        x, fo, ph = read_loop(f"{OUT}/contact/{tag}_v{vb_show:g}.csv")
+        axs[1].plot(x / d_p, fo / f_g, label=lab)
+    axs[1].set(title=f"models at V_b = {vb_show:g} nl")
+axs[1].set(xlabel="overlap δ/d_p", ylabel="F/f_g")
+axs[1].axhline(0, color="k", lw=0.5)
+axs[1].legend(fontsize=7)
+save(fig, "01_force_overlap", "Force-overlap loops of the contact models (SPEC §5)")
+
+# 2. tau* against P* in the band, per run, with the E8 fit.
+n = len(runs)
+cols = min(4, n)
+rows_ = math.ceil(n / cols)
+fig, axs = plt.subplots(rows_, cols, figsize=(3.2 * cols, 2.8 * rows_), squeeze=False)
+for ax, r in zip(axs.flat, runs):
+    c = r["calib"]
+    pts = c["band"].get("points", {})
+    P, T = np.array(pts.get("P_star", [])), np.array(pts.get("tau_star", []))
+    pmin = c["yield"]["P_min_star"]
+    ax.plot(P[P <= pmin], T[P <= pmin], "x", color="0.6", ms=4)
+    ax.plot(P[P > pmin], T[P > pmin], "o", ms=3)
+    mu, cs = c["yield"]["mu"]["value"], c["yield"]["c_star"]["value"]
+    xs = np.linspace(0, max(P.max() if P.size else 1, 1), 50)
+    ax.plot(xs, mu * xs + cs, "r-", lw=1)
+    ax.set_title(f"{r['name']}\nμ={mu:.3f} c*={cs:.3f}", fontsize=7)
+    ax.set_xlabel("P*", fontsize=7)
+    ax.set_ylabel("τ*", fontsize=7)
+for ax in list(axs.flat)[n:]:
+    ax.axis("off")
+save(fig, "02_tau_vs_P", "τ* against P* in the shear band with the fit τ* = μ P* + c* (E8); grey: P* ≤ P*_min")
+
+
+# Helpers for per-run series.
+def liquid(filter_fn):
+    return [r for r in runs if r["family"] == "liquid" and filter_fn(r)]
+
+
+def mode(values):
+    return max(set(values), key=values.count) if values else None
+
+
+vb_fixed = mode([r["vb_nl"] for r in runs if r["family"] == "liquid" and r["vb_nl"] > 0])
+g_fixed = mode([r["gamma"] for r in runs if r["family"] == "liquid"])
+
+# 3. mu against gamma* (fixed V_b) and against S_c* (fixed gamma).
+fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+sel = liquid(lambda r: r["vb_nl"] == vb_fixed)
+axs[0].errorbar([r["calib"]["model"]["gamma_star"] for r in sel], [r["calib"]["yield"]["mu"]["value"] for r in sel],
+                yerr=[val(r["calib"]["yield"]["mu"], "stderr") for r in sel], fmt="o", capsize=2)
+axs[0].set(xlabel="γ*", ylabel="μ", title=f"V_b = {vb_fixed} nl")
+sel = liquid(lambda r: r["gamma"] == g_fixed)
+axs[1].errorbar([r["calib"]["model"]["S_c_star"] for r in sel], [r["calib"]["yield"]["mu"]["value"] for r in sel],
+                yerr=[val(r["calib"]["yield"]["mu"], "stderr") for r in sel], fmt="o", capsize=2)
+axs[1].set(xlabel="S_c*", ylabel="μ", title=f"γ = {g_fixed} N/m")
+for ax in axs:
+    ax.axhline(val(laws["mu"]), color="r", lw=1, label=f"macroscopic μ = {val(laws['mu']):.4f}")
+    ax.legend(fontsize=7)
+save(fig, "03_mu", "Macroscopic friction μ against surface tension and rupture distance")
+
+# 4. c* - c0* against S_c* (E10), runs outside the pendular regime (V_b > 200 nl) marked.
+fig, ax = plt.subplots(figsize=(6, 4.2))
+e10 = family_law("liquid", "E10")
+for gl, law in e10.items():
+    law_plot(ax, law, "prop", gl, "E10")
+outside = [r for r in runs if r["family"] == "liquid" and r["vb_nl"] > 200]
+for r in outside:
+    ax.annotate("outside pendular", (r["calib"]["model"]["S_c_star"], 0), fontsize=7, color="r")
+ax.set(xlabel="S_c*", ylabel="c* − c0*")
+save(fig, "04_E10", "c* − c0* = a S_c* (E10) per surface tension")
+
+# 5. c* against gamma*, log-log (E11).
+fig, ax = plt.subplots(figsize=(6, 4.2))
+for sl, law in family_law("liquid", "E11").items():
+    law_plot(ax, law, "power", f"V_b = {law.get('vb_nl', '?')} nl", "E11")
+ax.set(xscale="log", yscale="log", xlabel="γ*", ylabel="c*")
+save(fig, "05_E11", "c* = b γ*^α (E11), log-log, per bridge volume")
+
+# 6. (c* - c0*)/gamma* against S_c* (E12).
+fig, ax = plt.subplots(figsize=(6, 4.2))
+law_plot(ax, family_law("liquid", "E12"), "prop", "liquid, all γ", "E12")
+ax.set(xlabel="S_c*", ylabel="(c* − c0*)/γ*")
+save(fig, "06_E12", "(c* − c0*)/γ* = p S_c* (E12), all surface tensions")
+
+# 7. T_z* against the rotation angle for a small and a large V_b.
+fig, ax = plt.subplots(figsize=(7, 4.2))
+wet = sorted(liquid(lambda r: r["gamma"] == g_fixed), key=lambda r: r["vb_nl"])
+for r in ([wet[0], wet[-1]] if len(wet) > 1 else wet):
+    with h5py.File(r["h5"]) as f:
+        ts = f["timeseries"]
+        ax.plot(ts["rotation_angle"][:] / (2 * np.pi), ts["torque_net"][:] / sc["torque_N_m"], lw=0.8,
+                label=f"V_b = {r['vb_nl']} nl")
+ax.set(xlabel="θ_rot* (turns)", ylabel="T_z*")
+ax.legend(fontsize=7)
+save(fig, "07_torque_evolution", f"Torque evolution (E9), γ = {g_fixed} N/m")
+
+# 8. T_z* against gamma* per V_b (E13).
+fig, ax = plt.subplots(figsize=(6, 4.2))
+for sl, law in family_law("liquid", "E13").items():
+    law_plot(ax, law, "line", f"V_b = {law.get('vb_nl', '?')} nl", "E13")
+ax.set(xlabel="γ*", ylabel="T_z*")
+save(fig, "08_E13", "T_z* = l γ* + t (E13) per bridge volume")
+
+# 9. (c_eq* - c_eq0*)/gamma* against S_c* (E17), and measured T_z* against T_z^macro* (E14).
+fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+law_plot(axs[0], family_law("liquid", "E17"), "prop", "liquid", "E17")
+axs[0].set(xlabel="S_c*", ylabel="(c_eq* − c_eq0*)/γ*")
+tm = np.array([r["calib"]["torque"]["macro_star"] for r in runs])
+tz = np.array([r["calib"]["torque"]["mean_star"] for r in runs])
+te = np.array([val(r["calib"]["torque"], "stderr_star") for r in runs])
+axs[1].errorbar(tm, tz, yerr=te, fmt="o", capsize=2)
+lim = [0, max(tm.max(), tz.max()) * 1.1]
+axs[1].plot(lim, lim, "k--", lw=0.8, label="T_z = T_z^macro")
+axs[1].set(xlabel="T_z^macro* = M*(μ P_avg* + c*) (E14)", ylabel="measured T_z*")
+axs[1].legend(fontsize=7)
+save(fig, "09_E17_E14", "Equivalent cohesion from the torque (E16, E17) and the macroscopic torque (E14)")
+
+# 10. E18 for the liquid model and the two linear equivalents.
+fig, ax = plt.subplots(figsize=(6.5, 4.5))
+for fam, color in (("liquid", "C0"), ("linear:equal-distance", "C1"), ("linear:equal-energy", "C2")):
+    law_plot(ax, family_law(fam, "E18"), "line", fam, f"E18 {fam}", color)
+ax.set(xlabel="S_c*", ylabel="(c* − c0*)/γ*")
+save(fig, "10_E18", "(c* − c0*)/γ* = g S_c* + h (E18): liquid bridge against linear equivalents")
+
+# 11. c* against E* per family; c*/gamma* against E*/gamma* across surface tensions.
+fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+for fam, color in (("liquid", "C0"), ("linear:equal-distance", "C1"), ("linear:equal-energy", "C2")):
+    sel = [r for r in runs if r["family"] == fam]
+    if sel:
+        axs[0].errorbar([r["calib"]["model"]["energy_star"] for r in sel],
+                        [r["calib"]["yield"]["c_star"]["value"] for r in sel],
+                        yerr=[val(r["calib"]["yield"]["c_star"], "stderr") for r in sel], fmt="o", capsize=2,
+                        color=color, label=fam)
+axs[0].set(xlabel="E*", ylabel="c*")
+axs[0].legend(fontsize=7)
+law_plot(axs[1], family_law("liquid", "energy").get("scaling_line", {}), "line", "liquid", "energy scaling")
+axs[1].set(xlabel="E*/γ*", ylabel="c*/γ*")
+save(fig, "11_energy", "Cohesion against adhesive energy (E7): model families and the energy scaling")
+
+# 12. Continuum band and torque against the DEM.
+fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+for r in runs[:6]:
+    base = f"{OUT}/runs/{r['name']}"
+    if os.path.exists(f"{base}.band.csv"):
+        with open(f"{base}.band.csv") as f:
+            rows = [row for row in csv.DictReader(f)]
+        if rows:
+            zk = next(k for k in rows[0] if k.startswith("z"))
+            rk = next(k for k in rows[0] if k.startswith("r_c") and "'" not in k and "prime" not in k)
+            line, = axs[0].plot([float(x[rk]) for x in rows], [float(x[zk]) for x in rows], "-", lw=1,
+                                label=f"model {r['name']}")
+            color = line.get_color()
+        else:
+            color = None
+    else:
+        color = None
+    hs = [h for h in r["calib"]["band"]["heights"] if h.get("erf", {}).get("fitted")]
+    axs[0].plot([h["erf"]["centre_m"]["value"] for h in hs], [h["z_m"] for h in hs], "o", ms=3, color=color)
+axs[0].set(xlabel="r [m]", ylabel="z [m]", title="band centre: model (lines), DEM erf fits (points)")
+axs[0].legend(fontsize=6)
+pred = {"E14": ([], [], []), "band integral": ([], [], [])}
+for r in runs:
+    p = (r["pred"] or {}).get("prediction", {})
+    meas, err = r["calib"]["torque"]["mean_N_m"], val(r["calib"]["torque"], "stderr_N_m")
+    if "torque_E14" in p:
+        pred["E14"][0].append(p["torque_E14"]["T"]["value"])
+        pred["E14"][1].append(meas)
+        pred["E14"][2].append(err)
+    if p.get("band", {}).get("status") == "solved":
+        pred["band integral"][0].append(p["band"]["torque"]["value"])
+        pred["band integral"][1].append(meas)
+        pred["band integral"][2].append(err)
+top = 0.0
+for label, (x, y, e) in pred.items():
+    if x:
+        axs[1].errorbar(x, y, yerr=e, fmt="o", capsize=2, label=f"{label} (SPEC §8)")
+        top = max(top, max(x), max(y))
+axs[1].plot([0, top * 1.1], [0, top * 1.1], "k--", lw=0.8)
+axs[1].set(xlabel="predicted torque [N m]", ylabel="DEM torque [N m]")
+axs[1].legend(fontsize=7)
+save(fig, "12_continuum", "Continuum model (SPEC §8) against the DEM")
+
+# report.md
+def cell(law, name=None):
+    if not fitted(law):
+        return "not fitted", "–", law.get("reason", "") if isinstance(law, dict) else ""
+    if name is None:
+        v, s = val(law), val(law, "stderr")
+    else:
+        v, s = val(law["parameters"][name]), val(law["parameters"][name], "stderr")
+    return f"{v:.5g}", f"{s:.2g}", f"{law.get('n_points', len(law.get('runs', [])))} points"
+
+
+rows = [("μ (macroscopic friction)", laws.get("mu", {}), None)]
+for gl, law in family_law("liquid", "c0").items():
+    rows.append((f"c0* at {gl} N/m", law, None))
+for gl, law in family_law("liquid", "E10").items():
+    rows.append((f"a (E10) at {gl} N/m", law, "a"))
+rows += [("p (E12)", family_law("liquid", "E12"), "p"), ("e (E17)", family_law("liquid", "E17"), "e")]
+for fam in ("liquid", "linear:equal-distance", "linear:equal-energy"):
+    rows += [(f"g (E18, {fam})", family_law(fam, "E18"), "g"), (f"h (E18, {fam})", family_law(fam, "E18"), "h")]
+for sl, law in family_law("liquid", "E11").items():
+    rows += [(f"α (E11, V_b = {law.get('vb_nl')} nl)", law, "alpha"), (f"k (E11, V_b = {law.get('vb_nl')} nl)", law, "k")]
+for sl, law in family_law("liquid", "E13").items():
+    rows += [(f"l (E13, V_b = {law.get('vb_nl')} nl)", law, "l"), (f"t (E13, V_b = {law.get('vb_nl')} nl)", law, "t")]
+en = family_law("liquid", "energy")
+rows += [("u (c*/γ* = u E*/γ* + v)", en.get("scaling_line", {}), "u"), ("v", en.get("scaling_line", {}), "v"),
+         ("β ((c*−c0*)/γ* = A (E*/γ*)^β)", en.get("scaling_power", {}), "beta")]
+
+md = [f"# wetshear report: {man['sweep']}", "",
+      f"Scene `{man['scene']}`, {len(runs)} DEM runs. Units: SPEC §2 (* quantities scaled by d_p = {sc['d_p_m']} m, "
+      f"f_g = {sc['f_g_N']:.5g} N, stress unit {sc['stress_Pa']:.4g} Pa).", "",
+      "## Fitted constants", "", "| constant | value | standard error | basis |", "| --- | --- | --- | --- |"]
+for label, law, name in rows:
+    try:
+        v, s, b = cell(law, name)
+    except (KeyError, TypeError):
+        v, s, b = "not fitted", "–", "parameter missing"
+    md.append(f"| {label} | {v} | {s} | {b} |")
+md += ["", f"Continuum contract: c*(V_b, γ) = {laws.get('cohesion', {}).get('relation', '')}; bulk solid fraction "
+       f"{val(laws.get('density', {}).get('solid_fraction', {})):.4f}.", "",
+       "## Runs", "", "| run | family | γ [N/m] | V_b [nl] | μ | c* | T_z [N m] | wall time [s] | particle-steps/s |",
+       "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+total = 0.0
+for r in runs:
+    with h5py.File(r["h5"]) as f:
+        wall = float(f.attrs.get("wall_time", float("nan")))
+        rate = float(f.attrs.get("particle_steps_per_s", float("nan")))
+    total += wall
+    c = r["calib"]
+    md.append(f"| {r['name']} | {r['family']} | {r['gamma']} | {r['vb_nl']} | {c['yield']['mu']['value']:.4f} ± "
+              f"{val(c['yield']['mu'], 'stderr'):.2g} | {c['yield']['c_star']['value']:.4f} ± "
+              f"{val(c['yield']['c_star'], 'stderr'):.2g} | {c['torque']['mean_N_m']:.4g} ± "
+              f"{val(c['torque'], 'stderr_N_m'):.2g} | {wall:.1f} | {rate:.3g} |")
+md += ["", f"Total DEM wall time: {total:.0f} s ({total / 60:.1f} min of one core each).", "", "## Plots", ""]
+md += [f"![{t}]({n}.png)  \n{t}" for n, t in figs]
+tmp = f"{REP}/report.md.partial"
+with open(tmp, "w") as f:
+    f.write("\n".join(md) + "\n")
+os.replace(tmp, f"{REP}/report.md")
+print(f"{REP}/report.md")
