@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""Smoke test of the pipeline on the tiny sweep (part of `make test`).
+
+Runs pipelines/sweep.py and the generated makefile into a scratch results folder, then
+checks that every stage's output exists and parses, that a second make has nothing to do,
+and that deleting one run file redoes only that run and what depends on it.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import h5py
+
+src, bindir, scratch = sys.argv[1], sys.argv[2], sys.argv[3]
+out = os.path.join(scratch, "results", "tiny")
+shutil.rmtree(scratch, ignore_errors=True)
+os.makedirs(scratch)
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def make(*extra):
+    cmd = ["make", "--no-print-directory", "-j2", "-f", os.path.join(out, "sweep.mk"), "all", *extra]
+    return subprocess.run(cmd, cwd=src, capture_output=True, text=True)
+
+
+subprocess.run(["/usr/bin/python3", "pipelines/sweep.py", "pipelines/sweeps/tiny.toml", "--bin", bindir, "--out", out],
+               cwd=src, check=True)
+r = make()
+check(r.returncode == 0, "the tiny pipeline runs: " + r.stderr[-2000:])
+man = json.load(open(os.path.join(out, "manifest.json")))
+check(len(man["runs"]) == 4, "four DEM runs in the tiny sweep")
+for run in man["runs"]:
+    base = os.path.join(out, "runs", run["name"])
+    with h5py.File(base + ".h5") as f:
+        check(f.attrs.get("wetshear_complete") == 1, f"{run['name']}.h5 complete")
+        check("fields" in f and f["fields/tau"].shape[0] > 3, f"{run['name']}.h5 has fields")
+        check(len(f["timeseries/t"]) > 10, f"{run['name']}.h5 has a time series")
+    c = json.load(open(base + ".calib.json"))
+    check(c["schema"] == "wetshear-calibrate/run/1" and c["yield"]["n_points"] > 2, f"{run['name']}.calib.json parses")
+    mu = c["yield"]["mu"]["value"]
+    check(0.05 < mu < 1.0, f"{run['name']}: mu = {mu:.3f} is a friction coefficient")
+    p = json.load(open(base + ".pred.json"))
+    check(p["schema"] == "wetshear-continuum/prediction/1" and p["prediction"]["torque_E14"]["T"]["value"] > 0,
+          f"{run['name']}.pred.json parses with a positive torque")
+laws = json.load(open(os.path.join(out, "laws.json")))
+check(laws["mu"]["value"] > 0 and laws["cohesion"]["p"]["status"] == "fitted", "laws.json has mu and p")
+rep = os.path.join(out, "report")
+pngs = sorted(f for f in os.listdir(rep) if f.endswith(".png"))
+check(len(pngs) == 12, f"12 plots in the report ({len(pngs)})")
+check(all(os.path.getsize(os.path.join(rep, f)) > 5000 for f in pngs), "plots are not empty")
+md = open(os.path.join(rep, "report.md")).read()
+check("| μ (macroscopic friction) |" in md and "particle-steps/s" in md, "report.md has the table and the costs")
+
+r = make("-q")
+check(r.returncode == 0, "a second make has nothing to do")
+victim = man["runs"][1]["name"]
+os.remove(os.path.join(out, "runs", victim + ".h5"))
+r = make("-n")
+planned = r.stdout
+check(f"runs/{victim}.h5" in planned and "wetshear-dem run" in planned, "the deleted run is redone")
+others = [x["name"] for x in man["runs"] if x["name"] != victim]
+check(all(f"--out {os.path.join(out, 'runs', o)}.h5" not in planned for o in others), "no other run is redone")
+check("wetshear-calibrate laws" in planned and "report.py" in planned, "the laws and the report follow")
+check("wetshear-dem fill" not in planned, "the packing is not remade")
+print(f"{len(failures)} failed" if failures else "pipeline smoke: all checks passed")
+sys.exit(1 if failures else 0)
