@@ -2,7 +2,13 @@
 
 #include <omp.h>
 
+#include <fmt/format.h>
+
 #include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "common/error.hpp"
 
 #include "dem/engine.hpp"
 #include "dem/scene/fill.hpp"
@@ -49,12 +55,32 @@ BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles 
 
 }  // namespace
 
+Particles replicate_wedge(const Particles& p, double phi, int k) {
+  Particles out;
+  out.reserve(p.size() * static_cast<std::size_t>(k));
+  for (int c = 0; c < k; ++c) {
+    const RotZ R = RotZ::angle(c * phi);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto j = out.add(R(p.pos[i]), p.radius[i], p.mass[i] / (4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3)),
+                             p.kind[i], p.group[i]);
+      out.vel[j] = R(p.vel[i]);
+      out.omega[j] = R(p.omega[i]);
+    }
+  }
+  return out;
+}
+
 BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
-                      std::uint64_t steps, std::uint64_t warmup, int threads) {
-  const auto sp = scene::params_from(cfg);
+                      std::uint64_t steps, std::uint64_t warmup, int threads, int replicate) {
+  auto sp = scene::params_from(cfg);
+  if (replicate < 1 || replicate * sp.geom.Phi > 2.0 * std::numbers::pi + 1e-9)
+    throw InputError(fmt::format("--replicate {}: needs 1 <= K and K Phi <= 360 deg (Phi = {:g} deg)", replicate,
+                                 sp.geom.Phi * 180.0 / std::numbers::pi));
   omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
   const scene::Packing pk = packing ? scene::load_packing(*packing, cfg) : scene::make_packing(sp);
-  return std::visit([&](const auto& law) { return time_engine(law, sp, pk.particles, steps, warmup); },
+  Particles parts = replicate > 1 ? replicate_wedge(pk.particles, sp.geom.Phi, replicate) : pk.particles;
+  sp.geom.Phi *= replicate;
+  return std::visit([&](const auto& law) { return time_engine(law, sp, std::move(parts), steps, warmup); },
                     scene::make_contact(sp));
 }
 

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "common/config.hpp"
+#include "dem/particles.hpp"
 
 namespace ws::dem {
 
@@ -20,8 +21,13 @@ struct BenchResult {
   double pairs_per_particle() const { return pairs / static_cast<double>(particles); }
 };
 
-/// cfg: the scene; packing: a settled packing of it (made by fill when absent).
+/// cfg: the scene; packing: a settled packing of it (made by fill when absent). With
+/// replicate = K > 1 the periodic wedge is copied K times around the axis: a K times wider
+/// wedge (K Phi <= 360 deg) with K times the particles, for scaling studies without refilling.
 BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
-                      std::uint64_t steps, std::uint64_t warmup, int threads);
+                      std::uint64_t steps, std::uint64_t warmup, int threads, int replicate = 1);
+
+/// K rotated copies of a periodic wedge packing of angle phi (ids renumbered).
+Particles replicate_wedge(const Particles& p, double phi, int k);
 
 }  // namespace ws::dem

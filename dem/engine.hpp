@@ -168,7 +168,7 @@ class Engine {
       const RotZ R = per_.rotation(q.image);
       const PairState st{p_.pos[q.a], p_.vel[q.a], p_.omega[q.a], p_.radius[q.a],
                          R(p_.pos[q.b]), R(p_.vel[q.b]), R(p_.omega[q.b]), p_.radius[q.b]};
-      results_[k] = law_.evaluate(st, nl_.history[k], dt);
+      law_.evaluate(st, nl_.history[k], dt, results_[k]);
     }
     const std::size_t n = p_.size();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)

@@ -90,6 +90,10 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--steps", bench_steps, "timed steps")->capture_default_str();
     bench_cmd->add_option("--warmup", bench_warmup, "steps before timing")->capture_default_str();
     bench_cmd->add_option("--threads", bench_threads, "OpenMP threads")->capture_default_str();
+    int bench_replicate = 1;
+    bench_cmd->add_option("--replicate", bench_replicate,
+                          "copy the periodic wedge K times around the axis (K times the particles)")
+        ->capture_default_str();
 
     try {
       app.parse(argc, argv);
@@ -121,7 +125,8 @@ int main(int argc, char** argv) {
       const auto cfg = ws::dem::scene_schema().load(scene, bench_sets);
       const auto r = ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
                                                                    : std::optional<std::filesystem::path>(bench_packing),
-                                        bench_steps, bench_warmup, bench_threads);
+                                        bench_steps, bench_warmup, bench_threads, bench_replicate);
+      std::cout << fmt::format("replicate={} ", bench_replicate);
       std::cout << fmt::format("model={} threads={} particles={} free={} steps={} seconds={:.4g} rebuilds={} "
                                "contacts_per_particle={:.3f}\n",
                                bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,

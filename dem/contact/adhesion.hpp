@@ -21,13 +21,15 @@ inline double rupture_distance(double vb, double theta) { return (1.0 + 0.5 * th
 /// SPEC E5 denominator variable: Sbar = S sqrt(r / V_b).
 inline double scaled_separation(double s, double r, double vb) { return s * std::sqrt(r / vb); }
 
+/// SPEC E5: the Willett decay 1 / (1 + 1.05 Sbar + 2.5 Sbar^2) of the capillary force.
+inline double willett_decay(double sbar) { return 1.0 / (1.0 + 1.05 * sbar + 2.5 * sbar * sbar); }
+
 /// SPEC E5: Willett capillary force at separation s >= 0 for a pair of effective radius r.
 /// f0 = f_max (2 r / d_p) = 2 pi r gamma cos(theta) is the force at contact.
 inline double capillary_force(double s, double r, double vb, double f0) {
   if (s <= 0.0) return f0;
   if (vb <= 0.0) return 0.0;
-  const double sb = scaled_separation(s, r, vb);
-  return f0 / (1.0 + 1.05 * sb + 2.5 * sb * sb);
+  return f0 * willett_decay(scaled_separation(s, r, vb));
 }
 
 /// SPEC E7 for E5: adhesive energy E = int_0^{S_c} f_a(S) dS in closed form [J].
@@ -61,21 +63,36 @@ struct NoAdhesion {
   double force(double, double, bool&) const { return 0.0; }
 };
 
-/// SPEC §5.3: Willett liquid bridge with hysteresis and rupture.
-struct LiquidBridge {
+/// SPEC §5.3: Willett liquid bridge with hysteresis and rupture. The parameters are fixed
+/// at construction; the constants the pair loop needs (cos theta, S_c, 1/V_b) are computed
+/// once there, not per pair.
+class LiquidBridge {
+ public:
   static constexpr bool kActive = true;
-  double gamma = 0.02;  ///< surface tension [N/m]
-  double theta = 20.0 * std::numbers::pi / 180.0;  ///< contact angle [rad]
-  double vb = 14e-12;   ///< bridge volume [m^3]
+  LiquidBridge() : LiquidBridge(0.02, 20.0 * std::numbers::pi / 180.0, 14e-12) {}
+  /// gamma: surface tension [N/m]; theta: contact angle [rad]; vb: bridge volume [m^3].
+  LiquidBridge(double gamma, double theta, double vb)
+      : gamma_(gamma), theta_(theta), vb_(vb), two_pi_gamma_cos_(2.0 * std::numbers::pi * gamma * std::cos(theta)),
+        sc_(rupture_distance(vb, theta)), inv_vb_(vb > 0.0 ? 1.0 / vb : 0.0) {}
+  double gamma() const { return gamma_; }
+  double theta() const { return theta_; }
+  double vb() const { return vb_; }
 
   /// SPEC E4 (pair independent).
-  double range(double) const { return rupture_distance(vb, theta); }
-  /// f_max (2 r / d_p) of E5 = 2 pi r gamma cos(theta).
-  double contact_force(double r) const { return bridge_max_force(2.0 * r, gamma, theta); }
+  double range(double) const { return sc_; }
+  /// f_max (2 r / d_p) of E5 = 2 pi r gamma cos(theta) (E3 with d = 2 r).
+  double contact_force(double r) const { return two_pi_gamma_cos_ * r; }
   double force(double delta, double r, bool& bridge) const {
-    if (!update_bridge(delta, range(r), bridge)) return 0.0;
-    return capillary_force(-delta, r, vb, contact_force(r));  // SPEC E5 (constant while touching)
+    if (!update_bridge(delta, sc_, bridge)) return 0.0;
+    const double f0 = contact_force(r);
+    if (delta >= 0.0) return f0;  // SPEC E5 at S = 0: constant while touching
+    if (vb_ <= 0.0) return 0.0;
+    return f0 * willett_decay(-delta * std::sqrt(r * inv_vb_));  // SPEC E5: Sbar = S sqrt(r / V_b)
   }
+
+ private:
+  double gamma_, theta_, vb_;
+  double two_pi_gamma_cos_, sc_, inv_vb_;
 };
 
 /// SPEC §5.4: linear irreversible adhesive model. fmax is the force at contact of a

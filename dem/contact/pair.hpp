@@ -3,6 +3,7 @@
 // + tangential spring with Coulomb limit (§5.2) + an adhesion law (§5.3/5.4, or none).
 // evaluate() is the one place where a pair's force is computed; the pair loop and the
 // two-particle scene both call it (STYLE.md points 1-3).
+#include <cmath>
 #include <cstdint>
 
 #include "dem/contact/adhesion.hpp"
@@ -51,25 +52,39 @@ struct Contact {
 
   PairResult evaluate(const PairState& s, PairHistory& h, double dt) const {
     PairResult out;
+    evaluate(s, h, dt, out);
+    return out;
+  }
+
+  /// The same into `out`; a pair that does not interact only gets its flags cleared (the
+  /// pair loop's hot path: most pairs in the Verlet list are not in contact).
+  void evaluate(const PairState& s, PairHistory& h, double dt, PairResult& out) const {
     const Vec3 d = s.xa - s.xb;
-    const double dist = norm(d);
-    const double delta = s.ra + s.rb - dist;
-    out.delta = delta;
-    if (!Adhesion::kActive && delta < 0.0) {
-      h.xi = Vec3{};
-      return out;
+    const double dist2 = norm2(d);
+    const double rsum = s.ra + s.rb;
+    if (dist2 > rsum * rsum) {  // apart: only a bridge can act
+      if (!Adhesion::kActive || !h.bridge) {
+        h.xi = Vec3{};
+        out.interacting = out.touching = false;
+        return;
+      }
     }
+    const double dist = std::sqrt(dist2);
+    const double delta = rsum - dist;
+    out.delta = delta;
     const double r = law::effective_radius(s.ra, s.rb);  // SPEC E1
     if (delta < 0.0 && (!h.bridge || -delta > range(r))) {
       h.xi = Vec3{};
       h.bridge = 0;
-      return out;
+      out.interacting = out.touching = false;
+      return;
     }
     const Vec3 n = (1.0 / dist) * d;  // from b to a
     const double aa = s.ra - 0.5 * delta, ab = s.rb - 0.5 * delta;
     out.contact_point = s.xa - aa * n;
     double fn = 0.0;
     Vec3 ft;
+    out.touching = false;
     if (delta >= 0.0) {
       const Vec3 vrel = s.va - s.vb;
       const double vn = dot(vrel, n);
@@ -93,7 +108,6 @@ struct Contact {
     out.torque_a = -aa * nxft;
     out.torque_b = -ab * nxft;
     out.interacting = out.touching || fa != 0.0;
-    return out;
   }
 };
 
