@@ -51,7 +51,7 @@ pipeline: build
 	@echo "report: results/$(SWEEP)/report/report.md"
 
 bench: build
-	$(MAKE) -f pipelines/bench.mk BIN=$(abspath $(BUILD))/bin
+	$(MAKE) --no-print-directory -f pipelines/bench.mk BIN=$(abspath $(BUILD))/bin
 
 docs: build
 	$(BUILD)/bin/wetshear-dem schema --markdown > docs/config-reference.md
