@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <vector>
 
 #include "common/error.hpp"
@@ -38,8 +39,17 @@ Laws parse_laws(const nlohmann::json& doc, const std::string& source) {
   laws.source = source;
   laws.mu = get("/mu/value", 0.0, false);
   laws.mu_stderr = get("/mu/stderr", 0.0, true);
-  laws.p = get("/cohesion/p/value", 0.0, true);
-  laws.c0_over_gamma = get("/cohesion/c0_over_gamma/value", 0.0, true);
+  const double any = -std::numeric_limits<double>::infinity();
+  // Fitted coefficients may come out slightly negative where the cohesion is small: they
+  // are checked where they are used (cohesion()), against their standard errors.
+  laws.p = get("/cohesion/p/value", any, false);
+  laws.c0_over_gamma = get("/cohesion/c0_over_gamma/value", any, false);
+  const auto stderr_of = [&](const char* pointer) {
+    const nlohmann::json::json_pointer ptr(pointer);
+    return doc.contains(ptr) && doc.at(ptr).is_number() ? std::abs(doc.at(ptr).get<double>()) : 0.0;
+  };
+  laws.p_stderr = stderr_of("/cohesion/p/stderr");
+  laws.c0_over_gamma_stderr = stderr_of("/cohesion/c0_over_gamma/stderr");
   laws.solid_fraction = get("/density/solid_fraction/value", 0.0, false);
   laws.scales.d_p = get("/scales/d_p_m", 0.0, false);
   laws.scales.rho = get("/scales/rho_kg_m3", 0.0, false);
@@ -70,6 +80,18 @@ Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales) 
   c.gamma_star = liquid.gamma / scales.surface_tension();                            // SPEC §2
   c.sc_star = dem::law::rupture_distance(liquid.vb, liquid.theta) / scales.length();  // SPEC E4, §2
   c.c_star = c.gamma_star * (laws.c0_over_gamma + laws.p * c.sc_star);               // SPEC E12
+  c.c_star_stderr = c.gamma_star * std::hypot(laws.c0_over_gamma_stderr, laws.p_stderr * c.sc_star);
+  if (c.c_star < 0.0) {
+    if (-c.c_star > 2.0 * c.c_star_stderr)
+      throw InputError(fmt::format(
+          "{}: the cohesion law gives c* = {:.4g} +- {:.2g} < 0 at V_b = {:.4g} nl, gamma = {:.4g} N/m, more than 2 "
+          "standard errors below 0: the calibration is unphysical here",
+          laws.source, c.c_star, c.c_star_stderr, liquid.vb / kNanolitre, liquid.gamma));
+    c.warning = fmt::format("the cohesion law gives c* = {:.3g} +- {:.2g}, consistent with 0 within 2 standard errors; "
+                            "c* = 0 is used",
+                            c.c_star, c.c_star_stderr);
+    c.c_star = 0.0;
+  }
   c.c = c.c_star * scales.stress();                                                  // SPEC §2
   return c;
 }

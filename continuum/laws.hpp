@@ -15,7 +15,9 @@ struct Laws {
   double mu = 0.0;             ///< macroscopic friction (E8) [1]
   double mu_stderr = 0.0;      ///< its standard error [1]
   double p = 0.0;              ///< E12 slope: (c* - c0*) / gamma* = p S_c* [1]
-  double c0_over_gamma = 0.0;  ///< c0* / gamma* [1]
+  double c0_over_gamma = 0.0;  ///< c0* / gamma* [1] (may be fitted slightly negative)
+  double p_stderr = 0.0;       ///< standard errors of p and c0/gamma (0 if not given)
+  double c0_over_gamma_stderr = 0.0;
   double solid_fraction = 0.0; ///< bulk solid fraction phi [1]
   Scales scales;               ///< the scales the laws were calibrated with (SPEC §2)
   std::string source;          ///< file name, for messages
@@ -37,9 +39,14 @@ struct Cohesion {
   double sc_star = 0.0;     ///< S_c / d_p, S_c from E4
   double c_star = 0.0;      ///< E12: gamma* (c0/gamma + p S_c*)
   double c = 0.0;           ///< c* f_g / d_p^2 [Pa]
+  double c_star_stderr = 0.0;  ///< propagated from the laws' standard errors (uncorrelated)
+  std::string warning;      ///< set when a slightly negative fitted c* was taken as 0
 };
 
-/// SPEC E12 with E4, scaled with `scales` (the predicted cell's particles).
+/// SPEC E12 with E4, scaled with `scales` (the predicted cell's particles). A fitted law may
+/// give c* < 0 where the cohesion is small: within 2 standard errors of 0 it is taken as 0
+/// (with a warning in Cohesion::warning); beyond that the laws are unphysical there and an
+/// InputError says so.
 Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales);
 
 /// JSON file parsed with errors naming the file (InputError).

@@ -74,6 +74,7 @@ int run_predict(const PredictArgs& a) {
                        "laws are applied with the scene's scales");
   doc["prediction"] = wc::to_json(p, laws);
   if (!p.band) warnings.push_back("no band: " + p.band_error);
+  if (!p.cohesion.warning.empty()) warnings.push_back(p.cohesion.warning);
   nlohmann::json runs = nlohmann::json::array();
   for (const auto& path : a.runs) {
     const auto run = wc::parse_run_calibration(wc::read_json_file(path), path);

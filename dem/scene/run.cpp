@@ -20,6 +20,7 @@
 #include "dem/scene/fill.hpp"
 #include "dem/scene/params.hpp"
 #include "dem/scene_schema.hpp"
+#include "dem/validate.hpp"
 #include "wetshear_version.hpp"
 
 namespace ws::dem::scene {
@@ -241,6 +242,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     Particles p = pk.particles;
     for (auto& v : p.vel) v = Vec3{};
     for (auto& w : p.omega) w = Vec3{};
+    validate_particles(p, 0.05);  // radii, finite positions, no start overlaps beyond 5 % of d
     eng.emplace(law, std::move(p), per, walls, es);
     record_row(*eng, sp, ts);
   }

@@ -122,3 +122,29 @@ TEST(RunComparison, ReadsCalibrationOutputAndComparesSideBySide) {
   // E16 with the measured torque and the run's band pressure.
   EXPECT_NEAR(j["c_eq_E16_from_measured_torque_Pa"].get<double>(), 0.12 / 3.2086043391e-3 - 0.16 * 230.0, 1e-6);
 }
+
+TEST(Laws, SlightlyNegativeFittedCohesionIsZeroWithAWarningLargeNegativeIsAnError) {
+  nlohmann::json doc = {{"mu", {{"value", 0.3}, {"stderr", 0.01}}},
+                        {"cohesion", {{"p", {{"value", 0.5}, {"stderr", 0.2}}},
+                                      {"c0_over_gamma", {{"value", -0.01}, {"stderr", 0.02}}}}},
+                        {"density", {{"solid_fraction", {{"value", 0.6}}}}}};
+  const ws::Scales sc{2.2e-3, 2000.0, 9.81};
+  doc["scales"] = {{"d_p_m", sc.d_p}, {"rho_kg_m3", sc.rho}, {"g_m_s2", sc.g}, {"f_g_N", sc.force()},
+                   {"stress_Pa", sc.stress()}};
+  const auto laws = ws::continuum::parse_laws(doc, "laws.json");
+  EXPECT_DOUBLE_EQ(laws.c0_over_gamma, -0.01);
+  EXPECT_DOUBLE_EQ(laws.c0_over_gamma_stderr, 0.02);
+  // V_b = 0: c* = gamma* (-0.01) = -0.004 +- 0.008 -> 0 with a warning.
+  const auto zero = ws::continuum::cohesion(laws, {0.0, 0.02, 0.349}, sc);
+  EXPECT_EQ(zero.c_star, 0.0);
+  EXPECT_FALSE(zero.warning.empty());
+  // V_b = 14 nl: positive, no warning; c* = gamma* (c0/gamma + p S_c*).
+  const auto wet = ws::continuum::cohesion(laws, {14e-12, 0.02, 0.349}, sc);
+  EXPECT_NEAR(wet.c_star, wet.gamma_star * (-0.01 + 0.5 * wet.sc_star), 1e-12);
+  EXPECT_GT(wet.c_star, 0.0);
+  EXPECT_TRUE(wet.warning.empty());
+  // Far below zero: an error, not a number.
+  doc["cohesion"]["c0_over_gamma"] = {{"value", -1.0}, {"stderr", 0.02}};
+  EXPECT_THROW(ws::continuum::cohesion(ws::continuum::parse_laws(doc, "laws.json"), {0.0, 0.02, 0.349}, sc),
+               ws::InputError);
+}
