@@ -69,6 +69,10 @@ struct Contact {
         return;
       }
     }
+    if (dist2 == 0.0) {  // coincident centres (a head-on pass-through): no normal, no force
+      out.interacting = out.touching = false;
+      return;
+    }
     const double dist = std::sqrt(dist2);
     const double delta = rsum - dist;
     out.delta = delta;
