@@ -130,8 +130,9 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
     const double cut = p.radius[a] + p.radius[b] + reach;
     return norm2(p.pos[a] - xb) < cut * cut;
   };
-  for (std::uint32_t a = 0; a < n; ++a) {
-    const auto c = grid.coords(p.pos[a]);
+  // Visit the particles of the 27 cells around point x.
+  auto for_each_near = [&](const Vec3& x, auto&& visit) {
+    const auto c = grid.coords(x);
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -139,13 +140,14 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
           if (cc[0] < 0 || cc[1] < 0 || cc[2] < 0 || cc[0] >= grid.n[0] || cc[1] >= grid.n[1] || cc[2] >= grid.n[2])
             continue;
           const std::uint32_t ci = grid.index(cc);
-          for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) {
-            const std::uint32_t b = order_[k];
-            if (b <= a) continue;
-            if (!p.is_free(a) && !p.is_free(b)) continue;
-            if (within(a, p.pos[b], b)) pairs.push_back(canonical(p, a, b, 0));
-          }
+          for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) visit(order_[k]);
         }
+  };
+  for (std::uint32_t a = 0; a < n; ++a) {
+    for_each_near(p.pos[a], [&](std::uint32_t b) {
+      if (b <= a || (!p.is_free(a) && !p.is_free(b))) return;
+      if (within(a, p.pos[b], b)) pairs.push_back(canonical(p, a, b, 0));
+    });
   }
   if (per.periodic()) {
     const RotZ R = per.rotation(+1);
@@ -153,20 +155,10 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
     for (std::uint32_t a = 0; a < n; ++a) {
       if (Periodicity::distance_to_face0(p.pos[a]) >= face_reach) continue;
       const Vec3 y = R(p.pos[a]);  // a's image beyond the face Phi
-      const auto c = grid.coords(y);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const std::array<int, 3> cc{c[0] + dx, c[1] + dy, c[2] + dz};
-            if (cc[0] < 0 || cc[1] < 0 || cc[2] < 0 || cc[0] >= grid.n[0] || cc[1] >= grid.n[1] || cc[2] >= grid.n[2])
-              continue;
-            const std::uint32_t ci = grid.index(cc);
-            for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) {
-              const std::uint32_t b = order_[k];
-              if (!p.is_free(a) && !p.is_free(b)) continue;
-              if (within(b, y, a)) pairs.push_back(canonical(p, b, a, +1));  // (b, a's image +Phi)
-            }
-          }
+      for_each_near(y, [&](std::uint32_t b) {
+        if (!p.is_free(a) && !p.is_free(b)) return;
+        if (within(b, y, a)) pairs.push_back(canonical(p, b, a, +1));  // (b, a's image +Phi)
+      });
     }
   }
   // 5. History lookup.

@@ -246,17 +246,30 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   return pk;
 }
 
+void write_packing_info(h5::Group& g, const Packing& pk) {
+  g.attr("bed_height", pk.bed_height, "m");
+  g.attr("solid_fraction", pk.solid_fraction, "1");
+  g.attr("settle_time", pk.settle_time, "s");
+  g.attr("hit_cap", static_cast<long long>(pk.hit_cap));
+  g.attr("n_free", static_cast<long long>(pk.n_free));
+  g.attr("n_wall", static_cast<long long>(pk.n_wall));
+}
+
+void read_packing_info(const h5::Group& g, Packing& pk) {
+  pk.bed_height = g.attr_real("bed_height");
+  pk.solid_fraction = g.attr_real("solid_fraction");
+  pk.settle_time = g.attr_real("settle_time");
+  pk.hit_cap = g.attr_int("hit_cap") != 0;
+  pk.n_free = static_cast<std::size_t>(g.attr_int("n_free"));
+  pk.n_wall = static_cast<std::size_t>(g.attr_int("n_wall"));
+}
+
 void save_packing(const std::filesystem::path& path, const Packing& pk, const config::Config& cfg) {
   h5::Writer w(path);
   auto& root = w.root();
   root.attr("kind", "wetshear settled packing");
   root.attr("packing_keys", fingerprint(cfg, &defines_packing));
-  root.attr("bed_height", pk.bed_height, "m");
-  root.attr("solid_fraction", pk.solid_fraction, "1");
-  root.attr("settle_time", pk.settle_time, "s");
-  root.attr("hit_cap", static_cast<long long>(pk.hit_cap));
-  root.attr("n_free", static_cast<long long>(pk.n_free));
-  root.attr("n_wall", static_cast<long long>(pk.n_wall));
+  write_packing_info(root, pk);
   auto g = root.create_group("particles");
   io::write_particles(g, pk.particles);
   w.commit();
@@ -281,12 +294,7 @@ Packing load_packing(const std::filesystem::path& path, const config::Config& cf
                                  "`wetshear-dem fill`", path.string(), diff.empty() ? "keys differ" : diff));
   }
   Packing pk;
-  pk.bed_height = root.attr_real("bed_height");
-  pk.solid_fraction = root.attr_real("solid_fraction");
-  pk.settle_time = root.attr_real("settle_time");
-  pk.hit_cap = root.attr_int("hit_cap") != 0;
-  pk.n_free = static_cast<std::size_t>(root.attr_int("n_free"));
-  pk.n_wall = static_cast<std::size_t>(root.attr_int("n_wall"));
+  read_packing_info(root, pk);
   pk.particles = io::read_particles(root.open_group("particles"));
   return pk;
 }

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "common/config.hpp"
+#include "common/h5.hpp"
 #include "dem/particles.hpp"
 #include "dem/scene/params.hpp"
 
@@ -31,6 +32,10 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress = {});
 
 double bed_height(const Particles& p, const SceneParams& sp);
 double bulk_solid_fraction(const Particles& p, const SceneParams& sp);
+
+/// The packing's summary (bed height, solid fraction, settling, counts) as attributes.
+void write_packing_info(h5::Group& g, const Packing& pk);
+void read_packing_info(const h5::Group& g, Packing& pk);
 
 void save_packing(const std::filesystem::path& path, const Packing& pk, const config::Config& cfg);
 /// Load a packing; InputError if it was made with different packing-defining keys.

@@ -223,12 +223,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     eng.emplace(law, io::read_state(root.open_group("state")), per, walls, es);
     ts.read(root.open_group("timeseries"));
     acc = cg::Accumulator::load(root.open_group("cg"));
-    pk.bed_height = root.attr_real("bed_height");
-    pk.solid_fraction = root.attr_real("solid_fraction");
-    pk.settle_time = root.attr_real("settle_time");
-    pk.hit_cap = root.attr_int("hit_cap") != 0;
-    pk.n_free = static_cast<std::size_t>(root.attr_int("n_free"));
-    pk.n_wall = static_cast<std::size_t>(root.attr_int("n_wall"));
+    read_packing_info(root, pk);
     wall_before = root.attr_real("wall_time");
     if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), eng->time());
   } else {
@@ -261,12 +256,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     h5::Writer w(ckpt);
     auto& root = w.root();
     root.attr("fingerprint", fp);
-    root.attr("bed_height", pk.bed_height, "m");
-    root.attr("solid_fraction", pk.solid_fraction, "1");
-    root.attr("settle_time", pk.settle_time, "s");
-    root.attr("hit_cap", static_cast<long long>(pk.hit_cap));
-    root.attr("n_free", static_cast<long long>(pk.n_free));
-    root.attr("n_wall", static_cast<long long>(pk.n_wall));
+    write_packing_info(root, pk);
     root.attr("wall_time", wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), "s");
     auto sg = root.create_group("state");
     io::write_state(sg, e.state());
