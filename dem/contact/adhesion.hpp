@@ -95,23 +95,25 @@ class LiquidBridge {
   double two_pi_gamma_cos_, sc_, inv_vb_;
 };
 
-/// SPEC §5.4: linear irreversible adhesive model. fmax is the force at contact of a
-/// pair of mean diameter d_p; a pair of effective radius r gets fmax (2 r / d_p), as the
-/// liquid bridge does, so the two are equivalent pair by pair.
+/// SPEC §5.4: linear irreversible adhesive model. fmax and kc are the values for a pair of
+/// mean particles (d_p). A pair of effective radius r gets both scaled by (2 r / d_p), as the
+/// liquid bridge's contact force is: its interaction distance S_c^lin = f_max / k_c is then
+/// the same for every pair, as the bridge's S_c (E4) is, so "equal interaction distance"
+/// holds pair by pair.
 struct LinearAdhesion {
   static constexpr bool kActive = true;
   double fmax = 1.3e-4;  ///< f_max^lin for a pair of mean particles [N]
-  double kc = 1.0;       ///< adhesive stiffness [N/m]; inf: adhesion only while touching
+  double kc = 1.0;       ///< adhesive stiffness for a pair of mean particles [N/m]; inf: only while touching
   double d_p = 2.2e-3;   ///< mean diameter, for the (2 r / d_p) size scaling [m]
 
   double contact_force(double r) const { return fmax * 2.0 * r / d_p; }
-  /// SPEC E6: S_c^lin = f_max^lin / k_c.
-  double range(double r) const { return std::isinf(kc) ? 0.0 : contact_force(r) / kc; }
+  /// SPEC E6: S_c^lin = f_max^lin / k_c (pair independent).
+  double range(double) const { return std::isinf(kc) ? 0.0 : fmax / kc; }
   double force(double delta, double r, bool& bridge) const {
     if (!update_bridge(delta, range(r), bridge)) return 0.0;
-    const double f0 = contact_force(r);
-    if (delta >= 0.0) return f0;
-    return f0 + kc * delta;  // SPEC E6: f_a = f_max^lin + k_c delta, delta < 0
+    const double scale = 2.0 * r / d_p;
+    if (delta >= 0.0) return scale * fmax;
+    return scale * (fmax + kc * delta);  // SPEC E6: f_a = f_max^lin + k_c delta, delta < 0
   }
 };
 

@@ -217,3 +217,16 @@ TEST(TwoParticleScene, BadOptionsAreRejectedTogether) {
     EXPECT_EQ(e.messages().size(), 3u);
   }
 }
+
+TEST(LinearAdhesion, PolydispersePairScalesForceAndStiffnessAlike) {
+  const double ra = 1.0e-3, rb = 0.5e-3, fmax = 1.3e-4, kc = 0.5, d_p = 2.2e-3;
+  const double r = 2.0 * ra * rb / (ra + rb), scale = 2.0 * r / d_p;  // SPEC E1
+  LinearContact law{kNormal, kTang, {fmax, kc, d_p}};
+  EXPECT_DOUBLE_EQ(law.range(r), fmax / kc) << "the interaction distance is the same for every pair";
+  PairHistory h;
+  EXPECT_NEAR(law.evaluate(at_separation(ra, rb, 0.0), h, 1e-6).f_normal, -scale * fmax, 1e-18);
+  for (double s : {1e-5, 1e-4, 2e-4}) {
+    EXPECT_NEAR(-law.evaluate(at_separation(ra, rb, s), h, 1e-6).f_normal, scale * (fmax - kc * s), 1e-15) << s;
+  }
+  EXPECT_EQ(law.evaluate(at_separation(ra, rb, 1.0001 * fmax / kc), h, 1e-6).f_normal, 0.0);
+}
