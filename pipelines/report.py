@@ -327,7 +327,7 @@ for label, law, name in rows:
     except (KeyError, TypeError):
         v, s, b = "not fitted", "–", "parameter missing"
     md.append(f"| {label} | {v} | {s} | {b} |")
-md += ["", f"Continuum contract: c*(V_b, γ) = {laws.get('cohesion', {}).get('relation', '')}; bulk solid fraction "
+md += ["", f"Continuum contract: {laws.get('cohesion', {}).get('relation', '')}; bulk solid fraction "
        f"{val(laws.get('density', {}).get('solid_fraction', {})):.4f}.", "",
        "## Runs", "", "| run | family | γ [N/m] | V_b [nl] | μ | c* | T_z [N m] | wall time [s] | particle-steps/s |",
        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
