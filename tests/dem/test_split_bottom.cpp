@@ -352,3 +352,21 @@ TEST(Scene, KeptSnapshotsRecomputeTheRunsFields) {
                           " 2>/dev/null";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
 }
+
+TEST(Scene, FullRingWithoutSeamGivesTheWedgesScaledTorque) {
+  const auto wedge = run_tiny("liquid", {});
+  const auto ring = run_tiny("ring", {"geometry.phi_deg=360"});
+  auto outer = [](const fs::path& p) {
+    ws::h5::Reader r(p);
+    const auto ts = r.root().open_group("timeseries");
+    return block_mean(ts.read("t"), ts.read("torque_outer"), 0.15, 8);
+  };
+  const auto [mw, sw] = outer(wedge);
+  const auto [mr, sr] = outer(ring);
+  ws::h5::Reader r(ring);
+  EXPECT_NEAR(r.root().open_group("parameters").attr_real("Phi"), 2 * kPi, 1e-12);
+  std::printf("outer-wall torque, full ring: 30 deg wedge x 12 %.4g +- %.2g N m, 360 deg %.4g +- %.2g N m\n", mw, sw, mr,
+              sr);
+  EXPECT_LT(std::abs(mw - mr), 3.0 * std::hypot(sw, sr));
+  EXPECT_GT(mr, 5 * sr);
+}
