@@ -5,13 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/files.hpp"
+
 namespace ws::calib {
 
-/// Write `doc` (indented) to "<path>.partial-<pid>", then rename to path.
-void write_json_atomic(const std::filesystem::path& path, const nlohmann::json& doc);
-
-/// Parse a JSON file; InputError naming the file if missing or malformed.
-nlohmann::json read_json(const std::filesystem::path& path);
+using ws::read_json;          // common/files.hpp
+using ws::write_json_atomic;  // common/files.hpp
 
 /// A number, or null when not finite (JSON has no NaN / inf).
 nlohmann::json number(double v);

@@ -8,19 +8,12 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "dem/contact/adhesion.hpp"
 
 namespace ws::continuum {
 
-nlohmann::json read_json_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
-  }
-}
+nlohmann::json read_json_file(const std::filesystem::path& path) { return ws::read_json(path); }
 
 Laws parse_laws(const nlohmann::json& doc, const std::string& source) {
   std::vector<std::string> errors;

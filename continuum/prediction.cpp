@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 
 namespace ws::continuum {
 
@@ -102,19 +103,6 @@ std::string band_csv(const Prediction& p) {
   return s;
 }
 
-void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".partial-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("{}: cannot write", tmp.string()));
-    out << text;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error(fmt::format("{}: write failed", tmp.string()));
-    }
-  }
-  std::filesystem::rename(tmp, path);
-}
+void write_file_atomic(const std::filesystem::path& path, const std::string& text) { ws::write_text_atomic(path, text); }
 
 }  // namespace ws::continuum

@@ -1,25 +1,13 @@
 #include "dem/io/vtu.hpp"
 
+#include "common/files.hpp"
+
 #include <fmt/format.h>
 
 #include <fstream>
 #include <stdexcept>
 
 namespace ws::dem::io {
-namespace {
-void atomic_text(const std::filesystem::path& path, const std::string& text) {
-  auto tmp = path;
-  tmp += ".partial";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << text;
-    if (!out) throw std::runtime_error("write failed: " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
-}
-}  // namespace
-
 void write_vtu(const std::filesystem::path& path, const Particles& p, const std::vector<std::uint16_t>& coordination,
                const std::vector<std::uint16_t>& bridges) {
   const std::size_t n = p.size();
@@ -44,14 +32,14 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const std:
        "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\"></DataArray>"
        "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\"></DataArray></Cells>\n";
   s += "</Piece></UnstructuredGrid></VTKFile>\n";
-  atomic_text(path, s);
+  write_text_atomic(path, s);
 }
 
 void write_pvd(const std::filesystem::path& path, const std::vector<std::pair<double, std::string>>& entries) {
   std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
   for (const auto& [t, f] : entries) s += fmt::format("<DataSet timestep=\"{:.9g}\" file=\"{}\"/>\n", t, f);
   s += "</Collection>\n</VTKFile>\n";
-  atomic_text(path, s);
+  write_text_atomic(path, s);
 }
 
 }  // namespace ws::dem::io
