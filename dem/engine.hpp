@@ -83,16 +83,6 @@ class Engine {
   double time() const { return t_; }
   std::uint64_t steps() const { return steps_; }
   EngineSettings& settings() { return s_; }
-  /// Change the rotation rate of the Rotating particles from now on.
-  void set_omega_rot(double w) {
-    rotate_walls();
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (p_.kind[i] == Kind::Rotating) p_.ref_pos[i] = p_.pos[i];
-    t_ref_ = t_;
-    s_.omega_rot = w;
-    set_wall_velocities();
-  }
-
   /// One velocity-Verlet step.
   void step() {
     const double dt = s_.dt, h = 0.5 * dt;
