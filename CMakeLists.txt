@@ -18,6 +18,8 @@ option(WETSHEAR_TESTS "Build the tests" ON)
 include(cmake/Dependencies.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# sqrt and friends inline without the errno branch (the code never reads errno).
+add_compile_options(-fno-math-errno)
 if(WETSHEAR_WERROR)
   add_compile_options(-Werror)
 endif()

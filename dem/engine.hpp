@@ -155,29 +155,42 @@ class Engine {
 #pragma omp parallel for schedule(static) if (npairs > kParallelMin)
     for (std::size_t k = 0; k < npairs; ++k) {
       const Pair& q = nl_.pairs[k];
-      const RotZ R = per_.rotation(q.image);
-      const PairState st{p_.pos[q.a], p_.vel[q.a], p_.omega[q.a], p_.radius[q.a],
-                         R(p_.pos[q.b]), R(p_.vel[q.b]), R(p_.omega[q.b]), p_.radius[q.b]};
+      PairState st{p_.pos[q.a], p_.vel[q.a], p_.omega[q.a], p_.radius[q.a],
+                   p_.pos[q.b], p_.vel[q.b], p_.omega[q.b], p_.radius[q.b]};
+      if (q.image != 0) {  // seam pairs (listed last): b's image in a's frame
+        const RotZ R = per_.rotation(q.image);
+        st.xb = R(st.xb);
+        st.vb = R(st.vb);
+        st.wb = R(st.wb);
+      }
       law_.evaluate(st, nl_.history[k], dt, results_[k]);
     }
     const std::size_t n = p_.size();
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 f, t;
+      if (p_.kind[i] != Kind::Free) {  // wall particles move as prescribed: no sum needed
+        p_.force[i] = f;
+        p_.torque[i] = t;
+        continue;
+      }
       for (std::uint32_t e = nl_.gather_start[i]; e < nl_.gather_start[i + 1]; ++e) {
         const std::uint32_t entry = nl_.gather_entry[e];
-        const PairResult& r = results_[entry >> 1];
+        const PairResult& r = results_[entry >> 2];
         if (!r.interacting) continue;
-        if ((entry & 1u) == 0) {
+        if ((entry & 2u) == 0) {  // i is a
           f += r.force;
           t += r.torque_a;
-        } else {
-          const RotZ Rinv = per_.rotation(-nl_.pairs[entry >> 1].image);
+        } else if ((entry & 1u) == 0) {  // i is b, direct pair
+          f -= r.force;
+          t += r.torque_b;
+        } else {  // i is b across the seam: back from a's frame
+          const RotZ Rinv = per_.rotation(-nl_.pairs[entry >> 2].image);
           f -= Rinv(r.force);
           t += Rinv(r.torque_b);
         }
       }
-      if (p_.kind[i] == Kind::Free) f += walls_.force(p_.pos[i], p_.vel[i], p_.radius[i]);
+      f += walls_.force(p_.pos[i], p_.vel[i], p_.radius[i]);
       p_.force[i] = f;
       p_.torque[i] = t;
     }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace ws::dem {
 
@@ -178,6 +179,7 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
 
 void NeighbourList::build_gather(std::size_t n) {
   // Gather index in a fixed order: the force sum per particle is independent of threads.
+  if (pairs.size() >= (1u << 30)) throw std::length_error("neighbour list: more than 2^30 pairs");
   gather_start.assign(n + 1, 0);
   for (const auto& q : pairs) {
     ++gather_start[q.a + 1];
@@ -189,8 +191,9 @@ void NeighbourList::build_gather(std::size_t n) {
     thread_local std::vector<std::uint32_t> fill;
     fill.assign(gather_start.begin(), gather_start.end() - 1);
     for (std::uint32_t k = 0; k < pairs.size(); ++k) {
-      gather_entry[fill[pairs[k].a]++] = 2 * k;
-      gather_entry[fill[pairs[k].b]++] = 2 * k + 1;
+      const std::uint32_t seam = pairs[k].image != 0 ? 1u : 0u;
+      gather_entry[fill[pairs[k].a]++] = (k << 2) | seam;
+      gather_entry[fill[pairs[k].b]++] = (k << 2) | 2u | seam;
     }
   }
 }

@@ -43,7 +43,8 @@ class NeighbourList {
   std::vector<Pair> pairs;
   std::vector<PairHistory> history;  ///< parallel to pairs
   /// Gather index: particle k's pairs are entries [start[k], start[k+1]) of `entry`,
-  /// each pair_index * 2 + role (role 0: k is a, role 1: k is b). Fixed order, so the
+  /// each (pair_index << 2) | (role << 1) | seam (role 0: k is a, 1: k is b; seam: the pair
+  /// uses an image across the seam). Fixed order, so the
   /// force sum per particle does not depend on the number of threads.
   std::vector<std::uint32_t> gather_start, gather_entry;
   std::size_t builds = 0;
