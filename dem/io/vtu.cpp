@@ -14,7 +14,7 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const std:
   std::string s;
   s.reserve(200 * n + 2000);
   s += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
-  s += fmt::format("<UnstructuredGrid><Piece NumberOfPoints=\"{}\" NumberOfCells=\"0\">\n", n);
+  s += fmt::format("<UnstructuredGrid><Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
   s += "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto& x : p.pos) s += fmt::format("{:.9g} {:.9g} {:.9g}\n", x.x, x.y, x.z);
   s += "</DataArray></Points>\n<PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
@@ -28,9 +28,14 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const std:
   for (std::size_t i = 0; i < n; ++i) s += fmt::format("{}\n", i < coordination.size() ? coordination[i] : 0);
   s += "</DataArray>\n<DataArray type=\"Int32\" Name=\"bridges\" format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) s += fmt::format("{}\n", i < bridges.size() ? bridges[i] : 0);
-  s += "</DataArray>\n</PointData>\n<Cells><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\"></DataArray>"
-       "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\"></DataArray>"
-       "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\"></DataArray></Cells>\n";
+  // One vertex cell (VTK type 1) per particle, so every ParaView representation shows them.
+  s += "</DataArray>\n</PointData>\n<Cells><DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{}\n", i);
+  s += "</DataArray><DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{}\n", i + 1);
+  s += "</DataArray><DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) s += "1\n";
+  s += "</DataArray></Cells>\n";
   s += "</Piece></UnstructuredGrid></VTKFile>\n";
   write_text_atomic(path, s);
 }

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <numbers>
 #include <thread>
 
@@ -369,4 +371,27 @@ TEST(Scene, FullRingWithoutSeamGivesTheWedgesScaledTorque) {
               sr);
   EXPECT_LT(std::abs(mw - mr), 3.0 * std::hypot(sw, sr));
   EXPECT_GT(mr, 5 * sr);
+}
+
+TEST(Scene, ParticleSnapshotsForParaView) {
+  const fs::path out = workdir() / "snaps.h5";
+  scene::RunOptions ro;
+  ro.out = out;
+  ro.progress = false;
+  scene::run_split_bottom(tiny({"time.t_end=0.1", "cg.t_start=0", "output.snapshot_interval=0.05"}), ro);
+  std::ifstream pvd(out.string() + ".pvd");
+  std::stringstream index;
+  index << pvd.rdbuf();
+  EXPECT_NE(index.str().find("snap_0000002.vtu"), std::string::npos) << index.str();
+  std::ifstream vtu(workdir() / "snaps.h5_vtu" / "snap_0000002.vtu");
+  std::stringstream body;
+  body << vtu.rdbuf();
+  const std::string b = body.str();
+  ws::h5::Reader r(out);
+  const long long n = r.root().open_group("parameters").attr_int("n_free") +
+                      r.root().open_group("parameters").attr_int("n_wall");
+  EXPECT_NE(b.find("NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(n) + "\""),
+            std::string::npos);
+  for (const char* name : {"radius", "velocity", "group", "coordination", "bridges"})
+    EXPECT_NE(b.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
 }
