@@ -8,14 +8,21 @@
 
 #include "dem/scene_schema.hpp"
 
-TEST(SchemaDoc, ConfigReferenceIsUpToDate) {
-  const std::string cmd = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem schema --markdown";
+namespace {
+/// Output (stdout, plus stderr if the command redirects it) and exit status of a command.
+std::pair<std::string, int> capture(const std::string& cmd) {
   FILE* pipe = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string generated;
+  if (!pipe) return {"", -1};
+  std::string out;
   std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) generated += buf.data();
-  ASSERT_EQ(::pclose(pipe), 0);
+  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  return {out, ::pclose(pipe)};
+}
+}  // namespace
+
+TEST(SchemaDoc, ConfigReferenceIsUpToDate) {
+  const auto [generated, status] = capture(std::string(WS_BINARY_DIR) + "/bin/wetshear-dem schema --markdown");
+  ASSERT_EQ(status, 0);
   std::ifstream in(std::string(WS_SOURCE_DIR) + "/docs/config-reference.md");
   std::stringstream committed;
   committed << in.rdbuf();
@@ -24,13 +31,8 @@ TEST(SchemaDoc, ConfigReferenceIsUpToDate) {
 }
 
 TEST(SchemaDoc, RunHelpListsEveryKeyWithUnitDefaultAndRange) {
-  const std::string cmd = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem run --help";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string help;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) help += buf.data();
-  ::pclose(pipe);
+  const auto [help, status] = capture(std::string(WS_BINARY_DIR) + "/bin/wetshear-dem run --help");
+  EXPECT_EQ(status, 0);
   for (const auto& k : ws::dem::scene_schema().keys()) EXPECT_NE(help.find(k.name), std::string::npos) << k.name;
   EXPECT_NE(help.find("[N/m] default 120 range (0, 1e+09]"), std::string::npos) << help;
 }
@@ -45,12 +47,7 @@ TEST(SchemaDoc, BadSceneFileGivesAllErrorsExitCode2AndNoOutput) {
   std::remove(out.c_str());
   const std::string cmd = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem run --quiet --config " + scene +
                           " --out " + out + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string msg;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) msg += buf.data();
-  const int status = ::pclose(pipe);
+  const auto [msg, status] = capture(cmd);
   EXPECT_EQ(WEXITSTATUS(status), 2) << msg;
   EXPECT_NE(msg.find("3 errors"), std::string::npos) << msg;
   EXPECT_NE(msg.find("bad_scene.toml:2: unknown key 'contact.modle' (did you mean 'contact.model'?)"), std::string::npos)
