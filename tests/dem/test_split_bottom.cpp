@@ -74,6 +74,12 @@ std::pair<double, double> block_mean(const std::vector<double>& t, const std::ve
   v /= (blocks.size() - 1);
   return {m, std::sqrt(v / blocks.size())};
 }
+/// Steady-state mean and standard error of one time-series column of a run (t >= 0.15 s).
+std::pair<double, double> steady_mean(const fs::path& run, const char* column) {
+  ws::h5::Reader r(run);
+  const auto ts = r.root().open_group("timeseries");
+  return block_mean(ts.read("t"), ts.read(column), 0.15, 8);
+}
 }  // namespace
 
 TEST(Seam, ParticleThroughTheSeamKeepsSpeedAndAngularMomentum) {
@@ -247,11 +253,8 @@ TEST(Scene, DryBedMovesWithTheBottomOutsideTheSplitAndRestsInside) {
 
 TEST(Scene, TorquesOnOuterAndInnerWallsBalance) {
   const auto out = run_tiny("liquid", {});
-  ws::h5::Reader r(out);
-  const auto ts = r.root().open_group("timeseries");
-  const auto t = ts.read("t");
-  const auto [mo, so] = block_mean(t, ts.read("torque_outer"), 0.15, 8);
-  const auto [mi, si] = block_mean(t, ts.read("torque_inner"), 0.15, 8);
+  const auto [mo, so] = steady_mean(out, "torque_outer");
+  const auto [mi, si] = steady_mean(out, "torque_inner");
   std::printf("torque outer %.4g +- %.2g N m, inner %.4g +- %.2g N m\n", mo, so, mi, si);
   EXPECT_GT(mo, 0.0) << "the rotating walls drive the material";
   EXPECT_LT(mi, 0.0) << "the static walls hold it back";
@@ -261,13 +264,8 @@ TEST(Scene, TorquesOnOuterAndInnerWallsBalance) {
 TEST(Scene, ScaledTorqueIndependentOfWedgeAngle) {
   const auto a = run_tiny("liquid", {});
   const auto b = run_tiny("liquid60", {"geometry.phi_deg=60"});
-  auto net = [](const fs::path& p) {
-    ws::h5::Reader r(p);
-    const auto ts = r.root().open_group("timeseries");
-    return block_mean(ts.read("t"), ts.read("torque_net"), 0.15, 8);
-  };
-  const auto [m30, s30] = net(a);
-  const auto [m60, s60] = net(b);
+  const auto [m30, s30] = steady_mean(a, "torque_net");
+  const auto [m60, s60] = steady_mean(b, "torque_net");
   std::printf("full-ring torque: 30 deg %.4g +- %.2g N m, 60 deg %.4g +- %.2g N m\n", m30, s30, m60, s60);
   EXPECT_LT(std::abs(m30 - m60), 3.0 * std::hypot(s30, s60));
   EXPECT_GT(m30, 5 * s30) << "the torque is resolved";
@@ -358,13 +356,8 @@ TEST(Scene, KeptSnapshotsRecomputeTheRunsFields) {
 TEST(Scene, FullRingWithoutSeamGivesTheWedgesScaledTorque) {
   const auto wedge = run_tiny("liquid", {});
   const auto ring = run_tiny("ring", {"geometry.phi_deg=360"});
-  auto outer = [](const fs::path& p) {
-    ws::h5::Reader r(p);
-    const auto ts = r.root().open_group("timeseries");
-    return block_mean(ts.read("t"), ts.read("torque_outer"), 0.15, 8);
-  };
-  const auto [mw, sw] = outer(wedge);
-  const auto [mr, sr] = outer(ring);
+  const auto [mw, sw] = steady_mean(wedge, "torque_outer");
+  const auto [mr, sr] = steady_mean(ring, "torque_outer");
   ws::h5::Reader r(ring);
   EXPECT_NEAR(r.root().open_group("parameters").attr_real("Phi"), 2 * kPi, 1e-12);
   std::printf("outer-wall torque, full ring: 30 deg wedge x 12 %.4g +- %.2g N m, 360 deg %.4g +- %.2g N m\n", mw, sw, mr,
