@@ -47,6 +47,8 @@ const config::Schema& scene_schema() {
     s.real("time.t_end", "s", "200", Range::non_negative(), "simulated shear time after the start of rotation");
     s.real("fill.ke_threshold", "1", "1e-5", Range::positive(),
            "settling ends when the kinetic energy per particle falls below this times m g d_p");
+    s.real("fill.dt_over_tcol", "t_col", "0.02", Range::open_closed(0, 0.5),
+           "time step of the settling, in collision times (SPEC §5.5); the shear's own step is time.dt_over_tcol");
     s.real("fill.t_max", "s", "5", Range::positive(), "cap on simulated settling time (reported if hit)");
     s.real("fill.drag", "1/s", "20", Range::non_negative(),
            "background viscous drag rate on free particles while settling (speeds up the fill; none during shear)");

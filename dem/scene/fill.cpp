@@ -194,7 +194,7 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   const double z_top = sp.d_max + n_target * v_mean / (0.25 * area);
   // Settle with the dry law (packings are shared by runs that differ in adhesion).
   EngineSettings es;
-  es.dt = sp.dt;
+  es.dt = sp.fill_dt;  // fill.dt_over_tcol: the packing does not depend on the shear's time step
   es.gravity = {0, 0, -kGravity};
   es.skin = sp.skin;
   es.drag = sp.fill_drag;

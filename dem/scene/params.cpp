@@ -100,11 +100,13 @@ SceneParams params_from(const config::Config& c) {
   s.dt = c.real("time.dt_over_tcol") * s.t_col;
   const double m_min = s.rho * std::numbers::pi / 6.0 * s.d_min * s.d_min * s.d_min;
   s.dt_limit = stability_limit(s.normal.k, s.tangential.kt, s.normal.gamma0, m_min);
-  if (!(s.dt <= s.dt_limit))
-    errors.push_back(fmt::format(
-        "time.dt_over_tcol = {}: the time step {:.4g} s is above the stability limit {:.4g} s of the stiffest, lightest "
-        "pair (d_min = {:.4g} m); allowed time.dt_over_tcol <= {:.4g} (SPEC §5.5)",
-        c.real("time.dt_over_tcol"), s.dt, s.dt_limit, s.d_min, s.dt_limit / s.t_col));
+  s.fill_dt = c.real("fill.dt_over_tcol") * s.t_col;
+  for (const auto& [key, dt] : {std::pair{"time.dt_over_tcol", s.dt}, std::pair{"fill.dt_over_tcol", s.fill_dt}})
+    if (!(dt <= s.dt_limit))
+      errors.push_back(fmt::format(
+          "{} = {}: the time step {:.4g} s is above the stability limit {:.4g} s of the stiffest, lightest "
+          "pair (d_min = {:.4g} m); allowed {} <= {:.4g} (SPEC §5.5)",
+          key, dt / s.t_col, dt, s.dt_limit, s.d_min, key, s.dt_limit / s.t_col));
   if (s.model == "linear" && !(fmax > 0))
     errors.push_back("linear.fmax: the linear model needs f_max > 0 (set linear.fmax or liquid.gamma > 0)");
   if (s.cg_t_start > s.t_end)
@@ -125,7 +127,7 @@ bool defines_packing(const std::string& key) {
     if (key.starts_with(prefix)) return key != "scene.name";
   return key == "contact.k" || key == "contact.gamma0" || key == "contact.kt_over_k" ||
          key == "contact.gammat_over_gamma0" || key == "contact.mu_p" || key == "run.seed" ||
-         key == "time.dt_over_tcol" || key == "neighbours.skin";
+         key == "neighbours.skin";  // the settling step is fill.dt_over_tcol, not the shear's
 }
 
 bool is_output_only(const std::string& key) {

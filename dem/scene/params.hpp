@@ -29,7 +29,7 @@ struct SceneParams {
   double t_col = 0, dt = 0, dt_limit = 0;  ///< [s]
   double skin = 0;                      ///< [m]
   double t_end = 0, ts_interval = 0, snapshot_interval = 0, checkpoint_wall = 0;  ///< [s]
-  double ke_threshold = 0, fill_t_max = 0, fill_drag = 0;
+  double ke_threshold = 0, fill_t_max = 0, fill_drag = 0, fill_dt = 0;  ///< fill_dt: settling step [s]
   std::uint64_t seed = 1;
   int threads = 1;
   bool keep_snapshots = false;

@@ -96,7 +96,7 @@ TEST(Extremes, FastRotation) { check_run("frot_x20", {"drive.f_rot=10"}); }
 TEST(Extremes, TimeStepAtNineTenthsOfTheLimitRunsAndAboveIsRefused) {
   const auto sp = scene::params_from(ws::dem::scene_schema().load(fs::path(kTiny), {}));
   const double ratio = 0.9 * sp.dt_limit / sp.t_col;
-  // A new packing is needed at another time step (the packing records it); use the run's own fill.
+  // The run's own fill settles at fill.dt_over_tcol; the shear runs at 0.9 of the limit.
   const std::string set = "time.dt_over_tcol=" + std::to_string(ratio);
   const auto cfg = ws::dem::scene_schema().load(fs::path(kTiny), {set, "time.t_end=0.05", "cg.t_start=0"});
   scene::RunOptions ro;
@@ -105,13 +105,21 @@ TEST(Extremes, TimeStepAtNineTenthsOfTheLimitRunsAndAboveIsRefused) {
   EXPECT_NO_THROW(scene::run_split_bottom(cfg, ro));
   ws::h5::Reader r(ro.out);
   for (double k : r.root().open_group("timeseries").read("kinetic_energy")) ASSERT_TRUE(std::isfinite(k));
-  const std::string above = "time.dt_over_tcol=" + std::to_string(1.05 * sp.dt_limit / sp.t_col);
-  try {
-    scene::params_from(ws::dem::scene_schema().load(fs::path(kTiny), {above}));
-    FAIL() << "a time step above the limit must be refused";
-  } catch (const ws::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("stability limit"), std::string::npos) << e.what();
-  }
+  // Above the limit: refused with a message naming the key (the settling step has the same limit).
+  auto refusal = [&](const std::string& key) {
+    const std::string set_above = key + "=" + std::to_string(1.05 * sp.dt_limit / sp.t_col);
+    try {
+      scene::params_from(ws::dem::scene_schema().load(fs::path(kTiny), {set_above}));
+    } catch (const ws::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("not refused");
+  };
+  const std::string shear = refusal("time.dt_over_tcol"), fill = refusal("fill.dt_over_tcol");
+  EXPECT_NE(shear.find("stability limit"), std::string::npos) << shear;
+  EXPECT_NE(shear.find("time.dt_over_tcol"), std::string::npos) << shear;
+  EXPECT_NE(fill.find("stability limit"), std::string::npos) << fill;
+  EXPECT_EQ(fill.find("time.dt_over_tcol"), std::string::npos) << fill;
 }
 
 TEST(Extremes, ParticlesReleasedExactlyTouching) {
