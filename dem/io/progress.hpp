@@ -2,9 +2,17 @@
 // Progress of long runs on stderr: a refreshing line on a terminal (simulated time,
 // steps/s, ETA), one line per minute otherwise (logs, make -j).
 #include <chrono>
+#include <ctime>
 #include <string>
 
 namespace ws::dem::io {
+
+/// CPU time of the process, all threads together [s] (the cost a user pays on a shared machine).
+inline double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 class Progress {
  public:

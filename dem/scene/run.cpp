@@ -213,7 +213,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   cg::Accumulator acc(cg_grid(sp), cg_options(sp));
   Packing pk;
   std::vector<std::pair<double, std::string>> snaps;
-  double wall_before = 0.0;  // wall time of earlier attempts (resumed runs)
+  double wall_before = 0.0, cpu_before = 0.0;  // wall and CPU time of earlier attempts (resumed runs)
   if (opts.resume && std::filesystem::exists(ckpt)) {
     h5::Reader r(ckpt);
     const auto& root = r.root();
@@ -225,6 +225,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     acc = cg::Accumulator::load(root.open_group("cg"));
     read_packing_info(root, pk);
     wall_before = root.attr_real("wall_time");
+    cpu_before = root.has_attr("cpu_time") ? root.attr_real("cpu_time") : 0.0;
     if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), eng->time());
   } else {
     io::Progress fill_progress("fill (settling, capped at fill.t_max)", opts.progress, "sim s/s");
@@ -251,6 +252,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   std::vector<cg::ContactView> contacts;
   io::Progress progress(opts.out.filename().string(), opts.progress);
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = io::process_cpu_seconds();
   auto last_ckpt = t0;
   auto write_checkpoint = [&]() {
     h5::Writer w(ckpt);
@@ -258,6 +260,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     root.attr("fingerprint", fp);
     write_packing_info(root, pk);
     root.attr("wall_time", wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), "s");
+    root.attr("cpu_time", cpu_before + io::process_cpu_seconds() - cpu0, "s");
     auto sg = root.create_group("state");
     io::write_state(sg, e.state());
     auto tg = root.create_group("timeseries");
@@ -291,6 +294,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = io::process_cpu_seconds() - cpu0;
   const double steps_done = static_cast<double>(e.steps() - start_steps);
 
   // The run file: parameters, time series, fields; completion mark last (h5::Writer).
@@ -302,6 +306,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   root.attr("scene_name", cfg.str("scene.name"));
   root.attr("seed", cfg.integer("run.seed"));
   root.attr("wall_time", wall_before + wall, "s");
+  root.attr("cpu_time", cpu_before + cpu, "s");  // all threads, shear loop only (not fill)
   root.attr("threads", static_cast<long long>(omp_get_max_threads()));
   root.attr("particle_steps_per_s", steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
             "1/s");
