@@ -51,4 +51,12 @@ Band detect_band(const GridField& gd, double fraction) {
   return b;
 }
 
+std::vector<double> inertial_numbers(const std::vector<double>& gammadot, const std::vector<double>& pressure,
+                                     double d_p, double rho) {
+  std::vector<double> out;
+  for (std::size_t k = 0; k < gammadot.size() && k < pressure.size(); ++k)
+    if (pressure[k] > 0.0) out.push_back(gammadot[k] * d_p / std::sqrt(pressure[k] / rho));  // I = gammadot d / sqrt(P/rho)
+  return out;
+}
+
 }  // namespace ws::calib

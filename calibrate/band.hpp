@@ -32,6 +32,12 @@ struct Band {
   std::vector<double> sample(const GridField& f) const;
 };
 
+/// Inertial number of the flow at each band point with P > 0 (points with P <= 0 are
+/// skipped): I = gammadot d_p / sqrt(P / rho), rho the particle density (GDR MiDi 2004).
+/// I << 1e-3 is quasi-static; the rotation rate of a reduced run should keep I small.
+std::vector<double> inertial_numbers(const std::vector<double>& gammadot, const std::vector<double>& pressure,
+                                     double d_p, double rho);
+
 /// Detect the band in a gammadot field. Throws InputError for a fraction outside
 /// (0, 1], NaN in the field, or a field without any flow.
 Band detect_band(const GridField& gammadot, double fraction = kDefaultBandFraction);

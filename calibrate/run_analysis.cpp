@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "calibrate/band.hpp"
@@ -24,6 +25,18 @@ nlohmann::json scales_json(const Scales& s) {
           {"g_m_s2", s.g},           {"f_g_N", s.force()},
           {"stress_Pa", s.stress()}, {"surface_tension_N_m", s.surface_tension()},
           {"torque_N_m", s.torque()}};
+}
+
+/// Median and range of the inertial number over the band (how far from quasi-static).
+nlohmann::json inertial_number_stats(const std::vector<double>& gammadot, const std::vector<double>& pressure,
+                                     const Scales& sc) {
+  std::vector<double> I = inertial_numbers(gammadot, pressure, sc.d_p, sc.rho);
+  if (I.empty()) return {{"n_points", 0}};
+  std::sort(I.begin(), I.end());
+  const std::size_t n = I.size();
+  const double median = n % 2 ? I[n / 2] : 0.5 * (I[n / 2 - 1] + I[n / 2]);
+  return {{"definition", "gammadot d_p / sqrt(P / rho)"}, {"median", median}, {"min", I.front()},
+          {"max", I.back()}, {"n_points", n}};
 }
 
 /// Mean solid fraction in the bulk: margin d_p away from both cylinders, the bottom and the fill height.
@@ -84,6 +97,7 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   double p_avg = 0.0;
   for (double v : P) p_avg += v;
   p_avg /= static_cast<double>(P.size());
+  const auto inertial = inertial_number_stats(band.sample(run.gammadot), band.sample(run.pressure), sc);
 
   const auto profiles = fit_band_profiles(run.omega, band);
   nlohmann::json heights = nlohmann::json::array();
@@ -111,6 +125,7 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                  {"n_points", P.size()},
                  {"P_avg_star", p_avg},
                  {"P_avg_Pa", p_avg * sc.stress()},
+                 {"inertial_number", inertial},
                  {"heights", heights},
                  // The band's points, for plots of tau* against P* (the fit uses P* > P*_min).
                  {"points", {{"P_star", P}, {"tau_star", tau}}}};

@@ -104,3 +104,12 @@ TEST(Band, DegenerateFieldsAreErrors) {
     EXPECT_NE(std::string(e.what()).find("gammadot"), std::string::npos);
   }
 }
+
+TEST(Band, InertialNumberIsShearRateTimesDiameterOverPressureTime) {
+  // gammadot = 2 1/s, d = 2 mm, P = 250 Pa, rho = 2500 kg/m^3: sqrt(P/rho) = 0.316 m/s,
+  // I = 2 * 2e-3 / 0.31623 = 0.012649; P <= 0 points are skipped, not NaN.
+  const auto I = inertial_numbers({2.0, 1.0, 3.0}, {250.0, 0.0, 1000.0}, 2e-3, 2500.0);
+  ASSERT_EQ(I.size(), 2u);
+  EXPECT_NEAR(I[0], 0.0126491106, 1e-9);
+  EXPECT_NEAR(I[1], 3.0 * 2e-3 / std::sqrt(0.4), 1e-12);
+}

@@ -126,6 +126,12 @@ TEST(Cli, RunAndLawsEndToEnd) {
   EXPECT_LT(c_se, 0.05 * s.c_star);
   EXPECT_GT(one["yield"]["n_points"].get<int>(), 50);
   EXPECT_NEAR(one["solid_fraction"]["value"].get<double>(), 0.6, 1e-12);
+  // inertial number over the band: I = gammadot d_p / sqrt(P / rho), all points have P > 0
+  const auto& I = one["band"]["inertial_number"];
+  EXPECT_EQ(I["n_points"].get<std::size_t>(), one["band"]["n_points"].get<std::size_t>());
+  EXPECT_GT(I["median"].get<double>(), 0.0);
+  EXPECT_LE(I["min"].get<double>(), I["median"].get<double>());
+  EXPECT_LE(I["median"].get<double>(), I["max"].get<double>());
   // band centre and width per height from the erf fit: the prescribed ones
   const auto& heights = one["band"]["heights"];
   ASSERT_EQ(heights.size(), s.nz);
