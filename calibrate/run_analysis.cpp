@@ -146,7 +146,7 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   const double t0 = opt.t_steady.value_or(run.t_start);
   std::vector<double> T;
   for (std::size_t i = 0; i < run.t.size(); ++i)
-    if (run.t[i] >= t0) T.push_back(run.torque_net[i]);
+    if (run.t[i] >= t0 && run.t[i] <= run.t_end) T.push_back(run.torque_net[i]);  // the fields' window
   if (T.size() < 8)
     throw InputError(fmt::format("{}: {} torque samples at t >= {:g} s (steady state), need at least 8", name, T.size(), t0));
   const BlockAverage ba = block_average(T);

@@ -175,6 +175,11 @@ void recompute(const std::filesystem::path& run_file, Options options, double t0
     h5::Group params = out.root().create_group("parameters");
     copy_attributes(root.open_group("parameters"), params);
   }
+  // The time series travel along unchanged, so the file is a complete run file for
+  // `wetshear-calibrate run` (its torque window is the fields' window).
+  if (root.has("timeseries") &&
+      H5Ocopy(root.id(), "timeseries", out.root().id(), "timeseries", H5P_DEFAULT, H5P_DEFAULT) < 0)
+    throw std::runtime_error(fmt::format("{}: could not copy /timeseries", out_file.string()));
   h5::Group fg = out.root().create_group("fields");
   write_fields(fg, fields);
   out.commit();

@@ -158,6 +158,10 @@ std::filesystem::path write_run(const std::string& name, bool with_snapshots) {
       write_snapshot(g, s.lat.view(), s.contacts, k);
     }
   }
+  h5::Group ts = w.root().create_group("timeseries");
+  const std::vector<double> t{0, 1, 2, 3}, torque{0.5, -1.5, 2.5, 4.0};
+  ts.write("t", t, "s");
+  ts.write("torque_net", torque, "N m");
   h5::Group fg = w.root().create_group("fields");
   write_fields(fg, acc.finish());
   w.commit();
@@ -225,6 +229,10 @@ TEST(Snapshots, RecomputeWindowWidthAndKernel) {
   EXPECT_EQ(r.root().open_group("parameters").attr_string("d_p_unit"), "m");
   EXPECT_EQ(r.root().attr_int("seed"), 7);
   EXPECT_EQ(r.root().attr_string("recomputed_from"), run.string());
+  // The time series travel along (calibration reads them).
+  const h5::Group ts = r.root().open_group("timeseries");
+  EXPECT_EQ(ts.read("torque_net"), (std::vector<double>{0.5, -1.5, 2.5, 4.0}));
+  EXPECT_EQ(ts.dataset_unit("t"), "s");
 }
 
 TEST(Snapshots, RecomputeRefusesMissingSnapshotsAndEmptyWindow) {
