@@ -21,6 +21,7 @@ help:
 	@echo "make test-sanitize  ASan+UBSan build of the unit tests in build-sanitize/"
 	@echo "make test-slow  long physics validation (not run by CI)"
 	@echo "make bench      DEM throughput benchmarks into results/bench/"
+	@echo "make accuracy   speed/accuracy study into results/accuracy/ (hours; docs/speed-accuracy.md)"
 	@echo "make clean      remove build directories"
 
 deps:
@@ -49,6 +50,11 @@ pipeline: build
 	@/usr/bin/python3 pipelines/sweep.py pipelines/sweeps/$(SWEEP).toml --bin $(abspath $(BUILD))/bin --out results/$(SWEEP)
 	@$(MAKE) --no-print-directory -j $(PIPELINE_JOBS) -f results/$(SWEEP)/sweep.mk $(if $(DRY),-n) all
 	@echo "report: results/$(SWEEP)/report/report.md"
+
+accuracy: build
+	@/usr/bin/python3 pipelines/accuracy/study.py generate pipelines/accuracy/study.toml --bin $(abspath $(BUILD))/bin --out results/accuracy
+	@$(MAKE) --no-print-directory -j $(PIPELINE_JOBS) -f results/accuracy/study.mk $(if $(DRY),-n) all
+	@echo "report: results/accuracy/report.md"
 
 bench: build
 	$(MAKE) --no-print-directory -f pipelines/bench.mk BIN=$(abspath $(BUILD))/bin

@@ -7,23 +7,17 @@ and that deleting one run file redoes only that run and what depends on it.
 """
 import json
 import os
-import shutil
 import subprocess
 import sys
 
 import h5py
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish, fresh  # noqa: E402
+
 src, bindir, scratch = sys.argv[1], sys.argv[2], sys.argv[3]
 out = os.path.join(scratch, "results", "tiny")
-shutil.rmtree(scratch, ignore_errors=True)
-os.makedirs(scratch)
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+fresh(scratch)
 
 
 def make(*extra):
@@ -70,5 +64,4 @@ others = [x["name"] for x in man["runs"] if x["name"] != victim]
 check(all(f"--out {os.path.join(out, 'runs', o)}.h5" not in planned for o in others), "no other run is redone")
 check("wetshear-calibrate laws" in planned and "report.py" in planned, "the laws and the report follow")
 check("wetshear-dem fill" not in planned, "the packing is not remade")
-print(f"{len(failures)} failed" if failures else "pipeline smoke: all checks passed")
-sys.exit(1 if failures else 0)
+finish("pipeline smoke")

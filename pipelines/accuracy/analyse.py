@@ -1,0 +1,228 @@
+#!/usr/bin/python3
+"""Table and plot of the speed/accuracy study (make accuracy; docs/speed-accuracy.md).
+
+Usage: analyse.py results/accuracy   (reads manifest.json, the points' *.calib.json and run
+files; writes table.csv, deviation.png, summary.json and report.md)
+
+Each knob's points are compared with that knob's reference point (its most accurate
+setting, the other knobs at base). For a quantity x the deviation is (x - x_ref) / |x_ref|
+with the standard error sqrt(se^2 + se_ref^2) / |x_ref| (the runs are independent). The
+cost of a point is the CPU time of its DEM run (the part up to the window's end for the
+re-averaged points) plus, for those, the CPU time of the re-averaging.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+TOL = 0.05  # the study's criterion: within 5 % of the accurate run
+QUANTITIES = [  # key, label, unit of the absolute value
+    ("mu", "mu", "1"),
+    ("c_star", "c*", "1"),
+    ("torque", "T_z / M", "Pa"),
+    ("centre", "band centre R_c / R_s", "1"),
+    ("width", "band width W / d_p", "1"),
+]
+
+
+def est(node):
+    if not isinstance(node, dict):
+        return math.nan, math.nan
+    v, s = node.get("value"), node.get("stderr")
+    return (float(v) if isinstance(v, (int, float)) else math.nan,
+            float(s) if isinstance(s, (int, float)) else math.nan)
+
+
+def band_shape(calib):
+    """Mean erf centre / R_s and width / d_p over the fitted heights in [H/4, 3H/4]."""
+    g, d_p = calib["geometry"], calib["scales"]["d_p_m"]
+    H, R_s = g["H_m"], g["R_s_m"]
+    cs, ws_ = [], []
+    for h in calib["band"]["heights"]:
+        e = h.get("erf", {})
+        if e.get("fitted") and 0.25 * H <= h["z_m"] <= 0.75 * H:
+            cs.append(est(e["centre_m"]))
+            ws_.append(est(e["width_m"]))
+    if not cs:
+        return (math.nan, math.nan), (math.nan, math.nan)
+
+    def mean(xs, scale):
+        n = len(xs)
+        return (sum(x for x, _ in xs) / n / scale, math.sqrt(sum(s * s for _, s in xs)) / n / scale)
+    return mean(cs, R_s), mean(ws_, d_p)
+
+
+def load_point(out, p, long_cost):
+    calib = json.load(open(f"{out}/{p['calib']}"))
+    y = calib["yield"]
+    tq = calib["torque"]
+    M = calib["geometry"]["M_m3"]
+    centre, width = band_shape(calib)
+    vals = {"mu": est(y["mu"]), "c_star": est(y["c_star"]),
+            "torque": (tq["mean_N_m"] / M, tq["stderr_N_m"] / M), "centre": centre, "width": width}
+    if p["kind"] == "dem":
+        with h5py.File(f"{out}/{p['file']}", "r") as f:
+            cpu = float(f.attrs.get("cpu_time", math.nan))
+            n = int(f["parameters"].attrs["n_free"]) + int(f["parameters"].attrs["n_wall"])
+    else:
+        cpu_long, t_long, n = long_cost
+        cg = float(open(f"{out}/{p['cpu_file']}").read())
+        cpu = cpu_long * p["window"][1] / t_long + cg
+    inertial = calib["band"].get("inertial_number", {}).get("median", math.nan)
+    return {"values": vals, "cpu_s": cpu, "particles": n, "inertial": inertial,
+            "n_yield_points": y.get("n_points", 0)}
+
+
+def label(p):
+    v = p["value"]
+    if isinstance(v, list):
+        return f"[{v[0]:g}, {v[1]:g}] s"
+    return f"{v:g} {p['unit']}".strip()
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else "results/accuracy"
+    man = json.load(open(f"{out}/manifest.json"))
+    long_cost = None
+    if man.get("long_run"):
+        with h5py.File(f"{out}/runs/{man['long_run']}.h5", "r") as f:
+            long_cost = (float(f.attrs["cpu_time"]), float(f["parameters"].attrs["time.t_end"]),
+                         int(f["parameters"].attrs["n_free"]) + int(f["parameters"].attrs["n_wall"]))
+    points = man["points"]
+    for p in points:
+        p.update(load_point(out, p, long_cost))
+    knobs = []
+    for p in points:
+        if p["knob"] not in knobs:
+            knobs.append(p["knob"])
+    rows = []
+    for k in knobs:
+        pts = [p for p in points if p["knob"] == k]
+        ref = next(p for p in pts if p["reference"])
+        for p in pts:
+            p["dev"] = {}
+            for q, _, _ in QUANTITIES:
+                x, s = p["values"][q]
+                x0, s0 = ref["values"][q]
+                if p is ref:
+                    p["dev"][q] = (0.0, 0.0)
+                else:
+                    p["dev"][q] = ((x - x0) / abs(x0), math.sqrt(s * s + s0 * s0) / abs(x0))
+            p["cost_ratio"] = p["cpu_s"] / ref["cpu_s"]
+            rows.append(p)
+
+    # CSV: every number, with units in the header.
+    with open(f"{out}/table.csv.partial", "w", newline="") as f:
+        w = csv.writer(f)
+        head = ["knob", "value", "unit", "reference", "base", "particles", "cpu_s", "cost_ratio", "inertial_number"]
+        for q, _, unit in QUANTITIES:
+            head += [f"{q}[{unit}]", f"{q}_stderr[{unit}]", f"{q}_dev", f"{q}_dev_stderr"]
+        w.writerow(head)
+        for p in rows:
+            line = [p["knob"], label(p), p["unit"], p["reference"], p["base"], p["particles"], f"{p['cpu_s']:.1f}",
+                    f"{p['cost_ratio']:.4g}", f"{p['inertial']:.3g}"]
+            for q, _, _ in QUANTITIES:
+                x, s = p["values"][q]
+                d, ds = p["dev"][q]
+                line += [f"{x:.6g}", f"{s:.3g}", f"{d:.4g}", f"{ds:.3g}"]
+            w.writerow(line)
+    os.replace(f"{out}/table.csv.partial", f"{out}/table.csv")
+
+    # Plot: deviation against cost, one curve per knob, one panel per quantity.
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8.5))
+    markers = "osD^vP*"
+    for ax, (q, name, _) in zip(axes.flat, QUANTITIES):
+        ax.axhspan(-100 * TOL, 100 * TOL, color="0.9", zorder=0, label="within 5 %")
+        for i, k in enumerate(knobs):
+            pts = sorted((p for p in rows if p["knob"] == k), key=lambda p: p["cpu_s"])
+            xs = [p["cpu_s"] for p in pts]
+            ys = [100 * p["dev"][q][0] for p in pts]
+            es = [100 * p["dev"][q][1] for p in pts]
+            ax.errorbar(xs, ys, yerr=es, marker=markers[i % len(markers)], capsize=2, label=k)
+            for p, x, y in zip(pts, xs, ys):
+                if math.isfinite(y):
+                    ax.annotate(label(p).replace(" ", ""), (x, y), fontsize=6, xytext=(3, 3),
+                                textcoords="offset points")
+        ax.set_xscale("log")
+        ax.set_xlabel("cost [CPU s]")
+        ax.set_ylabel(f"deviation of {name} [%]")
+        ax.set_title(name)
+        ax.grid(alpha=0.3)
+    axes.flat[-1].axis("off")
+    h, lab = axes.flat[0].get_legend_handles_labels()
+    axes.flat[-1].legend(h, lab, loc="center", fontsize=10)
+    fig.suptitle("Speed vs accuracy: deviation from each knob's most accurate run (error bars: 1 standard error)")
+    fig.tight_layout()
+    fig.savefig(f"{out}/deviation.png.partial.png", dpi=110)
+    os.replace(f"{out}/deviation.png.partial.png", f"{out}/deviation.png")
+
+    # Verdicts: within 5 % of the reference, and whether the comparison resolves 5 %.
+    def verdict(p, q):
+        d, s = p["dev"][q]
+        if p["reference"]:
+            return "ref"
+        if not math.isfinite(d):
+            return "n/a"
+        tag = "ok" if abs(d) <= TOL else ("off" if abs(d) - 2 * s > TOL else "?")
+        return tag
+    summary = {"criterion": "|deviation| <= 5 % for mu and c*", "knobs": {}}
+    md = ["# Speed/accuracy study (generated by pipelines/accuracy/analyse.py)", "",
+          f"Scene `{man['scene']}`; base settings (keys the scene leaves at their defaults omitted): "
+          f"{json.dumps({k: v for k, v in man['base'].items() if v is not None})}.", "",
+          "Deviation from each knob's reference run, in % (± one standard error). Verdict per "
+          "quantity: ok = within 5 %; off = outside 5 % by more than two standard errors; ? = not "
+          "resolved (the noise allows both).", "",
+          "| knob | value | particles | CPU s | cost / ref | I | mu | c* | Δmu % | Δc* % | ΔT/M % | "
+          "Δcentre % | Δwidth % | verdict mu, c* |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def pm(p, q):
+        d, s = p["dev"][q]
+        return "ref" if p["reference"] else f"{100 * d:+.1f} ± {100 * s:.1f}"
+    for p in rows:
+        mu, mus = p["values"]["mu"]
+        c, cs = p["values"]["c_star"]
+        star = " (base)" if p["base"] else ""
+        md.append(f"| {p['knob']} | {label(p)}{star} | {p['particles']} | {p['cpu_s']:.0f} | {p['cost_ratio']:.2g} | "
+                  f"{p['inertial']:.2g} | {mu:.4f} ± {mus:.4f} | {c:.3f} ± {cs:.3f} | {pm(p, 'mu')} | "
+                  f"{pm(p, 'c_star')} | {pm(p, 'torque')} | {pm(p, 'centre')} | {pm(p, 'width')} | "
+                  f"{verdict(p, 'mu')}, {verdict(p, 'c_star')} |")
+    md += ["", "## Cheapest setting per knob within 5 %", ""]
+    for k in knobs:
+        pts = sorted((p for p in rows if p["knob"] == k), key=lambda p: p["cpu_s"])
+        ok_mu = [p for p in pts if verdict(p, "mu") in ("ok", "ref")]
+        ok_both = [p for p in pts if verdict(p, "mu") in ("ok", "ref") and verdict(p, "c_star") in ("ok", "ref")]
+        base = next((p for p in pts if p["base"]), None)
+        entry = {"cheapest_mu_within_5pc": label(ok_mu[0]) if ok_mu else None,
+                 "cheapest_mu_and_c_within_5pc": label(ok_both[0]) if ok_both else None,
+                 "base": None if base is None else {q: base["dev"][q] for q, _, _ in QUANTITIES},
+                 "base_cost_ratio": None if base is None else base["cost_ratio"]}
+        summary["knobs"][k] = entry
+        line = f"- **{k}**: mu within 5 % from {entry['cheapest_mu_within_5pc'] or 'no setting'}"
+        line += f"; mu and c* within 5 % from {entry['cheapest_mu_and_c_within_5pc'] or 'no setting'}"
+        if base is not None and base["reference"]:
+            line += "; the base setting is the reference"
+        elif base is not None:
+            line += (f"; the base setting deviates by {pm(base, 'mu')} % (mu) and {pm(base, 'c_star')} % (c*) "
+                     f"at {base['cost_ratio']:.2g} of the reference's cost")
+        md.append(line + ".")
+    with open(f"{out}/summary.json.partial", "w") as f:
+        json.dump(summary, f, indent=1)
+    os.replace(f"{out}/summary.json.partial", f"{out}/summary.json")
+    md += ["", "![deviation vs cost](deviation.png)", ""]
+    with open(f"{out}/report.md.partial", "w") as f:
+        f.write("\n".join(md) + "\n")
+    os.replace(f"{out}/report.md.partial", f"{out}/report.md")
+    print(f"accuracy: {len(rows)} points of {len(knobs)} knobs -> {out}/report.md, table.csv, deviation.png",
+          file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Smoke test of the speed/accuracy study machinery on pipelines/accuracy/tiny.toml (make test).
+
+Generates and runs the miniature study into a scratch folder, then checks the table, the
+plot and the summary, and that the pieces do what they claim: each knob's value reaches its
+run, rotation-rate runs cover the same number of turns, re-averaging a kept run over the
+base window reproduces the base run's fit exactly, and another kernel width changes it.
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+import h5py
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish, fresh  # noqa: E402
+
+src, bindir, scratch = sys.argv[1], sys.argv[2], sys.argv[3]
+out = os.path.join(scratch, "results", "accuracy-tiny")
+fresh(scratch)
+
+
+subprocess.run(["/usr/bin/python3", "pipelines/accuracy/study.py", "generate", "pipelines/accuracy/tiny.toml",
+                "--bin", bindir, "--out", out], cwd=src, check=True)
+r = subprocess.run(["make", "--no-print-directory", "-j2", "-f", os.path.join(out, "study.mk"), "all"], cwd=src,
+                   capture_output=True, text=True)
+check(r.returncode == 0, "the tiny study runs: " + r.stderr[-2000:])
+man = json.load(open(os.path.join(out, "manifest.json")))
+rows = list(csv.DictReader(open(os.path.join(out, "table.csv"))))
+check(len(rows) == len(man["points"]) == 10, f"one table row per point ({len(rows)})")
+for row in rows:
+    if row["reference"] == "True":
+        check(all(float(row[f"{q}_dev"]) == 0.0 for q in ("mu", "c_star", "torque")), f"{row['knob']}: reference 0")
+    check(float(row["cpu_s"]) > 0 and float(row["mu[1]"]) > 0.05, f"{row['knob']} {row['value']}: cost and mu")
+    check(0 < float(row["inertial_number"]) < 10, f"{row['knob']} {row['value']}: inertial number reported")
+
+
+def point(knob, value):
+    return next(p for p in man["points"] if p["knob"] == knob and p["value"] == value)
+
+
+def attrs(p):
+    with h5py.File(os.path.join(out, p["file"])) as f:
+        return dict(f["parameters"].attrs), float(f.attrs["cpu_time"]) if "cpu_time" in f.attrs else None
+
+
+par, cpu = attrs(point("time step", 0.02))
+check(abs(par["time.dt_over_tcol"] - 0.02) < 1e-12 and cpu and cpu > 0, "the time-step knob reaches its run")
+par, _ = attrs(point("rotation rate", 1.0))
+check(abs(par["drive.f_rot"] - 1.0) < 1e-12 and abs(par["time.t_end"] * par["drive.f_rot"] - 0.2) < 1e-9,
+      "the rotation-rate run covers the study's 0.2 turns")
+par, _ = attrs(point("wedge angle", 45))
+check(abs(par["Phi"] - 0.785398163397) < 1e-9, "the wedge knob reaches its run (Phi = pi/4)")
+
+
+def calib(p):
+    return json.load(open(os.path.join(out, p["calib"])))
+
+
+base = calib(next(p for p in man["points"] if p["kind"] == "dem" and p["base"]))
+again = calib(point("averaging window", [0.2, 0.4]))
+
+
+def close(a, b, rel=1e-9):
+    return abs(a - b) <= rel * max(abs(a), abs(b))
+
+
+# the same 20 snapshots, coarse-grained in the run and from the stored snapshots: round-off only
+check(all(close(base["yield"][k][e], again["yield"][k][e]) for k in ("mu", "c_star") for e in ("value", "stderr")),
+      "re-averaging the kept run over the base window reproduces the base run's yield fit to 1e-9")
+check(base["torque"]["mean_N_m"] == again["torque"]["mean_N_m"], "... and its torque exactly (the same window)")
+w1, w2 = calib(point("coarse-graining width", 1.0)), calib(point("coarse-graining width", 2.0))
+check(w1["yield"]["mu"]["value"] != w2["yield"]["mu"]["value"], "a wider kernel changes the fit")
+check(os.path.getsize(os.path.join(out, "deviation.png")) > 20000, "the deviation plot is written")
+md = open(os.path.join(out, "report.md")).read()
+check("Cheapest setting per knob" in md and "| time step | 0.04 t_col (base)" in md, "report.md has the table")
+summary = json.load(open(os.path.join(out, "summary.json")))
+check(set(summary["knobs"]) == {p["knob"] for p in man["points"]}, "summary.json covers every knob")
+r = subprocess.run(["make", "--no-print-directory", "-q", "-f", os.path.join(out, "study.mk"), "all"], cwd=src)
+check(r.returncode == 0, "a second make has nothing to do")
+finish("accuracy smoke")

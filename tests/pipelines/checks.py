@@ -1,0 +1,23 @@
+"""Shared scaffolding of the pipeline smoke tests: a fresh scratch folder and named checks."""
+import os
+import shutil
+import sys
+
+failures = []
+
+
+def fresh(scratch):
+    """Empty the scratch folder (a previous run's results must not count)."""
+    shutil.rmtree(scratch, ignore_errors=True)
+    os.makedirs(scratch)
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def finish(name):
+    print(f"{len(failures)} failed" if failures else f"{name}: all checks passed")
+    sys.exit(1 if failures else 0)
