@@ -53,6 +53,7 @@ pipeline: build
 
 accuracy: build
 	@/usr/bin/python3 pipelines/accuracy/study.py generate pipelines/accuracy/study.toml --bin $(abspath $(BUILD))/bin --out results/accuracy
+	@$(MAKE) --no-print-directory -j $(PIPELINE_JOBS) -f results/accuracy/study.mk $(if $(DRY),-n) packings
 	@$(MAKE) --no-print-directory -j $(PIPELINE_JOBS) -f results/accuracy/study.mk $(if $(DRY),-n) all
 	@echo "report: results/accuracy/report.md"
 

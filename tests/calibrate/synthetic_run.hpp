@@ -39,7 +39,8 @@ struct SyntheticRun {
   bool nan_in_tau = false;     ///< put a NaN into fields/tau
   bool constant_p = false;     ///< every P the same (degenerate yield fit)
 
-  double band_centre(double z) const { return R_s - 0.5 * (R_s - R_i) * (z / H) * (z / H); }
+  double band_reach = 0.5;  ///< the band centre moves in by this fraction of R_s - R_i at the top
+  double band_centre(double z) const { return R_s - band_reach * (R_s - R_i) * (z / H) * (z / H); }
   double band_width(double z) const { return 3.0 * d_p * (1.0 + z / H); }
   std::vector<double> r_grid() const {
     std::vector<double> r(nr);
