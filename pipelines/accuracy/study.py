@@ -20,8 +20,10 @@ import tomllib
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from sweep import fail, write_if_changed  # noqa: E402  (one implementation for both generators)
 
-DEM_KNOBS = {"time.dt_over_tcol", "drive.f_rot", "geometry.phi_deg", "geometry.scale"}
-TAGS = {"time.dt_over_tcol": "dt", "drive.f_rot": "frot", "geometry.phi_deg": "phi", "geometry.scale": "scale"}
+DEM_KNOBS = {"time.dt_over_tcol", "drive.f_rot", "geometry.phi_deg", "geometry.scale", "run.seed"}
+TAGS = {"time.dt_over_tcol": "dt", "drive.f_rot": "frot", "geometry.phi_deg": "phi", "geometry.scale": "scale",
+        "run.seed": "seed"}
+SET_KEYS = ("time.dt_over_tcol", "geometry.scale", "geometry.phi_deg", "run.seed")  # f_rot: run_sets()
 
 
 def fmt(x):
@@ -50,7 +52,7 @@ def run_sets(study, f_rot, extra, turns=None, steady_turns=None):
              f"cg.t_start={s((steady_turns or study['steady_turns']) / f_rot)}",
              f"cg.interval={s(study['cg_interval_turns'] / f_rot)}",
              f"output.ts_interval={s(study['ts_interval_turns'] / f_rot)}"]
-    sets += [f"{k}={s(v)}" for k, v in extra.items()]
+    sets += [f"{k}={s(v)}" for k, v in extra.items()]  # run.seed: an integer, printed as one
     return sets
 
 
@@ -83,14 +85,17 @@ def generate(a):
     runs = {}  # name -> {"sets", "packing", "cost_estimate"}
     packings = {}  # name -> sets
 
+    in_scene = {k for k in DEM_KNOBS if math.isfinite(float(scene_value(scene, k, math.nan)))}
+
     def add_run(name, values, extra_sets=(), turns=None, steady_turns=None):
-        # keys the scene leaves at their defaults (NaN here) are not set
-        extra = {k: values[k] for k in ("time.dt_over_tcol", "geometry.scale", "geometry.phi_deg")
-                 if math.isfinite(values[k])}
+        # a key the scene leaves at its default is set only where a knob moves it
+        extra = {k: values[k] for k in SET_KEYS
+                 if math.isfinite(values[k]) and (k in in_scene or values[k] != base[k])}
         scale = values["geometry.scale"] if math.isfinite(values["geometry.scale"]) else 1.0  # schema defaults
         phi = values["geometry.phi_deg"] if math.isfinite(values["geometry.phi_deg"]) else 30.0
-        pname = f"s{fmt(scale)}_p{fmt(phi)}"
-        packings[pname] = [f"{k}={v!r}" for k, v in extra.items() if k.startswith("geometry.")]
+        pname = f"s{fmt(scale)}_p{fmt(phi)}" + (f"_seed{fmt(extra['run.seed'])}" if "run.seed" in extra else "")
+        packings[pname] = [f"{k}={fmt(v)}" if k == "run.seed" else f"{k}={v!r}" for k, v in extra.items()
+                           if k.startswith("geometry.") or k == "run.seed"]
         sets = run_sets(study, values["drive.f_rot"], extra, turns, steady_turns) + list(extra_sets)
         for other, r in runs.items():
             if r["sets"] == sets:
