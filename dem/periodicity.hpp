@@ -2,6 +2,9 @@
 // Angular periodic boundary of the wedge 0 <= phi < Phi (SPEC §4.1). A particle leaving
 // through one face re-enters through the other with position, velocity and angular
 // velocity rotated by Phi; contacts across the seam use rotated images. Phi = 2 pi: no seam.
+// A wedge narrower than the interaction reach near the axis sees several images, rotated
+// by s Phi with 1 <= |s| <= m (images_needed); the scheme is valid while m Phi < pi.
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -11,15 +14,38 @@ namespace ws::dem {
 
 class Periodicity {
  public:
-  Periodicity() = default;
+  /// Largest image index |s| a pair can carry (Pair::image is 8 bits).
+  static constexpr int kMaxImage = 127;
+
+  Periodicity() : Periodicity(2.0 * std::numbers::pi) {}
   explicit Periodicity(double phi) : phi_(phi), periodic_(phi < 2.0 * std::numbers::pi - 1e-12) {
-    plus_ = RotZ::angle(phi);
-    minus_ = plus_.inverse();
+    rot_[kMaxImage] = RotZ{};
+    for (int s = 1; s <= kMaxImage; ++s) {
+      rot_[kMaxImage + s] = RotZ::angle(s * phi);
+      rot_[kMaxImage - s] = rot_[kMaxImage + s].inverse();
+    }
+    // SPEC §4.1: images +-1..+-m are distinct copies only while m Phi < pi (no image seen
+    // from both sides of the wedge).
+    if (periodic_)
+      while (max_images_ < kMaxImage && (max_images_ + 1) * phi < std::numbers::pi * (1.0 - 1e-12)) ++max_images_;
   }
   bool periodic() const { return periodic_; }
   double angle() const { return phi_; }
-  /// Rotation by s * Phi, s in {-1, 0, 1}.
-  RotZ rotation(int s) const { return s == 0 ? RotZ{} : (s > 0 ? plus_ : minus_); }
+  /// Rotation by s * Phi, s in [-kMaxImage, kMaxImage] (a table look-up).
+  RotZ rotation(int s) const { return rot_[static_cast<std::size_t>(s + kMaxImage)]; }
+
+  /// The validity limit: the largest m with m Phi < pi (and m <= kMaxImage); 0 without a seam.
+  int max_images() const { return max_images_; }
+  /// Images s = 1..m needed for particles at least r_min from the axis and a centre-to-
+  /// centre cut: image s >= 1 is needed while the gap between the faces Phi and s Phi at
+  /// r_min, 2 r_min sin((s-1) Phi / 2), is below the cut (SPEC §4.1). Image 1 is always
+  /// needed. A result above max_images() means the scheme does not apply; 0 without a seam.
+  int images_needed(double r_min, double cut) const {
+    if (!periodic_) return 0;
+    int m = 1;
+    while (m <= max_images_ && 2.0 * r_min * std::sin(0.5 * m * phi_) < cut) ++m;  // is image m + 1 needed?
+    return m;
+  }
 
   /// How many wedges to rotate a point by to bring it into [0, Phi): -1, 0 or +1
   /// (returns the rotation sign to apply: +1 means rotate by +Phi).
@@ -41,7 +67,8 @@ class Periodicity {
  private:
   double phi_ = 2.0 * std::numbers::pi;
   bool periodic_ = false;
-  RotZ plus_, minus_;
+  int max_images_ = 0;
+  std::array<RotZ, 2 * kMaxImage + 1> rot_{};  ///< rot_[kMaxImage + s]: rotation by s Phi
 };
 
 }  // namespace ws::dem
