@@ -1,23 +1,28 @@
 #include "dem/neighbours.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace ws::dem {
 
 std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b, int image) {
-  return (static_cast<std::uint64_t>(id_a) << 33) | (static_cast<std::uint64_t>(id_b) << 2) |
-         static_cast<std::uint64_t>(image + 1);
+  // 28 bits per id (kPairKeyIds), 8 bits for image + kMaxImage in [0, 254].
+  return (static_cast<std::uint64_t>(id_a) << 36) | (static_cast<std::uint64_t>(id_b) << 8) |
+         static_cast<std::uint64_t>(image + Periodicity::kMaxImage);
 }
 
 namespace {
 
 /// Canonical orientation of "b's image rotated by s is near a": smaller id first.
 Pair canonical(const Particles& p, std::uint32_t a, std::uint32_t b, int s) {
-  if (a == b) return {a, a, static_cast<std::int8_t>(s >= 0 ? 1 : -1)};
+  if (a == b) return {a, a, static_cast<std::int8_t>(std::abs(s))};  // images s and -s of a are one pair
   if (p.id[a] < p.id[b]) return {a, b, static_cast<std::int8_t>(s)};
   return {b, a, static_cast<std::int8_t>(-s)};
 }
@@ -67,6 +72,29 @@ double max_radius(const Particles& p) {
   return r;
 }
 
+/// Images 1..m this build needs (SPEC §4.1), from the particles' smallest distance to the
+/// axis; throws where the wedge is too narrow for them, or where an id does not fit pair_key.
+int images_for_build(const Particles& p, const Periodicity& per, double cut) {
+  double r2_min = std::numeric_limits<double>::infinity();
+  std::uint32_t id_max = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r2_min = std::min(r2_min, p.pos[i].x * p.pos[i].x + p.pos[i].y * p.pos[i].y);
+    id_max = std::max(id_max, p.id[i]);
+  }
+  if (p.size() > 0 && id_max >= kPairKeyIds)
+    throw std::length_error(fmt::format("neighbour list: particle id {} does not fit the pair keys (at most {} ids)",
+                                        id_max, kPairKeyIds));
+  const double r_min = std::sqrt(r2_min);
+  const int m = per.images_needed(r_min, cut);
+  if (m > per.max_images())
+    throw std::runtime_error(fmt::format(
+        "neighbour list: a {:.4g} deg periodic wedge needs images up to +-{} for a particle {:.4g} m from the axis "
+        "(cut {:.4g} m), but at most +-{} are valid (m Phi < 180 deg, SPEC §4.1); use a wider wedge or keep particles "
+        "further from the axis",
+        per.angle() * 180.0 / std::numbers::pi, m, r_min, cut, per.max_images()));
+  return m;
+}
+
 }  // namespace
 
 void NeighbourList::build(Particles& p, const Periodicity& per) {
@@ -86,6 +114,11 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
       wrap_[i] = static_cast<std::int8_t>(t);
     }
   }
+  const double rmax = max_radius(p);
+  const double reach = s_.range_max + s_.skin;  // beyond contact
+  const double cut_max = 2.0 * rmax + reach;     // largest centre-to-centre cut
+  const int m = images_for_build(p, per, cut_max);
+  images_ = m;
   // 2. Carry non-empty histories by persistent ids; images and springs follow the wrap:
   //    new image = old image + t_a - t_b, spring rotated with a's frame.
   carried_.clear();
@@ -93,7 +126,7 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
     if (history[k].empty()) continue;
     const Pair& q = pairs[k];
     const int s = q.image + wrap_[q.a] - wrap_[q.b];
-    if (s < -1 || s > 1) continue;
+    if (s < -m || s > m) continue;  // beyond the images of this build: the pair cannot be found
     PairHistory h = history[k];
     if (wrap_[q.a] != 0) h.xi = per.rotation(wrap_[q.a])(h.xi);
     carried_.push_back({pair_key(p.id[q.a], p.id[q.b], s), h});
@@ -101,11 +134,8 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   std::sort(carried_.begin(), carried_.end(), [](const Carried& x, const Carried& y) { return x.key < y.key; });
 
   // 3. Cell grid; re-sort particles by cell for locality.
-  const double rmax = max_radius(p);
-  const double reach = s_.range_max + s_.skin;  // beyond contact
-  const double cell_size = 2.0 * rmax + reach;
   CellGrid grid;
-  grid.setup(p, cell_size);
+  grid.setup(p, cut_max);
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) cell_of_[i] = grid.index(grid.coords(p.pos[i]));
   const std::size_t ncell = grid.count();
@@ -125,7 +155,7 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   }
   // order_[cell_start_[c] .. cell_start_[c+1]) lists the particles of cell c.
 
-  // 4. Pairs: direct neighbours, then images across the seam (b near face Phi, a near face 0).
+  // 4. Pairs: direct neighbours, then images across the seam (b near a's image s = 1..m).
   pairs.clear();
   auto within = [&](std::uint32_t a, const Vec3& xb, std::uint32_t b) {
     const double cut = p.radius[a] + p.radius[b] + reach;
@@ -150,15 +180,20 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
       if (within(a, p.pos[b], b)) pairs.push_back(canonical(p, a, b, 0));
     });
   }
-  if (per.periodic()) {
-    const RotZ R = per.rotation(+1);
-    const double face_reach = 2.0 * rmax + reach;
-    for (std::uint32_t a = 0; a < n; ++a) {
-      if (Periodicity::distance_to_face0(p.pos[a]) >= face_reach) continue;
-      const Vec3 y = R(p.pos[a]);  // a's image beyond the face Phi
+  // Every ordered (a, b) with s > 0 covers the images +-s of an unordered pair, and a's own
+  // images once each (b == a).
+  for (std::uint32_t a = 0; a < n; ++a) {
+    Vec3 prev = p.pos[a];  // a's image s - 1
+    for (int s = 1; s <= m; ++s) {
+      const Vec3 y = per.rotation(s)(p.pos[a]);  // a's image s, in the wedge [s Phi, (s+1) Phi)
+      // Cheap filter: the image's distance to the wedge, the nearer of its faces Phi (the
+      // distance of image s - 1 to the face 0) and 0 (SPEC §4.1).
+      const double gap = std::min(Periodicity::distance_to_face0(prev), Periodicity::distance_to_face0(y));
+      prev = y;
+      if (gap >= cut_max) continue;
       for_each_near(y, [&](std::uint32_t b) {
         if (!p.is_free(a) && !p.is_free(b)) return;
-        if (within(b, y, a)) pairs.push_back(canonical(p, b, a, +1));  // (b, a's image +Phi)
+        if (within(b, y, a)) pairs.push_back(canonical(p, b, a, s));  // (b, a's image s Phi)
       });
     }
   }
@@ -221,13 +256,14 @@ std::vector<Pair> NeighbourList::brute_force(const Particles& p, const Periodici
   std::vector<Pair> out;
   const std::uint32_t n = static_cast<std::uint32_t>(p.size());
   const double reach = skin + range_max;
+  const int images = per.max_images();  // every valid image, whether the build needs it or not
   for (std::uint32_t a = 0; a < n; ++a)
     for (std::uint32_t b = 0; b < n; ++b) {
       if (!p.is_free(a) && !p.is_free(b)) continue;
       const double cut = p.radius[a] + p.radius[b] + reach;
       if (b > a && norm2(p.pos[a] - p.pos[b]) < cut * cut) out.push_back(canonical(p, a, b, 0));
-      if (per.periodic() && norm2(p.pos[b] - per.rotation(+1)(p.pos[a])) < cut * cut)
-        out.push_back(canonical(p, b, a, +1));
+      for (int s = 1; s <= images; ++s)
+        if (norm2(p.pos[b] - per.rotation(s)(p.pos[a])) < cut * cut) out.push_back(canonical(p, b, a, s));
     }
   return out;
 }

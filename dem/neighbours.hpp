@@ -13,8 +13,9 @@
 
 namespace ws::dem {
 
-/// A pair in canonical orientation: id[a] < id[b] (or a == b for a particle and its own
-/// image); b's position, velocity and spin are rotated by image * Phi into a's frame.
+/// A pair in canonical orientation: id[a] < id[b], or a == b for a particle and its own
+/// image (then image > 0); b's position, velocity and spin are rotated by image * Phi into
+/// a's frame. |image| <= Periodicity::kMaxImage.
 struct Pair {
   std::uint32_t a, b;
   std::int8_t image;
@@ -31,8 +32,12 @@ class NeighbourList {
   NeighbourList() = default;
   explicit NeighbourList(Settings s) : s_(s) {}
   const Settings& settings() const { return s_; }
+  /// Periodic images 1..m searched by the last build() (0 without a seam).
+  int images() const { return images_; }
 
-  /// Wrap particles into the wedge, optionally re-sort by cell, find pairs, carry history.
+  /// Wrap particles into the wedge, optionally re-sort by cell, find pairs (direct and with
+  /// the images 1..m the particles nearest the axis need), carry history. Throws
+  /// std::runtime_error where m exceeds Periodicity::max_images().
   void build(Particles& p, const Periodicity& per);
   /// Take over a saved list (checkpoint restart): pairs, histories, positions at the build.
   void restore(std::vector<Pair> p, std::vector<PairHistory> h, std::vector<Vec3> build_pos, std::size_t n);
@@ -49,11 +54,13 @@ class NeighbourList {
   std::vector<std::uint32_t> gather_start, gather_entry;
   std::size_t builds = 0;
 
-  /// Brute-force reference search (O(N^2), for tests): the same pairs as build().
+  /// Brute-force reference search (O(N^2 max_images), for tests): every valid image checked,
+  /// the same pairs as build().
   static std::vector<Pair> brute_force(const Particles& p, const Periodicity& per, double skin, double range_max);
 
  private:
   Settings s_;
+  int images_ = 0;
   void build_gather(std::size_t n);
   std::vector<Vec3> build_pos_;
   // scratch, reused between builds (no allocation in steady state)
@@ -66,7 +73,9 @@ class NeighbourList {
   std::vector<Carried> carried_;
 };
 
-/// Canonical key of a pair for history lookup.
+/// Persistent ids below this fit pair_key (build() throws std::length_error beyond).
+inline constexpr std::uint32_t kPairKeyIds = 1u << 28;
+/// Canonical key of a pair for history lookup: ids below kPairKeyIds, |image| <= kMaxImage.
 std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b, int image);
 
 }  // namespace ws::dem
