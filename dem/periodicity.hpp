@@ -47,6 +47,10 @@ class Periodicity {
     return m;
   }
 
+  /// Smallest distance from the axis at which a sphere of radius r clears its own nearest
+  /// copies, the images +-1 at 2 rho sin(Phi/2) (SPEC §4.1); 0 without a seam.
+  double clear_of_own_images(double r) const { return periodic_ ? r / std::sin(0.5 * phi_) : 0.0; }
+
   /// How many wedges to rotate a point by to bring it into [0, Phi): -1, 0 or +1
   /// (returns the rotation sign to apply: +1 means rotate by +Phi).
   int wrap_sign(const Vec3& x) const {

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 #include <unordered_map>
 
@@ -18,20 +19,29 @@ namespace ws::dem::scene {
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-/// Spatial hash for random sequential addition (cells of the largest diameter).
+/// Spatial hash for random sequential addition (cells of the largest diameter, which is
+/// also the largest centre distance of an overlap).
 class SpatialHash {
  public:
-  SpatialHash(double cell, const Periodicity& per) : inv_(1.0 / cell), per_(per) {}
+  /// r_min: the smallest distance from the axis of any sphere; sets the images to test.
+  SpatialHash(double cell, const Periodicity& per, double r_min)
+      : inv_(1.0 / cell), per_(per), images_(per.images_needed(r_min, cell)) {
+    if (images_ > per.max_images())  // params_from refuses such wedges
+      throw std::logic_error(fmt::format("fill: a {:.4g} deg wedge needs more periodic images at r = {:.4g} m than are "
+                                         "valid (m Phi < 180 deg, SPEC §4.1)", per.angle() * 180.0 / kPi, r_min));
+  }
   void insert(const Vec3& x, double r) {
     pos_.push_back(x);
     rad_.push_back(r);
     cells_[key(x)].push_back(static_cast<std::uint32_t>(pos_.size() - 1));
   }
-  /// No overlap with any stored sphere (nor with its images across the seam).
+  /// No overlap with any stored sphere, nor with its images +-1..+-m across the seam (SPEC
+  /// §4.1; the nearest copy of a sphere lies within one sector, so +-1 decide).
   bool free(const Vec3& x, double r) const {
     if (!free_direct(x, r)) return false;
-    if (!per_.periodic()) return true;
-    return free_direct(per_.rotation(+1)(x), r) && free_direct(per_.rotation(-1)(x), r);
+    for (int s = 1; s <= images_; ++s)
+      if (!free_direct(per_.rotation(s)(x), r) || !free_direct(per_.rotation(-s)(x), r)) return false;
+    return true;
   }
 
  private:
@@ -63,6 +73,7 @@ class SpatialHash {
   }
   double inv_;
   Periodicity per_;
+  int images_;
   std::vector<Vec3> pos_;
   std::vector<double> rad_;
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
@@ -79,7 +90,7 @@ Particles build_walls(const SceneParams& sp, std::uint64_t seed) {
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const Periodicity per(g.Phi);
-  SpatialHash hash(sp.d_max, per);
+  SpatialHash hash(sp.d_max, per, g.R_i);
   Particles p;
   auto diameter = [&] { return sp.d_min + (sp.d_max - sp.d_min) * u(rng); };
   const double a_mean = kPi * 0.25 * sp.d_p * sp.d_p;  // projected area of a mean particle
@@ -173,14 +184,19 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   // ones).
   const Periodicity per(g.Phi);
   auto insert = [&](Particles& parts, std::size_t count, double z_lo) {
-    SpatialHash hash(sp.d_max, per);
+    SpatialHash hash(sp.d_max, per, g.R_i);
     for (std::size_t i = 0; i < parts.size(); ++i) hash.insert(parts.pos[i], parts.radius[i]);
     double height = count * v_mean / (0.25 * area);
     for (std::size_t k = 0; k < count; ++k) {
       const double r = 0.5 * (sp.d_min + (sp.d_max - sp.d_min) * u(rng));
+      // Free spheres also clear their own copies in a narrow wedge (wall particles need not:
+      // no force acts between wall particles); params_from makes sure the largest fits.
+      const double r_lo = std::max(g.R_i + r, per.clear_of_own_images(r));
+      if (!(r_lo < g.R_o - r))
+        throw std::logic_error(fmt::format("fill: a sphere of radius {:.4g} m fits nowhere in the wedge", r));
       for (long tries = 0;; ++tries) {
         if (tries > 0 && tries % 20000 == 0) height *= 1.2;  // crowded: use a taller region
-        const double rr = std::sqrt(std::pow(g.R_i + r, 2) + u(rng) * (std::pow(g.R_o - r, 2) - std::pow(g.R_i + r, 2)));
+        const double rr = std::sqrt(std::pow(r_lo, 2) + u(rng) * (std::pow(g.R_o - r, 2) - std::pow(r_lo, 2)));
         const double phi = g.Phi * u(rng);
         const Vec3 x{rr * std::cos(phi), rr * std::sin(phi), z_lo + r + u(rng) * height};
         if (!hash.free(x, r)) continue;

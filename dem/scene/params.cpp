@@ -4,15 +4,51 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "common/error.hpp"
+#include "dem/periodicity.hpp"
 #include "dem/timestep.hpp"
 
 namespace ws::dem::scene {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+/// Problems of a periodic wedge (SPEC §4.1), or "": at most 180 deg, the images needed at
+/// the inner wall (no particle centre is nearer the axis than R_i) within m Phi < pi, and
+/// room for the largest particle clear of its own copies inside R_o.
+std::string wedge_problem(const CellGeometry& g, double reach, double d_max) {
+  const Periodicity per(g.Phi);
+  if (!per.periodic()) return "";
+  const double deg = g.Phi / kDeg;
+  if (g.Phi > std::numbers::pi)
+    return fmt::format("geometry.phi_deg = {:.4g}: a periodic wedge (here with R_i = {:.4g} m) must be narrower "
+                       "than 180 deg; allowed: phi_deg < 180, or the full ring (360)", deg, g.R_i);
+  const double r_big = 0.5 * d_max;
+  if (per.clear_of_own_images(r_big) >= g.R_o - r_big)
+    return fmt::format("geometry.phi_deg = {:.4g}: the wedge is narrower than the largest particle (d_max = {:.4g} m) "
+                       "everywhere inside R_o = {:.4g} m, so it would overlap its own periodic copies; allowed: "
+                       "phi_deg > {:.4g}, or the full ring (360)",
+                       deg, d_max, g.R_o, 2.0 * std::asin(r_big / (g.R_o - r_big)) / kDeg);
+  const int m = per.images_needed(g.R_i, reach);
+  if (m <= per.max_images()) return "";
+  std::string allowed;
+  if (reach >= 2.0 * g.R_i) {
+    allowed = fmt::format("no periodic wedge at this R_i (the reach exceeds 2 R_i); use the full ring (360) or "
+                          "R_i > {:.4g} m", 0.5 * reach);
+  } else {
+    const double span = 2.0 * std::asin(reach / (2.0 * g.R_i)) / kDeg;  // the angle images 1..m must cover
+    allowed = fmt::format("wedges with ceil({0:.4g} / phi_deg) * phi_deg < 180 and at most {1} images, e.g. "
+                          "{2:.4g} <= phi_deg <= {3:.4g} or {0:.4g} <= phi_deg < 180; a larger R_i; or the full "
+                          "ring (360)", span, Periodicity::kMaxImage, span / Periodicity::kMaxImage, 180.0 - span);
+  }
+  return fmt::format("geometry.phi_deg = {:.4g}: at R_i = {:.4g} m this wedge needs periodic images up to +-{} to "
+                     "cover the interaction reach {:.4g} m (d_max + rupture distance + skin), but images are valid "
+                     "only while m * phi_deg < 180 (here m <= {}); allowed: {}",
+                     deg, g.R_i, m, reach, per.max_images(), allowed);
 }
+}  // namespace
 
 double SceneParams::mass_mean() const { return rho * std::numbers::pi / 6.0 * d_p * d_p * d_p; }
 
@@ -84,18 +120,8 @@ SceneParams params_from(const config::Config& c) {
   if (g.H < 2.0 * s.d_p)
     errors.push_back(fmt::format("geometry.H: fill height {:.4g} m (scaled) must be at least 2 d_p = {:.4g} m", g.H,
                                  2.0 * s.d_p));
-  const double reach = s.d_max + s.max_range() + s.skin;
-  const bool periodic = g.Phi < 2.0 * std::numbers::pi - 1e-12;
-  if (periodic) {
-    // One periodic image must suffice: the wedge at the inner wall is wider than the reach.
-    const double chord = 2.0 * g.R_i * std::sin(0.5 * g.Phi);
-    if (g.Phi > std::numbers::pi || chord < reach)
-      errors.push_back(fmt::format(
-          "geometry.phi_deg: a {:.4g} deg wedge is {:.4g} m wide at R_i = {:.4g} m, narrower than the interaction reach "
-          "{:.4g} m (d_max + rupture distance + skin), or wider than 180 deg; use a wider wedge (<= 180 deg), a "
-          "larger R_i, or the full ring (360)",
-          g.Phi / kDeg, chord, g.R_i, reach));
-  }
+  // The neighbour list's largest centre-to-centre cut: 2 r_max + rupture distance + skin.
+  if (const std::string w = wedge_problem(g, s.d_max + s.max_range() + s.skin, s.d_max); !w.empty()) errors.push_back(w);
   s.t_col = collision_time(s.normal.k, s.normal.gamma0, 0.5 * s.mass_mean());  // SPEC §5.5, two mean particles
   s.dt = c.real("time.dt_over_tcol") * s.t_col;
   const double m_min = s.rho * std::numbers::pi / 6.0 * s.d_min * s.d_min * s.d_min;

@@ -192,18 +192,21 @@ TEST(Packing, SettledBedReachesHAndHasADensePackingFraction) {
   }
 }
 
-TEST(Scene, MassConservedAcrossTheSeamAndNoParticleLeavesTheCell) {
-  const auto out = run_tiny("liquid", {});
-  ws::h5::Reader r(out);
-  const auto sp = scene::params_from(tiny());
+namespace {
+/// Every free particle of the run's final state is finite and inside the cell and the wedge
+/// (up to the skin: particles wrap at the next rebuild), and none is lost.
+void expect_inside_cell(const fs::path& run, const scene::SceneParams& sp) {
+  ws::h5::Reader r(run);
   const auto fin = io::read_particles(r.root().open_group("final"));
   const long long n_free = r.root().open_group("parameters").attr_int("n_free");
   long long count = 0;
-  const double slack = sp.skin;  // particles wrap into the wedge at the next rebuild
+  const double slack = sp.skin;
   for (std::size_t i = 0; i < fin.size(); ++i) {
     if (!fin.is_free(i)) continue;
     ++count;
     const auto& x = fin.pos[i];
+    ASSERT_TRUE(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z)) << "particle " << fin.id[i];
+    ASSERT_TRUE(std::isfinite(norm(fin.vel[i])) && std::isfinite(norm(fin.omega[i]))) << "particle " << fin.id[i];
     const double rr = std::hypot(x.x, x.y);
     double a = std::atan2(x.y, x.x);
     EXPECT_GT(rr, sp.geom.R_i);
@@ -214,6 +217,53 @@ TEST(Scene, MassConservedAcrossTheSeamAndNoParticleLeavesTheCell) {
     EXPECT_LT(a * rr, sp.geom.Phi * rr + slack);
   }
   EXPECT_EQ(count, n_free);
+  EXPECT_GT(count, 0);
+}
+}  // namespace
+
+TEST(Packing, WallsOfANarrowWedgeStayClearOfEveryImage) {
+  // 10 deg around R_i = 8 mm (1.4 mm wide there): no wall particle overlaps another's copy
+  // in any sector. (The nearest copy of a particle is always within one sector, so images
+  // +-1 decide; the addition tests +-1..+-3 here.)
+  const auto sp = scene::params_from(tiny({"geometry.phi_deg=10", "geometry.R_i=0.008"}));
+  const Periodicity per(sp.geom.Phi);
+  ASSERT_EQ(per.images_needed(sp.geom.R_i, sp.d_max), 3);
+  const Particles w = scene::build_walls(sp, 5);
+  ASSERT_GT(w.size(), 30u);
+  double worst = 0;      // largest overlap with another particle's copy, over all valid images
+  std::size_t near = 0;  // pairs within 5 % of contact across the seam
+  for (std::size_t i = 0; i < w.size(); ++i)
+    for (std::size_t j = 0; j < w.size(); ++j)
+      for (int s = -per.max_images(); s <= per.max_images(); ++s) {
+        if (i == j) continue;  // a wall particle may overlap its own copies
+        const double d = norm(w.pos[i] - per.rotation(s)(w.pos[j])), sigma = w.radius[i] + w.radius[j];
+        worst = std::max(worst, sigma - d);
+        near += s != 0 && d < 1.05 * sigma;
+      }
+  EXPECT_LE(worst, 1e-15);
+  EXPECT_GT(near, 0u) << "the seam images constrain the placement";
+}
+
+TEST(Scene, MassConservedAcrossTheSeamAndNoParticleLeavesTheCell) {
+  expect_inside_cell(run_tiny("liquid", {}), scene::params_from(tiny()));
+}
+
+TEST(Scene, TenDegreeWedgeWithSeveralImagesRunsAndKeepsItsParticles) {
+  // R_i = 8 mm: the 10 deg wedge is 1.4 mm wide at the inner wall and needs images up to +-3.
+  const std::vector<std::string> sets = {"geometry.phi_deg=10", "geometry.R_i=0.008", "time.t_end=0.15",
+                                         "cg.t_start=0.1"};
+  const auto sp = scene::params_from(tiny(sets));
+  ASSERT_EQ(Periodicity(sp.geom.Phi).images_needed(sp.geom.R_i, sp.d_max + sp.max_range() + sp.skin), 3);
+  const auto out = run_tiny("wedge10", sets);
+  expect_inside_cell(out, sp);
+  ws::h5::Reader r(out);
+  const auto ts = r.root().open_group("timeseries");
+  for (const char* name : {"kinetic_energy", "torque_outer", "torque_inner", "mean_overlap"})
+    for (double x : ts.read(name)) ASSERT_TRUE(std::isfinite(x)) << name;
+  const auto contacts = ts.read("n_contacts");
+  EXPECT_GT(contacts.back(), 0.0);
+  const auto fields = r.root().open_group("fields");
+  for (double x : fields.read("density")) ASSERT_TRUE(std::isfinite(x));
 }
 
 TEST(Scene, DryBedMovesWithTheBottomOutsideTheSplitAndRestsInside) {
@@ -317,15 +367,55 @@ TEST(Scene, KilledRunResumesBitwiseIdentical) {
 }
 
 TEST(Scene, BadGeometryIsRefusedWithTheKeys) {
+  // A 10 deg wedge around an inner cylinder of 1 mm: the reach (3.4 mm) exceeds 2 R_i, no
+  // number of images within half a turn covers it.
   try {
-    scene::params_from(tiny({"geometry.R_s=0.05", "geometry.phi_deg=5", "time.dt_over_tcol=0.9"}));
+    scene::params_from(tiny({"geometry.R_s=0.05", "geometry.R_i=0.001", "geometry.phi_deg=10",
+                             "time.dt_over_tcol=0.9"}));
     FAIL();
   } catch (const ws::InputError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("R_i < R_s < R_o"), std::string::npos) << m;
-    EXPECT_NE(m.find("geometry.phi_deg"), std::string::npos) << m;
+    EXPECT_NE(m.find("geometry.phi_deg = 10: at R_i = 0.001 m"), std::string::npos) << m;
+    EXPECT_NE(m.find("m <= 17"), std::string::npos) << m;
+    EXPECT_NE(m.find("full ring (360)"), std::string::npos) << m;
     EXPECT_NE(m.find("stability limit"), std::string::npos) << m;
     EXPECT_EQ(e.messages().size(), 3u);
+  }
+  // Wider than half a turn; exactly half a turn (images +1 and -1 coincide); a wedge whose
+  // images would have to reach past half a turn (R_i = 2 mm: the images must span
+  // 2 asin(reach / 2 R_i) = 118 deg, two of 100 deg); a wedge on the axis; a 2 deg wedge,
+  // in which the largest particles would overlap their own copies everywhere inside R_o.
+  for (const auto& [sets, want] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"geometry.phi_deg=200"}, "must be narrower than 180 deg"},
+           {{"geometry.phi_deg=180"}, "up to +-1"},
+           {{"geometry.phi_deg=100", "geometry.R_i=0.002"}, "up to +-2"},
+           {{"geometry.phi_deg=30", "geometry.R_i=0"}, "no periodic wedge at this R_i"},
+           {{"geometry.phi_deg=2"}, "narrower than the largest particle"}}) {
+    try {
+      scene::params_from(tiny(sets));
+      ADD_FAILURE() << sets[0];
+    } catch (const ws::InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("geometry.phi_deg"), std::string::npos) << m;
+      EXPECT_NE(m.find(want), std::string::npos) << m;
+      EXPECT_EQ(e.messages().size(), 1u) << m;
+    }
+  }
+  EXPECT_NO_THROW(scene::params_from(tiny({"geometry.phi_deg=360", "geometry.R_i=0"}))) << "the ring has no images";
+  EXPECT_NO_THROW(scene::params_from(tiny({"geometry.phi_deg=40", "geometry.R_i=0.002"}))) << "three 40 deg images";
+  EXPECT_NO_THROW(scene::params_from(tiny({"geometry.phi_deg=120", "geometry.R_i=0.002"}))) << "one 120 deg image";
+}
+
+TEST(Scene, TenDegreeWedgesOfTheReferenceCellAreAccepted) {
+  // SPEC §4.1: images up to +-2 at R_i = 14.7 mm, +-3 in the half-size cell (R_i = 7.35 mm).
+  const std::string paper = std::string(WS_SOURCE_DIR) + "/pipelines/scenes/paper.toml";
+  for (const auto& [scale, images] : {std::pair{"1", 2}, std::pair{"0.5", 3}}) {
+    const auto cfg = scene_schema().load(fs::path(paper), {"geometry.phi_deg=10", std::string("geometry.scale=") + scale});
+    scene::SceneParams sp;
+    ASSERT_NO_THROW(sp = scene::params_from(cfg)) << "scale " << scale;
+    const double reach = sp.d_max + sp.max_range() + sp.skin;
+    EXPECT_EQ(Periodicity(sp.geom.Phi).images_needed(sp.geom.R_i, reach), images) << "scale " << scale;
   }
 }
 
