@@ -1,6 +1,8 @@
 // Several periodic images (SPEC §4.1): wedges narrower than the interaction reach near the
 // axis. The rotation table and the image count, the Verlet list against brute force with
-// images |s| >= 2 and self images, history carried when a wrap changes a pair's image.
+// images |s| >= 2 and self images, history carried when a wrap changes a pair's image, and
+// a 36-fold symmetric configuration simulated as a 10 deg wedge, a 30 deg wedge and the
+// full ring.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +12,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "dem/neighbours.hpp"
+#include "dem/engine.hpp"
 
 using namespace ws::dem;
 
@@ -18,6 +20,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kRho = 2000.0;
+const LiquidContact kLaw{{120.0, 0.5e-3}, {120.0, 0.5e-3, 0.3}, {0.05, 20 * kDeg, 14e-12}};
 
 Vec3 polar(double r, double angle, double z) { return {r * std::cos(angle), r * std::sin(angle), z}; }
 
@@ -171,4 +174,128 @@ TEST(PeriodicImages, HistoryFollowsAWrapThatChangesTheImage) {
   }
   EXPECT_GT(to_two, 0) << "a pair whose image became +-2";
   EXPECT_GT(from_two, 0) << "a pair whose image was +-2";
+}
+
+namespace {
+/// One 10 deg sector's content: a column of free spheres 2.0 to 2.5 mm from the axis, one
+/// per 1.1 mm of height, with velocities (+-0.2 m/s about the axis) and spins. So near the
+/// axis each sphere overlaps its own copies in the ring (the 10 deg wedge is 0.35 to 0.44
+/// mm wide there) up to two sectors away: images +-2 carry contacts, which a wedge can only
+/// have where copies overlap by half a diameter (a contact with image 2 needs image 1 closer
+/// by the wedge's width).
+struct Sector {
+  std::vector<Vec3> x, v, w;
+  std::vector<double> radius;
+};
+Sector sector_content(std::size_t n) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Sector s;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double angle = 10 * kDeg * u(rng);
+    const Vec3 e_phi{-std::sin(angle), std::cos(angle), 0};
+    s.x.push_back(polar(2.0e-3 + 0.5e-3 * u(rng), angle, 0.6e-3 + 1.1e-3 * static_cast<double>(k)));
+    s.radius.push_back(0.46e-3 + 0.06e-3 * u(rng));
+    s.v.push_back(0.4 * (u(rng) - 0.5) * e_phi + Vec3{0.02 * (u(rng) - 0.5), 0.02 * (u(rng) - 0.5), -0.02 * u(rng)});
+    s.w.push_back({20 * (u(rng) - 0.5), 20 * (u(rng) - 0.5), 20 * (u(rng) - 0.5)});
+  }
+  return s;
+}
+
+/// The sector's content repeated `copies` times, copy j turned by j 10 deg; particle k of
+/// copy j has id j n + k.
+Particles repeat(const Sector& s, int copies) {
+  Particles p;
+  for (int j = 0; j < copies; ++j) {
+    const RotZ R = RotZ::angle(j * 10 * kDeg);
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      const auto i = p.add(R(s.x[k]), s.radius[k], kRho);
+      p.vel[i] = R(s.v[k]);
+      p.omega[i] = R(s.w[k]);
+    }
+  }
+  return p;
+}
+}  // namespace
+
+TEST(PeriodicImages, SymmetricContentGivesTheSameMotionIn10And30DegreeWedgesAndTheFullRing) {
+  // 36-fold symmetric content with liquid bridges and friction between smooth cylinders at
+  // 1.5 mm and 3.0 mm on a floor, under gravity. The 10 deg wedge needs images up to +-4,
+  // the 30 deg wedge +-2, the ring none: a missing or mis-signed image, a self pair counted
+  // twice or a history lost at a wrap breaks the agreement at once.
+  const std::size_t n = 8;
+  const Sector content = sector_content(n);
+  EngineSettings s;
+  s.dt = 5e-6;
+  s.skin = 1e-4;
+  s.gravity = {0, 0, -9.81};
+  const SmoothWalls walls{true, 1.5e-3, 3.0e-3, 0.0, {120.0, 0.5e-3}};
+  Engine<LiquidContact> w10(kLaw, repeat(content, 1), Periodicity(10 * kDeg), walls, s);
+  Engine<LiquidContact> w30(kLaw, repeat(content, 3), Periodicity(30 * kDeg), walls, s);
+  Engine<LiquidContact> ring(kLaw, repeat(content, 36), Periodicity(2 * kPi), walls, s);
+  EXPECT_EQ(w10.neighbours().images(), 4);
+  EXPECT_EQ(w30.neighbours().images(), 2);
+  EXPECT_EQ(ring.neighbours().images(), 0);
+  std::size_t far_pairs = 0, self_pairs = 0, wraps = 0;
+  std::vector<double> angle(n);
+  auto angle_of = [](const Vec3& x) { return std::atan2(x.y, x.x); };
+  for (std::size_t i = 0; i < n; ++i) angle[w10.particles().id[i]] = angle_of(w10.particles().pos[i]);
+  auto run = [&](int steps, bool with_ring) {
+    for (int step = 0; step < steps; ++step) {
+      w10.step();
+      w30.step();
+      if (with_ring) ring.step();
+      for (std::size_t i = 0; i < n; ++i) {  // a wrap turns a particle by 10 deg at once
+        const double a = angle_of(w10.particles().pos[i]);
+        wraps += std::abs(a - angle[w10.particles().id[i]]) > 5 * kDeg;
+        angle[w10.particles().id[i]] = a;
+      }
+      const auto& nl = w10.neighbours();
+      for (std::size_t k = 0; k < nl.pairs.size(); ++k) {
+        if (!w10.results()[k].touching) continue;
+        far_pairs += std::abs(nl.pairs[k].image) >= 2;
+        self_pairs += nl.pairs[k].a == nl.pairs[k].b;
+      }
+    }
+  };
+  // Every copy against the 10 deg particle turned by the copy's multiple of 10 deg.
+  auto compare = [&](const Particles& q, const char* name) {
+    const auto& p10 = w10.particles();
+    std::vector<std::size_t> at(n);
+    double fscale = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      at[p10.id[i]] = i;
+      fscale = std::max(fscale, norm(p10.force[i]));
+    }
+    ASSERT_GT(fscale, 0.0);
+    double dx = 0, dv = 0, df = 0, dt = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const std::size_t i10 = at[q.id[i] % n];
+      // The copy's sector relative to the 10 deg particle (both may have wrapped).
+      const double a = angle_of(q.pos[i]) - angle_of(p10.pos[i10]);
+      const RotZ R = RotZ::angle(10 * kDeg * std::round(a / (10 * kDeg)));
+      dx = std::max(dx, norm(R(p10.pos[i10]) - q.pos[i]));
+      dv = std::max(dv, norm(R(p10.vel[i10]) - q.vel[i]));
+      df = std::max(df, norm(R(p10.force[i10]) - q.force[i]));
+      dt = std::max(dt, norm(R(p10.torque[i10]) - q.torque[i]));
+    }
+    std::printf("%s against the 10 deg wedge after %llu steps: |dx| %.2g m, |dv| %.2g m/s, |df| %.2g N (forces up to "
+                "%.2g N), |dtorque| %.2g N m\n",
+                name, static_cast<unsigned long long>(w10.steps()), dx, dv, df, fscale, dt);
+    EXPECT_LT(dx, 1e-13) << name << ": positions";
+    EXPECT_LT(dv, 1e-9) << name << ": velocities";
+    EXPECT_LT(df, 1e-10 * fscale) << name << ": forces";
+    EXPECT_LT(dt, 1e-10 * fscale * 1e-3) << name << ": torques";
+  };
+  // The ring's own symmetry is unstable (its copies are free to drift apart from round-off,
+  // about tenfold every 50 steps here): compare it early, the wedges later as well.
+  run(200, true);
+  compare(ring.particles(), "full ring");
+  compare(w30.particles(), "30 deg wedge");
+  run(300, false);
+  compare(w30.particles(), "30 deg wedge");
+  EXPECT_GT(far_pairs, 1000u) << "touching pair-steps with |image| >= 2";
+  EXPECT_GT(self_pairs, 1000u) << "touching pair-steps of a particle with its own image";
+  EXPECT_GT(wraps, 4u) << "particles crossed the seam of the 10 deg wedge";
+  EXPECT_GE(w10.stats().bridges, n);
 }
