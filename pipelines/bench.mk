@@ -1,9 +1,11 @@
 # make bench: DEM throughput of the sheared `paper` wedge (issue 8), written to results/bench/.
-# Uses one settled packing of the 30 degree wedge; wider wedges (60, 120 degrees) are rotated
-# copies of it (wetshear-dem bench --replicate), so the set spans ~13k to ~54k particles.
+# One settled packing of the 30 degree wedge; wider wedges (60, 120 degrees) are rotated
+# copies of it (wetshear-dem bench --replicate). A 7.5 degree wedge (its own packing; several
+# periodic images at the inner wall) is the small case, so the set spans ~3.4k to ~54k particles.
 BIN ?= build/bin
 OUT := results/bench
 PY := /usr/bin/python3
+NARROW := 7.5
 
 .PHONY: all
 all: $(OUT)/bench.csv
@@ -12,5 +14,10 @@ $(OUT)/paper_pack.h5: pipelines/scenes/paper.toml
 	@mkdir -p $(OUT)
 	$(BIN)/wetshear-dem fill --config pipelines/scenes/paper.toml --out $@
 
-$(OUT)/bench.csv: $(OUT)/paper_pack.h5 pipelines/bench.py
-	$(PY) pipelines/bench.py --bin $(BIN) --packing $(OUT)/paper_pack.h5 --out $(OUT)
+$(OUT)/paper_pack_$(NARROW).h5: pipelines/scenes/paper.toml
+	@mkdir -p $(OUT)
+	$(BIN)/wetshear-dem fill --config pipelines/scenes/paper.toml --set geometry.phi_deg=$(NARROW) --out $@
+
+$(OUT)/bench.csv: $(OUT)/paper_pack.h5 $(OUT)/paper_pack_$(NARROW).h5 pipelines/bench.py
+	$(PY) pipelines/bench.py --bin $(BIN) --packing $(OUT)/paper_pack.h5 \
+	  --narrow-packing $(OUT)/paper_pack_$(NARROW).h5 --narrow-phi $(NARROW) --out $(OUT)

@@ -14,24 +14,33 @@ ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument("--bin", required=True)
 ap.add_argument("--packing", required=True)
 ap.add_argument("--out", required=True)
+ap.add_argument("--narrow-packing", help="settled packing of a narrow paper wedge (the ~3k-particle case)")
+ap.add_argument("--narrow-phi", type=float, default=7.5, help="its wedge angle [deg]")
 ap.add_argument("--particle-steps", type=float, default=4e7, help="work per measurement")
 a = ap.parse_args()
 os.makedirs(a.out, exist_ok=True)
 rows = []
-for replicate in (1, 2, 4):
+# (packing, --replicate, extra --set, particles for sizing the step count, wedge angle)
+cases = [(a.narrow_packing, 1, [f"geometry.phi_deg={a.narrow_phi:g}"], 13500 * a.narrow_phi / 30, a.narrow_phi)] \
+    if a.narrow_packing else []
+cases += [(a.packing, k, [], 13500 * k, 30 * k) for k in (1, 2, 4)]
+for packing, replicate, sets, size, phi in cases:
     for model in ("dry", "liquid", "linear"):
         for threads in (1, 2):
-            steps = max(200, int(a.particle_steps / (13500 * replicate)))
-            cmd = [f"{a.bin}/wetshear-dem", "bench", "--preset", "paper", "--packing", a.packing, "--model", model,
+            steps = max(200, int(a.particle_steps / size))
+            cmd = [f"{a.bin}/wetshear-dem", "bench", "--preset", "paper", "--packing", packing, "--model", model,
                    "--threads", str(threads), "--steps", str(steps), "--replicate", str(replicate)]
+            for s in sets:
+                cmd += ["--set", s]
             out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.split()
             kv = dict(x.split("=", 1) for x in out if "=" in x)
+            kv["wedge_deg"] = f"{phi:g}"
             rows.append(kv)
             print(f"{int(kv['particles']):6d} particles  {model:6s}  {threads} thread(s): "
                   f"{float(kv['particle_steps_per_s']):.3g} particle-steps/s, "
                   f"{float(kv['contact_updates_per_s']):.3g} contact updates/s, "
                   f"{float(kv['pairs_per_particle']):.2f} pairs/particle", flush=True)
-keys = ["replicate", "model", "threads", "particles", "free", "steps", "seconds", "rebuilds", "contacts_per_particle",
+keys = ["wedge_deg", "replicate", "model", "threads", "particles", "free", "steps", "seconds", "rebuilds", "contacts_per_particle",
         "particle_steps_per_s", "contact_updates_per_s", "pairs_per_particle"]
 tmp = f"{a.out}/bench.csv.partial"
 with open(tmp, "w", newline="") as f:
