@@ -121,10 +121,17 @@ def generate(a):
                 if key not in DEM_KNOBS:
                     fail(f"{a.study}: knob {name!r}: key = {key!r}; allowed {sorted(DEM_KNOBS)}")
                 vals = dict(base)
+                fixed = knob.get("fixed", {})  # other knobs held away from base for this curve
+                unknown = set(fixed) - DEM_KNOBS
+                if unknown:
+                    fail(f"{a.study}: knob {name!r}: fixed keys {sorted(unknown)}; allowed {sorted(DEM_KNOBS)}")
+                vals.update({k: float(x) for k, x in fixed.items()})
                 vals[key] = float(v)
-                run = add_run(f"{TAGS[key]}{fmt(v)}", vals)
+                tag = "".join(f"{TAGS[k]}{fmt(x)}_" for k, x in sorted(fixed.items()))
+                run = add_run(f"{tag}{TAGS[key]}{fmt(v)}", vals)
                 points.append({"knob": name, "key": key, "unit": knob.get("unit", ""), "value": v,
-                               "reference": v == ref, "base": float(v) == base[key], "kind": "dem",
+                               "reference": v == ref, "base": float(v) == base[key] and not fixed, "kind": "dem",
+                               "fixed": fixed,
                                "run": run, "file": f"runs/{run}.h5", "calib": f"runs/{run}.calib.json"})
             elif kind in ("window", "cg_width"):
                 if long_name is None:  # snapshots from the earliest window start on

@@ -76,11 +76,11 @@ check(w1["yield"]["mu"]["value"] != w2["yield"]["mu"]["value"], "a wider kernel 
 check(os.path.getsize(os.path.join(out, "deviation.png")) > 20000, "the deviation plot is written")
 md = open(os.path.join(out, "report.md")).read()
 check("Cheapest setting per knob" in md and "| time step | 0.04 t_col (base)" in md, "report.md has the table")
-check("Run-to-run noise (3 replicas" in md, "report.md has the replicas' spread")
+check("Run-to-run noise: replica (seed) (3 random packings" in md, "report.md has the replicas' spread")
 with h5py.File(os.path.join(out, point("replica (seed)", 2)["file"])) as f:
     check(int(f.attrs["seed"]) == 2, "the replica knob reaches its run (seed 2)")
 summary = json.load(open(os.path.join(out, "summary.json")))
-check(summary["replica_scatter"]["mu"]["sd"] > 0, "the replicas differ (mu spread > 0)")
+check(summary["replica_spread"]["replica (seed)"]["mu"]["sd"] > 0, "the replicas differ (mu spread > 0)")
 check(set(summary["knobs"]) == {p["knob"] for p in man["points"]}, "summary.json covers every knob")
 r = subprocess.run(["make", "--no-print-directory", "-q", "-f", os.path.join(out, "study.mk"), "all"], cwd=src)
 check(r.returncode == 0, "a second make has nothing to do")
