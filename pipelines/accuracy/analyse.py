@@ -28,6 +28,7 @@ QUANTITIES = [  # key, label, unit of the absolute value
     ("mu", "mu", "1"),
     ("c_star", "c*", "1"),
     ("torque", "T_z / M", "Pa"),
+    ("mu_T", "torque friction T_z / (M P_avg)", "1"),  # comparable across cell sizes (P_avg ~ H)
     ("centre", "band centre R_c / R_s", "1"),
     ("width", "band width W / d_p", "1"),
 ]
@@ -68,6 +69,8 @@ def load_point(out, p, long_cost):
     centre, width = band_shape(calib)
     vals = {"mu": est(y["mu"]), "c_star": est(y["c_star"]),
             "torque": (tq["mean_N_m"] / M, tq["stderr_N_m"] / M), "centre": centre, "width": width}
+    P_avg = calib["band"]["P_avg_Pa"]  # E14 with c = 0: the friction the torque alone implies
+    vals["mu_T"] = (tq["mean_N_m"] / (M * P_avg), tq["stderr_N_m"] / (M * P_avg))
     if p["kind"] == "dem":
         with h5py.File(f"{out}/{p['file']}", "r") as f:
             cpu = float(f.attrs.get("cpu_time", math.nan))
@@ -173,7 +176,7 @@ def main():
     os.replace(f"{out}/table.csv.partial", f"{out}/table.csv")
 
     # Plot: deviation against cost, one curve per knob, one panel per quantity.
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8.5))
+    fig, axes = plt.subplots(2, 3, figsize=(15, 9.5))
     markers = "osD^vP*"
     for ax, (q, name, _) in zip(axes.flat, QUANTITIES):
         ax.axhspan(-100 * TOL, 100 * TOL, color="0.9", zorder=0, label="within 5 %")
@@ -192,11 +195,10 @@ def main():
         ax.set_ylabel(f"deviation of {name} [%]")
         ax.set_title(name)
         ax.grid(alpha=0.3)
-    axes.flat[-1].axis("off")
     h, lab = axes.flat[0].get_legend_handles_labels()
-    axes.flat[-1].legend(h, lab, loc="center", fontsize=10)
+    fig.legend(h, lab, loc="lower center", ncol=min(len(lab), 5), fontsize=9)
     fig.suptitle("Speed vs accuracy: deviation from each knob's most accurate run (error bars: 1 standard error)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(f"{out}/deviation.png.partial.png", dpi=110)
     os.replace(f"{out}/deviation.png.partial.png", f"{out}/deviation.png")
 
@@ -217,8 +219,8 @@ def main():
           "quantity: ok = within 5 %; off = outside 5 % by more than two standard errors; ? = not "
           "resolved (the noise allows both).", "",
           "| knob | value | particles | CPU s | cost / ref | I | mu | c* | Δmu % | Δc* % | ΔT/M % | "
-          "Δcentre % | Δwidth % | verdict mu, c* |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "ΔT/(M P_avg) % | Δcentre % | Δwidth % | verdict mu, c* |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def pm(p, q):
         d, s = p["dev"][q]
@@ -229,7 +231,7 @@ def main():
         star = " (base)" if p["base"] else ""
         md.append(f"| {p['knob']} | {label(p)}{star} | {p['particles']} | {p['cpu_s']:.0f} | {p['cost_ratio']:.2g} | "
                   f"{p['inertial']:.2g} | {mu:.4f} ± {mus:.4f} | {c:.3f} ± {cs:.3f} | {pm(p, 'mu')} | "
-                  f"{pm(p, 'c_star')} | {pm(p, 'torque')} | {pm(p, 'centre')} | {pm(p, 'width')} | "
+                  f"{pm(p, 'c_star')} | {pm(p, 'torque')} | {pm(p, 'mu_T')} | {pm(p, 'centre')} | {pm(p, 'width')} | "
                   f"{verdict(p, 'mu')}, {verdict(p, 'c_star')} |")
     for k, sp in spreads.items():
         md += ["", f"## Run-to-run noise: {k} ({sp['n']} random packings, cell scale {sp['scale']:g})", "",
