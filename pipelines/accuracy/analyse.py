@@ -88,7 +88,7 @@ def label(p):
     v = p["value"]
     if isinstance(v, list):
         return f"[{v[0]:g}, {v[1]:g}] s"
-    return f"{v:g} {p['unit']}".strip()
+    return f"{v:g} {p['unit'] if p['unit'] != '1' else ''}".strip()
 
 
 def main():
@@ -244,6 +244,30 @@ def main():
     if spreads:
         md += ["", "A DEM point's error above is the larger of its fit's standard error and the spread of "
                "the replicas of its cell size (of the base cell where there are none)."]
+    acc_ref = next((p for p in points if p["knob"] == man.get("accurate") and p["reference"]), None)
+    if acc_ref is not None and spreads:
+        md += ["", f"## Each replica group's mean against the most accurate run ({acc_ref['knob']} = "
+               f"{label(acc_ref)})", "",
+               "Error: the group's spread over sqrt(n) and the accurate run's error (its fit's, or the "
+               "group's spread if larger), in quadrature.", "",
+               "| group | n | CPU s per run | " + " | ".join(f"Δ{name} %" for _, name, _ in QUANTITIES) + " |",
+               "|---|---|---|" + "---|" * len(QUANTITIES)]
+        summary["against_accurate"] = {}
+        for k, sp in spreads.items():
+            reps = groups[k]
+            cells, entry = [], {}
+            for q, _, _ in QUANTITIES:
+                x0, s0 = acc_ref["values"][q]
+                if q not in sp or not math.isfinite(x0):
+                    cells.append("n/a")
+                    continue
+                d = (sp[q]["mean"] - x0) / abs(x0)
+                e = math.hypot(sp[q]["sd"] / math.sqrt(sp["n"]), max(s0, sp[q]["sd"] / math.sqrt(sp["n"]))) / abs(x0)
+                cells.append(f"{100 * d:+.1f} ± {100 * e:.1f}")
+                entry[q] = [d, e]
+            cpu = sum(p["cpu_s"] for p in reps) / len(reps)
+            md.append(f"| {k} | {sp['n']} | {cpu:.0f} | " + " | ".join(cells) + " |")
+            summary["against_accurate"][k] = {"n": sp["n"], "cpu_s_per_run": cpu, "deviation": entry}
     md += ["", "## Cheapest setting per knob within 5 %", ""]
     for k in knobs:
         pts = sorted((p for p in rows if p["knob"] == k), key=lambda p: p["cpu_s"])

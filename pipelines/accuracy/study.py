@@ -65,7 +65,8 @@ def generate(a):
     for key in ("turns", "steady_turns", "cg_interval_turns", "ts_interval_turns", "knob"):
         if key not in study:
             fail(f"{a.study}: missing key {key}")
-    scene_path = f"pipelines/scenes/{study.get('scene', 'quick')}.toml"
+    scene = study.get("scene", "quick")  # a preset name, or a path to a scene file
+    scene_path = scene if scene.endswith(".toml") else f"pipelines/scenes/{scene}.toml"
     try:
         with open(scene_path, "rb") as f:
             scene = tomllib.load(f)
@@ -186,7 +187,7 @@ def generate(a):
     manifest = {"study": a.study, "scene": scene_path, "base": {"run": base_name, **known, "window": base_window,
                                                                 "cg_width": base_width},
                 "long_run": long_name, "long_turns": long_turns, "turns": study["turns"],
-                "steady_turns": study["steady_turns"], "points": points}
+                "steady_turns": study["steady_turns"], "accurate": study.get("accurate"), "points": points}
     write_if_changed(f"{out}/manifest.json", json.dumps(manifest, indent=1) + "\n")
     # Longest runs first, so that make -j keeps every core busy to the end.
     order = sorted(runs, key=lambda n: -runs[n]["cost_estimate"])
