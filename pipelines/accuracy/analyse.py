@@ -248,8 +248,9 @@ def main():
     if acc_ref is not None and spreads:
         md += ["", f"## Each replica group's mean against the most accurate run ({acc_ref['knob']} = "
                f"{label(acc_ref)})", "",
-               "Error: the group's spread over sqrt(n) and the accurate run's error (its fit's, or the "
-               "group's spread if larger), in quadrature.", "",
+               "Error: the group's spread over sqrt(n) and the accurate run's fit error, in quadrature "
+               "(a single run's real error can exceed its fit error: compare the spreads above with the "
+               "mean fit errors).", "",
                "| group | n | CPU s per run | " + " | ".join(f"Δ{name} %" for _, name, _ in QUANTITIES) + " |",
                "|---|---|---|" + "---|" * len(QUANTITIES)]
         summary["against_accurate"] = {}
@@ -262,7 +263,7 @@ def main():
                     cells.append("n/a")
                     continue
                 d = (sp[q]["mean"] - x0) / abs(x0)
-                e = math.hypot(sp[q]["sd"] / math.sqrt(sp["n"]), max(s0, sp[q]["sd"] / math.sqrt(sp["n"]))) / abs(x0)
+                e = math.hypot(sp[q]["sd"] / math.sqrt(sp["n"]), s0) / abs(x0)
                 cells.append(f"{100 * d:+.1f} ± {100 * e:.1f}")
                 entry[q] = [d, e]
             cpu = sum(p["cpu_s"] for p in reps) / len(reps)
