@@ -2,7 +2,6 @@
 // kinetic energy bounded by the energy put into the system, no particle escapes, and a time
 // step above the limit refused with a message rather than blowing up.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -16,6 +15,7 @@
 #include "dem/scene/params.hpp"
 #include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
+#include "scene_fixture.hpp"
 #include "dem/timestep.hpp"
 
 namespace fs = std::filesystem;
@@ -23,13 +23,9 @@ using namespace ws::dem;
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-const std::string kTiny = std::string(WS_SOURCE_DIR) + "/pipelines/scenes/tiny.toml";
+using ws::dem::test::kTiny;
 
-fs::path dir() {
-  const fs::path d = fs::temp_directory_path() / ("ws_extremes_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path dir() { return ws::dem::test::scratch_dir("extremes"); }
 
 fs::path packing() {
   const fs::path p = dir() / "pack.h5";

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstring>
@@ -22,19 +21,16 @@
 #include "dem/scene/params.hpp"
 #include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
+#include "scene_fixture.hpp"
 
 namespace fs = std::filesystem;
 using namespace ws::dem;
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-const std::string kTiny = std::string(WS_SOURCE_DIR) + "/pipelines/scenes/tiny.toml";
+using ws::dem::test::kTiny;
 
-fs::path workdir() {
-  const fs::path d = fs::temp_directory_path() / ("ws_scene_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path workdir() { return ws::dem::test::scratch_dir("scene"); }
 
 ws::config::Config tiny(std::vector<std::string> sets = {}) {
   return scene_schema().load(fs::path(kTiny), sets);
