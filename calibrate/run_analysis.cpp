@@ -92,12 +92,12 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   // Shear band (SPEC §7.1) and its (P*, tau*) points.
   const Band band = detect_band(run.gammadot, opt.band_fraction);
   std::vector<double> P = band.sample(run.pressure), tau = band.sample(run.shear_stress);
+  const auto inertial = inertial_number_stats(band.sample(run.gammadot), P, sc);  // P in Pa, before scaling
   for (auto& v : P) v /= sc.stress();  // SPEC §2: P* = P / (f_g / d_p^2)
   for (auto& v : tau) v /= sc.stress();
   double p_avg = 0.0;
   for (double v : P) p_avg += v;
   p_avg /= static_cast<double>(P.size());
-  const auto inertial = inertial_number_stats(band.sample(run.gammadot), band.sample(run.pressure), sc);
 
   const auto profiles = fit_band_profiles(run.omega, band);
   nlohmann::json heights = nlohmann::json::array();
