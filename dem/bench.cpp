@@ -25,6 +25,7 @@ BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles 
   es.gravity = {0, 0, -kGravity};
   es.omega_rot = sp.omega_rot;
   es.skin = sp.skin;
+  es.deterministic = sp.deterministic;
   Engine<Law> e(law, std::move(p), Periodicity(sp.geom.Phi), SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal},
                 es);
   e.run(warmup);

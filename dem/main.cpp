@@ -90,6 +90,8 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--steps", bench_steps, "timed steps")->capture_default_str();
     bench_cmd->add_option("--warmup", bench_warmup, "steps before timing")->capture_default_str();
     bench_cmd->add_option("--threads", bench_threads, "OpenMP threads")->capture_default_str();
+    bool bench_fast = false;
+    bench_cmd->add_flag("--fast", bench_fast, "fast mode: run.deterministic = false (per-thread force sums)");
     int bench_replicate = 1;
     bench_cmd->add_option("--replicate", bench_replicate,
                           "copy the periodic wedge K times around the axis (K times the particles)")
@@ -122,11 +124,12 @@ int main(int argc, char** argv) {
                                : std::filesystem::path(bench_config);
       if (!std::filesystem::exists(scene)) throw ws::InputError("--preset " + bench_preset + ": no scene file " + scene.string());
       bench_sets.push_back("contact.model=" + bench_model);
+      if (bench_fast) bench_sets.push_back("run.deterministic=false");
       const auto cfg = ws::dem::scene_schema().load(scene, bench_sets);
       const auto r = ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
                                                                    : std::optional<std::filesystem::path>(bench_packing),
                                         bench_steps, bench_warmup, bench_threads, bench_replicate);
-      std::cout << fmt::format("replicate={} ", bench_replicate);
+      std::cout << fmt::format("replicate={} mode={} ", bench_replicate, bench_fast ? "fast" : "deterministic");
       std::cout << fmt::format("model={} threads={} particles={} free={} steps={} seconds={:.4g} rebuilds={} "
                                "contacts_per_particle={:.3f}\n",
                                bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,

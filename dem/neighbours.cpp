@@ -241,16 +241,6 @@ void NeighbourList::restore(std::vector<Pair> p, std::vector<PairHistory> h, std
   build_gather(n);
 }
 
-bool NeighbourList::needs_rebuild(const Particles& p) const {
-  if (build_pos_.size() != p.size()) return true;
-  const double lim2 = 0.25 * s_.skin * s_.skin;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] == Kind::Fixed) continue;
-    if (norm2(p.pos[i] - build_pos_[i]) > lim2) return true;
-  }
-  return false;
-}
-
 std::vector<Pair> NeighbourList::brute_force(const Particles& p, const Periodicity& per, double skin,
                                              double range_max) {
   std::vector<Pair> out;

@@ -42,8 +42,12 @@ class NeighbourList {
   /// Take over a saved list (checkpoint restart): pairs, histories, positions at the build.
   void restore(std::vector<Pair> p, std::vector<PairHistory> h, std::vector<Vec3> build_pos, std::size_t n);
   const std::vector<Vec3>& build_positions() const { return build_pos_; }
-  /// Largest displacement since the last build exceeds skin / 2.
-  bool needs_rebuild(const Particles& p) const;
+  /// The last build saw n particles (else the list must be rebuilt).
+  bool tracks(std::size_t n) const { return build_pos_.size() == n; }
+  /// Particle i, now at x, has moved more than skin / 2 since the last build.
+  bool moved_too_far(std::size_t i, const Vec3& x) const {
+    return norm2(x - build_pos_[i]) > 0.25 * s_.skin * s_.skin;
+  }
 
   std::vector<Pair> pairs;
   std::vector<PairHistory> history;  ///< parallel to pairs

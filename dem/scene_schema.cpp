@@ -55,6 +55,9 @@ const config::Schema& scene_schema() {
     s.real("neighbours.skin", "d_p", "0.1", Range::open_closed(0, 2), "Verlet skin in units of d_p");
     s.integer("run.seed", "1", Range::closed(0, 4294967295.0), "random seed for insertion and diameters");
     s.integer("run.threads", "1", Range::closed(0, 1024), "OpenMP threads (0 = all cores)");
+    s.boolean("run.deterministic", "true",
+              "with several threads, sum pair forces in a fixed order: bitwise the one-thread result; false: "
+              "per-thread sums, faster, differing by round-off between thread counts (docs/performance.md)");
     // --- output
     s.real("output.ts_interval", "s", "0.1", Range::positive(), "simulated time between time-series rows");
     s.real("output.snapshot_interval", "s", "0", Range::non_negative(),

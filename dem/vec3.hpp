@@ -2,6 +2,10 @@
 // Minimal 3-vector for the inner loops (plain struct: trivially copyable, no aliasing surprises).
 #include <cmath>
 
+/// Inner-loop functions that must be inlined into the pair loop (GCC's size heuristics
+/// otherwise keep some out of line once several loops instantiate them).
+#define WS_HOT_INLINE [[gnu::always_inline]] inline
+
 namespace ws::dem {
 
 struct Vec3 {

@@ -8,6 +8,8 @@
 #include <limits>
 #include <numbers>
 
+#include "dem/vec3.hpp"
+
 namespace ws::dem::law {
 
 /// SPEC E3: maximum adhesive force f_max = pi d gamma cos(theta) [N] (d: diameter).
@@ -82,7 +84,7 @@ class LiquidBridge {
   double range(double) const { return sc_; }
   /// f_max (2 r / d_p) of E5 = 2 pi r gamma cos(theta) (E3 with d = 2 r).
   double contact_force(double r) const { return two_pi_gamma_cos_ * r; }
-  double force(double delta, double r, bool& bridge) const {
+  WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
     if (!update_bridge(delta, sc_, bridge)) return 0.0;
     const double f0 = contact_force(r);
     if (delta >= 0.0) return f0;  // SPEC E5 at S = 0: constant while touching
@@ -109,7 +111,7 @@ struct LinearAdhesion {
   double contact_force(double r) const { return fmax * 2.0 * r / d_p; }
   /// SPEC E6: S_c^lin = f_max^lin / k_c (pair independent).
   double range(double) const { return std::isinf(kc) ? 0.0 : fmax / kc; }
-  double force(double delta, double r, bool& bridge) const {
+  WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
     if (!update_bridge(delta, range(r), bridge)) return 0.0;
     const double scale = 2.0 * r / d_p;
     if (delta >= 0.0) return scale * fmax;

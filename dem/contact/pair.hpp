@@ -58,7 +58,7 @@ struct Contact {
 
   /// The same into `out`; a pair that does not interact only gets its flags cleared (the
   /// pair loop's hot path: most pairs in the Verlet list are not in contact).
-  void evaluate(const PairState& s, PairHistory& h, double dt, PairResult& out) const {
+  WS_HOT_INLINE void evaluate(const PairState& s, PairHistory& h, double dt, PairResult& out) const {
     const Vec3 d = s.xa - s.xb;
     const double dist2 = norm2(d);
     const double rsum = s.ra + s.rb;

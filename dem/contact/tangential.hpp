@@ -12,7 +12,7 @@ struct TangentialSpring {
   double mu = 0.01;        ///< sliding friction coefficient mu_p [1]
 
   /// Rotate the spring xi into the tangent plane of n, keeping its length.
-  static Vec3 project(const Vec3& xi, const Vec3& n) {
+  WS_HOT_INLINE static Vec3 project(const Vec3& xi, const Vec3& n) {
     const double len2 = norm2(xi);
     if (len2 == 0.0) return xi;
     Vec3 p = xi - dot(xi, n) * n;
@@ -24,7 +24,7 @@ struct TangentialSpring {
   /// SPEC §5.2: advance the spring by the tangential relative velocity vt over dt and
   /// return the tangential force on particle i. |f_t| <= mu f_rep, f_rep the repulsive
   /// normal force (E2) alone; when sliding, xi is reset to the Coulomb-limited value.
-  Vec3 force(Vec3& xi, const Vec3& n, const Vec3& vt, double dt, double f_rep) const {
+  WS_HOT_INLINE Vec3 force(Vec3& xi, const Vec3& n, const Vec3& vt, double dt, double f_rep) const {
     xi = project(xi, n) + dt * vt;
     Vec3 ft = -kt * xi - gammat * vt;
     const double limit = mu * (f_rep > 0.0 ? f_rep : 0.0);

@@ -103,6 +103,7 @@ SceneParams params_from(const config::Config& c) {
   s.fill_drag = c.real("fill.drag");
   s.seed = static_cast<std::uint64_t>(c.integer("run.seed"));
   s.threads = static_cast<int>(c.integer("run.threads"));
+  s.deterministic = c.boolean("run.deterministic");
   s.keep_snapshots = c.boolean("output.keep_snapshots");
   s.cg_kernel = c.str("cg.kernel");
   s.cg_width = c.real("cg.width") * s.d_p;
@@ -157,7 +158,7 @@ bool defines_packing(const std::string& key) {
 }
 
 bool is_output_only(const std::string& key) {
-  return key.starts_with("output.") || key == "run.threads" || key == "scene.name";
+  return key.starts_with("output.") || key == "run.threads" || key == "run.deterministic" || key == "scene.name";
 }
 
 std::string fingerprint(const config::Config& cfg, bool (*pick)(const std::string&)) {

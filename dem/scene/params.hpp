@@ -33,6 +33,7 @@ struct SceneParams {
   double ke_threshold = 0, fill_t_max = 0, fill_drag = 0, fill_dt = 0;  ///< fill_dt: settling step [s]
   std::uint64_t seed = 1;
   int threads = 1;
+  bool deterministic = true;  ///< run.deterministic
   bool keep_snapshots = false;
   std::string cg_kernel;
   double cg_width = 0, cg_spacing = 0, cg_t_start = 0, cg_interval = 0;  ///< [m], [m], [s], [s]

@@ -200,6 +200,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   es.gravity = {0, 0, -kGravity};
   es.omega_rot = sp.omega_rot;
   es.skin = sp.skin;
+  es.deterministic = sp.deterministic;
 
   const auto steps_of = [&](double interval) {
     return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / sp.dt)));
@@ -272,7 +273,8 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
 
   const std::uint64_t start_steps = e.steps();
   while (e.steps() < n_end) {
-    e.step();
+    const std::uint64_t next = e.steps() + 1;  // keep the pair results only where output reads them
+    e.step(next % every_ts == 0 || next % every_cg == 0 || (every_snap && next % every_snap == 0));
     const std::uint64_t k = e.steps();
     if (k % every_ts == 0) record_row(e, sp, ts);
     if (k % every_cg == 0 && e.time() >= sp.cg_t_start) add_cg_snapshot(e, acc, is_free, coord, bridges, contacts, keep_dir);

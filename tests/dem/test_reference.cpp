@@ -16,20 +16,36 @@ using namespace ws::dem;
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-Particles column(std::size_t n, unsigned seed) {
-  // A jittered lattice (no overlaps) falling onto a floor: collisions, friction, bridges.
+/// A jittered lattice of `row` x `row` particles per layer, radii r_min + r_spread u, and
+/// velocities v_spread (u - 1/2) per component with a mean of -0.1 m/s in z.
+struct Lattice {
+  double cell, jitter, r_min, r_spread, v_spread;
+  std::size_t row;
+};
+Particles lattice(std::size_t n, unsigned seed, const Lattice& l) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Particles p;
-  const double cell = 2.6e-3;
+  auto jit = [&] { return l.jitter * (2 * u(rng) - 1); };
   for (std::size_t k = 0; p.size() < n; ++k) {
-    const double ix = static_cast<double>(k % 5), iy = static_cast<double>((k / 5) % 5), iz = static_cast<double>(k / 25);
-    const Vec3 x{(ix + 0.5) * cell + 0.3e-3 * (2 * u(rng) - 1), (iy + 0.5) * cell + 0.3e-3 * (2 * u(rng) - 1),
-                 (iz + 0.5) * cell + 0.3e-3 * (2 * u(rng) - 1)};
-    const auto i = p.add(x, 0.5e-3 + 0.5e-3 * u(rng), 2000.0);
-    p.vel[i] = {0.05 * (u(rng) - 0.5), 0.05 * (u(rng) - 0.5), -0.1};
+    const double ix = static_cast<double>(k % l.row), iy = static_cast<double>((k / l.row) % l.row),
+                 iz = static_cast<double>(k / (l.row * l.row));
+    const double x = (ix + 0.5) * l.cell + jit(), y = (iy + 0.5) * l.cell + jit(), z = (iz + 0.5) * l.cell + jit();
+    const auto i = p.add({x, y, z}, l.r_min + l.r_spread * u(rng), 2000.0);
+    const double vx = l.v_spread * (u(rng) - 0.5), vy = l.v_spread * (u(rng) - 0.5);
+    p.vel[i] = {vx, vy, l.v_spread * (u(rng) - 0.5) - 0.1};
   }
   return p;
+}
+
+/// A loose polydisperse column (no overlaps) falling onto a floor: collisions, friction, bridges.
+Particles column(std::size_t n, unsigned seed) { return lattice(n, seed, {2.6e-3, 0.3e-3, 0.5e-3, 0.5e-3, 0.05, 5}); }
+
+/// A dense block with random velocities: lattice neighbours are within the list's reach
+/// (about 3 pairs per particle), and collide and form bridges within tens of steps. Large
+/// enough for the pair loop to run on several threads.
+Particles dense_block(std::size_t n, unsigned seed) {
+  return lattice(n, seed, {2.2e-3, 0.05e-3, 0.9e-3, 0.15e-3, 0.5, 12});
 }
 
 /// The simplest correct implementation: all pairs every step, history in a map by ids.
@@ -79,17 +95,21 @@ struct Reference {
 };
 
 const LiquidContact kLaw{{120.0, 0.5e-3}, {120.0, 0.5e-3, 0.3}, {0.05, 20 * kPi / 180, 14e-12}};
+const SmoothWalls kFloor{true, 0.0, 1.0, 0.0, {120.0, 0.5e-3}};  // floor only (r_out far away)
+
+EngineSettings settings() {
+  EngineSettings s;
+  s.dt = 2e-5;
+  s.skin = 2e-4;
+  return s;
+}
 }  // namespace
 
 TEST(Reference, VerletListPairLoopMatchesBruteForceOver1000Steps) {
   const Particles start = column(250, 4);
-  const double dt = 2e-5;
-  const SmoothWalls walls{true, 0.0, 1.0, 0.0, {120.0, 0.5e-3}};  // floor only (r_out far away)
-  EngineSettings s;
-  s.dt = dt;
-  s.skin = 2e-4;
-  Engine<LiquidContact> fast(kLaw, start, Periodicity(), walls, s);
-  Reference ref{kLaw, start, dt, walls, {}};
+  const EngineSettings s = settings();
+  Engine<LiquidContact> fast(kLaw, start, Periodicity(), kFloor, s);
+  Reference ref{kLaw, start, s.dt, kFloor, {}};
   ref.forces();
   // The engine's first force evaluation advanced the springs; start the reference alike.
   ref.hist.clear();
@@ -115,15 +135,14 @@ TEST(Reference, VerletListPairLoopMatchesBruteForceOver1000Steps) {
 }
 
 TEST(Reference, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
-  const Particles start = column(3000, 8);
-  EngineSettings s;
-  s.dt = 2e-5;
-  s.skin = 2e-4;
-  const SmoothWalls walls{true, 0.0, 1.0, 0.0, {120.0, 0.5e-3}};
+  const Particles start = dense_block(3000, 8);
+  EngineSettings s = settings();
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
-    Engine<LiquidContact> e(kLaw, start, Periodicity(), walls, s);
+    Engine<LiquidContact> e(kLaw, start, Periodicity(), kFloor, s);
     e.run(300);
+    EXPECT_GT(e.neighbours().pairs.size(), Engine<LiquidContact>::kParallelMin) << "two threads really ran";
+    EXPECT_GT(e.stats().bridges, 1000u);
     return e.particles();
   };
   const Particles one = run(1), two = run(2);
@@ -134,4 +153,89 @@ TEST(Reference, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
     ASSERT_EQ(std::memcmp(&one.pos[i], &two.pos[i], sizeof(Vec3)), 0) << i;
     ASSERT_EQ(std::memcmp(&one.omega[i], &two.omega[i], sizeof(Vec3)), 0) << i;
   }
+}
+
+namespace {
+/// Largest position difference between two runs of the same particles [m] (ids must match).
+double max_position_difference(const Particles& x, const Particles& y) {
+  double worst = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_EQ(x.id[i], y.id[i]);
+    worst = std::max(worst, norm(x.pos[i] - y.pos[i]));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(Reference, FastModeForcesAgreeWithDeterministicToRoundOff) {
+  // Same state, forces summed by one thread and by two threads' own buffers (fast mode).
+  const Particles start = dense_block(3000, 8);
+  EngineSettings s = settings();
+  omp_set_num_threads(1);
+  Engine<LiquidContact> run(kLaw, start, Periodicity(), kFloor, s);
+  run.run(100);  // into contact and bridges
+  // Both from the same state (an evaluation advances the springs, so each evaluates once).
+  Engine<LiquidContact> ref(kLaw, run.state(), Periodicity(), kFloor, s);
+  ref.compute_forces();
+  s.deterministic = false;
+  omp_set_num_threads(2);
+  Engine<LiquidContact> fast(kLaw, run.state(), Periodicity(), kFloor, s);
+  fast.compute_forces();
+  omp_set_num_threads(1);
+  ASSERT_GT(fast.neighbours().pairs.size(), Engine<LiquidContact>::kParallelMin) << "two threads really ran";
+  ASSERT_GT(fast.stats().contacts, 500u);
+  double fmax = 0, worst = 0;
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    fmax = std::max(fmax, norm(ref.particles().force[i]));
+    const double d = norm(fast.particles().force[i] - ref.particles().force[i]) +
+                     norm(fast.particles().torque[i] - ref.particles().torque[i]) / 1e-3;
+    worst = std::max(worst, d);
+    differ += d != 0.0;
+  }
+  std::printf("fast mode, one step: %zu of %zu particles differ, by up to %.3g of the largest force\n", differ,
+              start.size(), worst / fmax);
+  EXPECT_LT(worst, 1e-13 * fmax) << differ << " particles differ";
+  EXPECT_LT(differ, start.size() / 10) << "only particles whose pairs fall to both threads";
+}
+
+TEST(Reference, FastModeTrajectoriesStayCloseOver300Steps) {
+  // The documented tolerance of the fast mode (docs/performance.md): round-off in the
+  // force sums, grown by the dynamics. Measured: ~1e-16 m after 300 steps here.
+  const Particles start = dense_block(3000, 8);
+  EngineSettings s = settings();
+  omp_set_num_threads(1);
+  Engine<LiquidContact> one(kLaw, start, Periodicity(), kFloor, s);
+  one.run(300);
+  s.deterministic = false;
+  omp_set_num_threads(2);
+  Engine<LiquidContact> two(kLaw, start, Periodicity(), kFloor, s);
+  two.run(300);
+  omp_set_num_threads(1);
+  const double d = max_position_difference(one.particles(), two.particles());
+  std::printf("fast mode, 2 threads against 1, after 300 steps: max |dx| = %.3g m\n", d);
+  EXPECT_LT(d, 1e-12);
+  EXPECT_EQ(one.stats().bridges, two.stats().bridges);
+}
+
+TEST(Reference, KeepingPairResultsDoesNotChangeTheRun) {
+  // step(false) skips storing the per-pair results; the trajectory is bitwise the same.
+  const Particles start = dense_block(400, 3);
+  EngineSettings s = settings();
+  Engine<LiquidContact> keep(kLaw, start, Periodicity(), kFloor, s), lean(kLaw, start, Periodicity(), kFloor, s);
+  for (int k = 0; k < 200; ++k) {
+    keep.step(true);
+    lean.step(false);
+  }
+  EXPECT_THROW((void)lean.results(), std::logic_error) << "stale results are refused";
+  EXPECT_THROW((void)lean.stats(), std::logic_error);
+  EXPECT_NO_THROW((void)keep.stats());
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    ASSERT_EQ(std::memcmp(&keep.particles().pos[i], &lean.particles().pos[i], sizeof(Vec3)), 0) << i;
+    ASSERT_EQ(std::memcmp(&keep.particles().omega[i], &lean.particles().omega[i], sizeof(Vec3)), 0) << i;
+  }
+  lean.step(true);
+  keep.step(true);
+  EXPECT_EQ(lean.stats().bridges, keep.stats().bridges);
+  EXPECT_EQ(lean.stats().contacts, keep.stats().contacts);
 }
