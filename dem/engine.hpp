@@ -1,16 +1,14 @@
 #pragma once
 // The time loop: velocity Verlet for translation and rotation (SPEC §5.5), the pair loop
 // instantiated once per contact law (a dry scene runs no adhesion code), neighbour
-// rebuilds on demand. Three ways to sum the pair forces onto the particles, chosen per step:
-//  - one thread: each pair adds its force to both partners as it is evaluated (scatter),
-//    in pair order;
-//  - several threads, deterministic (default): each pair's force goes into `results`, then
-//    every particle sums its pairs in pair order (gather). This is the same order as the
-//    scatter, so one thread and any number of threads give bitwise identical results;
-//  - several threads, fast (EngineSettings::deterministic = false): each thread scatters its
-//    share of the pairs into its own force buffer and the buffers are summed per particle.
-//    Forces then differ from the one-thread ones by round-off in the particles whose pairs
-//    fall to two threads.
+// rebuilds on demand. Pair forces are added to both partners as each pair is evaluated
+// (scatter), never gathered in a second pass:
+//  - deterministic (default): the pairs are cut into one contiguous range per thread; a
+//    particle's sum is formed in pair order as with one thread, shares for particles of an
+//    earlier range being added after a barrier (ordered_scatter). Bitwise identical results
+//    for any thread count;
+//  - fast (EngineSettings::deterministic = false, several threads): per-thread force
+//    buffers summed per particle; round-off differences between thread counts.
 // The per-pair results (contact point, force, torques: what coarse-graining and wall torques
 // need) are stored only on the steps that ask for them (step(true)); results() refuses
 // stale ones.
@@ -179,6 +177,7 @@ class Engine {
   void rebuild() {
     nl_.build(p_, per_);
     results_.resize(nl_.pairs.size());
+    partition_parts_ = 0;  // new pairs: partition again
     // Rotating particles: reference positions move to where they are now.
     t_ref_ = t_;
     for (std::size_t i = 0; i < p_.size(); ++i)
@@ -198,16 +197,13 @@ class Engine {
   void forces(bool keep_results, bool kick) {
     const std::size_t npairs = nl_.pairs.size();
     const int threads = npairs > kParallelMin ? omp_get_max_threads() : 1;
-    if (threads > 1 && s_.deterministic) {
-      gather_forces(kick);
-      results_valid_ = true;
-    } else if (keep_results) {
-      scatter_forces<true>(threads, kick);
-      results_valid_ = true;
+    if (threads > 1 && !s_.deterministic) {
+      keep_results ? buffered_scatter<true>(threads, kick) : buffered_scatter<false>(threads, kick);
     } else {
-      scatter_forces<false>(threads, kick);
-      results_valid_ = false;
+      const auto parts = static_cast<std::size_t>(threads);
+      keep_results ? ordered_scatter<true>(parts, kick) : ordered_scatter<false>(parts, kick);
     }
+    results_valid_ = keep_results;
   }
 
   /// Pair k's force, torques and flags into `out` (b's image mapped into a's frame).
@@ -224,18 +220,20 @@ class Engine {
     law_.evaluate(st, nl_.history[k], s_.dt, out);
   }
 
-  /// Add pair k's result to its partners' sums f, t, a first; b's share back from a's frame.
-  WS_HOT_INLINE void add_pair(std::size_t k, const PairResult& r, Vec3* f, Vec3* t) const {
-    const Pair& q = nl_.pairs[k];
-    f[q.a] += r.force;
-    t[q.a] += r.torque_a;
-    if (q.image == 0) {
-      f[q.b] -= r.force;
-      t[q.b] += r.torque_b;
+  /// Pair result r's share for a (force on a, torque on a).
+  WS_HOT_INLINE static void add_a(const PairResult& r, Vec3& f, Vec3& t) {
+    f += r.force;
+    t += r.torque_a;
+  }
+  /// Pair result r's share for b: -force, torque on b, back from a's frame across the seam.
+  WS_HOT_INLINE void add_b(const PairResult& r, int image, Vec3& f, Vec3& t) const {
+    if (image == 0) {
+      f -= r.force;
+      t += r.torque_b;
     } else {
-      const RotZ Rinv = per_.rotation(-q.image);
-      f[q.b] -= Rinv(r.force);
-      t[q.b] += Rinv(r.torque_b);
+      const RotZ Rinv = per_.rotation(-image);
+      f -= Rinv(r.force);
+      t += Rinv(r.torque_b);
     }
   }
 
@@ -258,27 +256,127 @@ class Engine {
     }
   }
 
-  /// Pairs [k0, k1) evaluated and added to f, t as they go (Keep: also stored in results_).
-  template <bool Keep>
-  void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t) {
-    for (std::size_t k = k0; k < k1; ++k) {
-      PairResult local;
-      PairResult& r = Keep ? results_[k] : local;
-      evaluate_pair(k, r);
-      if (r.interacting) add_pair(k, r, f, t);
+  /// First pair index of range r when the pairs are cut into `parts` contiguous ranges.
+  static std::size_t range_start(std::size_t npairs, std::size_t r, std::size_t parts) { return npairs * r / parts; }
+
+  /// For the ordered scatter over `parts` ranges: each particle's owner is the range of
+  /// its first pair (pair order); pairs of later ranges defer their share for it, and its
+  /// deferred entries are the tail of its gather list from defer_from_[i].
+  void partition(std::size_t parts) {
+    const std::size_t n = p_.size(), npairs = nl_.pairs.size();
+    first_pair_.resize(n);
+    defer_from_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t e = nl_.gather_start[i];
+      const std::uint32_t end = nl_.gather_start[i + 1];
+      if (e == end) {  // no pairs
+        first_pair_[i] = static_cast<std::uint32_t>(npairs);
+        defer_from_[i] = end;
+        continue;
+      }
+      const std::size_t k = nl_.gather_entry[e] >> 2;
+      first_pair_[i] = static_cast<std::uint32_t>(k);
+      std::size_t r = k * parts / npairs;  // the owner range: range_start(r) <= k < range_start(r + 1)
+      while (range_start(npairs, r + 1, parts) <= k) ++r;
+      while (range_start(npairs, r, parts) > k) --r;
+      const std::size_t owned_end = range_start(npairs, r + 1, parts);
+      while (e < end && (nl_.gather_entry[e] >> 2) < owned_end) ++e;
+      defer_from_[i] = e;
     }
+    partition_parts_ = parts;
   }
 
-  /// One thread: scatter straight into the particles' sums. Several (fast mode): thread 0
-  /// into the particles' sums, thread s > 0 into buffer s - 1, then summed in thread order.
+  /// Deterministic, any number of threads: the pairs are cut into `parts` contiguous
+  /// ranges, one per thread. A range adds each pair's shares straight into the sums of the
+  /// particles it owns, in pair order; a share for a particle owned by an earlier range is
+  /// left in results_ and added after the barrier, in pair order. Every particle's sum is
+  /// then formed in pair order, as one thread forms it: bitwise the same for any thread
+  /// count. Only particles whose pairs span two ranges (near the cuts, and seam pairs,
+  /// listed last) defer anything.
   template <bool Keep>
-  void scatter_forces(int threads, bool kick) {
-    const std::size_t n = p_.size(), npairs = nl_.pairs.size();
-    if (threads <= 1) {
-      scatter_range<Keep>(0, npairs, p_.force.data(), p_.torque.data());
+  void ordered_scatter(std::size_t parts, bool kick) {
+    const std::size_t n = p_.size();
+    if (parts == 1) {  // one range owns every particle: a plain scatter, nothing deferred
+      scatter_range<Keep>(0, nl_.pairs.size(), p_.force.data(), p_.torque.data());
       for (std::size_t i = 0; i < n; ++i) finish_particle(i, p_.force[i], p_.torque[i], kick);
       return;
     }
+    if (partition_parts_ != parts) partition(parts);
+#pragma omp parallel num_threads(static_cast<int>(parts))
+    {
+#pragma omp for schedule(static)
+      for (std::size_t r = 0; r < parts; ++r) ordered_range<Keep>(r, parts);
+      const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+      const auto id = static_cast<std::size_t>(omp_get_thread_num());
+      finish_range(n * id / nt, n * (id + 1) / nt, kick);
+    }
+  }
+
+  /// Range r of `parts` of the ordered scatter: shares for the particles it owns are added
+  /// straight away, the pair results with a share for an earlier range's particle are kept.
+  template <bool Keep>
+  void ordered_range(std::size_t r, std::size_t parts) {
+    const std::size_t npairs = nl_.pairs.size();
+    const std::size_t k0 = range_start(npairs, r, parts), k1 = range_start(npairs, r + 1, parts);
+    Vec3* f = p_.force.data();
+    Vec3* t = p_.torque.data();
+    for (std::size_t k = k0; k < k1; ++k) {
+      const Pair& q = nl_.pairs[k];
+      const bool own_a = first_pair_[q.a] >= k0, own_b = first_pair_[q.b] >= k0;
+      PairResult res;  // on the stack: what no one reads is never computed
+      evaluate_pair(k, res);
+      if constexpr (Keep) {
+        results_[k] = res;
+      } else if (!own_a || !own_b) {  // only what finish_range reads
+        PairResult& d = results_[k];
+        d.interacting = res.interacting;
+        d.force = res.force;
+        d.torque_a = res.torque_a;
+        d.torque_b = res.torque_b;
+      }
+      if (!res.interacting) continue;
+      if (own_a) add_a(res, f[q.a], t[q.a]);
+      if (own_b) add_b(res, q.image, f[q.b], t[q.b]);
+    }
+  }
+
+  /// Particles [i0, i1): their deferred shares added in pair order, then finished.
+  void finish_range(std::size_t i0, std::size_t i1, bool kick) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      Vec3 fi = p_.force[i], ti = p_.torque[i];
+      for (std::uint32_t e = defer_from_[i]; e < nl_.gather_start[i + 1]; ++e) {
+        const std::uint32_t entry = nl_.gather_entry[e];  // (pair << 2) | (i is b) << 1 | seam
+        const PairResult& res = results_[entry >> 2];
+        if (!res.interacting) continue;
+        if ((entry & 2u) == 0) add_a(res, fi, ti);
+        else add_b(res, nl_.pairs[entry >> 2].image, fi, ti);
+      }
+      finish_particle(i, fi, ti, kick);
+    }
+  }
+
+  /// Pairs [k0, k1) evaluated and both shares added to f, t as they go (Keep: the results
+  /// stored too).
+  template <bool Keep>
+  void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t) {
+    for (std::size_t k = k0; k < k1; ++k) {
+      PairResult res;
+      evaluate_pair(k, res);
+      if constexpr (Keep) results_[k] = res;
+      if (!res.interacting) continue;
+      const Pair& q = nl_.pairs[k];
+      add_a(res, f[q.a], t[q.a]);
+      add_b(res, q.image, f[q.b], t[q.b]);
+    }
+  }
+
+  /// Fast mode, several threads: thread 0 scatters its contiguous share of the pairs into
+  /// the particles' sums, thread s > 0 into buffer s - 1, and the buffers are added per
+  /// particle in thread order. Particles whose pairs fall to two threads get their sum in
+  /// another order than one thread forms it: round-off differences between thread counts.
+  template <bool Keep>
+  void buffered_scatter(int threads, bool kick) {
+    const std::size_t n = p_.size(), npairs = nl_.pairs.size();
     const std::size_t need = static_cast<std::size_t>(threads - 1) * n;
     if (buf_force_.size() != need) {  // once per thread count and size, not per step
       buf_force_.assign(need, Vec3{});
@@ -295,7 +393,7 @@ class Engine {
       // particles of its share of the cell (cell order), which stay in its cache. (Blocks
       // dealt in turn balance the seam pairs, listed last, better but measured 10-15 %
       // slower on two threads.)
-      scatter_range<Keep>(npairs * id / nt, npairs * (id + 1) / nt, f, t);
+      scatter_range<Keep>(range_start(npairs, id, nt), range_start(npairs, id + 1, nt), f, t);
 #pragma omp barrier
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
@@ -306,40 +404,6 @@ class Engine {
         }
         finish_particle(i, fi, ti, kick);
       }
-    }
-  }
-
-  /// Deterministic with several threads: every pair into results_, then each particle sums
-  /// its pairs in pair order through the gather index (the scatter's order).
-  void gather_forces(bool kick) {
-    const std::size_t npairs = nl_.pairs.size();
-#pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < npairs; ++k) evaluate_pair(k, results_[k]);
-    const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (std::size_t i = 0; i < n; ++i) {
-      Vec3 f, t;
-      if (p_.kind[i] != Kind::Free) {  // wall particles move as prescribed: no sum needed
-        finish_particle(i, f, t, kick);
-        continue;
-      }
-      for (std::uint32_t e = nl_.gather_start[i]; e < nl_.gather_start[i + 1]; ++e) {
-        const std::uint32_t entry = nl_.gather_entry[e];
-        const PairResult& r = results_[entry >> 2];
-        if (!r.interacting) continue;
-        if ((entry & 2u) == 0) {  // i is a
-          f += r.force;
-          t += r.torque_a;
-        } else if ((entry & 1u) == 0) {  // i is b, direct pair
-          f -= r.force;
-          t += r.torque_b;
-        } else {  // i is b across the seam: back from a's frame
-          const RotZ Rinv = per_.rotation(-nl_.pairs[entry >> 2].image);
-          f -= Rinv(r.force);
-          t += Rinv(r.torque_b);
-        }
-      }
-      finish_particle(i, f, t, kick);
     }
   }
 
@@ -375,6 +439,10 @@ class Engine {
   std::vector<PairResult> results_;
   bool results_valid_ = false;
   std::vector<Vec3> buf_force_, buf_torque_;  ///< fast mode: per-thread sums of threads 1..T-1
+  /// Ordered scatter: ranges of the current partition (0: none), each particle's first
+  /// pair and the start of its deferred gather entries.
+  std::size_t partition_parts_ = 0;
+  std::vector<std::uint32_t> first_pair_, defer_from_;
   double t_ = 0.0, t_ref_ = 0.0;
   std::uint64_t steps_ = 0;
 };

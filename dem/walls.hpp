@@ -17,7 +17,7 @@ struct SmoothWalls {
   law::NormalLinear normal;
 
   /// Force on a free particle at x with velocity v and radius r.
-  Vec3 force(const Vec3& x, const Vec3& v, double r) const {
+  WS_HOT_INLINE Vec3 force(const Vec3& x, const Vec3& v, double r) const {
     Vec3 f;
     if (!active) return f;
     const double rho = std::sqrt(x.x * x.x + x.y * x.y);

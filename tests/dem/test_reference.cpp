@@ -1,5 +1,6 @@
 // Optimised paths against simple ones (issue 8): the Verlet-list pair loop against a
-// brute-force reference over 1000 steps, and 1 thread against 2 (bitwise).
+// brute-force reference over 1000 steps; 1 thread against 2 and 3 (bitwise, deterministic
+// mode), and the fast mode within round-off.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -97,6 +98,16 @@ struct Reference {
 const LiquidContact kLaw{{120.0, 0.5e-3}, {120.0, 0.5e-3, 0.3}, {0.05, 20 * kPi / 180, 14e-12}};
 const SmoothWalls kFloor{true, 0.0, 1.0, 0.0, {120.0, 0.5e-3}};  // floor only (r_out far away)
 
+void expect_bitwise_equal(const Particles& x, const Particles& y) {
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ASSERT_EQ(x.id[i], y.id[i]);
+    ASSERT_EQ(std::memcmp(&x.pos[i], &y.pos[i], sizeof(Vec3)), 0) << i;
+    ASSERT_EQ(std::memcmp(&x.vel[i], &y.vel[i], sizeof(Vec3)), 0) << i;
+    ASSERT_EQ(std::memcmp(&x.omega[i], &y.omega[i], sizeof(Vec3)), 0) << i;
+  }
+}
+
 EngineSettings settings() {
   EngineSettings s;
   s.dt = 2e-5;
@@ -145,14 +156,44 @@ TEST(Reference, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
     EXPECT_GT(e.stats().bridges, 1000u);
     return e.particles();
   };
-  const Particles one = run(1), two = run(2);
+  const Particles one = run(1), two = run(2), three = run(3);
   omp_set_num_threads(1);
-  ASSERT_EQ(one.size(), two.size());
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    ASSERT_EQ(one.id[i], two.id[i]);
-    ASSERT_EQ(std::memcmp(&one.pos[i], &two.pos[i], sizeof(Vec3)), 0) << i;
-    ASSERT_EQ(std::memcmp(&one.omega[i], &two.omega[i], sizeof(Vec3)), 0) << i;
-  }
+  expect_bitwise_equal(one, two);
+  expect_bitwise_equal(one, three);
+}
+
+TEST(Reference, ThreadCountDoesNotChangeAPeriodicWedgeBitwise) {
+  // A dense 30 deg wedge: the seam pairs (listed last) are the ones whose shares are most
+  // often deferred to the second pass of the ordered scatter.
+  const double phi = 30 * kPi / 180;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Particles start;
+  const double cell = 2.2e-3;
+  for (int iz = 0; start.size() < 3000; ++iz)
+    for (double r = 20e-3; r < 42e-3; r += cell) {
+      const int arcs = static_cast<int>(phi * r / cell);
+      for (int k = 0; k < arcs; ++k) {
+        const double angle = (k + 0.5) * phi / arcs;
+        const auto i = start.add({r * std::cos(angle), r * std::sin(angle), (iz + 0.5) * cell}, 0.9e-3 + 0.1e-3 * u(rng),
+                                 2000.0);
+        start.vel[i] = {0.5 * (u(rng) - 0.5), 0.5 * (u(rng) - 0.5), 0.5 * (u(rng) - 0.5)};
+      }
+    }
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Engine<LiquidContact> e(kLaw, start, Periodicity(phi), kFloor, settings());
+    e.run(200);
+    std::size_t seam = 0;
+    for (std::size_t k = 0; k < e.results().size(); ++k) seam += e.neighbours().pairs[k].image != 0 && e.results()[k].interacting;
+    EXPECT_GT(seam, 100u) << "pairs across the seam interact";
+    EXPECT_GT(e.neighbours().pairs.size(), Engine<LiquidContact>::kParallelMin);
+    return e.particles();
+  };
+  const Particles one = run(1), two = run(2), three = run(3);
+  omp_set_num_threads(1);
+  expect_bitwise_equal(one, two);
+  expect_bitwise_equal(one, three);
 }
 
 namespace {
