@@ -18,8 +18,10 @@ option(WETSHEAR_TESTS "Build the tests" ON)
 include(cmake/Dependencies.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
-# sqrt and friends inline without the errno branch (the code never reads errno).
-add_compile_options(-fno-math-errno)
+# sqrt and friends inline without the errno branch (the code never reads errno), and no
+# floating-point traps assumed (the code never enables them), so that loop-invariant
+# divisions inside branches of the pair loop are computed once. Neither changes a result.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 if(WETSHEAR_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -206,18 +206,20 @@ class Engine {
     results_valid_ = keep_results;
   }
 
-  /// Pair k's force, torques and flags into `out` (b's image mapped into a's frame).
-  WS_HOT_INLINE void evaluate_pair(std::size_t k, PairResult& out) {
+  /// Pair k's force, torques and flags into `out` (b's image mapped into a's frame). law
+  /// and dt are the callers' local copies: stores into the force sums cannot alias them,
+  /// so their constants (1/k_t, ...) stay out of the loop.
+  WS_HOT_INLINE void evaluate_pair(std::size_t k, const Law& law, double dt, PairResult& out) {
     const Pair& q = nl_.pairs[k];
     PairState st{p_.pos[q.a], p_.vel[q.a], p_.omega[q.a], p_.radius[q.a],
                  p_.pos[q.b], p_.vel[q.b], p_.omega[q.b], p_.radius[q.b]};
-    if (q.image != 0) {  // seam pairs (listed last): b's image in a's frame
+    if (q.image != 0) {  // seam pairs: b's image in a's frame
       const RotZ R = per_.rotation(q.image);
       st.xb = R(st.xb);
       st.vb = R(st.vb);
       st.wb = R(st.wb);
     }
-    law_.evaluate(st, nl_.history[k], s_.dt, out);
+    law.evaluate(st, nl_.history[k], dt, out);
   }
 
   /// Pair result r's share for a (force on a, torque on a).
@@ -291,8 +293,8 @@ class Engine {
   /// particles it owns, in pair order; a share for a particle owned by an earlier range is
   /// left in results_ and added after the barrier, in pair order. Every particle's sum is
   /// then formed in pair order, as one thread forms it: bitwise the same for any thread
-  /// count. Only particles whose pairs span two ranges (near the cuts, and seam pairs,
-  /// listed last) defer anything.
+  /// count. Only particles whose pairs span two ranges (near the cuts, and the partners of
+  /// seam pairs, which join the two faces of the wedge) defer anything.
   template <bool Keep>
   void ordered_scatter(std::size_t parts, bool kick) {
     const std::size_t n = p_.size();
@@ -320,11 +322,13 @@ class Engine {
     const std::size_t k0 = range_start(npairs, r, parts), k1 = range_start(npairs, r + 1, parts);
     Vec3* f = p_.force.data();
     Vec3* t = p_.torque.data();
+    const Law law = law_;
+    const double dt = s_.dt;
     for (std::size_t k = k0; k < k1; ++k) {
       const Pair& q = nl_.pairs[k];
       const bool own_a = first_pair_[q.a] >= k0, own_b = first_pair_[q.b] >= k0;
       PairResult res;  // on the stack: what no one reads is never computed
-      evaluate_pair(k, res);
+      evaluate_pair(k, law, dt, res);
       if constexpr (Keep) {
         results_[k] = res;
       } else if (!own_a || !own_b) {  // only what finish_range reads
@@ -359,9 +363,11 @@ class Engine {
   /// stored too).
   template <bool Keep>
   void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t) {
+    const Law law = law_;
+    const double dt = s_.dt;
     for (std::size_t k = k0; k < k1; ++k) {
       PairResult res;
-      evaluate_pair(k, res);
+      evaluate_pair(k, law, dt, res);
       if constexpr (Keep) results_[k] = res;
       if (!res.interacting) continue;
       const Pair& q = nl_.pairs[k];
@@ -391,8 +397,7 @@ class Engine {
       Vec3* t = id == 0 ? p_.torque.data() : buf_torque_.data() + (id - 1) * n;
       // One contiguous share of the pairs per thread: its pairs then touch mostly the
       // particles of its share of the cell (cell order), which stay in its cache. (Blocks
-      // dealt in turn balance the seam pairs, listed last, better but measured 10-15 %
-      // slower on two threads.)
+      // dealt in turn measured 10-15 % slower on two threads.)
       scatter_range<Keep>(range_start(npairs, id, nt), range_start(npairs, id + 1, nt), f, t);
 #pragma omp barrier
 #pragma omp for schedule(static)

@@ -197,6 +197,11 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
       });
     }
   }
+  // Pairs in the order of their earlier partner (cell order), seam pairs among the direct
+  // ones: a contiguous range of pairs then covers one region of the cell, seam pairs
+  // included, which the pair loop's threads need for balance and locality.
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const Pair& x, const Pair& y) { return std::min(x.a, x.b) < std::min(y.a, y.b); });
   // 5. History lookup.
   history.assign(pairs.size(), PairHistory{});
   if (!carried_.empty()) {

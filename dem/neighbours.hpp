@@ -49,7 +49,7 @@ class NeighbourList {
     return norm2(x - build_pos_[i]) > 0.25 * s_.skin * s_.skin;
   }
 
-  std::vector<Pair> pairs;
+  std::vector<Pair> pairs;  ///< in the cell order of each pair's earlier partner
   std::vector<PairHistory> history;  ///< parallel to pairs
   /// Gather index: particle k's pairs are entries [start[k], start[k+1]) of `entry`,
   /// each (pair_index << 2) | (role << 1) | seam (role 0: k is a, 1: k is b; seam: the pair

@@ -18,6 +18,6 @@ $(OUT)/paper_pack_$(NARROW).h5: pipelines/scenes/paper.toml
 	@mkdir -p $(OUT)
 	$(BIN)/wetshear-dem fill --config pipelines/scenes/paper.toml --set geometry.phi_deg=$(NARROW) --out $@
 
-$(OUT)/bench.csv: $(OUT)/paper_pack.h5 $(OUT)/paper_pack_$(NARROW).h5 pipelines/bench.py
+$(OUT)/bench.csv: $(OUT)/paper_pack.h5 $(OUT)/paper_pack_$(NARROW).h5 pipelines/bench.py $(BIN)/wetshear-dem
 	$(PY) pipelines/bench.py --bin $(BIN) --packing $(OUT)/paper_pack.h5 \
 	  --narrow-packing $(OUT)/paper_pack_$(NARROW).h5 --narrow-phi $(NARROW) --out $(OUT)

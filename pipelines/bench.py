@@ -16,7 +16,9 @@ ap.add_argument("--packing", required=True)
 ap.add_argument("--out", required=True)
 ap.add_argument("--narrow-packing", help="settled packing of a narrow paper wedge (the ~3k-particle case)")
 ap.add_argument("--narrow-phi", type=float, default=7.5, help="its wedge angle [deg]")
-ap.add_argument("--particle-steps", type=float, default=4e7, help="work per measurement")
+ap.add_argument("--particle-steps", type=float, default=2e7, help="work per measurement")
+ap.add_argument("--repeats", type=int, default=3,
+                help="measurements per case; the median is reported (and the best), the machine's speed drifts")
 a = ap.parse_args()
 os.makedirs(a.out, exist_ok=True)
 rows = []
@@ -24,35 +26,44 @@ rows = []
 cases = [(a.narrow_packing, 1, [f"geometry.phi_deg={a.narrow_phi:g}"], 13500 * a.narrow_phi / 30, a.narrow_phi)] \
     if a.narrow_packing else []
 cases += [(a.packing, k, [], 13500 * k, 30 * k) for k in (1, 2, 4)]
+# (threads, mode): the deterministic mode on 1 and 2 threads, the fast mode on 2
+configs = [(1, "deterministic"), (2, "deterministic"), (2, "fast")]
 for packing, replicate, sets, size, phi in cases:
     for model in ("dry", "liquid", "linear"):
-        for threads in (1, 2):
+        for threads, mode in configs:
             steps = max(200, int(a.particle_steps / size))
             cmd = [f"{a.bin}/wetshear-dem", "bench", "--preset", "paper", "--packing", packing, "--model", model,
                    "--threads", str(threads), "--steps", str(steps), "--replicate", str(replicate)]
+            cmd += ["--fast"] if mode == "fast" else []
             for s in sets:
                 cmd += ["--set", s]
-            out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.split()
-            kv = dict(x.split("=", 1) for x in out if "=" in x)
+            runs = []
+            for _ in range(a.repeats):
+                out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.split()
+                runs.append(dict(x.split("=", 1) for x in out if "=" in x))
+            runs.sort(key=lambda kv: float(kv["particle_steps_per_s"]))
+            kv = dict(runs[len(runs) // 2])  # the median run
             kv["wedge_deg"] = f"{phi:g}"
+            kv["best_particle_steps_per_s"] = runs[-1]["particle_steps_per_s"]
+            kv["repeats"] = str(len(runs))
             rows.append(kv)
-            print(f"{int(kv['particles']):6d} particles  {model:6s}  {threads} thread(s): "
-                  f"{float(kv['particle_steps_per_s']):.3g} particle-steps/s, "
+            print(f"{int(kv['particles']):6d} particles  {model:6s}  {threads} thread(s) {mode:13s}: "
+                  f"{float(kv['particle_steps_per_s']):.3g} particle-steps/s (best {float(kv['best_particle_steps_per_s']):.3g}), "
                   f"{float(kv['contact_updates_per_s']):.3g} contact updates/s, "
                   f"{float(kv['pairs_per_particle']):.2f} pairs/particle", flush=True)
-keys = ["wedge_deg", "replicate", "model", "threads", "particles", "free", "steps", "seconds", "rebuilds", "contacts_per_particle",
-        "particle_steps_per_s", "contact_updates_per_s", "pairs_per_particle"]
+keys = ["wedge_deg", "replicate", "model", "threads", "mode", "particles", "free", "steps", "seconds", "rebuilds", "contacts_per_particle",
+        "particle_steps_per_s", "best_particle_steps_per_s", "repeats", "contact_updates_per_s", "pairs_per_particle"]
 tmp = f"{a.out}/bench.csv.partial"
 with open(tmp, "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
     w.writeheader()
     w.writerows(rows)
 fig, ax = plt.subplots(figsize=(7, 4.5))
-for model in ("dry", "liquid", "linear"):
-    for threads, style in ((1, "o-"), (2, "s--")):
-        sel = [r for r in rows if r["model"] == model and int(r["threads"]) == threads]
+for model, colour in (("dry", "C0"), ("liquid", "C1"), ("linear", "C2")):
+    for (threads, mode), style in zip(configs, ("o-", "s--", "^:")):
+        sel = [r for r in rows if r["model"] == model and int(r["threads"]) == threads and r["mode"] == mode]
         ax.plot([int(r["particles"]) for r in sel], [float(r["particle_steps_per_s"]) for r in sel], style,
-                label=f"{model}, {threads} thread(s)")
+                color=colour, label=f"{model}, {threads} thread(s), {mode}")
 ax.axhline(0.16e6, color="k", lw=0.8, ls=":", label="reference code, liquid (0.16e6)")
 ax.set(xlabel="particles (free + wall)", ylabel="particle-steps/s", xscale="log", yscale="log",
        title=f"wetshear-dem throughput, sheared paper wedge ({os.cpu_count()} cores)")
@@ -60,4 +71,18 @@ ax.legend(fontsize=7)
 fig.tight_layout()
 fig.savefig(f"{a.out}/bench.png", dpi=110)
 os.replace(tmp, f"{a.out}/bench.csv")
+
+
+def rate(model, threads, mode, wedge="30"):
+    for r in rows:
+        if (r["model"], int(r["threads"]), r["mode"], r["wedge_deg"]) == (model, threads, mode, wedge):
+            return float(r["particle_steps_per_s"])
+    return float("nan")
+
+
+# The targets of issue 8, on the 30 degree paper wedge with liquid bridges (medians).
+one = rate("liquid", 1, "deterministic")
+print(f"paper 30 deg, liquid: 1 thread {one:.3g} particle-steps/s (target 5e6); 2 threads "
+      f"{rate('liquid', 2, 'deterministic') / one:.2f}x deterministic, {rate('liquid', 2, 'fast') / one:.2f}x fast "
+      f"(target 1.7x); liquid/dry cost {rate('dry', 1, 'deterministic') / one:.2f} (target <= 1.3)")
 print(f"wrote {a.out}/bench.csv and {a.out}/bench.png")

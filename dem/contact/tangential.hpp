@@ -25,13 +25,14 @@ struct TangentialSpring {
   /// return the tangential force on particle i. |f_t| <= mu f_rep, f_rep the repulsive
   /// normal force (E2) alone; when sliding, xi is reset to the Coulomb-limited value.
   WS_HOT_INLINE Vec3 force(Vec3& xi, const Vec3& n, const Vec3& vt, double dt, double f_rep) const {
+    const double minus_inv_kt = -1.0 / kt;  // unconditional: a loop over pairs computes it once
     xi = project(xi, n) + dt * vt;
     Vec3 ft = -kt * xi - gammat * vt;
     const double limit = mu * (f_rep > 0.0 ? f_rep : 0.0);
     const double ft2 = norm2(ft);
     if (ft2 > limit * limit) {
       ft = (ft2 > 0.0 ? limit / std::sqrt(ft2) : 0.0) * ft;
-      xi = (-1.0 / kt) * (ft + gammat * vt);
+      xi = minus_inv_kt * (ft + gammat * vt);
     }
     return ft;
   }

@@ -310,6 +310,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   root.attr("wall_time", wall_before + wall, "s");
   root.attr("cpu_time", cpu_before + cpu, "s");  // all threads, shear loop only (not fill)
   root.attr("threads", static_cast<long long>(omp_get_max_threads()));
+  root.attr("deterministic", static_cast<long long>(sp.deterministic ? 1 : 0));  // run.deterministic
   root.attr("particle_steps_per_s", steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
             "1/s");
   auto pg = root.create_group("parameters");

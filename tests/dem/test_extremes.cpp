@@ -39,6 +39,9 @@ bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && 
 void check_run(const std::string& name, std::vector<std::string> sets) {
   sets.push_back("time.t_end=0.1");
   sets.push_back("cg.t_start=0.05");
+  // Rows every 0.2 ms: the walls' work below is integrated from the sampled torque, and the
+  // spin-up at the start (an impulsive start of the rotation) lasts about a millisecond.
+  sets.push_back("output.ts_interval=2e-4");
   const auto cfg = ws::dem::scene_schema().load(fs::path(kTiny), sets);
   const auto sp = scene::params_from(cfg);
   scene::RunOptions ro;
@@ -64,7 +67,8 @@ void check_run(const std::string& name, std::vector<std::string> sets) {
   const double adhesion_bound = bridges_max * f0_max * (sp.max_range() + 0.05 * sp.d_max);
   double w_in = 0;
   for (std::size_t k = 1; k < t.size(); ++k) {
-    w_in += std::abs(tout[k]) * sp.geom.Phi / (2 * kPi) * sp.omega_rot * (t[k] - t[k - 1]);
+    // The larger of the two ends of each interval (the torque is sampled, not integrated).
+    w_in += std::max(std::abs(tout[k - 1]), std::abs(tout[k])) * sp.geom.Phi / (2 * kPi) * sp.omega_rot * (t[k] - t[k - 1]);
     const double bound = w_in + mass * ws::kGravity * (sp.geom.H + sp.d_p) + adhesion_bound;
     ASSERT_TRUE(std::isfinite(ke[k])) << name << " t = " << t[k];
     ASSERT_LE(ke[k], bound) << name << ": kinetic energy above the energy put in at t = " << t[k];
