@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <utility>
@@ -258,14 +259,51 @@ class Engine {
     }
   }
 
-  /// First pair index of range r when the pairs are cut into `parts` contiguous ranges.
-  static std::size_t range_start(std::size_t npairs, std::size_t r, std::size_t parts) { return npairs * r / parts; }
+  /// Cost of a pair that interacts, in units of one that does not (for cutting the pairs
+  /// into ranges of equal work; the ordered scatter's result does not depend on the cuts).
+  static constexpr std::size_t kInteractingCost = 4;
 
-  /// For the ordered scatter over `parts` ranges: each particle's owner is the range of
-  /// its first pair (pair order); pairs of later ranges defer their share for it, and its
-  /// deferred entries are the tail of its gather list from defer_from_[i].
-  void partition(std::size_t parts) {
+  /// Cut the pairs into `parts` contiguous ranges [cuts_[r], cuts_[r + 1]), range r getting
+  /// the fraction share_[r] of the estimated work, pairs with a history (touching or
+  /// bridged at the last build) counting kInteractingCost. balance (ordered scatter only,
+  /// whose result does not depend on the cuts): first move the shares towards equal
+  /// measured times of the ranges since the last partition; else equal shares. For the
+  /// ordered scatter: each particle's owner is the range of its first pair (pair order);
+  /// pairs of later ranges defer their share for it, and its deferred entries are the tail
+  /// of its gather list from defer_from_[i].
+  void partition(std::size_t parts, bool balance) {
     const std::size_t n = p_.size(), npairs = nl_.pairs.size();
+    if (!balance || share_.size() != parts) share_.assign(parts, 1.0 / static_cast<double>(parts));
+    if (balance && range_time_.size() == parts &&
+        std::all_of(range_time_.begin(), range_time_.end(), [](double x) { return x > 0.0; })) {
+      double mean = 0, norm = 0;
+      for (double x : range_time_) mean += x / static_cast<double>(parts);
+      for (std::size_t r = 0; r < parts; ++r) norm += share_[r] *= std::sqrt(mean / range_time_[r]);  // damped
+      for (double& x : share_) x /= norm;
+    }
+    range_time_.assign(parts, 0.0);
+    double total = 0;
+    for (const auto& h : nl_.history) total += h.empty() ? 1.0 : kInteractingCost;
+    cuts_.assign(parts + 1, npairs);
+    cuts_[0] = 0;
+    std::size_t r = 1;
+    double sum = 0, target = share_[0] * total;
+    for (std::size_t k = 0; k < npairs && r < parts; ++k) {
+      while (r < parts && sum >= target) {
+        cuts_[r] = k;
+        target += share_[r++] * total;
+      }
+      sum += nl_.history[k].empty() ? 1.0 : kInteractingCost;
+    }
+    // Particle cuts for the second pass: the earlier partner of each range's first pair
+    // (pairs are in that order), so that a thread finishes mostly the particles whose pairs
+    // it evaluated. Kept monotonic whatever the pair order, so every particle is finished once.
+    pcuts_.assign(parts + 1, n);
+    pcuts_[0] = 0;
+    for (std::size_t q = 1; q < parts; ++q) {
+      const std::size_t first = cuts_[q] < npairs ? std::min(nl_.pairs[cuts_[q]].a, nl_.pairs[cuts_[q]].b) : n;
+      pcuts_[q] = std::clamp(first, pcuts_[q - 1], n);
+    }
     first_pair_.resize(n);
     defer_from_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -278,10 +316,7 @@ class Engine {
       }
       const std::size_t k = nl_.gather_entry[e] >> 2;
       first_pair_[i] = static_cast<std::uint32_t>(k);
-      std::size_t r = k * parts / npairs;  // the owner range: range_start(r) <= k < range_start(r + 1)
-      while (range_start(npairs, r + 1, parts) <= k) ++r;
-      while (range_start(npairs, r, parts) > k) --r;
-      const std::size_t owned_end = range_start(npairs, r + 1, parts);
+      const std::size_t owned_end = *std::upper_bound(cuts_.begin(), cuts_.end(), k);  // end of k's range
       while (e < end && (nl_.gather_entry[e] >> 2) < owned_end) ++e;
       defer_from_[i] = e;
     }
@@ -303,23 +338,29 @@ class Engine {
       for (std::size_t i = 0; i < n; ++i) finish_particle(i, p_.force[i], p_.torque[i], kick);
       return;
     }
-    if (partition_parts_ != parts) partition(parts);
+    if (partition_parts_ != parts) partition(parts, true);
 #pragma omp parallel num_threads(static_cast<int>(parts))
     {
 #pragma omp for schedule(static)
-      for (std::size_t r = 0; r < parts; ++r) ordered_range<Keep>(r, parts);
-      const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-      const auto id = static_cast<std::size_t>(omp_get_thread_num());
-      finish_range(n * id / nt, n * (id + 1) / nt, kick);
+      for (std::size_t r = 0; r < parts; ++r) {
+        const double t0 = omp_get_wtime();
+        ordered_range<Keep>(r);
+        range_time_[r] += omp_get_wtime() - t0;  // for the next partition's balance
+      }
+#pragma omp for schedule(static)
+      for (std::size_t r = 0; r < parts; ++r) {
+        const double t0 = omp_get_wtime();
+        finish_range(pcuts_[r], pcuts_[r + 1], kick);
+        range_time_[r] += omp_get_wtime() - t0;
+      }
     }
   }
 
   /// Range r of `parts` of the ordered scatter: shares for the particles it owns are added
   /// straight away, the pair results with a share for an earlier range's particle are kept.
   template <bool Keep>
-  void ordered_range(std::size_t r, std::size_t parts) {
-    const std::size_t npairs = nl_.pairs.size();
-    const std::size_t k0 = range_start(npairs, r, parts), k1 = range_start(npairs, r + 1, parts);
+  void ordered_range(std::size_t r) {
+    const std::size_t k0 = cuts_[r], k1 = cuts_[r + 1];
     Vec3* f = p_.force.data();
     Vec3* t = p_.torque.data();
     const Law law = law_;
@@ -376,14 +417,17 @@ class Engine {
     }
   }
 
-  /// Fast mode, several threads: thread 0 scatters its contiguous share of the pairs into
-  /// the particles' sums, thread s > 0 into buffer s - 1, and the buffers are added per
-  /// particle in thread order. Particles whose pairs fall to two threads get their sum in
-  /// another order than one thread forms it: round-off differences between thread counts.
+  /// Fast mode, several threads: the pairs are cut into one contiguous range per thread as
+  /// for the ordered scatter; thread 0 scatters into the particles' sums, thread s > 0 into
+  /// buffer s - 1, and the buffers are added per particle in thread order. Particles whose
+  /// pairs fall to two threads get their sum in another order than one thread forms it:
+  /// round-off differences between thread counts.
   template <bool Keep>
   void buffered_scatter(int threads, bool kick) {
-    const std::size_t n = p_.size(), npairs = nl_.pairs.size();
-    const std::size_t need = static_cast<std::size_t>(threads - 1) * n;
+    const std::size_t n = p_.size();
+    const auto parts = static_cast<std::size_t>(threads);
+    if (partition_parts_ != parts) partition(parts, false);  // cuts by counts alone: reproducible
+    const std::size_t need = (parts - 1) * n;
     if (buf_force_.size() != need) {  // once per thread count and size, not per step
       buf_force_.assign(need, Vec3{});
       buf_torque_.assign(need, Vec3{});
@@ -395,11 +439,11 @@ class Engine {
       // The buffers are zero on entry: zero when allocated, cleared again as they are summed.
       Vec3* f = id == 0 ? p_.force.data() : buf_force_.data() + (id - 1) * n;
       Vec3* t = id == 0 ? p_.torque.data() : buf_torque_.data() + (id - 1) * n;
-      // One contiguous share of the pairs per thread: its pairs then touch mostly the
-      // particles of its share of the cell (cell order), which stay in its cache. (Blocks
-      // dealt in turn measured 10-15 % slower on two threads.)
-      scatter_range<Keep>(range_start(npairs, id, nt), range_start(npairs, id + 1, nt), f, t);
-#pragma omp barrier
+      // One contiguous range of pairs per thread: its pairs then touch mostly the particles
+      // of its part of the cell (cell order), which stay in its cache. (Blocks dealt in
+      // turn measured 10-15 % slower on two threads.)
+#pragma omp for schedule(static)
+      for (std::size_t r = 0; r < parts; ++r) scatter_range<Keep>(cuts_[r], cuts_[r + 1], f, t);
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         Vec3 fi = p_.force[i], ti = p_.torque[i];
@@ -444,9 +488,11 @@ class Engine {
   std::vector<PairResult> results_;
   bool results_valid_ = false;
   std::vector<Vec3> buf_force_, buf_torque_;  ///< fast mode: per-thread sums of threads 1..T-1
-  /// Ordered scatter: ranges of the current partition (0: none), each particle's first
-  /// pair and the start of its deferred gather entries.
+  /// Ranges of the current partition (0: none), their cuts and balance; for the ordered scatter,
+  /// each particle's first pair and the start of its deferred gather entries.
   std::size_t partition_parts_ = 0;
+  std::vector<std::size_t> cuts_, pcuts_;  ///< pair and particle cuts
+  std::vector<double> share_, range_time_;  ///< work fraction and measured seconds per range
   std::vector<std::uint32_t> first_pair_, defer_from_;
   double t_ = 0.0, t_ref_ = 0.0;
   std::uint64_t steps_ = 0;

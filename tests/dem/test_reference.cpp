@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -279,4 +280,30 @@ TEST(Reference, KeepingPairResultsDoesNotChangeTheRun) {
   keep.step(true);
   EXPECT_EQ(lean.stats().bridges, keep.stats().bridges);
   EXPECT_EQ(lean.stats().contacts, keep.stats().contacts);
+}
+
+TEST(Reference, ThreadCountDoesNotMatterForAnyPairOrder) {
+  // The ordered scatter relies on no order of the pairs (a checkpoint from an older build
+  // may list them otherwise): reversed pairs, 1 against 2 and 3 threads, bitwise.
+  const Particles start = dense_block(3000, 9);
+  omp_set_num_threads(1);
+  Engine<LiquidContact> e(kLaw, start, Periodicity(), kFloor, settings());
+  e.run(50);
+  const std::size_t built = e.neighbours().builds;
+  while (e.neighbours().builds == built) e.step(false);  // just rebuilt: 5 steps need no other
+  EngineState st = e.state();
+  std::reverse(st.pairs.begin(), st.pairs.end());
+  std::reverse(st.history.begin(), st.history.end());
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Engine<LiquidContact> r(kLaw, st, Periodicity(), kFloor, settings());
+    const std::size_t builds = r.neighbours().builds;
+    r.run(5);
+    EXPECT_EQ(r.neighbours().builds, builds) << "the reversed list was used, not rebuilt";
+    return r.particles();
+  };
+  const Particles one = run(1), two = run(2), three = run(3);
+  omp_set_num_threads(1);
+  expect_bitwise_equal(one, two);
+  expect_bitwise_equal(one, three);
 }
