@@ -33,7 +33,7 @@ BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles 
   r.particles = e.particles().size();
   for (auto k : e.particles().kind) r.free_particles += k == Kind::Free;
   const std::size_t builds0 = e.neighbours().builds;
-  double pair_sum = 0, contact_sum = 0;
+  double pair_sum = 0, contact_sum = 0, seam_sum = 0;
   const std::uint64_t chunk = std::max<std::uint64_t>(1, steps / 20);
   std::uint64_t done = 0;
   double seconds = 0;
@@ -44,12 +44,16 @@ BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles 
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     pair_sum += static_cast<double>(e.neighbours().pairs.size()) * n;  // sampled, outside the timing
     contact_sum += static_cast<double>(e.stats().contacts) * n;
+    std::size_t seam = 0;
+    for (const auto& q : e.neighbours().pairs) seam += q.image != 0;
+    seam_sum += static_cast<double>(seam) * n;
     done += n;
   }
   r.steps = steps;
   r.seconds = seconds;
   r.pairs = pair_sum / steps;
   r.contacts = contact_sum / steps;
+  r.seam_pairs = seam_sum / steps;
   r.rebuilds = e.neighbours().builds - builds0;
   return r;
 }

@@ -14,6 +14,7 @@ struct BenchResult {
   std::size_t particles = 0, free_particles = 0;
   double pairs = 0;                ///< mean pairs in the Verlet list
   double contacts = 0;             ///< mean touching pairs
+  double seam_pairs = 0;           ///< mean pairs across the seam (b an image of another angle)
   double seconds = 0;              ///< wall time of the timed steps
   std::uint64_t steps = 0, rebuilds = 0;
   double particle_steps_per_s() const { return static_cast<double>(particles) * steps / seconds; }

@@ -131,9 +131,9 @@ int main(int argc, char** argv) {
                                         bench_steps, bench_warmup, bench_threads, bench_replicate);
       std::cout << fmt::format("replicate={} mode={} ", bench_replicate, bench_fast ? "fast" : "deterministic");
       std::cout << fmt::format("model={} threads={} particles={} free={} steps={} seconds={:.4g} rebuilds={} "
-                               "contacts_per_particle={:.3f}\n",
+                               "contacts_per_particle={:.3f} seam_pair_fraction={:.4f}\n",
                                bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,
-                               r.rebuilds, r.contacts / r.particles);
+                               r.rebuilds, r.contacts / r.particles, r.pairs > 0 ? r.seam_pairs / r.pairs : 0.0);
       std::cout << fmt::format("particle_steps_per_s={:.6g} contact_updates_per_s={:.6g} pairs_per_particle={:.4g}\n",
                                r.particle_steps_per_s(), r.contact_updates_per_s(), r.pairs_per_particle());
       return 0;

@@ -51,7 +51,7 @@ for packing, replicate, sets, size, phi in cases:
                   f"{float(kv['particle_steps_per_s']):.3g} particle-steps/s (best {float(kv['best_particle_steps_per_s']):.3g}), "
                   f"{float(kv['contact_updates_per_s']):.3g} contact updates/s, "
                   f"{float(kv['pairs_per_particle']):.2f} pairs/particle", flush=True)
-keys = ["wedge_deg", "replicate", "model", "threads", "mode", "particles", "free", "steps", "seconds", "rebuilds", "contacts_per_particle",
+keys = ["wedge_deg", "replicate", "model", "threads", "mode", "particles", "free", "steps", "seconds", "rebuilds", "contacts_per_particle", "seam_pair_fraction",
         "particle_steps_per_s", "best_particle_steps_per_s", "repeats", "contact_updates_per_s", "pairs_per_particle"]
 tmp = f"{a.out}/bench.csv.partial"
 with open(tmp, "w", newline="") as f:

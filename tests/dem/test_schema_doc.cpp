@@ -58,3 +58,24 @@ TEST(SchemaDoc, BadSceneFileGivesAllErrorsExitCode2AndNoOutput) {
       << msg;
   EXPECT_FALSE(std::ifstream(out).good()) << "no output file";
 }
+
+TEST(SchemaDoc, BenchPrintsItsRatesOnTheLastLine) {
+  // `wetshear-dem bench` (issue 8) on the tiny preset: the line scripts parse comes last.
+  const std::string bin = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem bench --preset tiny --steps 40 --warmup 10 ";
+  const auto [out, status] = capture(bin + "--model liquid --threads 2 --fast 2>&1");
+  ASSERT_EQ(status, 0) << out;
+  const std::string last = out.substr(out.rfind('\n', out.size() - 2) + 1);
+  double ps = 0, cu = 0, ppp = 0;
+  ASSERT_EQ(std::sscanf(last.c_str(), "particle_steps_per_s=%lf contact_updates_per_s=%lf pairs_per_particle=%lf", &ps,
+                        &cu, &ppp),
+            3)
+      << last;
+  EXPECT_GT(ps, 0.0);
+  EXPECT_NEAR(cu / ps, ppp, 1e-3 * ppp) << "contact updates are pairs times particle steps over particles";
+  EXPECT_GT(ppp, 2.0) << "a settled bed has several pairs per particle";
+  EXPECT_LT(ppp, 20.0);
+  EXPECT_NE(out.find("mode=fast model=liquid threads=2"), std::string::npos) << out;
+  const auto [bad, bad_status] = capture(bin + "--model wet 2>&1");
+  EXPECT_EQ(WEXITSTATUS(bad_status), 2) << bad;
+  EXPECT_NE(bad.find("contact.model"), std::string::npos) << bad;
+}
