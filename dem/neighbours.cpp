@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
 
 namespace ws::dem {
 
@@ -199,9 +200,13 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   }
   // Pairs in the order of their earlier partner (cell order), seam pairs among the direct
   // ones: a contiguous range of pairs then covers one region of the cell, seam pairs
-  // included, which the pair loop's threads need for balance and locality.
-  std::stable_sort(pairs.begin(), pairs.end(),
-                   [](const Pair& x, const Pair& y) { return std::min(x.a, x.b) < std::min(y.a, y.b); });
+  // included, which the pair loop's threads need for balance and locality. The key is
+  // unique (a pair is (a, b, image)), so the order is defined; std::sort does not allocate.
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
+    const auto kx = std::make_tuple(std::min(x.a, x.b), std::max(x.a, x.b), x.image, x.a);
+    const auto ky = std::make_tuple(std::min(y.a, y.b), std::max(y.a, y.b), y.image, y.a);
+    return kx < ky;
+  });
   // 5. History lookup.
   history.assign(pairs.size(), PairHistory{});
   if (!carried_.empty()) {
