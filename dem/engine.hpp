@@ -178,7 +178,8 @@ class Engine {
   void rebuild() {
     nl_.build(p_, per_);
     results_.resize(nl_.pairs.size());
-    partition_parts_ = 0;  // new pairs: partition again
+    results_valid_ = false;  // they belonged to the old list
+    partition_parts_ = 0;    // new pairs: partition again
     // Rotating particles: reference positions move to where they are now.
     t_ref_ = t_;
     for (std::size_t i = 0; i < p_.size(); ++i)
