@@ -51,10 +51,10 @@ class NeighbourList {
 
   std::vector<Pair> pairs;  ///< in the cell order of each pair's earlier partner
   std::vector<PairHistory> history;  ///< parallel to pairs
-  /// Gather index: particle k's pairs are entries [start[k], start[k+1]) of `entry`,
-  /// each (pair_index << 2) | (role << 1) | seam (role 0: k is a, 1: k is b; seam: the pair
-  /// uses an image across the seam). Fixed order, so the
-  /// force sum per particle does not depend on the number of threads.
+  /// Per-particle index of its pairs: particle k's pairs are entries [start[k], start[k+1])
+  /// of `entry`, in pair order, each (pair_index << 2) | (role << 1) | seam (role 0: k is a,
+  /// 1: k is b; seam: the pair uses an image across the seam). The engine's ordered scatter
+  /// finds each particle's first pair and its deferred shares here.
   std::vector<std::uint32_t> gather_start, gather_entry;
   std::size_t builds = 0;
 
