@@ -322,6 +322,7 @@ class Engine {
       defer_from_[i] = e;
     }
     partition_parts_ = parts;
+    partition_balanced_ = balance;
   }
 
   /// Deterministic, any number of threads: the pairs are cut into `parts` contiguous
@@ -339,7 +340,7 @@ class Engine {
       for (std::size_t i = 0; i < n; ++i) finish_particle(i, p_.force[i], p_.torque[i], kick);
       return;
     }
-    if (partition_parts_ != parts) partition(parts, true);
+    if (partition_parts_ != parts || !partition_balanced_) partition(parts, true);
 #pragma omp parallel num_threads(static_cast<int>(parts))
     {
 #pragma omp for schedule(static)
@@ -427,7 +428,7 @@ class Engine {
   void buffered_scatter(int threads, bool kick) {
     const std::size_t n = p_.size();
     const auto parts = static_cast<std::size_t>(threads);
-    if (partition_parts_ != parts) partition(parts, false);  // cuts by counts alone: reproducible
+    if (partition_parts_ != parts || partition_balanced_) partition(parts, false);  // cuts by counts: reproducible
     const std::size_t need = (parts - 1) * n;
     if (buf_force_.size() != need) {  // once per thread count and size, not per step
       buf_force_.assign(need, Vec3{});
@@ -492,6 +493,7 @@ class Engine {
   /// Ranges of the current partition (0: none), their cuts and balance; for the ordered scatter,
   /// each particle's first pair and the start of its deferred gather entries.
   std::size_t partition_parts_ = 0;
+  bool partition_balanced_ = false;  ///< the cuts follow measured times (ordered scatter only)
   std::vector<std::size_t> cuts_, pcuts_;  ///< pair and particle cuts
   std::vector<double> share_, range_time_;  ///< work fraction and measured seconds per range
   std::vector<std::uint32_t> first_pair_, defer_from_;

@@ -18,7 +18,7 @@ ap.add_argument("--narrow-packing", help="settled packing of a narrow paper wedg
 ap.add_argument("--narrow-phi", type=float, default=7.5, help="its wedge angle [deg]")
 ap.add_argument("--particle-steps", type=float, default=2e7, help="work per measurement")
 ap.add_argument("--repeats", type=int, default=3,
-                help="measurements per case; the median is reported (and the best), the machine's speed drifts")
+                help="rounds over all cases; each case's median is reported (and its best): the machine's speed drifts")
 a = ap.parse_args()
 os.makedirs(a.out, exist_ok=True)
 rows = []
@@ -28,6 +28,7 @@ cases = [(a.narrow_packing, 1, [f"geometry.phi_deg={a.narrow_phi:g}"], 13500 * a
 cases += [(a.packing, k, [], 13500 * k, 30 * k) for k in (1, 2, 4)]
 # (threads, mode): the deterministic mode on 1 and 2 threads, the fast mode on 2
 configs = [(1, "deterministic"), (2, "deterministic"), (2, "fast")]
+jobs = []  # (command, wedge angle, model, threads, mode)
 for packing, replicate, sets, size, phi in cases:
     for model in ("dry", "liquid", "linear"):
         for threads, mode in configs:
@@ -37,20 +38,29 @@ for packing, replicate, sets, size, phi in cases:
             cmd += ["--fast"] if mode == "fast" else []
             for s in sets:
                 cmd += ["--set", s]
-            runs = []
-            for _ in range(a.repeats):
-                out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.split()
-                runs.append(dict(x.split("=", 1) for x in out if "=" in x))
-            runs.sort(key=lambda kv: float(kv["particle_steps_per_s"]))
-            kv = dict(runs[len(runs) // 2])  # the median run
-            kv["wedge_deg"] = f"{phi:g}"
-            kv["best_particle_steps_per_s"] = runs[-1]["particle_steps_per_s"]
-            kv["repeats"] = str(len(runs))
-            rows.append(kv)
-            print(f"{int(kv['particles']):6d} particles  {model:6s}  {threads} thread(s) {mode:13s}: "
-                  f"{float(kv['particle_steps_per_s']):.3g} particle-steps/s (best {float(kv['best_particle_steps_per_s']):.3g}), "
-                  f"{float(kv['contact_updates_per_s']):.3g} contact updates/s, "
-                  f"{float(kv['pairs_per_particle']):.2f} pairs/particle", flush=True)
+            jobs.append((cmd, phi, model, threads, mode))
+# Rounds over the whole matrix rather than repeats back to back: a slow phase of a shared
+# machine (minutes) then spoils one measurement of a case, which the median discards.
+runs = [[] for _ in jobs]
+for rnd in range(a.repeats):
+    for (cmd, phi, model, threads, mode), got in zip(jobs, runs):
+        out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.split()
+        kv = dict(x.split("=", 1) for x in out if "=" in x)
+        got.append(kv)
+        print(f"round {rnd + 1}/{a.repeats}  {int(kv['particles']):6d} particles  {model:6s}  {threads} thread(s) "
+              f"{mode:13s}: {float(kv['particle_steps_per_s']):.3g} particle-steps/s", flush=True)
+print("\nmedians:")
+for (cmd, phi, model, threads, mode), got in zip(jobs, runs):
+    got.sort(key=lambda kv: float(kv["particle_steps_per_s"]))
+    kv = dict(got[len(got) // 2])  # the median run
+    kv["wedge_deg"] = f"{phi:g}"
+    kv["best_particle_steps_per_s"] = got[-1]["particle_steps_per_s"]
+    kv["repeats"] = str(len(got))
+    rows.append(kv)
+    print(f"{int(kv['particles']):6d} particles  {model:6s}  {threads} thread(s) {mode:13s}: "
+          f"{float(kv['particle_steps_per_s']):.3g} particle-steps/s (best {float(kv['best_particle_steps_per_s']):.3g}), "
+          f"{float(kv['contact_updates_per_s']):.3g} contact updates/s, "
+          f"{float(kv['pairs_per_particle']):.2f} pairs/particle", flush=True)
 keys = ["wedge_deg", "replicate", "model", "threads", "mode", "particles", "free", "steps", "seconds", "rebuilds", "contacts_per_particle", "seam_pair_fraction",
         "particle_steps_per_s", "best_particle_steps_per_s", "repeats", "contact_updates_per_s", "pairs_per_particle"]
 tmp = f"{a.out}/bench.csv.partial"
