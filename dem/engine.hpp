@@ -110,29 +110,22 @@ class Engine {
   /// particles: half kick, drift, walls placed, rebuild check and force sums cleared in the
   /// first; the force sums finished and the second half kick in the second.
   void step(bool keep_results = true) {
-    const double dt = s_.dt, h = 0.5 * dt;
+    const double dt = s_.dt;
     const std::size_t n = p_.size();
-    const Vec3 g = s_.gravity;
-    const double drag = s_.drag;
     t_ += dt;
     ++steps_;
-    // Prescribed rigid rotation about z (SPEC §4.1): x = R(omega (t - t_ref)) x_ref.
     const bool turn = s_.omega_rot != 0.0;
-    const RotZ R = RotZ::angle(s_.omega_rot * (t_ - t_ref_));
-    const Vec3 w{0, 0, s_.omega_rot};
+    const RotZ R = wall_rotation();
     const bool tracked = nl_.tracks(n);
     int moved = 0;
 #pragma omp parallel for schedule(static) if (n > kParallelMin) reduction(| : moved)
     for (std::size_t i = 0; i < n; ++i) {
       const Kind kind = p_.kind[i];
       if (kind == Kind::Free) {
-        p_.vel[i] += h * (p_.inv_mass[i] * p_.force[i] + g - drag * p_.vel[i]);
-        p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+        half_kick(i, p_.force[i], p_.torque[i]);
         p_.pos[i] += dt * p_.vel[i];
       } else if (kind == Kind::Rotating && turn) {
-        p_.pos[i] = R(p_.ref_pos[i]);
-        p_.vel[i] = cross(w, p_.pos[i]);
-        p_.omega[i] = w;
+        place_rotating(i, R);
       }
       p_.force[i] = Vec3{};  // the pair loop's sums start here
       p_.torque[i] = Vec3{};
@@ -253,11 +246,25 @@ class Engine {
     f += walls_.force(p_.pos[i], p_.vel[i], p_.radius[i]);
     p_.force[i] = f;
     p_.torque[i] = t;
-    if (kick) {
-      const double h = 0.5 * s_.dt;
-      p_.vel[i] += h * (p_.inv_mass[i] * f + s_.gravity - s_.drag * p_.vel[i]);
-      p_.omega[i] += (h * p_.inv_inertia[i]) * t;
-    }
+    if (kick) half_kick(i, f, t);
+  }
+
+  /// Half a velocity-Verlet kick of free particle i by force f and torque t (SPEC §5.5),
+  /// with gravity and the background drag.
+  WS_HOT_INLINE void half_kick(std::size_t i, const Vec3& f, const Vec3& t) {
+    const double h = 0.5 * s_.dt;
+    p_.vel[i] += h * (p_.inv_mass[i] * f + s_.gravity - s_.drag * p_.vel[i]);
+    p_.omega[i] += (h * p_.inv_inertia[i]) * t;
+  }
+
+  /// Prescribed rigid rotation about z (SPEC §4.1): x = R(omega (t - t_ref)) x_ref.
+  RotZ wall_rotation() const { return RotZ::angle(s_.omega_rot * (t_ - t_ref_)); }
+  /// Rotating particle i placed by R, moving with the wall.
+  WS_HOT_INLINE void place_rotating(std::size_t i, const RotZ& R) {
+    const Vec3 w{0, 0, s_.omega_rot};
+    p_.pos[i] = R(p_.ref_pos[i]);
+    p_.vel[i] = cross(w, p_.pos[i]);
+    p_.omega[i] = w;
   }
 
   /// Cost of a pair that interacts, in units of one that does not (for cutting the pairs
@@ -283,8 +290,9 @@ class Engine {
       for (double& x : share_) x /= norm;
     }
     range_time_.assign(parts, 0.0);
+    auto weight = [&](std::size_t k) { return nl_.history[k].empty() ? 1.0 : kInteractingCost; };
     double total = 0;
-    for (const auto& h : nl_.history) total += h.empty() ? 1.0 : kInteractingCost;
+    for (std::size_t k = 0; k < npairs; ++k) total += weight(k);
     cuts_.assign(parts + 1, npairs);
     cuts_[0] = 0;
     std::size_t r = 1;
@@ -294,7 +302,7 @@ class Engine {
         cuts_[r] = k;
         target += share_[r++] * total;
       }
-      sum += nl_.history[k].empty() ? 1.0 : kInteractingCost;
+      sum += weight(k);
     }
     // Particle cuts for the second pass: the earlier partner of each range's first pair
     // (pairs are in that order), so that a thread finishes mostly the particles whose pairs
@@ -464,21 +472,12 @@ class Engine {
     return law_.range(r);  // ranges grow with the pair's effective radius
   }
 
-  /// Prescribed rigid rotation about z (SPEC §4.1): x = R(omega (t - t_ref)) x_ref.
+  /// Every rotating particle placed at the current wall angle (at construction).
   void rotate_walls() {
     if (s_.omega_rot == 0.0) return;
-    const RotZ R = RotZ::angle(s_.omega_rot * (t_ - t_ref_));
+    const RotZ R = wall_rotation();
     for (std::size_t i = 0; i < p_.size(); ++i)
-      if (p_.kind[i] == Kind::Rotating) p_.pos[i] = R(p_.ref_pos[i]);
-    set_wall_velocities();
-  }
-  void set_wall_velocities() {
-    const Vec3 w{0, 0, s_.omega_rot};
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      if (p_.kind[i] == Kind::Rotating) {
-        p_.vel[i] = cross(w, p_.pos[i]);
-        p_.omega[i] = w;
-      }
+      if (p_.kind[i] == Kind::Rotating) place_rotating(i, R);
   }
 
   Law law_;
