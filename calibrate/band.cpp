@@ -34,7 +34,7 @@ Band detect_band(const GridField& gd, double fraction) {
         h.ir_max = ir;
       }
     if (!(h.gammadot_max > 0.0)) continue;  // no flow at this height (e.g. above the free surface)
-    const double threshold = fraction * h.gammadot_max;  // SPEC §7.1: 80 % of this height's maximum
+    const double threshold = fraction * h.gammadot_max;  // docs/physics.md §7.1: 80 % of this height's maximum
     h.r_min = gd.r[h.ir_max];
     h.r_max = gd.r[h.ir_max];
     for (std::size_t ir = 0; ir < gd.r.size(); ++ir)

@@ -1,5 +1,5 @@
 #pragma once
-// SPEC §7.1: the shear band is, at each height z, the set of grid points where
+// docs/physics.md §7.1: the shear band is, at each height z, the set of grid points where
 // gammadot >= fraction * (that height's maximum of gammadot); reference 80 %.
 #include <cstddef>
 #include <vector>

@@ -19,13 +19,13 @@ Equivalence equivalence(double gamma, double theta, double vb, const Scales& sca
   const double d = scales.d_p;
   Equivalence e;
   e.vb = vb;
-  e.f_max = law::bridge_max_force(d, gamma, theta);  // SPEC E3 (r = d/2: f_max (2r/d_p) = f_max)
-  e.s_c = law::rupture_distance(vb, theta);          // SPEC E4
+  e.f_max = law::bridge_max_force(d, gamma, theta);  // E3 (docs/physics.md) (r = d/2: f_max (2r/d_p) = f_max)
+  e.s_c = law::rupture_distance(vb, theta);          // E4
   e.sc_star = e.s_c / scales.length();
-  e.energy = law::capillary_energy(0.5 * d, vb, theta, e.f_max);  // SPEC E7 for E5
+  e.energy = law::capillary_energy(0.5 * d, vb, theta, e.f_max);  // E7 for E5
   e.energy_star = e.energy / scales.energy();
-  e.kc_equal_distance = e.s_c > 0.0 ? e.f_max / e.s_c : inf;                        // SPEC §5.4: k_c = f_max / S_c
-  e.kc_equal_energy = e.energy > 0.0 ? e.f_max * e.f_max / (2.0 * e.energy) : inf;  // SPEC §5.4: k_c = f_max^2 / (2E)
+  e.kc_equal_distance = e.s_c > 0.0 ? e.f_max / e.s_c : inf;                        // §5.4: k_c = f_max / S_c
+  e.kc_equal_energy = e.energy > 0.0 ? e.f_max * e.f_max / (2.0 * e.energy) : inf;  // §5.4: k_c = f_max^2 / (2E)
   return e;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// SPEC §5.4: the linear irreversible model equivalent to a liquid bridge of
+// docs/physics.md §5.4: the linear irreversible model equivalent to a liquid bridge of
 // volume V_b (same maximum force f_max, E3), for equal spheres of diameter d
 // (effective radius r = d/2, so f_max (2r/d_p) = f_max).
 #include <string>

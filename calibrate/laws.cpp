@@ -147,7 +147,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     c0[g]["gamma_star"] = rs.front()->gamma_star;
     c0_json[gl] = c0[g];
 
-    // SPEC E10: c* - c0* = a S_c*, per surface tension.
+    // E10 (docs/physics.md): c* - c0* = a S_c*, per surface tension.
     if (!is_fitted(c0[g])) {
       e10[gl] = not_fitted("E10", c0[g]["reason"]);
     } else {
@@ -168,8 +168,8 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   fam["c0"] = c0_json;
   fam["E10"] = e10;
 
-  // SPEC E11: ln c* = alpha ln gamma* + k at fixed V_b (fixed S_c*), i.e. c* = b gamma*^alpha, b = exp(k);
-  // fitted as the power law in c* (see fit_power_law). SPEC E13: T_z* = l gamma* + t per bridge volume.
+  // E11: ln c* = alpha ln gamma* + k at fixed V_b (fixed S_c*), i.e. c* = b gamma*^alpha, b = exp(k);
+  // fitted as the power law in c* (see fit_power_law). E13: T_z* = l gamma* + t per bridge volume.
   for (const auto& [s, rs] : by_sc) {
     const std::string sl = "S_c_star=" + s;
     Points pl, pt;
@@ -204,7 +204,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     fam["c0_over_gamma"] = j;
   }
 
-  // SPEC E12 / E18 / E17 and the energy scaling: all surface tensions together.
+  // E12 / E18 / E17 and the energy scaling: all surface tensions together.
   Points p12, p17, pline, ppow;
   std::map<std::string, std::size_t> shared_of;
   for (const auto& [g, rs] : by_gamma) {
@@ -217,10 +217,10 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
       const double gs = r->gamma_star;
       pline.add(r->energy_star / gs, r->c / gs, r->c_se / gs, r->source);
       if (r->sc_star == 0.0) continue;
-      // SPEC E12: (c* - c0*) / gamma* = p S_c*
+      // E12: (c* - c0*) / gamma* = p S_c*
       p12.add(r->sc_star, (r->c - c0v) / gs, r->c_se / gs, r->source);
       p12.shared.back().sensitivity.back() = -1.0 / gs;
-      // SPEC E17: (c_eq* - c_eq0*) / gamma* = e S_c*
+      // E17: (c_eq* - c_eq0*) / gamma* = e S_c*
       if (is_fitted(ceq0[g])) {
         p17.add(r->sc_star, (c_eq(*r) - ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs, r->source);
         p17.shared.back().sensitivity.back() = -1.0 / gs;
@@ -303,7 +303,7 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
 
   const Scales& sc = r0.scales;
   const auto& g = r0.geometry;
-  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // SPEC E15
+  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // E15
   const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
 
   json doc;
@@ -340,7 +340,7 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
 
   const double mu_macro = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
   std::map<std::string, std::vector<const RunSummary*>> fams;
-  // SPEC §5.3: gamma = 0 is the plain dry model, whatever contact.model says.
+  // §5.3: gamma = 0 is the plain dry model, whatever contact.model says.
   for (const auto& r : runs) fams[r.gamma == 0.0 ? std::string("dry") : r.family].push_back(&r);
   json families = json::object();
   std::vector<std::string> missing_liquid_c0;

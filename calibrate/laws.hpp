@@ -1,5 +1,5 @@
 #pragma once
-// `wetshear-calibrate laws`: the across-run laws of SPEC §7.2 from per-run
+// `wetshear-calibrate laws`: the across-run laws of docs/physics.md §7.2 from per-run
 // results, grouped by model family and surface tension.
 #include <filesystem>
 #include <string>
@@ -11,7 +11,7 @@
 
 namespace ws::calib {
 
-/// What the laws need from one per-run document (all * quantities as in SPEC §2).
+/// What the laws need from one per-run document (all * quantities as in §2).
 struct RunSummary {
   std::string source;  ///< the per-run JSON (or a label in tests)
   std::string family;  ///< dry, liquid, linear or linear:<equivalence>

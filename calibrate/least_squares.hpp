@@ -1,5 +1,5 @@
 #pragma once
-// Least-squares fits with Ceres and their uncertainties (SPEC §7: every fit
+// Least-squares fits with Ceres and their uncertainties (docs/physics.md §7: every fit
 // reports its parameters with standard errors, the number of points and its
 // residual; a fit on too few or degenerate points is an error, not a number).
 //

@@ -1,7 +1,7 @@
-// wetshear-calibrate: fits of the macroscopic laws (SPEC §7).
+// wetshear-calibrate: fits of the macroscopic laws (docs/physics.md §7).
 //   run RUN.h5...            per-run analysis -> RUN.calib.json (or --out for one run)
 //   laws RUNS.calib.json...  across-run laws -> LAWS.json and LAWS.h5
-//   equivalence              linear-model stiffness equivalent to a liquid bridge (SPEC §5.4), CSV
+//   equivalence              linear-model stiffness equivalent to a liquid bridge (§5.4), CSV
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
                    "cohesion.c0_over_gamma, density) could not be fitted");
 
     // equivalence
-    auto* eq = app.add_subcommand("equivalence", "k_c of the linear model equivalent to a liquid bridge (SPEC §5.4), CSV");
+    auto* eq = app.add_subcommand("equivalence", "k_c of the linear model equivalent to a liquid bridge (§5.4), CSV");
     double gamma = 0.0, diameter = 2.2e-3, density = 2000.0, theta_deg = 20.0;
     std::vector<double> vb_nl;
     eq->add_option("--gamma", gamma, "surface tension [N/m]")->required();

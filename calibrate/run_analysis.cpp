@@ -73,27 +73,27 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                   {"family", p.family},
                   {"equivalence", p.equivalence},
                   {"gamma_N_m", p.gamma},
-                  {"gamma_star", p.gamma / sc.surface_tension()},  // SPEC §2: gamma / (f_g / d_p)
+                  {"gamma_star", p.gamma / sc.surface_tension()},  // docs/physics.md §2: gamma / (f_g / d_p)
                   {"vb_nl", p.vb_nl},
                   {"theta_rad", p.theta},
                   {"kc_N_m", std::isinf(p.kc) ? nlohmann::json("inf") : nlohmann::json(p.kc)},
                   {"f_max_N", p.f_max},
                   {"S_c_m", p.s_c},
-                  {"S_c_star", p.s_c / sc.length()},  // SPEC §2
+                  {"S_c_star", p.s_c / sc.length()},  // §2
                   {"energy_J", p.energy},
-                  {"energy_star", p.energy / sc.energy()}};  // SPEC §2: E / (f_g d_p)
+                  {"energy_star", p.energy / sc.energy()}};  // §2: E / (f_g d_p)
   doc["scales"] = scales_json(sc);
   const auto& g = p.geometry;
-  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // SPEC E15
+  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // E15
   const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
   doc["geometry"] = {{"R_o_m", g.R_o}, {"R_i_m", g.R_i}, {"R_s_m", g.R_s}, {"H_m", g.H},
                      {"Phi_rad", g.Phi}, {"M_m3", M},   {"M_star", M_star}};
 
-  // Shear band (SPEC §7.1) and its (P*, tau*) points.
+  // Shear band (§7.1) and its (P*, tau*) points.
   const Band band = detect_band(run.gammadot, opt.band_fraction);
   std::vector<double> P = band.sample(run.pressure), tau = band.sample(run.shear_stress);
   const auto inertial = inertial_number_stats(band.sample(run.gammadot), P, sc);  // P in Pa, before scaling
-  for (auto& v : P) v /= sc.stress();  // SPEC §2: P* = P / (f_g / d_p^2)
+  for (auto& v : P) v /= sc.stress();  // §2: P* = P / (f_g / d_p^2)
   for (auto& v : tau) v /= sc.stress();
   double p_avg = 0.0;
   for (double v : P) p_avg += v;
@@ -130,7 +130,7 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                  // The band's points, for plots of tau* against P* (the fit uses P* > P*_min).
                  {"points", {{"P_star", P}, {"tau_star", tau}}}};
 
-  // SPEC E8: tau* = mu P* + c*
+  // E8: tau* = mu P* + c*
   const YieldFit y = fit_yield(P, tau, opt.p_min, opt.loss);
   doc["yield"] = {{"law", "E8"},
                   {"relation", "tau* = mu P* + c*"},
@@ -150,7 +150,7 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   if (T.size() < 8)
     throw InputError(fmt::format("{}: {} torque samples at t >= {:g} s (steady state), need at least 8", name, T.size(), t0));
   const BlockAverage ba = block_average(T);
-  const double T_star = ba.mean / sc.torque(), T_se_star = ba.se / sc.torque();  // SPEC §2: T / (f_g d_p)
+  const double T_star = ba.mean / sc.torque(), T_se_star = ba.se / sc.torque();  // §2: T / (f_g d_p)
   doc["torque"] = {{"t_steady_s", t0},
                    {"n_samples", ba.n},
                    {"mean_N_m", ba.mean},
@@ -161,8 +161,8 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                    {"plateau_found", ba.plateau_found},
                    {"mean_star", T_star},
                    {"stderr_star", T_se_star},
-                   {"macro_star", macro_torque(M_star, y.mu, p_avg, y.c)},              // SPEC E14
-                   {"c_eq_star", equivalent_cohesion(T_star, M_star, y.mu, p_avg)}};  // SPEC E16 (this run's mu)
+                   {"macro_star", macro_torque(M_star, y.mu, p_avg, y.c)},              // E14
+                   {"c_eq_star", equivalent_cohesion(T_star, M_star, y.mu, p_avg)}};  // E16 (this run's mu)
 
   const auto [phi, n_phi] = bulk_solid_fraction(run, opt.wall_margin);
   doc["solid_fraction"] = {{"value", phi},

@@ -11,8 +11,8 @@
 namespace ws::calib {
 
 struct RunOptions {
-  double band_fraction = 0.8;       ///< SPEC §7.1: 80 % of the height's maximum gammadot
-  double p_min = 4.42;              ///< SPEC §7.1: P*_min
+  double band_fraction = 0.8;       ///< docs/physics.md §7.1: 80 % of the height's maximum gammadot
+  double p_min = 4.42;              ///< §7.1: P*_min
   LossSpec loss;                    ///< robust loss of the yield fit
   std::optional<double> t_steady;   ///< start of the steady state [s]; default the fields' t_start
   double wall_margin = 2.0;         ///< bulk region: this many d_p away from walls, bottom and H

@@ -91,9 +91,9 @@ RunData read_run(const std::filesystem::path& path) {
   p.s_c = p.model == "dry" ? 0.0 : R("S_c");
   p.kc = p.model == "linear" ? R("linear.kc") : std::numeric_limits<double>::infinity();
   namespace law = ws::dem::law;
-  if (p.model == "liquid")  // SPEC E7 for mean particles (r = d_p / 2, contact force f_max)
+  if (p.model == "liquid")  // E7 (docs/physics.md) for mean particles (r = d_p / 2, contact force f_max)
     p.energy = law::capillary_energy(0.5 * p.scales.d_p, p.vb_nl * kNanolitre, p.theta, p.f_max);
-  else if (p.model == "linear")  // SPEC E6/E7: E_lin = f_max^2 / (2 k_c)
+  else if (p.model == "linear")  // E6/E7: E_lin = f_max^2 / (2 k_c)
     p.energy = law::linear_energy(p.f_max, p.kc);
   for (double v : {p.scales.d_p, p.scales.rho, p.scales.g, p.geometry.R_o, p.geometry.H, p.geometry.Phi})
     if (!(v > 0.0) || !std::isfinite(v))
@@ -101,7 +101,7 @@ RunData read_run(const std::filesystem::path& path) {
   if (par.has_attr("f_g")) {
     const double fg = par.attr_real("f_g");
     if (std::abs(fg - p.scales.force()) > 1e-6 * p.scales.force())
-      throw InputError(s.item(fmt::format("parameters/f_g = {:g} N disagrees with rho g (pi/6) d_p^3 = {:g} N (SPEC §2)",
+      throw InputError(s.item(fmt::format("parameters/f_g = {:g} N disagrees with rho g (pi/6) d_p^3 = {:g} N (§2)",
                                           fg, p.scales.force())));
   }
 

@@ -25,7 +25,7 @@ YieldFit fit_yield(const std::vector<double>& p_star, const std::vector<double>&
   }
   YieldFit r;
   r.p_min = p_min;
-  // SPEC E8: tau* = mu P* + c*
+  // E8 (docs/physics.md): tau* = mu P* + c*
   r.fit = fit_line(what, "mu", "c", x, y, {}, loss);
   r.mu = r.fit["mu"].value;
   r.mu_se = r.fit["mu"].se;

@@ -1,13 +1,13 @@
 #pragma once
-// SPEC E8: the yield law tau* = mu P* + c* fitted to the shear band's points
-// with P* > P*_min (SPEC §7.1).
+// E8 (docs/physics.md): the yield law tau* = mu P* + c* fitted to the shear band's points
+// with P* > P*_min (§7.1).
 #include <vector>
 
 #include "calibrate/least_squares.hpp"
 
 namespace ws::calib {
 
-inline constexpr double kDefaultPMin = 4.42;  ///< SPEC §7.1 reference P*_min
+inline constexpr double kDefaultPMin = 4.42;  ///< §7.1 reference P*_min
 
 struct YieldFit {
   double mu = 0.0, mu_se = 0.0;  ///< macroscopic friction

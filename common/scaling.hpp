@@ -1,26 +1,26 @@
 #pragma once
-// Reference scales for the dimensionless (*) quantities of SPEC §2.
+// Reference scales for the dimensionless (*) quantities of docs/physics.md §2.
 #include <cmath>
 #include <numbers>
 
 namespace ws {
 
-inline constexpr double kGravity = 9.81;  // m/s^2, SPEC §2
+inline constexpr double kGravity = 9.81;  // m/s^2, §2
 
 struct Scales {
   double d_p = 2.2e-3;   ///< mean particle diameter [m]
   double rho = 2000.0;   ///< particle density [kg/m^3]
   double g = kGravity;   ///< gravitational acceleration [m/s^2]
 
-  /// SPEC §2: force unit f_g = rho g (pi/6) d_p^3 [N]
+  /// §2: force unit f_g = rho g (pi/6) d_p^3 [N]
   double force() const { return rho * g * std::numbers::pi / 6.0 * d_p * d_p * d_p; }
-  /// SPEC §2: stress unit f_g / d_p^2 [Pa]
+  /// §2: stress unit f_g / d_p^2 [Pa]
   double stress() const { return force() / (d_p * d_p); }
-  /// SPEC §2: surface-tension unit f_g / d_p [N/m]
+  /// §2: surface-tension unit f_g / d_p [N/m]
   double surface_tension() const { return force() / d_p; }
-  /// SPEC §2: volume unit d_p^3 [m^3]
+  /// §2: volume unit d_p^3 [m^3]
   double volume() const { return d_p * d_p * d_p; }
-  /// SPEC §2: torque and energy unit f_g d_p [N m] = [J]
+  /// §2: torque and energy unit f_g d_p [N m] = [J]
   double torque() const { return force() * d_p; }
   double energy() const { return torque(); }
   double length() const { return d_p; }

@@ -1,9 +1,9 @@
 #pragma once
-// Minimum-torque shear-band surface r_c(z) of the split-bottom cell (SPEC §8).
+// Minimum-torque shear-band surface r_c(z) of the split-bottom cell (docs/physics.md §8).
 //
 // The band is a surface of revolution r(z), 0 <= z <= H, from the split r(0) = R_s
 // to the free surface. It minimises the torque needed to shear the material across
-// it with the yield stress tau_y(z) = mu P(z) + c (SPEC E8):
+// it with the yield stress tau_y(z) = mu P(z) + c (E8):
 //     T[r] = 2 pi int_0^H tau_y(z) r^2 sqrt(1 + r'^2) dz.
 // Euler-Lagrange (derivation in docs/continuum.md), in the depth zeta = H - z with
 // w = sin(angle to the vertical) = r_zeta / sqrt(1 + r_zeta^2):

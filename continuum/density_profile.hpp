@@ -1,5 +1,5 @@
 #pragma once
-// Pressure from a measured density profile (SPEC §8 option): the coarse-grained
+// Pressure from a measured density profile (docs/physics.md §8 option): the coarse-grained
 // density of a DEM run file (/fields, docs/run-file.md) averaged over r inside the
 // material, integrated from the top: P(z) = g int_z^{z_top} rho(z') dz'.
 #include <filesystem>

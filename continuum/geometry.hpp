@@ -1,12 +1,12 @@
 #pragma once
-// Split-bottom cell geometry (SPEC §4.1) and the geometric torque factor M (SPEC E15).
+// Split-bottom cell geometry (docs/physics.md §4.1) and the geometric torque factor M (E15).
 #include <string>
 
 #include "common/config.hpp"
 
 namespace ws::continuum {
 
-/// Radii and fill height of the split-bottom ring shear cell [m] (SPEC §4.1).
+/// Radii and fill height of the split-bottom ring shear cell [m] (§4.1).
 struct CellGeometry {
   double R_o = 0.110;   ///< outer cylinder radius [m]
   double R_i = 0.0147;  ///< inner cylinder radius [m] (0: no inner cylinder)
@@ -20,7 +20,7 @@ struct CellGeometry {
 /// The scene's geometry with geometry.scale applied (as dem/ simulates it).
 CellGeometry geometry_from_scene(const config::Config& scene);
 
-/// SPEC E15 split into the boundary surfaces it sums over [m^3]. With a uniform
+/// E15 split into the boundary surfaces it sums over [m^3]. With a uniform
 /// yield stress tau on every boundary, each part times tau is the torque that
 /// surface transmits; rotating parts count +, static parts - (as the torque
 /// difference of E9):
@@ -33,13 +33,13 @@ struct GeometryFactor {
   double inner_wall = 0.0;
   double rotating_bottom = 0.0;
   double static_bottom = 0.0;
-  /// SPEC E15: M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3).
+  /// E15: M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3).
   double total() const { return outer_wall + inner_wall + rotating_bottom + static_bottom; }
 };
 
 GeometryFactor geometry_factor(const CellGeometry& g);
 
-/// SPEC E15 evaluated directly in its printed form (a cross-check of the parts).
+/// E15 evaluated directly in its printed form (a cross-check of the parts).
 double geometry_factor_e15(const CellGeometry& g);
 
 }  // namespace ws::continuum

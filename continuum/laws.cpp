@@ -52,7 +52,7 @@ Laws parse_laws(const nlohmann::json& doc, const std::string& source) {
   if (laws.solid_fraction > 1.0)
     errors.push_back(fmt::format("{}: /density/solid_fraction/value = {} exceeds 1", source, laws.solid_fraction));
   if (errors.empty()) {
-    // The stored units must be those of SPEC §2 for the stored d_p, rho, g.
+    // The stored units must be those of docs/physics.md §2 for the stored d_p, rho, g.
     if (std::abs(f_g - laws.scales.force()) > 1e-6 * f_g)
       errors.push_back(fmt::format("{}: /scales/f_g_N = {} differs from rho g (pi/6) d_p^3 = {}", source, f_g,
                                    laws.scales.force()));
@@ -70,9 +70,9 @@ Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales) 
   if (!(liquid.vb >= 0.0) || !(liquid.gamma >= 0.0))
     throw InputError(fmt::format("liquid: V_b = {} m^3 and gamma = {} N/m must be >= 0", liquid.vb, liquid.gamma));
   Cohesion c;
-  c.gamma_star = liquid.gamma / scales.surface_tension();                            // SPEC §2
-  c.sc_star = dem::law::rupture_distance(liquid.vb, liquid.theta) / scales.length();  // SPEC E4, §2
-  c.c_star = c.gamma_star * (laws.c0_over_gamma + laws.p * c.sc_star);               // SPEC E12
+  c.gamma_star = liquid.gamma / scales.surface_tension();                            // §2
+  c.sc_star = dem::law::rupture_distance(liquid.vb, liquid.theta) / scales.length();  // E4, §2
+  c.c_star = c.gamma_star * (laws.c0_over_gamma + laws.p * c.sc_star);               // E12
   c.c_star_stderr = c.gamma_star * std::hypot(laws.c0_over_gamma_stderr, laws.p_stderr * c.sc_star);
   if (c.c_star < 0.0) {
     if (-c.c_star > 2.0 * c.c_star_stderr)
@@ -85,7 +85,7 @@ Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales) 
                             c.c_star, c.c_star_stderr);
     c.c_star = 0.0;
   }
-  c.c = c.c_star * scales.stress();                                                  // SPEC §2
+  c.c = c.c_star * scales.stress();                                                  // §2
   return c;
 }
 

@@ -19,7 +19,7 @@ struct Laws {
   double p_stderr = 0.0;       ///< standard errors of p and c0/gamma (0 if not given)
   double c0_over_gamma_stderr = 0.0;
   double solid_fraction = 0.0; ///< bulk solid fraction phi [1]
-  Scales scales;               ///< the scales the laws were calibrated with (SPEC §2)
+  Scales scales;               ///< the scales the laws were calibrated with (docs/physics.md §2)
   std::string source;          ///< file name, for messages
 };
 
@@ -35,7 +35,7 @@ struct Liquid {
 };
 
 struct Cohesion {
-  double gamma_star = 0.0;  ///< gamma / (f_g / d_p) (SPEC §2)
+  double gamma_star = 0.0;  ///< gamma / (f_g / d_p) (§2)
   double sc_star = 0.0;     ///< S_c / d_p, S_c from E4
   double c_star = 0.0;      ///< E12: gamma* (c0/gamma + p S_c*)
   double c = 0.0;           ///< c* f_g / d_p^2 [Pa]
@@ -43,7 +43,7 @@ struct Cohesion {
   std::string warning;      ///< set when a slightly negative fitted c* was taken as 0
 };
 
-/// SPEC E12 with E4, scaled with `scales` (the predicted cell's particles). A fitted law may
+/// E12 with E4, scaled with `scales` (the predicted cell's particles). A fitted law may
 /// give c* < 0 where the cohesion is small: within 2 standard errors of 0 it is taken as 0
 /// (with a warning in Cohesion::warning); beyond that the laws are unphysical there and an
 /// InputError says so.

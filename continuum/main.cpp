@@ -1,5 +1,5 @@
-// wetshear-continuum: the shear-band model that predicts the torque (SPEC §8).
-//   geometry-factor  M of SPEC E15 and its boundary parts (JSON on stdout)
+// wetshear-continuum: the shear-band model that predicts the torque (docs/physics.md §8).
+//   geometry-factor  M of E15 and its boundary parts (JSON on stdout)
 //   predict          pressure, cohesion, E14 torque, minimum-torque band, runs side by side
 #include <CLI/CLI.hpp>
 
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     wc::CellGeometry g;
-    auto* gf = app.add_subcommand("geometry-factor", "print M of SPEC E15 and its boundary parts as JSON [m^3]");
+    auto* gf = app.add_subcommand("geometry-factor", "print M of E15 and its boundary parts as JSON [m^3]");
     gf->add_option("--R_o", g.R_o, "outer cylinder radius [m]")->required();
     gf->add_option("--R_i", g.R_i, "inner cylinder radius [m]")->required();
     gf->add_option("--R_s", g.R_s, "split radius [m]")->required();

@@ -15,8 +15,8 @@ namespace ws::continuum {
 YieldProfile yield_profile(const Laws& laws, const PredictionCase& in, const Cohesion& c) {
   const double g = in.scales.g;
   if (in.density) return measured_yield_profile(*in.density, in.geometry.H, g, laws.mu, c.c);
-  const double rho_bulk = laws.solid_fraction * in.scales.rho;  // SPEC §8: bulk density
-  return YieldProfile::hydrostatic(rho_bulk, g, in.geometry.H, laws.mu, c.c);  // SPEC §8: P = rho_bulk g (H - z)
+  const double rho_bulk = laws.solid_fraction * in.scales.rho;  // docs/physics.md §8: bulk density
+  return YieldProfile::hydrostatic(rho_bulk, g, in.geometry.H, laws.mu, c.c);  // §8: P = rho_bulk g (H - z)
 }
 
 Prediction predict(const Laws& laws, const PredictionCase& in, const BandOptions& options) {
@@ -29,10 +29,10 @@ Prediction predict(const Laws& laws, const PredictionCase& in, const BandOptions
   p.P_avg = yield.pressure_mean();
   p.P_bottom = yield.pressure(0.0);
   p.M = geometry_factor(in.geometry);
-  p.torque_e14 = p.M.total() * (laws.mu * p.P_avg + p.cohesion.c);  // SPEC E14
+  p.torque_e14 = p.M.total() * (laws.mu * p.P_avg + p.cohesion.c);  // E14
   try {
     p.band = solve_band(yield, in.geometry, options);
-    p.c_eq_band = p.band->torque / p.M.total() - laws.mu * p.P_avg;  // SPEC E16 with the band torque
+    p.c_eq_band = p.band->torque / p.M.total() - laws.mu * p.P_avg;  // E16 with the band torque
   } catch (const NumericalError& e) {
     p.band_error = e.what();
   }
@@ -75,7 +75,7 @@ nlohmann::json to_json(const Prediction& p, const Laws& laws) {
                      {"formula", "M (mu P_avg + c)"}};
   if (p.band) {
     const auto& b = *p.band;
-    const double fvh = g.R_s * (1.0 - std::pow(g.H / g.R_s, 2.5));  // Fenistein & van Hecke (SPEC §8)
+    const double fvh = g.R_s * (1.0 - std::pow(g.H / g.R_s, 2.5));  // Fenistein & van Hecke (§8)
     j["band"] = {{"status", "solved"},
                  {"r_surface", quantity(b.r_surface, "m")},
                  {"r_surface_over_R_s", b.r_surface / g.R_s},

@@ -1,5 +1,5 @@
 #pragma once
-// One continuum prediction (SPEC §8): pressure, cohesion (E12), torque by the
+// One continuum prediction (docs/physics.md §8): pressure, cohesion (E12), torque by the
 // geometric factor (E14, E15), the minimum-torque band and its torque, c_eq (E16).
 #include <optional>
 #include <string>
@@ -28,10 +28,10 @@ struct Prediction {
   double P_avg = 0.0;       ///< height average of P [Pa]
   double P_bottom = 0.0;    ///< P(0) [Pa]
   GeometryFactor M;
-  double torque_e14 = 0.0;  ///< SPEC E14: M (mu P_avg + c) [N m]
+  double torque_e14 = 0.0;  ///< E14: M (mu P_avg + c) [N m]
   std::optional<BandSolution> band;
   std::string band_error;   ///< why no band, when band is empty
-  double c_eq_band = 0.0;   ///< SPEC E16 with the band torque: T_band / M - mu P_avg [Pa]
+  double c_eq_band = 0.0;   ///< E16 with the band torque: T_band / M - mu P_avg [Pa]
 };
 
 Prediction predict(const Laws& laws, const PredictionCase& input, const BandOptions& options = {});

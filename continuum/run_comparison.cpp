@@ -81,7 +81,7 @@ nlohmann::json compare_with_run(const Laws& laws, const MeasuredRun& run, const 
   if (run.P_avg) j["measured"]["P_avg_Pa"] = *run.P_avg;
   j["predicted"] = to_json(p, laws);
   nlohmann::json rel = {{"torque_E14", relative(p.torque_e14, run.torque)}};
-  // SPEC E16 with the measured torque and the calibrated mu (the band's measured P_avg when available).
+  // E16 (docs/physics.md) with the measured torque and the calibrated mu (the band's measured P_avg when available).
   const double P_avg = run.P_avg.value_or(p.P_avg);
   j["c_eq_E16_from_measured_torque_Pa"] = run.torque / p.M.total() - laws.mu * P_avg;
   if (p.band) {

@@ -27,7 +27,7 @@ YieldProfile::YieldProfile(std::vector<double> zeta, std::vector<double> p, doub
 YieldProfile YieldProfile::hydrostatic(double rho_bulk, double g, double H, double mu, double c) {
   if (!(rho_bulk > 0.0) || !(g > 0.0) || !(H > 0.0))
     throw InputError(fmt::format("hydrostatic pressure: rho_bulk = {}, g = {}, H = {} must be > 0", rho_bulk, g, H));
-  return YieldProfile({0.0, H}, {0.0, rho_bulk * g * H}, mu, c);  // SPEC §8: P = rho_bulk g (H - z)
+  return YieldProfile({0.0, H}, {0.0, rho_bulk * g * H}, mu, c);  // docs/physics.md §8: P = rho_bulk g (H - z)
 }
 
 YieldProfile YieldProfile::tabulated(std::vector<double> zeta, std::vector<double> pressure, double mu, double c) {

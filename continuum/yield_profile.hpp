@@ -1,14 +1,14 @@
 #pragma once
-// Yield stress along the height of the cell, tau_y(z) = mu P(z) + c (SPEC E8 / §8).
+// Yield stress along the height of the cell, tau_y(z) = mu P(z) + c (E8 (docs/physics.md) / §8).
 // P is stored as a piecewise-linear function of the depth zeta = H - z below the
-// free surface; the hydrostatic profile (SPEC §8) is the exact two-node case.
+// free surface; the hydrostatic profile (§8) is the exact two-node case.
 #include <vector>
 
 namespace ws::continuum {
 
 class YieldProfile {
  public:
-  /// SPEC §8: hydrostatic P(z) = rho_bulk g (H - z) [Pa].
+  /// §8: hydrostatic P(z) = rho_bulk g (H - z) [Pa].
   static YieldProfile hydrostatic(double rho_bulk, double g, double H, double mu, double c);
   /// P given at depths zeta (ascending, zeta[0] = 0, zeta.back() = H) [m], values [Pa] >= 0.
   static YieldProfile tabulated(std::vector<double> zeta, std::vector<double> pressure, double mu, double c);

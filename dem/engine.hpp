@@ -1,5 +1,5 @@
 #pragma once
-// The time loop: velocity Verlet for translation and rotation (SPEC §5.5), the pair loop
+// The time loop: velocity Verlet for translation and rotation (docs/physics.md §5.5), the pair loop
 // instantiated once per contact law (a dry scene runs no adhesion code), neighbour
 // rebuilds on demand. Pair forces are added to both partners as each pair is evaluated
 // (scatter), never gathered in a second pass:
@@ -249,7 +249,7 @@ class Engine {
     if (kick) half_kick(i, f, t);
   }
 
-  /// Half a velocity-Verlet kick of free particle i by force f and torque t (SPEC §5.5),
+  /// Half a velocity-Verlet kick of free particle i by force f and torque t (§5.5),
   /// with gravity and the background drag.
   WS_HOT_INLINE void half_kick(std::size_t i, const Vec3& f, const Vec3& t) {
     const double h = 0.5 * s_.dt;
@@ -257,7 +257,7 @@ class Engine {
     p_.omega[i] += (h * p_.inv_inertia[i]) * t;
   }
 
-  /// Prescribed rigid rotation about z (SPEC §4.1): x = R(omega (t - t_ref)) x_ref.
+  /// Prescribed rigid rotation about z (§4.1): x = R(omega (t - t_ref)) x_ref.
   RotZ wall_rotation() const { return RotZ::angle(s_.omega_rot * (t_ - t_ref_)); }
   /// Rotating particle i placed by R, moving with the wall.
   WS_HOT_INLINE void place_rotating(std::size_t i, const RotZ& R) {

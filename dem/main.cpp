@@ -1,4 +1,4 @@
-// wetshear-dem: the DEM producer (SPEC §4-6).
+// wetshear-dem: the DEM producer (docs/physics.md §4-6).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 

@@ -73,7 +73,7 @@ double max_radius(const Particles& p) {
   return r;
 }
 
-/// Images 1..m this build needs (SPEC §4.1), from the particles' smallest distance to the
+/// Images 1..m this build needs (docs/physics.md §4.1), from the particles' smallest distance to the
 /// axis; throws where the wedge is too narrow for them, or where an id does not fit pair_key.
 int images_for_build(const Particles& p, const Periodicity& per, double cut) {
   double r2_min = std::numeric_limits<double>::infinity();
@@ -90,7 +90,7 @@ int images_for_build(const Particles& p, const Periodicity& per, double cut) {
   if (m > per.max_images())
     throw std::runtime_error(fmt::format(
         "neighbour list: a {:.4g} deg periodic wedge needs images up to +-{} for a particle {:.4g} m from the axis "
-        "(cut {:.4g} m), but at most +-{} are valid (m Phi < 180 deg, SPEC §4.1); use a wider wedge or keep particles "
+        "(cut {:.4g} m), but at most +-{} are valid (m Phi < 180 deg, §4.1); use a wider wedge or keep particles "
         "further from the axis",
         per.angle() * 180.0 / std::numbers::pi, m, r_min, cut, per.max_images()));
   return m;
@@ -188,7 +188,7 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
     for (int s = 1; s <= m; ++s) {
       const Vec3 y = per.rotation(s)(p.pos[a]);  // a's image s, in the wedge [s Phi, (s+1) Phi)
       // Cheap filter: the image's distance to the wedge, the nearer of its faces Phi (the
-      // distance of image s - 1 to the face 0) and 0 (SPEC §4.1).
+      // distance of image s - 1 to the face 0) and 0 (§4.1).
       const double gap = std::min(Periodicity::distance_to_face0(prev), Periodicity::distance_to_face0(y));
       prev = y;
       if (gap >= cut_max) continue;

@@ -1,5 +1,5 @@
 #pragma once
-// Angular periodic boundary of the wedge 0 <= phi < Phi (SPEC §4.1). A particle leaving
+// Angular periodic boundary of the wedge 0 <= phi < Phi (docs/physics.md §4.1). A particle leaving
 // through one face re-enters through the other with position, velocity and angular
 // velocity rotated by Phi; contacts across the seam use rotated images. Phi = 2 pi: no seam.
 // A wedge narrower than the interaction reach near the axis sees several images, rotated
@@ -24,7 +24,7 @@ class Periodicity {
       rot_[kMaxImage + s] = RotZ::angle(s * phi);
       rot_[kMaxImage - s] = rot_[kMaxImage + s].inverse();
     }
-    // SPEC §4.1: images +-1..+-m are distinct copies only while m Phi < pi (no image seen
+    // §4.1: images +-1..+-m are distinct copies only while m Phi < pi (no image seen
     // from both sides of the wedge).
     if (periodic_)
       while (max_images_ < kMaxImage && (max_images_ + 1) * phi < std::numbers::pi * (1.0 - 1e-12)) ++max_images_;
@@ -38,7 +38,7 @@ class Periodicity {
   int max_images() const { return max_images_; }
   /// Images s = 1..m needed for particles at least r_min from the axis and a centre-to-
   /// centre cut: image s >= 1 is needed while the gap between the faces Phi and s Phi at
-  /// r_min, 2 r_min sin((s-1) Phi / 2), is below the cut (SPEC §4.1). Image 1 is always
+  /// r_min, 2 r_min sin((s-1) Phi / 2), is below the cut (§4.1). Image 1 is always
   /// needed. A result above max_images() means the scheme does not apply; 0 without a seam.
   int images_needed(double r_min, double cut) const {
     if (!periodic_) return 0;
@@ -48,7 +48,7 @@ class Periodicity {
   }
 
   /// Smallest distance from the axis at which a sphere of radius r clears its own nearest
-  /// copies, the images +-1 at 2 rho sin(Phi/2) (SPEC §4.1); 0 without a seam.
+  /// copies, the images +-1 at 2 rho sin(Phi/2) (§4.1); 0 without a seam.
   double clear_of_own_images(double r) const { return periodic_ ? r / std::sin(0.5 * phi_) : 0.0; }
 
   /// How many wedges to rotate a point by to bring it into [0, Phi): -1, 0 or +1

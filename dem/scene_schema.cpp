@@ -7,14 +7,14 @@ const config::Schema& scene_schema() {
   static const config::Schema schema = [] {
     config::Schema s("wetshear-dem scene");
     // --- scene
-    s.choice("scene.type", {"split-bottom"}, "split-bottom", "scene to simulate (SPEC §10)");
+    s.choice("scene.type", {"split-bottom"}, "split-bottom", "scene to simulate (docs/physics.md §10)");
     s.string("scene.name", "custom", "label stored in the run file");
-    // --- particles (SPEC §3, §4.2)
+    // --- particles (§3, §4.2)
     s.real("particles.d_mean", "m", "2.2e-3", Range::open_closed(0, 1), "mean particle diameter d_p");
     s.real("particles.size_ratio", "1", "2.0", Range::closed(1, 10),
            "d_max/d_min of the uniform diameter distribution (1 = monodisperse)");
     s.real("particles.density", "kg/m^3", "2000", Range::open_closed(0, 1e5), "particle density rho");
-    // --- contact (SPEC §5)
+    // --- contact (§5)
     s.choice("contact.model", {"dry", "liquid", "linear"}, "liquid",
              "adhesion law: dry (none), liquid (Willett bridge, E3-E5), linear (irreversible, E6)");
     s.real("contact.k", "N/m", "120", Range::open_closed(0, 1e9), "normal elastic stiffness k (E2)");
@@ -30,9 +30,9 @@ const config::Schema& scene_schema() {
     s.real("linear.fmax", "N", "auto", Range::non_negative(),
            "maximum adhesive force f_max^lin (E6); auto: the liquid model's f_max (E3) from liquid.gamma", false, true);
     s.choice("linear.equivalence", {"none", "equal-distance", "equal-energy"}, "none",
-             "which liquid-bridge equivalence chose linear.kc (SPEC §5.4); recorded so the calibration fits each "
+             "which liquid-bridge equivalence chose linear.kc (§5.4); recorded so the calibration fits each "
              "family apart");
-    // --- geometry (SPEC §4.1)
+    // --- geometry (§4.1)
     s.real("geometry.R_o", "m", "0.110", Range::open_closed(0, 10), "outer cylinder radius R_o");
     s.real("geometry.R_i", "m", "0.0147", Range::closed(0, 10), "inner cylinder radius R_i");
     s.real("geometry.R_s", "m", "0.085", Range::open_closed(0, 10), "radius of the split in the bottom R_s");
@@ -40,7 +40,7 @@ const config::Schema& scene_schema() {
     s.real("geometry.phi_deg", "deg", "30", Range::open_closed(0, 360), "wedge angle Phi (360 = full ring, no seam)");
     s.real("geometry.scale", "1", "1.0", Range::open_closed(0, 10),
            "geometry scale factor applied to R_o, R_i, R_s and H (reduced cells)");
-    // --- drive and protocol (SPEC §4.3)
+    // --- drive and protocol (§4.3)
     s.real("drive.f_rot", "1/s", "0.01", Range::closed(0, 100), "rotation frequency of the outer part f_rot");
     s.real("time.dt_over_tcol", "1", "0.02", Range::open_closed(0, 1),
            "time step as a fraction of the collision time t_col (§5.5)");
@@ -48,7 +48,7 @@ const config::Schema& scene_schema() {
     s.real("fill.ke_threshold", "1", "1e-5", Range::positive(),
            "settling ends when the kinetic energy per particle falls below this times m g d_p");
     s.real("fill.dt_over_tcol", "t_col", "0.02", Range::open_closed(0, 0.5),
-           "time step of the settling, in collision times (SPEC §5.5); the shear's own step is time.dt_over_tcol");
+           "time step of the settling, in collision times (§5.5); the shear's own step is time.dt_over_tcol");
     s.real("fill.t_max", "s", "5", Range::positive(), "cap on simulated settling time (reported if hit)");
     s.real("fill.drag", "1/s", "20", Range::non_negative(),
            "background viscous drag rate on free particles while settling (speeds up the fill; none during shear)");
@@ -66,7 +66,7 @@ const config::Schema& scene_schema() {
               "store every coarse-graining snapshot (particles and contacts) in the run file, so that "
               "`wetshear-dem cg` can recompute the fields with another width or window (large files)");
     s.real("output.checkpoint_interval", "s", "600", Range::positive(), "wall-clock time between checkpoints");
-    // --- coarse-graining (SPEC §6)
+    // --- coarse-graining (§6)
     s.choice("cg.kernel", {"gaussian", "lucy"}, "gaussian", "coarse-graining kernel (Gaussian cut at 3w, or Lucy)");
     s.real("cg.width", "d_p", "1.0", Range::open_closed(0, 10), "kernel width w in units of d_p");
     s.real("cg.spacing", "d_p", "1.0", Range::open_closed(0, 10), "(r, z) grid spacing in units of d_p");

@@ -1,12 +1,12 @@
 #pragma once
-// SPEC §5.5: time step as a fraction of the collision time, and the stability limit.
+// docs/physics.md §5.5: time step as a fraction of the collision time, and the stability limit.
 #include <cmath>
 #include <numbers>
 #include <string>
 
 namespace ws::dem {
 
-/// SPEC §5.5: t_col = pi / sqrt(k / m_r - (gamma_0 / (2 m_r))^2) for reduced mass m_r.
+/// §5.5: t_col = pi / sqrt(k / m_r - (gamma_0 / (2 m_r))^2) for reduced mass m_r.
 /// Returns +inf for an overdamped pair.
 inline double collision_time(double k, double gamma0, double m_r) {
   const double w2 = k / m_r - (gamma0 / (2.0 * m_r)) * (gamma0 / (2.0 * m_r));

@@ -39,7 +39,7 @@ TwoParticleResult drive(const Law& law, const TwoParticleOptions& o, double f_ma
       const PairState st{{0.5 * gap, 0, 0}, {-v, 0, 0}, {}, r, {-0.5 * gap, 0, 0}, {v, 0, 0}, {}, r};
       const PairResult pr = law.evaluate(st, h, dt);
       if (k % every == 0 || k == n) res.rows.push_back({delta, pr.f_normal, approach});
-      // SPEC E7: work of the adhesive force over the separation S = -delta from contact to
+      // E7 (docs/physics.md): work of the adhesive force over the separation S = -delta from contact to
       // rupture: trapezoidal rule on the fine internal steps; the step in which the bridge
       // ruptures contributes up to S_c only.
       if (!approach) {
@@ -81,7 +81,7 @@ TwoParticleResult run_two_particle(const TwoParticleOptions& o) {
   const double theta = o.theta_deg * std::numbers::pi / 180.0;
   law::NormalLinear normal{o.k, o.gamma0};
   law::TangentialSpring tang{o.k, o.gamma0, 0.0};
-  const double f_liquid = law::bridge_max_force(o.diameter, o.gamma, theta);  // SPEC E3
+  const double f_liquid = law::bridge_max_force(o.diameter, o.gamma, theta);  // E3
   if (o.model == "dry") return drive(DryContact{normal, tang, {}}, o, 0.0);
   if (o.model == "liquid")
     return drive(LiquidContact{normal, tang, {o.gamma, theta, o.vb_nl * kNanolitre}}, o, f_liquid);

@@ -1,5 +1,5 @@
 #pragma once
-// The two-particle scene (SPEC §10): two equal spheres driven along their line of
+// The two-particle scene (docs/physics.md §10): two equal spheres driven along their line of
 // centres through approach, contact (1 % of d overlap) and separation, at constant speed.
 // It draws the force-overlap loops of §5 and checks the laws.
 #include <string>

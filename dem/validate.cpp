@@ -44,7 +44,7 @@ void check_time_step(double dt, double limit, const std::string& key, double t_c
     throw InputError(fmt::format("{}: time step {} s is not allowed (must be > 0)", key, dt));
   if (dt > limit) {
     std::string msg = fmt::format(
-        "{}: time step {:.4g} s is above the stability limit {:.4g} s of the stiffest, lightest pair (SPEC §5.5)", key, dt,
+        "{}: time step {:.4g} s is above the stability limit {:.4g} s of the stiffest, lightest pair (docs/physics.md §5.5)", key, dt,
         limit);
     if (t_col > 0) msg += fmt::format("; allowed {} <= {:.4g} (t_col = {:.4g} s)", key, limit / t_col, t_col);
     throw InputError(msg);

@@ -10,7 +10,7 @@ namespace ws::dem {
 /// than max_overlap (a fraction of the smaller diameter) at the start.
 void validate_particles(const Particles& p, double max_overlap = 0.05);
 
-/// Refuse a time step above the stability limit (SPEC §5.5) with the numbers in the message.
+/// Refuse a time step above the stability limit (docs/physics.md §5.5) with the numbers in the message.
 void check_time_step(double dt, double limit, const std::string& key = "time.dt_over_tcol", double t_col = 0.0);
 
 }  // namespace ws::dem

@@ -1,5 +1,5 @@
 #pragma once
-// Smooth safety walls behind the rough shells (SPEC §4.1): a cylinder inside, a cylinder
+// Smooth safety walls behind the rough shells (docs/physics.md §4.1): a cylinder inside, a cylinder
 // outside and a floor, acting on free particles only with the normal law (E2). They keep
 // bulk particles from escaping through gaps between wall particles.
 #include <cmath>

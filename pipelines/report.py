@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Report of a sweep: one PNG per relation of SPEC §7 and report.md with every fitted constant.
+"""Report of a sweep: one PNG per relation of docs/physics.md §7 and report.md with every fitted constant.
 
 Usage: report.py results/NAME   (reads manifest.json, laws.json, runs/*.calib.json,
 runs/*.pred.json, runs/*.h5, contact/*.csv; writes report/*.png and report/report.md)
@@ -116,7 +116,7 @@ if vb_show is not None:
 axs[1].set(xlabel="overlap δ/d_p", ylabel="F/f_g")
 axs[1].axhline(0, color="k", lw=0.5)
 axs[1].legend(fontsize=7)
-save(fig, "01_force_overlap", "Force-overlap loops of the contact models (SPEC §5)")
+save(fig, "01_force_overlap", "Force-overlap loops of the contact models (§5)")
 
 # 2. tau* against P* in the band, per run, with the E8 fit.
 n = len(runs)
@@ -283,12 +283,12 @@ for r in runs:
 top = 0.0
 for label, (x, y, e) in pred.items():
     if x:
-        axs[1].errorbar(x, y, yerr=e, fmt="o", capsize=2, label=f"{label} (SPEC §8)")
+        axs[1].errorbar(x, y, yerr=e, fmt="o", capsize=2, label=f"{label} (§8)")
         top = max(top, max(x), max(y))
 axs[1].plot([0, top * 1.1], [0, top * 1.1], "k--", lw=0.8)
 axs[1].set(xlabel="predicted torque [N m]", ylabel="DEM torque [N m]")
 axs[1].legend(fontsize=7)
-save(fig, "12_continuum", "Continuum model (SPEC §8) against the DEM")
+save(fig, "12_continuum", "Continuum model (§8) against the DEM")
 
 # report.md
 def cell(law, name=None):
@@ -318,7 +318,7 @@ rows += [("u (c*/γ* = u E*/γ* + v)", en.get("scaling_line", {}), "u"), ("v", e
          ("β ((c*−c0*)/γ* = A (E*/γ*)^β)", en.get("scaling_power", {}), "beta")]
 
 md = [f"# wetshear report: {man['sweep']}", "",
-      f"Scene `{man['scene']}`, {len(runs)} DEM runs. Units: SPEC §2 (* quantities scaled by d_p = {sc['d_p_m']} m, "
+      f"Scene `{man['scene']}`, {len(runs)} DEM runs. Units: §2 (* quantities scaled by d_p = {sc['d_p_m']} m, "
       f"f_g = {sc['f_g_N']:.5g} N, stress unit {sc['stress_Pa']:.4g} Pa).", "",
       "## Fitted constants", "", "| constant | value | standard error | basis |", "| --- | --- | --- | --- |"]
 for label, law, name in rows:

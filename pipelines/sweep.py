@@ -39,7 +39,7 @@ def fmt(x):
 
 
 def equivalence_kc(bin_dir, gamma, vbs):
-    """k_c for equal distance and equal energy from wetshear-calibrate (SPEC §5.4)."""
+    """k_c for equal distance and equal energy from wetshear-calibrate (docs/physics.md §5.4)."""
     out = subprocess.run([f"{bin_dir}/wetshear-calibrate", "equivalence", "--gamma", repr(gamma),
                           "--vb-nl", ",".join(repr(v) for v in vbs)],
                          check=True, capture_output=True, text=True).stdout

@@ -135,7 +135,7 @@ void Accumulator::add_particles(const K& kernel, const ParticleView& p) {
     const double touching = touching_[k];
     const double bridges = have_bridges ? p.bridges[k] : 0.0;
     for_each_node(kernel, az.r, p.pos[k].z, [&](double* s, double w, double gr, double gz) {
-      // SPEC §6: density, momentum and their analytic kernel gradients.
+      // docs/physics.md §6: density, momentum and their analytic kernel gradients.
       s[kMass] += m * w;
       s[kVolume] += vol * w;
       s[kMomR] += mvr * w;
@@ -162,7 +162,7 @@ void Accumulator::add_particles(const K& kernel, const ParticleView& p) {
   }
 }
 
-// SPEC §6 contact stress, Weinhart et al., Granular Matter 14 (2012) 289, eqs. 10 and 27:
+// §6 contact stress, Weinhart et al., Granular Matter 14 (2012) 289, eqs. 10 and 27:
 // sigma_c(x) = Σ_contacts f_ij ⊗ b_ij ∫_0^1 W(x - x_i + s b_ij) ds (compression positive),
 // b_ij = x_i - x_j for a free partner, b_ij = x_i - c_ij (up to the contact point) for a
 // wall partner. The line integral is composite 3-point Gauss-Legendre with sub-segments no
@@ -292,7 +292,7 @@ Fields Accumulator::finish() const {
       const double dvz_dz = (s[kGradMomZZ] - vz * s[kGradMassZ]) / S;
       // Axisymmetric strain rate in cylindrical components (∂/∂phi = 0):
       // D_rphi = ½ (∂v_phi/∂r - v_phi/r) = ½ r ∂omega/∂r, D_phiz = ½ ∂v_phi/∂z = ½ r ∂omega/∂z,
-      // D_phiphi = v_r / r (SPEC §6).
+      // D_phiphi = v_r / r (§6).
       f.strain_rate_rr[i] = dvr_dr;
       f.strain_rate_phiphi[i] = vr / r;
       f.strain_rate_zz[i] = dvz_dz;
@@ -312,7 +312,7 @@ Fields Accumulator::finish() const {
     f.stress_phiphi[i] = f.kinetic_stress_phiphi[i] + c[4] * inv_vol;
     f.stress_phiz[i] = f.kinetic_stress_phiz[i] + 0.5 * (c[5] + c[7]) * inv_vol;
     f.stress_zz[i] = f.kinetic_stress_zz[i] + c[8] * inv_vol;
-    // SPEC §6: P = tr(sigma)/3, tau = sqrt(J2), J2 = ½ s:s.
+    // §6: P = tr(sigma)/3, tau = sqrt(J2), J2 = ½ s:s.
     const double P = (f.stress_rr[i] + f.stress_phiphi[i] + f.stress_zz[i]) / 3.0;
     const double srr = f.stress_rr[i] - P, spp = f.stress_phiphi[i] - P, szz = f.stress_zz[i] - P;
     const double j2 = 0.5 * (srr * srr + spp * spp + szz * szz) +
@@ -320,7 +320,7 @@ Fields Accumulator::finish() const {
                       f.stress_phiz[i] * f.stress_phiz[i];
     f.P[i] = P;
     f.tau[i] = std::sqrt(j2);
-    // SPEC §6: gammadot = sqrt(½ D':D') of the deviatoric strain rate.
+    // §6: gammadot = sqrt(½ D':D') of the deviatoric strain rate.
     const double tr = (f.strain_rate_rr[i] + f.strain_rate_phiphi[i] + f.strain_rate_zz[i]) / 3.0;
     const double drr = f.strain_rate_rr[i] - tr, dpp = f.strain_rate_phiphi[i] - tr, dzz = f.strain_rate_zz[i] - tr;
     const double dd = 0.5 * (drr * drr + dpp * dpp + dzz * dzz) + f.strain_rate_rphi[i] * f.strain_rate_rphi[i] +

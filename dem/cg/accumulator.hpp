@@ -1,5 +1,5 @@
 #pragma once
-// On-the-fly coarse-graining (SPEC §6): the engine hands one snapshot at a time to
+// On-the-fly coarse-graining (docs/physics.md §6): the engine hands one snapshot at a time to
 // Accumulator::add() as plain spans, and takes the time-averaged fields from finish().
 // Nothing here depends on engine classes. docs/coarse-graining.md has the definitions.
 //

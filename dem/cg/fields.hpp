@@ -1,5 +1,5 @@
 #pragma once
-// Time-averaged coarse-grained fields on the regular (r, z) grid (SPEC §6) and their
+// Time-averaged coarse-grained fields on the regular (r, z) grid (docs/physics.md §6) and their
 // HDF5 form, the run file's /fields group (docs/run-file.md, docs/coarse-graining.md).
 #include <cstddef>
 #include <string>

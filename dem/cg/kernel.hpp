@@ -1,8 +1,8 @@
 #pragma once
-// Coarse-graining kernels in the (r, z) plane (SPEC §6), as pure value types so a
+// Coarse-graining kernels in the (r, z) plane (docs/physics.md §6), as pure value types so a
 // unit test can call the formulas directly (STYLE.md point 2).
 //
-// The toroidal average (SPEC §6, "averaged over phi") uses an axisymmetric 2-D kernel
+// The toroidal average (§6, "averaged over phi") uses an axisymmetric 2-D kernel
 // W(dr, dz) normalised in the plane, ∫∫ W dr dz = 1; a particle of mass m at (r_k, z_k)
 // then contributes m W(r - r_k, z - z_k) / (Phi r) to the density, so that
 // ∫∫ rho Phi r dr dz = m (docs/coarse-graining.md §2). The division by Phi r happens
@@ -27,7 +27,7 @@ struct KernelValue {
 /// jump in the gradient: then the analytic-gradient strain rate on a layered packing is off
 /// by ~1 % (measured), and nodes entering and leaving the support add noise. This C1 form
 /// is within 6 % of the normalised Gaussian at the centre and the same beyond s = w.
-/// (SPEC §6; Weinhart et al., Granular Matter 14 (2012) 289, eq. 4, for the Gaussian.)
+/// (§6; Weinhart et al., Granular Matter 14 (2012) 289, eq. 4, for the Gaussian.)
 struct GaussianKernel {
   static constexpr double kCutoffWidths = 3.0;
   static constexpr bool kSeparable = true;  // the exp part is norm * g(dr) g(dz)
@@ -61,7 +61,7 @@ struct GaussianKernel {
 /// Lucy polynomial with cut-off c = 3w (the same support as the Gaussian; its profile
 /// at s = w is within 3 % of the Gaussian's):
 /// W = 5 / (pi c^2) (1 + 3q)(1 - q)^3, q = s / c < 1 (normalised in 2-D: ∫ = pi c^2 / 5).
-/// It is C^2 at the cut-off. (Lucy, Astron. J. 82 (1977) 1013; SPEC §6.)
+/// It is C^2 at the cut-off. (Lucy, Astron. J. 82 (1977) 1013; §6.)
 struct LucyKernel {
   static constexpr double kCutoffWidths = 3.0;
   static constexpr bool kSeparable = false;

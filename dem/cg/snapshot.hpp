@@ -1,6 +1,6 @@
 #pragma once
 // Snapshot storage for recomputing the coarse-grained fields after a run with another
-// kernel, width or window (SPEC §6; docs/coarse-graining.md §7, docs/run-file.md).
+// kernel, width or window (docs/physics.md §6; docs/coarse-graining.md §7, docs/run-file.md).
 //
 // Layout: /snapshots/NNNNNN (6-digit index, in time order), each group with attribute
 // `time` (s) and datasets pos, vel (n x 3; m, m/s), mass (kg), radius (m), is_free,

@@ -76,7 +76,7 @@ struct Contact {
     const double dist = std::sqrt(dist2);
     const double delta = rsum - dist;
     out.delta = delta;
-    const double r = law::effective_radius(s.ra, s.rb);  // SPEC E1
+    const double r = law::effective_radius(s.ra, s.rb);  // E1 (docs/physics.md)
     if (delta < 0.0 && (!h.bridge || -delta > range(r))) {
       h.xi = Vec3{};
       h.bridge = 0;
@@ -92,9 +92,9 @@ struct Contact {
     if (delta >= 0.0) {
       const Vec3 vrel = s.va - s.vb;
       const double vn = dot(vrel, n);
-      fn = normal.force(delta, -vn);  // SPEC E2, d(delta)/dt = -v_n
+      fn = normal.force(delta, -vn);  // E2, d(delta)/dt = -v_n
       const Vec3 vt = vrel - vn * n - cross(aa * s.wa + ab * s.wb, n);
-      ft = tangential.force(h.xi, n, vt, dt, fn);  // SPEC §5.2, Coulomb on the repulsive part
+      ft = tangential.force(h.xi, n, vt, dt, fn);  // §5.2, Coulomb on the repulsive part
       out.touching = true;
     } else {
       h.xi = Vec3{};  // spring deleted when the contact opens
@@ -102,11 +102,11 @@ struct Contact {
     double fa = 0.0;
     if constexpr (Adhesion::kActive) {
       bool bridge = h.bridge != 0;
-      fa = adhesion.force(delta, r, bridge);  // SPEC E5 / E6 with hysteresis
+      fa = adhesion.force(delta, r, bridge);  // E5 / E6 with hysteresis
       h.bridge = bridge ? 1 : 0;
     }
     out.f_adhesive = fa;
-    out.f_normal = fn - fa;  // SPEC §5.3: net normal force
+    out.f_normal = fn - fa;  // §5.3: net normal force
     out.force = out.f_normal * n + ft;
     const Vec3 nxft = cross(n, ft);
     out.torque_a = -aa * nxft;

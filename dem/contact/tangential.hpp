@@ -1,5 +1,5 @@
 #pragma once
-// SPEC §5.2: linear tangential spring with history (Cundall-Strack) and Coulomb limit.
+// docs/physics.md §5.2: linear tangential spring with history (Cundall-Strack) and Coulomb limit.
 #include <cmath>
 
 #include "dem/vec3.hpp"
@@ -21,7 +21,7 @@ struct TangentialSpring {
     return std::sqrt(len2 / p2) * p;
   }
 
-  /// SPEC §5.2: advance the spring by the tangential relative velocity vt over dt and
+  /// §5.2: advance the spring by the tangential relative velocity vt over dt and
   /// return the tangential force on particle i. |f_t| <= mu f_rep, f_rep the repulsive
   /// normal force (E2) alone; when sliding, xi is reset to the Coulomb-limited value.
   WS_HOT_INLINE Vec3 force(Vec3& xi, const Vec3& n, const Vec3& vt, double dt, double f_rep) const {

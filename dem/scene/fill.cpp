@@ -28,14 +28,14 @@ class SpatialHash {
       : inv_(1.0 / cell), per_(per), images_(per.images_needed(r_min, cell)) {
     if (images_ > per.max_images())  // params_from refuses such wedges
       throw std::logic_error(fmt::format("fill: a {:.4g} deg wedge needs more periodic images at r = {:.4g} m than are "
-                                         "valid (m Phi < 180 deg, SPEC §4.1)", per.angle() * 180.0 / kPi, r_min));
+                                         "valid (m Phi < 180 deg, docs/physics.md §4.1)", per.angle() * 180.0 / kPi, r_min));
   }
   void insert(const Vec3& x, double r) {
     pos_.push_back(x);
     rad_.push_back(r);
     cells_[key(x)].push_back(static_cast<std::uint32_t>(pos_.size() - 1));
   }
-  /// No overlap with any stored sphere, nor with its images +-1..+-m across the seam (SPEC
+  /// No overlap with any stored sphere, nor with its images +-1..+-m across the seam (docs/physics.md
   /// §4.1; the nearest copy of a sphere lies within one sector, so +-1 decide).
   bool free(const Vec3& x, double r) const {
     if (!free_direct(x, r)) return false;

@@ -1,5 +1,5 @@
 #pragma once
-// Filling the split-bottom cell (SPEC §4.1, §4.3 step 1): rough walls of fixed particles,
+// Filling the split-bottom cell (docs/physics.md §4.1, §4.3 step 1): rough walls of fixed particles,
 // seeded random insertion without overlap, settling under gravity, trimming to H.
 #include <filesystem>
 #include <functional>

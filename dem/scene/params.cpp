@@ -15,7 +15,7 @@ namespace ws::dem::scene {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-/// Problems of a periodic wedge (SPEC §4.1), or "": at most 180 deg, the images needed at
+/// Problems of a periodic wedge (docs/physics.md §4.1), or "": at most 180 deg, the images needed at
 /// the inner wall (no particle centre is nearer the axis than R_i) within m Phi < pi, and
 /// room for the largest particle clear of its own copies inside R_o.
 std::string wedge_problem(const CellGeometry& g, double reach, double d_max) {
@@ -79,7 +79,7 @@ SceneParams params_from(const config::Config& c) {
             scale * c.real("geometry.H"), c.real("geometry.phi_deg") * kDeg};
   s.d_p = c.real("particles.d_mean");
   const double ratio = c.real("particles.size_ratio");
-  s.d_min = 2.0 * s.d_p / (1.0 + ratio);  // uniform in [d_min, ratio d_min] with mean d_p (SPEC §4.2)
+  s.d_min = 2.0 * s.d_p / (1.0 + ratio);  // uniform in [d_min, ratio d_min] with mean d_p (§4.2)
   s.d_max = ratio * s.d_min;
   s.rho = c.real("particles.density");
   s.normal = {c.real("contact.k"), c.real("contact.gamma0")};
@@ -89,7 +89,7 @@ SceneParams params_from(const config::Config& c) {
   const double theta = c.real("liquid.theta_deg") * kDeg;
   const double gamma = c.real("liquid.gamma");
   s.liquid = {gamma, theta, c.real("liquid.vb_nl") * kNanolitre};
-  const double fmax = c.is_auto("linear.fmax") ? law::bridge_max_force(s.d_p, gamma, theta)  // SPEC E3
+  const double fmax = c.is_auto("linear.fmax") ? law::bridge_max_force(s.d_p, gamma, theta)  // E3
                                                : c.real("linear.fmax");
   s.linear = {fmax, c.real("linear.kc"), s.d_p};
   s.omega_rot = 2.0 * std::numbers::pi * c.real("drive.f_rot");
@@ -123,7 +123,7 @@ SceneParams params_from(const config::Config& c) {
                                  2.0 * s.d_p));
   // The neighbour list's largest centre-to-centre cut: 2 r_max + rupture distance + skin.
   if (const std::string w = wedge_problem(g, s.d_max + s.max_range() + s.skin, s.d_max); !w.empty()) errors.push_back(w);
-  s.t_col = collision_time(s.normal.k, s.normal.gamma0, 0.5 * s.mass_mean());  // SPEC §5.5, two mean particles
+  s.t_col = collision_time(s.normal.k, s.normal.gamma0, 0.5 * s.mass_mean());  // §5.5, two mean particles
   s.dt = c.real("time.dt_over_tcol") * s.t_col;
   const double m_min = s.rho * std::numbers::pi / 6.0 * s.d_min * s.d_min * s.d_min;
   s.dt_limit = stability_limit(s.normal.k, s.tangential.kt, s.normal.gamma0, m_min);
@@ -132,7 +132,7 @@ SceneParams params_from(const config::Config& c) {
     if (!(dt <= s.dt_limit))
       errors.push_back(fmt::format(
           "{} = {}: the time step {:.4g} s is above the stability limit {:.4g} s of the stiffest, lightest "
-          "pair (d_min = {:.4g} m); allowed {} <= {:.4g} (SPEC §5.5)",
+          "pair (d_min = {:.4g} m); allowed {} <= {:.4g} (§5.5)",
           key, dt / s.t_col, dt, s.dt_limit, s.d_min, key, s.dt_limit / s.t_col));
   if (s.model == "linear" && !(fmax > 0))
     errors.push_back("linear.fmax: the linear model needs f_max > 0 (set linear.fmax or liquid.gamma > 0)");

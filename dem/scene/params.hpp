@@ -1,6 +1,6 @@
 #pragma once
 // Everything a split-bottom scene needs, derived once from the validated configuration
-// (SI units inside; SPEC §3-5). Relations between keys (R_i < R_s < R_o, the periodic
+// (SI units inside; docs/physics.md §3-5). Relations between keys (R_i < R_s < R_o, the periodic
 // images a wedge needs at R_i within half a turn, the time step below the stability limit)
 // are checked here.
 #include <cstdint>

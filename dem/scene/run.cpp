@@ -26,7 +26,7 @@
 namespace ws::dem::scene {
 namespace {
 
-/// The run's time series (SPEC §9), one row every output.ts_interval.
+/// The run's time series (docs/physics.md §9), one row every output.ts_interval.
 struct TimeSeries {
   std::vector<double> t, angle, torque_outer, torque_inner, torque_net, kinetic_energy, mean_overlap;
   std::vector<double> n_contacts, n_bridges;
@@ -64,7 +64,7 @@ struct TimeSeries {
 template <class Law>
 void record_row(const Engine<Law>& e, const SceneParams& sp, TimeSeries& ts) {
   const PairStats st = e.stats();
-  const double ring = 2.0 * std::numbers::pi / sp.geom.Phi;  // SPEC E9: scale to the full ring
+  const double ring = 2.0 * std::numbers::pi / sp.geom.Phi;  // E9: scale to the full ring
   ts.t.push_back(e.time());
   ts.angle.push_back(sp.omega_rot * e.time());
   ts.torque_outer.push_back(ring * st.wall_torque[kOuter]);
@@ -96,7 +96,7 @@ void per_particle_counts(const Engine<Law>& e, std::vector<std::uint16_t>& coord
   }
 }
 
-/// Hand one snapshot to the coarse-graining (SPEC §6): plain views, each pair once with
+/// Hand one snapshot to the coarse-graining (§6): plain views, each pair once with
 /// a free particle as i, in i's frame.
 template <class Law>
 void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, std::vector<std::uint8_t>& is_free,

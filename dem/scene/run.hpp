@@ -1,5 +1,5 @@
 #pragma once
-// The shear protocol of the split-bottom cell (SPEC §4.3): start the rotation from a
+// The shear protocol of the split-bottom cell (docs/physics.md §4.3): start the rotation from a
 // settled packing, run to t_end, write the time series (E9 torques) and the coarse-grained
 // fields into one HDF5 run file. Checkpoints let a killed run resume bitwise identically.
 #include <filesystem>

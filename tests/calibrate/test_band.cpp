@@ -1,4 +1,4 @@
-// Band detector (SPEC §7.1) and erf band profile on an analytic velocity field.
+// Band detector (docs/physics.md §7.1) and erf band profile on an analytic velocity field.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// SPEC §5.4 equivalence against an independent GSL quadrature of (E5).
+// docs/physics.md §5.4 equivalence against an independent GSL quadrature of (E5).
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 #include <gtest/gtest.h>
@@ -26,7 +26,7 @@ struct Bridge {
   double r, vb, f0;
 };
 
-/// SPEC E5 written out here independently of dem/contact/adhesion.hpp.
+/// E5 written out here independently of dem/contact/adhesion.hpp.
 double willett(double s, void* p) {
   const auto* b = static_cast<const Bridge*>(p);
   const double sb = s * std::sqrt(b->r / b->vb);
@@ -69,7 +69,7 @@ TEST(Equivalence, AgreesWithQuadratureOfWillettForce) {
 }
 
 TEST(Equivalence, ReferenceNumbers) {
-  // SPEC §11: gamma = 0.020 N/m gives f_max = 1.30e-4 N = 1.19 f_g.
+  // §11: gamma = 0.020 N/m gives f_max = 1.30e-4 N = 1.19 f_g.
   const ws::Scales sc;
   const Equivalence e = equivalence(0.02, 20.0 * std::numbers::pi / 180.0, 14e-12, sc);
   EXPECT_NEAR(e.f_max, 1.2989e-4, 1e-7);

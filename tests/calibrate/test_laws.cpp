@@ -1,4 +1,4 @@
-// Across-run laws (SPEC §7.2) on synthetic per-run results from known parameters plus noise.
+// Across-run laws (docs/physics.md §7.2) on synthetic per-run results from known parameters plus noise.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -58,7 +58,7 @@ std::vector<RunSummary> sweep(unsigned seed, double sigma_c, bool energy = false
       r.mu = t.mu + sigma_mu * N(rng);
       r.mu_se = sigma_mu;
       r.p_avg = t.p_avg;
-      r.torque = macro_torque(M, t.mu, t.p_avg, c) + sigma_T * N(rng);  // SPEC E14
+      r.torque = macro_torque(M, t.mu, t.p_avg, c) + sigma_T * N(rng);  // E14
       r.torque_se = sigma_T;
       r.solid_fraction = 0.6;
       r.geometry = {0.110, 0.0147, 0.085, 0.040, std::numbers::pi / 6};

@@ -1,4 +1,4 @@
-// SPEC E8 yield fit on synthetic band points with known mu and c*.
+// E8 (docs/physics.md) yield fit on synthetic band points with known mu and c*.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -17,7 +17,7 @@ struct Band {
 };
 Band synthetic(double mu, double c, double noise, unsigned seed, std::size_t n = 120) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> U(0.0, 15.0);  // P* spans 0-15 (SPEC §11), some below P*_min
+  std::uniform_real_distribution<double> U(0.0, 15.0);  // P* spans 0-15 (§11), some below P*_min
   std::normal_distribution<double> N(0.0, noise);
   Band b;
   for (std::size_t i = 0; i < n; ++i) {

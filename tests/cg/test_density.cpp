@@ -1,4 +1,4 @@
-// Density, solid fraction, kernel normalisation and the toroidal volume element (SPEC §6).
+// Density, solid fraction, kernel normalisation and the toroidal volume element (docs/physics.md §6).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // Time averaging, checkpoint/restart of the Accumulator, /fields writing, snapshot storage
-// and recomputation (SPEC §6, §9; docs/run-file.md).
+// and recomputation (docs/physics.md §6, §9; docs/run-file.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Velocity and strain-rate fields from analytic kernel gradients (SPEC §6), and wedge
+// Velocity and strain-rate fields from analytic kernel gradients (docs/physics.md §6), and wedge
 // independence of the toroidal average.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Contact and kinetic stress (SPEC §6; Weinhart et al. 2012 for the line integral).
+// Contact and kinetic stress (docs/physics.md §6; Weinhart et al. 2012 for the line integral).
 #include <gtest/gtest.h>
 
 #include <cmath>

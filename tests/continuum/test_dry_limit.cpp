@@ -1,5 +1,5 @@
 // Dry limit (c = 0): the band centre at the surface against the empirical law of
-// Fenistein & van Hecke, R_c = R_s [1 - (H/R_s)^(5/2)] (SPEC §8). Printed, not forced:
+// Fenistein & van Hecke, R_c = R_s [1 - (H/R_s)^(5/2)] (docs/physics.md §8). Printed, not forced:
 // the test asserts only what the model must satisfy.
 #include <gtest/gtest.h>
 

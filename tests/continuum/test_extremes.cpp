@@ -13,7 +13,7 @@
 namespace wc = ws::continuum;
 
 namespace {
-const ws::Scales kScales;            // SPEC §3 particles: d_p = 2.2 mm, rho = 2000
+const ws::Scales kScales;            // docs/physics.md §3 particles: d_p = 2.2 mm, rho = 2000
 constexpr double kRhoBulk = 1160.0;  // 0.58 rho
 const double kD = kScales.d_p;
 }  // namespace

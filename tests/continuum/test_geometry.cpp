@@ -1,4 +1,4 @@
-// SPEC E15: the geometric torque factor M and its boundary parts.
+// E15 (docs/physics.md): the geometric torque factor M and its boundary parts.
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"

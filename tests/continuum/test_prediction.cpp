@@ -19,7 +19,7 @@ wc::PredictionCase reference_case(double vb_nl, double gamma) {
   wc::PredictionCase in;
   in.geometry = {0.110, 0.0147, 0.085, 0.040};
   in.liquid = {vb_nl * ws::kNanolitre, gamma, 20.0 * std::numbers::pi / 180.0};
-  return in;  // default Scales: SPEC §3 particles
+  return in;  // default Scales: docs/physics.md §3 particles
 }
 }  // namespace
 
@@ -29,13 +29,13 @@ TEST(Laws, FixtureIsReadAndCohesionFollowsE12) {
   EXPECT_DOUBLE_EQ(laws.p, 2.5);
   EXPECT_DOUBLE_EQ(laws.c0_over_gamma, 1.2);
   EXPECT_DOUBLE_EQ(laws.solid_fraction, 0.58);
-  // gamma = 0.020 N/m: gamma* = 0.020 / (f_g / d_p) = 0.40224 (SPEC §11: about 0.40);
+  // gamma = 0.020 N/m: gamma* = 0.020 / (f_g / d_p) = 0.40224 (§11: about 0.40);
   // V_b = 14 nl: S_c = (1 + theta/2) V_b^(1/3) = 1.17453 * 2.41014e-4 m = 2.83078e-4 m, S_c* = 0.128672.
   const auto c = wc::cohesion(laws, {14e-12, 0.020, 20.0 * std::numbers::pi / 180.0}, ws::Scales{});
   EXPECT_NEAR(c.gamma_star, 0.402242, 1e-6);
   EXPECT_NEAR(c.sc_star, 0.128672, 1e-6);
   EXPECT_NEAR(c.c_star, 0.402242 * (1.2 + 2.5 * 0.128672), 1e-5);
-  EXPECT_NEAR(c.c, c.c_star * 22.6006, 1e-3);  // stress unit f_g / d_p^2 = 22.6 Pa (SPEC §11)
+  EXPECT_NEAR(c.c, c.c_star * 22.6006, 1e-3);  // stress unit f_g / d_p^2 = 22.6 Pa (§11)
   // Dry and bridge-only-at-contact limits.
   EXPECT_EQ(wc::cohesion(laws, {14e-12, 0.0, 0.3}, ws::Scales{}).c, 0.0);
   EXPECT_NEAR(wc::cohesion(laws, {0.0, 0.020, 0.3}, ws::Scales{}).c_star, 1.2 * 0.402242, 1e-5);

@@ -1,4 +1,4 @@
-// Two-particle tests of the contact laws against SPEC §5 (E1-E7).
+// Two-particle tests of the contact laws against docs/physics.md §5 (E1-E7).
 #include <gtest/gtest.h>
 #include <gsl/gsl_integration.h>
 
@@ -24,7 +24,7 @@ PairState at_separation(double ra, double rb, double s) {
   return {{gap, 0, 0}, {}, {}, ra, {0, 0, 0}, {}, {}, rb};
 }
 
-/// The Willett force written out independently of dem/contact/adhesion.hpp (SPEC E3-E5).
+/// The Willett force written out independently of dem/contact/adhesion.hpp (E3-E5).
 double willett(double s, double r, double vb, double gamma, double theta, double d_p) {
   const double fmax = kPi * d_p * gamma * std::cos(theta);
   const double sbar = s * std::sqrt(r / vb);
@@ -36,7 +36,7 @@ TEST(LiquidBridge, NoAttractionOnApproachThenContactForceThenE5) {
   const double r = 1.1e-3, vb = 14e-12, gamma = 0.02;
   LiquidContact law{kNormal, kTang, {gamma, kTheta, vb}};
   const double sc = law.range(r);
-  EXPECT_NEAR(sc, (1.0 + kTheta / 2.0) * std::cbrt(vb), 1e-18);  // SPEC E4
+  EXPECT_NEAR(sc, (1.0 + kTheta / 2.0) * std::cbrt(vb), 1e-18);  // E4
   PairHistory h;
   // Approach: no force at any separation inside the rupture distance.
   for (double s : {2.0 * sc, sc, 0.5 * sc, 1e-9}) {
@@ -82,7 +82,7 @@ TEST(LiquidBridge, RuptureExactlyAtScAndNoForceOnReapproach) {
 
 TEST(LiquidBridge, PolydispersePairUsesEffectiveRadius) {
   const double ra = 1.0e-3, rb = 0.5e-3, vb = 14e-12, gamma = 0.02;
-  const double r = 2.0 * ra * rb / (ra + rb);  // SPEC E1
+  const double r = 2.0 * ra * rb / (ra + rb);  // E1
   EXPECT_DOUBLE_EQ(law::effective_radius(ra, rb), r);
   LiquidContact law{kNormal, kTang, {gamma, kTheta, vb}};
   PairHistory h;
@@ -114,7 +114,7 @@ TEST(LiquidBridge, Limits) {
 TEST(LinearAdhesion, E6BranchesRuptureAndInfiniteStiffness) {
   const double r = 1.1e-3, fmax = 1.3e-4, kc = 0.5;
   LinearContact law{kNormal, kTang, {fmax, kc, 2.2e-3}};
-  const double sc = fmax / kc;  // SPEC E6
+  const double sc = fmax / kc;  // E6
   EXPECT_NEAR(law.range(r), sc, 1e-18);
   PairHistory h;
   EXPECT_EQ(law.evaluate(at_separation(r, r, 0.5 * sc), h, 1e-6).f_normal, 0.0);  // approach
@@ -182,7 +182,7 @@ TEST(TwoParticleScene, LoopShapeAndRowCounts) {
   const auto res = run_two_particle(o);
   int approach = 0, separate = 0;
   const double f0 = res.f_max;
-  EXPECT_NEAR(f0, 1.2989e-4, 1e-8);  // SPEC §11: gamma = 0.020 N/m gives f_max = 1.30e-4 N
+  EXPECT_NEAR(f0, 1.2989e-4, 1e-8);  // §11: gamma = 0.020 N/m gives f_max = 1.30e-4 N
   for (const auto& row : res.rows) {
     (row.approach ? approach : separate)++;
     if (row.approach && row.delta < 0) {
@@ -220,7 +220,7 @@ TEST(TwoParticleScene, BadOptionsAreRejectedTogether) {
 
 TEST(LinearAdhesion, PolydispersePairScalesForceAndStiffnessAlike) {
   const double ra = 1.0e-3, rb = 0.5e-3, fmax = 1.3e-4, kc = 0.5, d_p = 2.2e-3;
-  const double r = 2.0 * ra * rb / (ra + rb), scale = 2.0 * r / d_p;  // SPEC E1
+  const double r = 2.0 * ra * rb / (ra + rb), scale = 2.0 * r / d_p;  // E1
   LinearContact law{kNormal, kTang, {fmax, kc, d_p}};
   EXPECT_DOUBLE_EQ(law.range(r), fmax / kc) << "the interaction distance is the same for every pair";
   PairHistory h;

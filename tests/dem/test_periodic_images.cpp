@@ -1,4 +1,4 @@
-// Several periodic images (SPEC §4.1): wedges narrower than the interaction reach near the
+// Several periodic images (docs/physics.md §4.1): wedges narrower than the interaction reach near the
 // axis. The rotation table and the image count, the Verlet list against brute force with
 // images |s| >= 2 and self images, history carried when a wrap changes a pair's image, and
 // a 36-fold symmetric configuration simulated as a 10 deg wedge, a 30 deg wedge and the

@@ -404,7 +404,7 @@ TEST(Scene, BadGeometryIsRefusedWithTheKeys) {
 }
 
 TEST(Scene, TenDegreeWedgesOfTheReferenceCellAreAccepted) {
-  // SPEC §4.1: images up to +-2 at R_i = 14.7 mm, +-3 in the half-size cell (R_i = 7.35 mm).
+  // docs/physics.md §4.1: images up to +-2 at R_i = 14.7 mm, +-3 in the half-size cell (R_i = 7.35 mm).
   const std::string paper = std::string(WS_SOURCE_DIR) + "/pipelines/scenes/paper.toml";
   for (const auto& [scale, images] : {std::pair{"1", 2}, std::pair{"0.5", 3}}) {
     const auto cfg = scene_schema().load(fs::path(paper), {"geometry.phi_deg=10", std::string("geometry.scale=") + scale});
