@@ -29,6 +29,9 @@ const config::Schema& scene_schema() {
     s.real("linear.kc", "N/m", "1.0", Range::positive(), "adhesive stiffness k_c of the linear model (E6); inf: adhesion only while touching", true);
     s.real("linear.fmax", "N", "auto", Range::non_negative(),
            "maximum adhesive force f_max^lin (E6); auto: the liquid model's f_max (E3) from liquid.gamma", false, true);
+    s.boolean("linear.size_scaled", "false",
+              "scale f_max^lin and k_c of each pair by 2 r / d_p (r: the pair's effective radius, E1) as the liquid "
+              "bridge's force is; false: the same law for every pair, as in the reference study (E6)");
     s.choice("linear.equivalence", {"none", "equal-distance", "equal-energy"}, "none",
              "which liquid-bridge equivalence chose linear.kc (§5.4); recorded so the calibration fits each "
              "family apart");

@@ -53,45 +53,66 @@ def equivalence_kc(bin_dir, gamma, vbs):
     return table
 
 
+def expand_group(k, g, runs, bin_dir):
+    """Append the runs of group k (0-based) to runs."""
+    model = g.get("model")
+    if model not in ("dry", "liquid", "linear"):
+        fail(f"group {k + 1}: model = {model!r}; allowed dry, liquid, linear")
+    if model == "dry":
+        runs.append({"name": "dry", "model": "dry", "gamma": 0.0, "vb_nl": 0.0,
+                     "sets": ["contact.model=dry", "liquid.gamma=0"]})
+        return
+    gammas, vbs = g.get("gamma", []), g.get("vb_nl", [])
+    if not gammas or not vbs:
+        fail(f"group {k + 1}: {model} needs non-empty gamma and vb_nl lists")
+    for gamma, vb in itertools.product(gammas, vbs):
+        if gamma < 0 or vb < 0:
+            fail(f"group {k + 1}: gamma = {gamma}, vb_nl = {vb}: must be >= 0")
+    if model == "liquid":
+        for gamma, vb in itertools.product(gammas, vbs):
+            runs.append({"name": f"liquid_g{fmt(gamma)}_v{fmt(vb)}", "model": "liquid", "gamma": gamma,
+                         "vb_nl": vb,
+                         "sets": ["contact.model=liquid", f"liquid.gamma={gamma!r}", f"liquid.vb_nl={vb!r}"]})
+        return
+    kinds = g.get("equivalence", ["equal-distance", "equal-energy"])
+    for kind in kinds:
+        if kind not in ("equal-distance", "equal-energy"):
+            fail(f"group {k + 1}: equivalence {kind!r}; allowed equal-distance, equal-energy")
+    for gamma in gammas:
+        table = equivalence_kc(bin_dir, gamma, vbs)
+        for vb, kind in itertools.product(vbs, kinds):
+            kc = table[float(vb)][kind]
+            short = "ed" if kind == "equal-distance" else "ee"
+            runs.append({"name": f"linear-{short}_g{fmt(gamma)}_v{fmt(vb)}", "model": "linear",
+                         "gamma": gamma, "vb_nl": vb, "equivalence": kind, "kc_N_m": kc,
+                         "sets": ["contact.model=linear", f"liquid.gamma={gamma!r}", f"liquid.vb_nl={vb!r}",
+                                  f"linear.kc={kc}", "linear.fmax=auto", f"linear.equivalence={kind}"]})
+
+
 def expand(sweep, bin_dir):
     runs = []
-    allowed = {"model", "gamma", "vb_nl", "equivalence"}
+    allowed = {"model", "gamma", "vb_nl", "equivalence", "set", "tag"}
     for k, g in enumerate(sweep.get("group", [])):
         unknown = set(g) - allowed
         if unknown:
             fail(f"group {k + 1}: unknown key(s) {sorted(unknown)}; allowed {sorted(allowed)}")
-        model = g.get("model")
-        if model not in ("dry", "liquid", "linear"):
-            fail(f"group {k + 1}: model = {model!r}; allowed dry, liquid, linear")
-        if model == "dry":
-            runs.append({"name": "dry", "model": "dry", "gamma": 0.0, "vb_nl": 0.0,
-                         "sets": ["contact.model=dry", "liquid.gamma=0"]})
-            continue
-        gammas, vbs = g.get("gamma", []), g.get("vb_nl", [])
-        if not gammas or not vbs:
-            fail(f"group {k + 1}: {model} needs non-empty gamma and vb_nl lists")
-        for gamma, vb in itertools.product(gammas, vbs):
-            if gamma < 0 or vb < 0:
-                fail(f"group {k + 1}: gamma = {gamma}, vb_nl = {vb}: must be >= 0")
-        if model == "liquid":
-            for gamma, vb in itertools.product(gammas, vbs):
-                runs.append({"name": f"liquid_g{fmt(gamma)}_v{fmt(vb)}", "model": "liquid", "gamma": gamma,
-                             "vb_nl": vb,
-                             "sets": ["contact.model=liquid", f"liquid.gamma={gamma!r}", f"liquid.vb_nl={vb!r}"]})
-        else:
-            kinds = g.get("equivalence", ["equal-distance", "equal-energy"])
-            for kind in kinds:
-                if kind not in ("equal-distance", "equal-energy"):
-                    fail(f"group {k + 1}: equivalence {kind!r}; allowed equal-distance, equal-energy")
-            for gamma in gammas:
-                table = equivalence_kc(bin_dir, gamma, vbs)
-                for vb, kind in itertools.product(vbs, kinds):
-                    kc = table[float(vb)][kind]
-                    tag = "ed" if kind == "equal-distance" else "ee"
-                    runs.append({"name": f"linear-{tag}_g{fmt(gamma)}_v{fmt(vb)}", "model": "linear",
-                                 "gamma": gamma, "vb_nl": vb, "equivalence": kind, "kc_N_m": kc,
-                                 "sets": ["contact.model=linear", f"liquid.gamma={gamma!r}", f"liquid.vb_nl={vb!r}",
-                                          f"linear.kc={kc}", "linear.fmax=auto", f"linear.equivalence={kind}"]})
+        # `set`: extra scene keys for every run of the group (KEY=VALUE, as --set); `tag`: a
+        # suffix of the run names, so that groups differing only in `set` do not collide.
+        extra, tag = g.get("set", []), g.get("tag", "")
+        if not isinstance(extra, list) or not all(isinstance(e, str) and "=" in e for e in extra):
+            fail(f"group {k + 1}: set = {extra!r}; expected a list of \"key=value\" strings")
+        if extra and not tag:
+            fail(f"group {k + 1}: a group with `set` needs a `tag` (a suffix that keeps its run names apart)")
+        if tag and not tag.replace("-", "").isalnum():
+            fail(f"group {k + 1}: tag = {tag!r}; letters, digits and '-' only")
+        first = len(runs)
+        expand_group(k, g, runs, bin_dir)
+        for r in runs[first:]:
+            if tag:
+                r["name"] += f"_{tag}"
+            r["sets"] += extra
+            if extra:
+                r["set"] = extra
     names = [r["name"] for r in runs]
     dup = {n for n in names if names.count(n) > 1}
     if dup:

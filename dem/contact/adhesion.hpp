@@ -97,25 +97,28 @@ class LiquidBridge {
   double two_pi_gamma_cos_, sc_, inv_vb_;
 };
 
-/// §5.4: linear irreversible adhesive model. fmax and kc are the values for a pair of
-/// mean particles (d_p). A pair of effective radius r gets both scaled by (2 r / d_p), as the
-/// liquid bridge's contact force is: its interaction distance S_c^lin = f_max / k_c is then
-/// the same for every pair, as the bridge's S_c (E4) is, so "equal interaction distance"
-/// holds pair by pair.
+/// §5.4: linear irreversible adhesive model (E6). By default (the reference study's law)
+/// f_max^lin and k_c are the same for every pair, whatever its size. With `size_scaled`
+/// (scene key linear.size_scaled) a pair of effective radius r gets both scaled by
+/// (2 r / d_p), as the liquid bridge's contact force is (E5); S_c^lin = f_max / k_c is the
+/// same for every pair in both variants.
 struct LinearAdhesion {
   static constexpr bool kActive = true;
-  double fmax = 1.3e-4;  ///< f_max^lin for a pair of mean particles [N]
-  double kc = 1.0;       ///< adhesive stiffness for a pair of mean particles [N/m]; inf: only while touching
-  double d_p = 2.2e-3;   ///< mean diameter, for the (2 r / d_p) size scaling [m]
+  double fmax = 1.3e-4;      ///< f_max^lin (of a pair of mean particles when size scaled) [N]
+  double kc = 1.0;           ///< adhesive stiffness (of a mean pair when size scaled) [N/m]; inf: only while touching
+  double d_p = 2.2e-3;       ///< mean diameter, for the (2 r / d_p) size scaling [m]
+  bool size_scaled = false;  ///< the per-pair (2 r / d_p) variant
 
-  double contact_force(double r) const { return fmax * 2.0 * r / d_p; }
+  /// The factor on f_max and k_c for a pair of effective radius r: 1, or 2 r / d_p.
+  double scale(double r) const { return size_scaled ? 2.0 * r / d_p : 1.0; }
+  double contact_force(double r) const { return fmax * scale(r); }
   /// E6: S_c^lin = f_max^lin / k_c (pair independent).
   double range(double) const { return std::isinf(kc) ? 0.0 : fmax / kc; }
   WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
     if (!update_bridge(delta, range(r), bridge)) return 0.0;
-    const double scale = 2.0 * r / d_p;
-    if (delta >= 0.0) return scale * fmax;
-    return scale * (fmax + kc * delta);  // E6: f_a = f_max^lin + k_c delta, delta < 0
+    const double s = scale(r);
+    if (delta >= 0.0) return s * fmax;
+    return s * (fmax + kc * delta);  // E6: f_a = f_max^lin + k_c delta, delta < 0
   }
 };
 

@@ -91,7 +91,7 @@ SceneParams params_from(const config::Config& c) {
   s.liquid = {gamma, theta, c.real("liquid.vb_nl") * kNanolitre};
   const double fmax = c.is_auto("linear.fmax") ? law::bridge_max_force(s.d_p, gamma, theta)  // E3
                                                : c.real("linear.fmax");
-  s.linear = {fmax, c.real("linear.kc"), s.d_p};
+  s.linear = {fmax, c.real("linear.kc"), s.d_p, c.boolean("linear.size_scaled")};
   s.omega_rot = 2.0 * std::numbers::pi * c.real("drive.f_rot");
   s.skin = c.real("neighbours.skin") * s.d_p;
   s.t_end = c.real("time.t_end");

@@ -218,10 +218,31 @@ TEST(TwoParticleScene, BadOptionsAreRejectedTogether) {
   }
 }
 
-TEST(LinearAdhesion, PolydispersePairScalesForceAndStiffnessAlike) {
+TEST(LinearAdhesion, DefaultLawIsTheSameForEveryPair) {
+  // E6 as in the reference study: f_max^lin and k_c do not depend on the pair's size.
+  const double ra = 1.0e-3, rb = 0.5e-3, fmax = 1.3e-4, kc = 0.5, d_p = 2.2e-3;
+  LinearContact law{kNormal, kTang, {fmax, kc, d_p}};
+  EXPECT_FALSE(law.adhesion.size_scaled);
+  PairHistory h;
+  EXPECT_NEAR(law.evaluate(at_separation(ra, rb, 0.0), h, 1e-6).f_normal, -fmax, 1e-18);
+  for (double s : {1e-5, 1e-4, 2e-4}) {
+    EXPECT_NEAR(-law.evaluate(at_separation(ra, rb, s), h, 1e-6).f_normal, fmax - kc * s, 1e-15) << s;
+  }
+  // A pair of small particles (r = 0.25 d_p) carries the same force as a pair of large ones
+  // (r = 0.75 d_p) at the same separation; the size-scaled variant would give a ratio of 3.
+  PairHistory h_small, h_large;
+  law.evaluate(at_separation(0.5e-3, 0.5e-3, 0.0), h_small, 1e-6);  // touch: the bridge forms
+  law.evaluate(at_separation(1.5e-3, 1.5e-3, 0.0), h_large, 1e-6);
+  const double f_small = law.evaluate(at_separation(0.5e-3, 0.5e-3, 1e-4), h_small, 1e-6).f_normal;
+  const double f_large = law.evaluate(at_separation(1.5e-3, 1.5e-3, 1e-4), h_large, 1e-6).f_normal;
+  EXPECT_NEAR(f_small, -(fmax - kc * 1e-4), 1e-18);
+  EXPECT_NEAR(f_large, f_small, 1e-18);
+}
+
+TEST(LinearAdhesion, SizeScaledVariantScalesForceAndStiffnessAlike) {
   const double ra = 1.0e-3, rb = 0.5e-3, fmax = 1.3e-4, kc = 0.5, d_p = 2.2e-3;
   const double r = 2.0 * ra * rb / (ra + rb), scale = 2.0 * r / d_p;  // E1
-  LinearContact law{kNormal, kTang, {fmax, kc, d_p}};
+  LinearContact law{kNormal, kTang, {fmax, kc, d_p, true}};
   EXPECT_DOUBLE_EQ(law.range(r), fmax / kc) << "the interaction distance is the same for every pair";
   PairHistory h;
   EXPECT_NEAR(law.evaluate(at_separation(ra, rb, 0.0), h, 1e-6).f_normal, -scale * fmax, 1e-18);
