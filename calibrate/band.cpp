@@ -51,6 +51,43 @@ Band detect_band(const GridField& gd, double fraction) {
   return b;
 }
 
+BulkCriterion restrict_to_bulk(Band& band, const GridField& phi, double phi_bulk, double fraction) {
+  if (!(fraction >= 0.0 && fraction <= 1.0))
+    throw InputError(fmt::format("band bulk fraction {:g} outside [0, 1]", fraction));
+  if (!(phi_bulk > 0.0)) throw InputError(fmt::format("bulk solid fraction {:g}: must be > 0", phi_bulk));
+  BulkCriterion crit;
+  crit.fraction = fraction;
+  crit.phi_bulk = phi_bulk;
+  Band kept;
+  kept.fraction = band.fraction;
+  for (const auto& h : band.heights) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    std::vector<std::size_t> points;
+    for (std::size_t k = 0; k < band.ir.size(); ++k)
+      if (band.iz[k] == h.iz) {
+        sum += phi.at(band.ir[k], band.iz[k]);
+        ++n;
+        points.push_back(k);
+      }
+    const double mean = n ? sum / static_cast<double>(n) : 0.0;
+    if (mean < fraction * phi_bulk) {  // docs/physics.md §7.1: outside the bulk
+      crit.z_excluded.push_back(h.z);
+      crit.phi_excluded.push_back(mean);
+      continue;
+    }
+    kept.heights.push_back(h);
+    for (std::size_t k : points) {
+      kept.ir.push_back(band.ir[k]);
+      kept.iz.push_back(band.iz[k]);
+    }
+  }
+  if (kept.heights.empty())
+    throw InputError(fmt::format("no band height has a solid fraction above {:g} x the bulk's {:g}", fraction, phi_bulk));
+  band = std::move(kept);
+  return crit;
+}
+
 std::vector<double> inertial_numbers(const std::vector<double>& gammadot, const std::vector<double>& pressure,
                                      double d_p, double rho) {
   std::vector<double> out;

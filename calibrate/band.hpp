@@ -38,6 +38,19 @@ struct Band {
 std::vector<double> inertial_numbers(const std::vector<double>& gammadot, const std::vector<double>& pressure,
                                      double d_p, double rho);
 
+/// The band criterion against the bulk (docs/physics.md §7.1): a height belongs to the band
+/// only if the mean solid fraction of its band points is at least `fraction` times the bulk
+/// solid fraction. This removes the rows inside the bottom wall layer and above the free
+/// surface, where the coarse-grained density of the free particles falls off.
+struct BulkCriterion {
+  double fraction = 0.8;     ///< threshold as a fraction of the bulk solid fraction
+  double phi_bulk = 0.0;     ///< the bulk solid fraction it is compared with
+  std::vector<double> z_excluded, phi_excluded;  ///< heights removed [m] and their mean solid fraction
+};
+
+/// Remove the heights (and their points) outside the bulk; throws InputError if none is left.
+BulkCriterion restrict_to_bulk(Band& band, const GridField& solid_fraction, double phi_bulk, double fraction);
+
 /// Detect the band in a gammadot field. Throws InputError for a fraction outside
 /// (0, 1], NaN in the field, or a field without any flow.
 Band detect_band(const GridField& gammadot, double fraction = kDefaultBandFraction);

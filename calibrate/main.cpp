@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
     run->add_option("--t-steady", t_steady, "start of the steady state for the torque [s] (default: fields t_start)");
     run->add_option("--wall-margin", ropt.wall_margin, "bulk solid fraction: distance from walls, bottom and H [d_p]")
         ->capture_default_str();
+    run->add_option("--bulk-fraction", ropt.bulk_fraction,
+                    "band heights need a mean solid fraction >= this x the bulk's (excludes the wall layer and the "
+                    "free surface)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
 
     // laws
     auto* laws = app.add_subcommand("laws", "fit the across-run laws (E10-E18, energy scaling) to per-run results");

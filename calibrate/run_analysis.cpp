@@ -39,7 +39,7 @@ nlohmann::json inertial_number_stats(const std::vector<double>& gammadot, const 
           {"max", I.back()}, {"n_points", n}};
 }
 
-/// Mean solid fraction in the bulk: margin d_p away from both cylinders, the bottom and the fill height.
+/// Mean solid fraction in the bulk: margin d_p away from both cylinders, the bottom and the bed height.
 std::pair<double, std::size_t> bulk_solid_fraction(const RunData& run, double margin) {
   const auto& g = run.par.geometry;
   const double m = margin * run.par.scales.d_p;
@@ -49,14 +49,24 @@ std::pair<double, std::size_t> bulk_solid_fraction(const RunData& run, double ma
   for (std::size_t ir = 0; ir < f.r.size(); ++ir)
     for (std::size_t iz = 0; iz < f.z.size(); ++iz) {
       const double r = f.r[ir], z = f.z[iz];
-      if (r < g.R_i + m || r > g.R_o - m || z < m || z > g.H - m) continue;
+      if (r < g.R_i + m || r > g.R_o - m || z < m || z > g.H_bed - m) continue;
       s += f.at(ir, iz);
       ++n;
     }
   if (n == 0)
-    throw InputError(fmt::format("{}: no field point in the bulk region ({:g} d_p from the walls, bottom and H)",
+    throw InputError(fmt::format("{}: no field point in the bulk region ({:g} d_p from the walls, bottom and bed height)",
                                  run.path.string(), margin));
   return {s / static_cast<double>(n), n};
+}
+
+/// A block-averaged steady-state mean of one torque series (E9) over the fields' window.
+nlohmann::json torque_estimate(const RunData& run, const std::vector<double>& series, double t0, const Scales& sc) {
+  std::vector<double> T;
+  for (std::size_t i = 0; i < run.t.size(); ++i)
+    if (run.t[i] >= t0 && run.t[i] <= run.t_end) T.push_back(series[i]);
+  const BlockAverage ba = block_average(T);
+  return {{"mean_N_m", ba.mean}, {"stderr_N_m", ba.se}, {"mean_star", ba.mean / sc.torque()},
+          {"stderr_star", ba.se / sc.torque()}};
 }
 
 }  // namespace
@@ -84,13 +94,28 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                   {"energy_star", p.energy / sc.energy()}};  // §2: E / (f_g d_p)
   doc["scales"] = scales_json(sc);
   const auto& g = p.geometry;
-  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // E15
+  // E15 with the measured filling height (the settled bed), not the nominal H.
+  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H_bed);
   const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
-  doc["geometry"] = {{"R_o_m", g.R_o}, {"R_i_m", g.R_i}, {"R_s_m", g.R_s}, {"H_m", g.H},
-                     {"Phi_rad", g.Phi}, {"M_m3", M},   {"M_star", M_star}};
+  doc["geometry"] = {{"R_o_m", g.R_o},
+                     {"R_i_m", g.R_i},
+                     {"R_s_m", g.R_s},
+                     {"H_m", g.H},
+                     {"H_bed_m", g.H_bed},
+                     {"Phi_rad", g.Phi},
+                     {"M_m3", M},
+                     {"M_star", M_star},
+                     {"M_nominal_H_m3", geometric_factor(g.R_o, g.R_i, g.R_s, g.H)},
+                     {"M_definition", "E15 with H = H_bed, the settled bed height of the run's packing"}};
 
-  // Shear band (§7.1) and its (P*, tau*) points.
-  const Band band = detect_band(run.gammadot, opt.band_fraction);
+  const auto [phi, n_phi] = bulk_solid_fraction(run, opt.wall_margin);
+  doc["solid_fraction"] = {{"value", phi},
+                           {"n_points", n_phi},
+                           {"region", fmt::format("{:g} d_p from the cylinders, the bottom and H_bed", opt.wall_margin)}};
+
+  // Shear band (§7.1), restricted to the heights inside the bulk, and its (P*, tau*) points.
+  Band band = detect_band(run.gammadot, opt.band_fraction);
+  const BulkCriterion bulk = restrict_to_bulk(band, run.solid_fraction, phi, opt.bulk_fraction);
   std::vector<double> P = band.sample(run.pressure), tau = band.sample(run.shear_stress);
   const auto inertial = inertial_number_stats(band.sample(run.gammadot), P, sc);  // P in Pa, before scaling
   for (auto& v : P) v /= sc.stress();  // §2: P* = P / (f_g / d_p^2)
@@ -125,6 +150,11 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                  {"n_points", P.size()},
                  {"P_avg_star", p_avg},
                  {"P_avg_Pa", p_avg * sc.stress()},
+                 {"P_avg_definition", "mean pressure over the band points inside the bulk"},
+                 {"bulk_criterion", {{"solid_fraction_over_bulk_min", bulk.fraction},
+                                     {"bulk_solid_fraction", bulk.phi_bulk},
+                                     {"z_excluded_m", bulk.z_excluded},
+                                     {"solid_fraction_excluded", bulk.phi_excluded}}},
                  {"inertial_number", inertial},
                  {"heights", heights},
                  // The band's points, for plots of tau* against P* (the fit uses P* > P*_min).
@@ -142,15 +172,24 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                   {"c_Pa", estimate(y.c * sc.stress(), y.c_se * sc.stress())},
                   {"residual", {{"rss", y.fit.rss}, {"rms", y.fit.rms}, {"dof", y.fit.dof}}}};
 
-  // Steady-state torque with a block-averaged standard error.
+  // Steady-state torques (E9) with block-averaged standard errors: net = outer - inner, each
+  // wall group's torque on the material, and the balance outer + inner (~0 in steady state).
   const double t0 = opt.t_steady.value_or(run.t_start);
-  std::vector<double> T;
-  for (std::size_t i = 0; i < run.t.size(); ++i)
+  std::size_t n_steady = 0;
+  for (double t : run.t) n_steady += t >= t0 && t <= run.t_end;
+  if (n_steady < 8)
+    throw InputError(fmt::format("{}: {} torque samples at t >= {:g} s (steady state), need at least 8", name, n_steady, t0));
+  std::vector<double> T, balance(run.t.size());
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
     if (run.t[i] >= t0 && run.t[i] <= run.t_end) T.push_back(run.torque_net[i]);  // the fields' window
-  if (T.size() < 8)
-    throw InputError(fmt::format("{}: {} torque samples at t >= {:g} s (steady state), need at least 8", name, T.size(), t0));
+    balance[i] = run.torque_outer[i] + run.torque_inner[i];
+  }
   const BlockAverage ba = block_average(T);
   const double T_star = ba.mean / sc.torque(), T_se_star = ba.se / sc.torque();  // §2: T / (f_g d_p)
+  nlohmann::json bal = torque_estimate(run, balance, t0, sc);
+  const nlohmann::json outer = torque_estimate(run, run.torque_outer, t0, sc);
+  bal["relative_to_outer"] = number(bal["mean_N_m"].get<double>() / outer["mean_N_m"].get<double>());
+  bal["definition"] = "torque_outer + torque_inner: zero in steady state (the smooth walls carry no z torque)";
   doc["torque"] = {{"t_steady_s", t0},
                    {"n_samples", ba.n},
                    {"mean_N_m", ba.mean},
@@ -161,13 +200,12 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                    {"plateau_found", ba.plateau_found},
                    {"mean_star", T_star},
                    {"stderr_star", T_se_star},
-                   {"macro_star", macro_torque(M_star, y.mu, p_avg, y.c)},              // E14
+                   {"definition", "mean_N_m, stderr_N_m: the net torque of E9, torque_outer - torque_inner"},
+                   {"outer", outer},
+                   {"inner", torque_estimate(run, run.torque_inner, t0, sc)},
+                   {"balance", bal},
+                   {"macro_star", macro_torque(M_star, y.mu, p_avg, y.c)},              // E14 (net footing)
                    {"c_eq_star", equivalent_cohesion(T_star, M_star, y.mu, p_avg)}};  // E16 (this run's mu)
-
-  const auto [phi, n_phi] = bulk_solid_fraction(run, opt.wall_margin);
-  doc["solid_fraction"] = {{"value", phi},
-                           {"n_points", n_phi},
-                           {"region", fmt::format("{:g} d_p from the cylinders, the bottom and H", opt.wall_margin)}};
   return doc;
 }
 

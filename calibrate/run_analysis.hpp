@@ -15,7 +15,8 @@ struct RunOptions {
   double p_min = 4.42;              ///< §7.1: P*_min
   LossSpec loss;                    ///< robust loss of the yield fit
   std::optional<double> t_steady;   ///< start of the steady state [s]; default the fields' t_start
-  double wall_margin = 2.0;         ///< bulk region: this many d_p away from walls, bottom and H
+  double wall_margin = 2.0;         ///< bulk region: this many d_p away from walls, bottom and the bed height
+  double bulk_fraction = 0.8;       ///< band heights need a solid fraction >= this x the bulk's (§7.1)
 };
 
 /// The per-run JSON document (schema "wetshear-calibrate/run/1", docs/calibration-output.md).

@@ -82,7 +82,7 @@ RunData read_run(const std::filesystem::path& path) {
   p.scales.d_p = R("d_p");
   p.scales.rho = R("rho");
   p.scales.g = R("g");
-  p.geometry = {R("R_o"), R("R_i"), R("R_s"), R("H"), R("Phi")};
+  p.geometry = {R("R_o"), R("R_i"), R("R_s"), R("H"), R("Phi"), R("bed_height")};
   p.omega_rot = R("omega_rot");
   p.theta = R("liquid.theta_deg") * std::numbers::pi / 180.0;
   p.vb_nl = p.model == "liquid" ? R("liquid.vb_nl") : (par.has_attr("liquid.vb_nl") ? R("liquid.vb_nl") : 0.0);
@@ -95,9 +95,9 @@ RunData read_run(const std::filesystem::path& path) {
     p.energy = law::capillary_energy(0.5 * p.scales.d_p, p.vb_nl * kNanolitre, p.theta, p.f_max);
   else if (p.model == "linear")  // E6/E7: E_lin = f_max^2 / (2 k_c)
     p.energy = law::linear_energy(p.f_max, p.kc);
-  for (double v : {p.scales.d_p, p.scales.rho, p.scales.g, p.geometry.R_o, p.geometry.H, p.geometry.Phi})
+  for (double v : {p.scales.d_p, p.scales.rho, p.scales.g, p.geometry.R_o, p.geometry.H, p.geometry.Phi, p.geometry.H_bed})
     if (!(v > 0.0) || !std::isfinite(v))
-      throw InputError(s.item("parameters: d_p, rho, g, R_o, H and Phi must be positive and finite"));
+      throw InputError(s.item("parameters: d_p, rho, g, R_o, H, Phi and bed_height must be positive and finite"));
   if (par.has_attr("f_g")) {
     const double fg = par.attr_real("f_g");
     if (std::abs(fg - p.scales.force()) > 1e-6 * p.scales.force())
@@ -108,8 +108,11 @@ RunData read_run(const std::filesystem::path& path) {
   const h5::Group ts = root.open_group("timeseries");
   run.t = dataset(s, ts, "timeseries", "t");
   run.torque_net = dataset(s, ts, "timeseries", "torque_net");
-  if (run.t.size() != run.torque_net.size())
-    throw InputError(s.item("timeseries/t and timeseries/torque_net differ in length"));
+  run.torque_outer = dataset(s, ts, "timeseries", "torque_outer");
+  run.torque_inner = dataset(s, ts, "timeseries", "torque_inner");
+  for (const auto* v : {&run.torque_net, &run.torque_outer, &run.torque_inner})
+    if (run.t.size() != v->size())
+      throw InputError(s.item("timeseries/t and the torque series (torque_net, torque_outer, torque_inner) differ in length"));
 
   const h5::Group f = root.open_group("fields");
   const auto r = dataset(s, f, "fields", "r");

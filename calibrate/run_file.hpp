@@ -12,7 +12,8 @@
 namespace ws::calib {
 
 struct RunGeometry {
-  double R_o = 0, R_i = 0, R_s = 0, H = 0, Phi = 0;  ///< [m], Phi [rad]
+  double R_o = 0, R_i = 0, R_s = 0, H = 0, Phi = 0;  ///< [m], Phi [rad]; H the nominal fill height
+  double H_bed = 0;  ///< the settled bed height the packing measured [m] (parameters/bed_height): E15's H
 };
 
 struct RunParameters {
@@ -35,7 +36,7 @@ struct RunData {
   std::filesystem::path path;
   RunParameters par;
   GridField gammadot, pressure, shear_stress, omega, solid_fraction;  ///< SI
-  std::vector<double> t, torque_net;  ///< [s], [N m]
+  std::vector<double> t, torque_net, torque_outer, torque_inner;  ///< [s], [N m] (E9)
   double t_start = 0, t_end = 0;      ///< averaging window of the fields [s]
 };
 

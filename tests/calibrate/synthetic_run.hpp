@@ -38,6 +38,11 @@ struct SyntheticRun {
   unsigned seed = 1;
   bool nan_in_tau = false;     ///< put a NaN into fields/tau
   bool constant_p = false;     ///< every P the same (degenerate yield fit)
+  double H_bed = 0.039;        ///< settled bed height recorded by the packing [m]
+  /// A bottom row inside the wall layer: solid fraction 0.3 phi, P and tau off the yield law
+  /// (tau* = 3 mu P* + 4 c*), as the coarse-grained fields of the bottom row are.
+  bool wall_layer = false;
+  double torque_balance_star = 0.0;  ///< mean of torque_outer + torque_inner (0 in steady state)
 
   double band_reach = 0.5;  ///< the band centre moves in by this fraction of R_s - R_i at the top
   double band_centre(double z) const { return R_s - band_reach * (R_s - R_i) * (z / H) * (z / H); }
@@ -90,22 +95,29 @@ inline std::filesystem::path write_run(const std::filesystem::path& path, const 
     p.attr("H", s.H, "m");
     p.attr("Phi", s.phi_deg * std::numbers::pi / 180.0, "rad");
     p.attr("omega_rot", omega_rot, "rad/s");
+    p.attr("bed_height", s.H_bed, "m");
     const double fmax = law::bridge_max_force(s.d_p, s.gamma, theta);
     p.attr("f_max", fmax, "N");
     p.attr("S_c", s.model == "linear" ? (std::isinf(s.kc) ? 0.0 : fmax / s.kc) : law::rupture_distance(s.vb_nl * kNanolitre, theta), "m");
   }
   {
     auto ts = root.create_group("timeseries");
-    std::vector<double> t(s.n_t), T(s.n_t);
+    std::vector<double> t(s.n_t), T(s.n_t), To(s.n_t), Ti(s.n_t);
     double e = 0.0;
     const double innov = s.torque_noise_star * std::sqrt(1.0 - s.torque_ar * s.torque_ar);
     for (std::size_t i = 0; i < s.n_t; ++i) {
       t[i] = s.t_start - 10.0 + s.dt_ts * static_cast<double>(i);
       e = s.torque_ar * e + innov * N01(rng);
       T[i] = (s.torque_star + e) * sc.torque();
+      // E9: net = outer - inner; outer + inner = the balance (a fluctuation of its own).
+      const double bal = (s.torque_balance_star + 0.5 * s.torque_noise_star * N01(rng)) * sc.torque();
+      To[i] = 0.5 * (T[i] + bal);
+      Ti[i] = 0.5 * (bal - T[i]);
     }
     ts.write("t", t, "s");
     ts.write("torque_net", T, "N m");
+    ts.write("torque_outer", To, "N m");
+    ts.write("torque_inner", Ti, "N m");
   }
   {
     auto f = root.create_group("fields");
@@ -122,6 +134,10 @@ inline std::filesystem::path write_run(const std::filesystem::path& path, const 
         const double pstar = s.constant_p ? 8.0 : s.solid_fraction * s.rho * sc.g * (s.H - z[k]) / sc.stress();
         P[q] = pstar * sc.stress();
         tau[q] = (s.mu * pstar + s.c_star + s.tau_noise_star * N01(rng)) * sc.stress();
+        if (s.wall_layer && k == 0) {
+          phi[q] = 0.3 * s.solid_fraction;
+          tau[q] = (3.0 * s.mu * pstar + 4.0 * s.c_star) * sc.stress();
+        }
       }
     if (s.nan_in_tau) tau[n / 2] = std::numeric_limits<double>::quiet_NaN();
     f.write("r", r, "m");
