@@ -31,17 +31,36 @@ std::string key(double v) { return fmt::format("{:.6g}", v); }
 
 bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
 
-/// Points of one law and the runs they came from.
+/// Points of one law, the runs they came from, and the runs its selection left out.
 struct Points {
   std::vector<double> x, y, sigma;
   std::vector<std::string> runs;
   std::vector<SharedError> shared;
+  json left_out = json::array();  ///< {run, reason} of each run the selection refused
+  std::vector<double> left_x, left_y;
   void add(double xi, double yi, double si, const std::string& run) {
     x.push_back(xi);
     y.push_back(yi);
     sigma.push_back(si);
     runs.push_back(run);
     for (auto& s : shared) s.sensitivity.push_back(0.0);
+  }
+  /// Add the point if the law's filter admits the run; otherwise record it as left out
+  /// (with its coordinates, for the plots). Returns whether it was added.
+  bool offer(const LawFilter& f, const RunSummary& r, double xi, double yi, double si) {
+    const std::string why = f.refuses(r.family, r.gamma, r.vb_nl);
+    if (why.empty()) {
+      add(xi, yi, si, r.source);
+      return true;
+    }
+    left_out.push_back({{"run", r.source}, {"reason", why}});
+    left_x.push_back(xi);
+    left_y.push_back(yi);
+    return false;
+  }
+  void annotate(json& j) const {
+    j["left_out"] = left_out;
+    if (!left_x.empty()) j["left_out_data"] = {{"x", left_x}, {"y", left_y}};
   }
 };
 
@@ -61,6 +80,7 @@ json fitted(const std::string& law, const std::string& relation, const FitResult
   j["residual"] = {{"rss", f.rss}, {"rms", f.rms}, {"dof", f.dof}};
   j["runs"] = pts.runs;
   j["data"] = {{"x", pts.x}, {"y", pts.y}, {"sigma", pts.sigma}};
+  pts.annotate(j);
   return j;
 }
 
@@ -71,6 +91,7 @@ json attempt(const std::string& law, const std::string& relation, const Points& 
     return fitted(law, relation, fit(pts), pts);
   } catch (const InputError& e) {
     json j = {{"law", law}, {"relation", relation}, {"status", "error"}, {"reason", e.what()}, {"runs", pts.runs}};
+    pts.annotate(j);
     return j;
   }
 }
@@ -89,28 +110,29 @@ json line(const std::string& law, const std::string& relation, const std::string
 }
 
 json mean_json(const std::string& law, const std::string& what, const std::vector<const RunSummary*>& rs,
-               const std::function<double(const RunSummary&)>& v, const std::function<double(const RunSummary&)>& s) {
-  std::vector<double> vals, sig;
-  std::vector<std::string> names;
-  for (const auto* r : rs) {
-    vals.push_back(v(*r));
-    sig.push_back(s(*r));
-    names.push_back(r->source);
-  }
+               const std::function<double(const RunSummary&)>& v, const std::function<double(const RunSummary&)>& s,
+               const LawFilter& filter = {}) {
+  Points p;
+  for (const auto* r : rs) p.offer(filter, *r, 0.0, v(*r), s(*r));
+  json j;
   try {
-    const WeightedMean m = weighted_mean(what, vals, sig);
-    return {{"law", law},          {"status", "fitted"},        {"method", "inverse-variance weighted mean"},
-            {"value", m.value},    {"stderr", number(m.se)},    {"n_points", m.n},
-            {"chi2_red", number(m.chi2_red)}, {"runs", names}, {"data", {{"y", vals}, {"sigma", sig}}}};
+    const WeightedMean m = weighted_mean(what, p.y, p.sigma);
+    j = {{"law", law},          {"status", "fitted"},        {"method", "inverse-variance weighted mean"},
+         {"value", m.value},    {"stderr", number(m.se)},    {"n_points", m.n},
+         {"chi2_red", number(m.chi2_red)}, {"runs", p.runs}, {"data", {{"y", p.y}, {"sigma", p.sigma}}}};
   } catch (const InputError& e) {
-    return {{"law", law}, {"status", "error"}, {"reason", e.what()}, {"runs", names}};
+    j = {{"law", law}, {"status", "error"}, {"reason", e.what()}, {"runs", p.runs}};
   }
+  j["left_out"] = p.left_out;
+  if (!p.left_y.empty()) j["left_out_data"] = {{"y", p.left_y}};
+  return j;
 }
 
 bool is_fitted(const json& j) { return j.value("status", "") == "fitted"; }
 
 /// The laws of one adhesive family (liquid, linear, linear:<kind>).
-json family_laws(const std::string& family, const std::vector<const RunSummary*>& runs, double mu_macro, double M_star,
+json family_laws(const std::string& family, const std::vector<const RunSummary*>& runs,
+                 const std::vector<const RunSummary*>& dry, double mu_macro, const Selection& sel,
                  std::vector<std::string>& missing_c0) {
   json fam;
   std::map<std::string, std::vector<const RunSummary*>> by_gamma, by_sc;
@@ -125,8 +147,9 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
 
   // c0* per gamma: runs with S_c = 0 (V_b = 0 or k_c = inf): bridge only while touching.
   // c_eq0* likewise from the torque (E16 with the macroscopic mu).
-  const auto c_eq = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, M_star, mu_macro, r.p_avg); };
-  const auto c_eq_se = [&](const RunSummary& r) { return r.torque_se / M_star; };
+  // E16 with the run's own M (its bed height) and the macroscopic mu.
+  const auto c_eq = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, r.p_avg); };
+  const auto c_eq_se = [&](const RunSummary& r) { return r.torque_se / r.M_star; };
   std::map<std::string, json> c0, ceq0;
   json c0_json = json::object(), e10 = json::object(), e11 = json::object(), e13 = json::object(),
        c_vs_e = json::object();
@@ -140,8 +163,8 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
       missing_c0.push_back(c0[g]["reason"]);
     } else {
       c0[g] = mean_json("c0", "c0*", zero, [](const RunSummary& r) { return r.c; },
-                        [](const RunSummary& r) { return r.c_se; });
-      ceq0[g] = mean_json("c_eq0", "c_eq0*", zero, c_eq, c_eq_se);
+                        [](const RunSummary& r) { return r.c_se; }, sel["c0"]);
+      ceq0[g] = mean_json("c_eq0", "c_eq0*", zero, c_eq, c_eq_se, sel["c0"]);
     }
     c0[g]["gamma_N_m"] = rs.front()->gamma;
     c0[g]["gamma_star"] = rs.front()->gamma_star;
@@ -153,29 +176,30 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     } else {
       Points pts;
       pts.shared.push_back({{}, c0[g]["stderr"].is_number() ? c0[g]["stderr"].get<double>() : 0.0});
-      for (const auto* r : wet) {
-        pts.add(r->sc_star, r->c - c0[g]["value"].get<double>(), r->c_se, r->source);
-        pts.shared[0].sensitivity.back() = -1.0;
-      }
+      for (const auto* r : wet)
+        if (pts.offer(sel["E10"], *r, r->sc_star, r->c - c0[g]["value"].get<double>(), r->c_se))
+          pts.shared[0].sensitivity.back() = -1.0;
       e10[gl] = proportional("E10", "c* - c0* = a S_c*", "a", pts);
     }
 
     // Adhesive energy: c* = q E* + r per surface tension.
     Points pe;
-    for (const auto* r : rs) pe.add(r->energy_star, r->c, r->c_se, r->source);
+    for (const auto* r : rs) pe.offer(sel["energy"], *r, r->energy_star, r->c, r->c_se);
     c_vs_e[gl] = line("energy", "c* = q E* + r", "q", "r", pe);
   }
   fam["c0"] = c0_json;
   fam["E10"] = e10;
 
   // E11: ln c* = alpha ln gamma* + k at fixed V_b (fixed S_c*), i.e. c* = b gamma*^alpha, b = exp(k);
-  // fitted as the power law in c* (see fit_power_law). E13: T_z* = l gamma* + t per bridge volume.
+  // fitted as the power law in c* (see fit_power_law). E13: T_z* = l gamma* + t per bridge volume,
+  // with the dry run as its gamma* = 0 point (t is then the measured dry torque).
   for (const auto& [s, rs] : by_sc) {
     const std::string sl = "S_c_star=" + s;
     Points pl, pt;
+    for (const auto* r : dry) pt.offer(sel["E13"], *r, 0.0, r->torque, r->torque_se);
     for (const auto* r : rs) {
-      pl.add(r->gamma_star, r->c, r->c_se, r->source);
-      pt.add(r->gamma_star, r->torque, r->torque_se, r->source);
+      pl.offer(sel["E11"], *r, r->gamma_star, r->c, r->c_se);
+      pt.offer(sel["E13"], *r, r->gamma_star, r->torque, r->torque_se);
     }
     json j = attempt("E11", "ln c* = alpha ln gamma* + k (c* = b gamma*^alpha, b = exp(k))", pl, [](const Points& q) {
       return fit_power_law("E11 c* = b gamma*^alpha", q.x, q.y, q.sigma);
@@ -205,36 +229,36 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   }
 
   // E12 / E18 / E17 and the energy scaling: all surface tensions together.
-  Points p12, p17, pline, ppow;
+  Points p12, p18, p17, pline, ppow;
   std::map<std::string, std::size_t> shared_of;
   for (const auto& [g, rs] : by_gamma) {
     if (!is_fitted(c0[g])) continue;
     const double c0v = c0[g]["value"], c0s = c0[g]["stderr"].is_number() ? c0[g]["stderr"].get<double>() : 0.0;
     p12.shared.push_back({std::vector<double>(p12.x.size(), 0.0), c0s});
+    p18.shared.push_back({std::vector<double>(p18.x.size(), 0.0), c0s});
     ppow.shared.push_back({std::vector<double>(ppow.x.size(), 0.0), c0s});
     p17.shared.push_back({std::vector<double>(p17.x.size(), 0.0), ceq0[g]["stderr"].is_number() ? ceq0[g]["stderr"].get<double>() : 0.0});
     for (const auto* r : rs) {
       const double gs = r->gamma_star;
-      pline.add(r->energy_star / gs, r->c / gs, r->c_se / gs, r->source);
+      pline.offer(sel["energy"], *r, r->energy_star / gs, r->c / gs, r->c_se / gs);
       if (r->sc_star == 0.0) continue;
-      // E12: (c* - c0*) / gamma* = p S_c*
-      p12.add(r->sc_star, (r->c - c0v) / gs, r->c_se / gs, r->source);
-      p12.shared.back().sensitivity.back() = -1.0 / gs;
+      // E12: (c* - c0*) / gamma* = p S_c*; E18 (g S_c* + h) on its own selection.
+      if (p12.offer(sel["E12"], *r, r->sc_star, (r->c - c0v) / gs, r->c_se / gs))
+        p12.shared.back().sensitivity.back() = -1.0 / gs;
+      if (p18.offer(sel["E18"], *r, r->sc_star, (r->c - c0v) / gs, r->c_se / gs))
+        p18.shared.back().sensitivity.back() = -1.0 / gs;
       // E17: (c_eq* - c_eq0*) / gamma* = e S_c*
-      if (is_fitted(ceq0[g])) {
-        p17.add(r->sc_star, (c_eq(*r) - ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs, r->source);
+      if (is_fitted(ceq0[g]) &&
+          p17.offer(sel["E17"], *r, r->sc_star, (c_eq(*r) - ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs))
         p17.shared.back().sensitivity.back() = -1.0 / gs;
-      }
-      if (r->energy_star > 0.0) {
-        ppow.add(r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs, r->source);
+      if (r->energy_star > 0.0 && ppow.offer(sel["energy"], *r, r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs))
         ppow.shared.back().sensitivity.back() = -1.0 / gs;
-      }
     }
   }
   const std::string no_c0 = missing_c0.empty() ? "no run with S_c > 0 and a c0*" : missing_c0.front();
   fam["E12"] = p12.x.empty() ? not_fitted("E12", no_c0) : proportional("E12", "(c* - c0*) / gamma* = p S_c*", "p", p12);
-  fam["E18"] = p12.x.empty() ? not_fitted("E18", no_c0)
-                             : line("E18", "(c* - c0*) / gamma* = g S_c* + h", "g", "h", p12);
+  fam["E18"] = p18.x.empty() ? not_fitted("E18", no_c0)
+                             : line("E18", "(c* - c0*) / gamma* = g S_c* + h", "g", "h", p18);
   fam["E17"] = p17.x.empty() ? not_fitted("E17", no_c0)
                              : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", p17);
   json energy;
@@ -275,7 +299,8 @@ RunSummary summary_from_json(const json& doc, const std::string& source) {
   r.p_avg = G("/band/P_avg_star");
   r.solid_fraction = G("/solid_fraction/value");
   r.geometry = {G("/geometry/R_o_m"), G("/geometry/R_i_m"), G("/geometry/R_s_m"), G("/geometry/H_m"),
-                G("/geometry/Phi_rad")};
+                G("/geometry/Phi_rad"), G("/geometry/H_bed_m")};
+  r.M_star = G("/geometry/M_star");
   r.scales.d_p = G("/scales/d_p_m");
   r.scales.rho = G("/scales/rho_kg_m3");
   r.scales.g = G("/scales/g_m_s2");
@@ -303,8 +328,13 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
 
   const Scales& sc = r0.scales;
   const auto& g = r0.geometry;
-  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // E15
+  // E15 at the mean bed height of the runs (each run's own M enters its E16; the nominal H
+  // must agree, the settled bed heights of different packings may differ).
+  double H_bed = 0.0;
+  for (const auto& r : runs) H_bed += r.geometry.H_bed / static_cast<double>(runs.size());
+  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, H_bed);
   const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
+  const Selection& sel = opt.selection;
 
   json doc;
   doc["schema"] = "wetshear-calibrate/laws/1";
@@ -316,14 +346,22 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
                    {"g_m_s2", sc.g},           {"f_g_N", sc.force()},
                    {"stress_Pa", sc.stress()}, {"surface_tension_N_m", sc.surface_tension()},
                    {"torque_N_m", sc.torque()}};
-  doc["geometry"] = {{"R_o_m", g.R_o}, {"R_i_m", g.R_i}, {"R_s_m", g.R_s}, {"H_m", g.H},
-                     {"Phi_rad", g.Phi}, {"M_m3", M},   {"M_star", M_star}};
+  doc["geometry"] = {{"R_o_m", g.R_o},   {"R_i_m", g.R_i},     {"R_s_m", g.R_s},    {"H_m", g.H},
+                     {"H_bed_m", H_bed}, {"Phi_rad", g.Phi},   {"M_m3", M},         {"M_star", M_star},
+                     {"M_definition", "E15 at H_bed, the mean settled bed height of the runs"}};
+  doc["selection"] = sel.to_json();
 
   std::vector<const RunSummary*> all;
   for (const auto& r : runs) all.push_back(&r);
-  // Macroscopic friction: inverse-variance weighted mean of the per-run fits (E8) over all runs.
+  // Macroscopic friction for the continuum: inverse-variance weighted mean of the per-run fits
+  // (E8) over the runs of its selection (the study: 0.02 <= gamma <= 0.04 N/m, where mu is
+  // constant); every run's mu is listed for the plots of mu against gamma* and V_b.
   doc["mu"] = mean_json("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
-                        [](const RunSummary& r) { return r.mu_se; });
+                        [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
+  doc["mu_by_run"] = json::array();
+  for (const auto& r : runs)
+    doc["mu_by_run"].push_back({{"run", r.source}, {"family", r.family}, {"gamma_N_m", r.gamma},
+                                {"gamma_star", r.gamma_star}, {"vb_nl", r.vb_nl}, {"mu", r.mu}, {"mu_stderr", r.mu_se}});
 
   // Bulk solid fraction: plain mean over runs, standard error of the mean.
   {
@@ -342,6 +380,7 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   std::map<std::string, std::vector<const RunSummary*>> fams;
   // §5.3: gamma = 0 is the plain dry model, whatever contact.model says.
   for (const auto& r : runs) fams[r.gamma == 0.0 ? std::string("dry") : r.family].push_back(&r);
+  const std::vector<const RunSummary*> dry = fams.count("dry") ? fams.at("dry") : std::vector<const RunSummary*>{};
   json families = json::object();
   std::vector<std::string> missing_liquid_c0;
   for (const auto& [f, rs] : fams) {
@@ -354,7 +393,7 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
       continue;
     }
     std::vector<std::string> missing;
-    families[f] = family_laws(f, rs, mu_macro, M_star, missing);
+    families[f] = family_laws(f, rs, dry, mu_macro, sel, missing);
     if (f == "liquid") missing_liquid_c0 = missing;
   }
   doc["families"] = families;

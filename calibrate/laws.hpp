@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calibrate/run_file.hpp"
+#include "calibrate/selection.hpp"
 
 namespace ws::calib {
 
@@ -20,6 +21,7 @@ struct RunSummary {
   double torque = 0, torque_se = 0;  ///< steady-state T_z*
   double p_avg = 0;                  ///< P_avg* in the band
   double solid_fraction = 0;
+  double M_star = 0;                 ///< E15 at this run's bed height, / d_p^3
   RunGeometry geometry;
   Scales scales;
 };
@@ -28,7 +30,8 @@ struct RunSummary {
 RunSummary summary_from_json(const nlohmann::json& doc, const std::string& source);
 
 struct LawsOptions {
-  bool allow_partial = false;  ///< do not fail when a contract law is not fitted
+  bool allow_partial = false;                       ///< do not fail when a contract law is not fitted
+  Selection selection = Selection::study_defaults();  ///< which runs feed each law
 };
 
 /// The LAWS.json document (schema "wetshear-calibrate/laws/1"). Throws InputError

@@ -62,6 +62,11 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     laws->add_option("--out", laws_out, "output LAWS.json (arrays also in LAWS.h5 beside it)")->required();
+    std::string select_file;
+    laws->add_option("--select", select_file,
+                     "TOML file whose [laws] table says which runs feed each law (a sweep file; default: the "
+                     "reference study's selection, docs/calibration-output.md)")
+        ->check(CLI::ExistingFile);
     laws->add_flag("--allow-partial", lopt.allow_partial,
                    "write the document even if a law the continuum stage needs (mu, cohesion.p, "
                    "cohesion.c0_over_gamma, density) could not be fitted");
@@ -96,6 +101,7 @@ int main(int argc, char** argv) {
       }
     } else if (laws->parsed()) {
       std::vector<std::filesystem::path> files(calib_files.begin(), calib_files.end());
+      if (!select_file.empty()) lopt.selection = ws::calib::Selection::from_toml(select_file);
       ws::calib::run_laws(files, laws_out, lopt);
     } else if (eq->parsed()) {
       if (!(theta_deg >= 0.0 && theta_deg < 90.0))

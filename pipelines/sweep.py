@@ -133,7 +133,7 @@ def main():
             sweep = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
         fail(f"{a.sweep}: {e}")
-    unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops"}
+    unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops", "laws"}
     if unknown:
         fail(f"{a.sweep}: unknown key(s) {sorted(unknown)}")
     scene = f"pipelines/scenes/{sweep.get('scene', 'quick')}.toml"
@@ -167,8 +167,9 @@ def main():
         runs_h5.append(f"{base}.h5")
         calibs.append(f"{base}.calib.json")
         preds.append(f"{base}.pred.json")
-    mk += ["", "$(OUT)/laws.json: " + " ".join(calibs),
-           "\t$(BIN)/wetshear-calibrate laws $^ --out $@"]
+    # The sweep file's [laws] table says which runs feed each law (wetshear-calibrate laws --select).
+    mk += ["", f"$(OUT)/laws.json: {a.sweep} " + " ".join(calibs),
+           f"\t$(BIN)/wetshear-calibrate laws {' '.join(calibs)} --select {a.sweep} --out $@"]
     loop_files = []
     lg = loops.get("gamma", 0.02)
     table = equivalence_kc(a.bin, lg, [v for v in loops.get("vb_nl", [14]) if v > 0] or [14])

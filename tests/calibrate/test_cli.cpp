@@ -170,12 +170,29 @@ TEST(Cli, RunAndLawsEndToEnd) {
   EXPECT_EQ(L["scales"]["d_p_m"].get<double>(), 2.2e-3);
   EXPECT_EQ(L["scales"]["rho_kg_m3"].get<double>(), 2000.0);
   EXPECT_EQ(L["scales"]["g_m_s2"].get<double>(), 9.81);
-  EXPECT_EQ(L["cohesion"]["p"]["runs"].size(), 12u);
+  // The study's selection: E12 within gamma <= 0.04 N/m, the 0.06 runs listed as left out.
+  EXPECT_EQ(L["cohesion"]["p"]["runs"].size(), 8u);
+  ASSERT_EQ(L["cohesion"]["p"]["left_out"].size(), 4u);
+  EXPECT_NE(L["cohesion"]["p"]["left_out"][0]["reason"].get<std::string>().find("gamma = 0.06"), std::string::npos);
   // arrays also in LAWS.h5
   ws::h5::Reader h5(d / "LAWS.h5");
   const auto pg = h5.root().open_group("cohesion").open_group("p");
   EXPECT_NEAR(pg.attr_real("p"), L["cohesion"]["p"]["value"].get<double>(), 1e-12);
-  EXPECT_EQ(pg.read("x").size(), 12u);
+  EXPECT_EQ(pg.read("x").size(), 8u);
+  // A sweep file's [laws] table widens E12 to every surface tension.
+  const fs::path sel = d / "select.toml";
+  std::ofstream(sel) << "[laws.E12]\ngamma = [0, 0.1]\n";
+  const fs::path laws_all = d / "LAWS_all.json";
+  const Result la = run("laws" + join(calib) + " --out " + laws_all.string() + " --select " + sel.string());
+  ASSERT_EQ(la.rc, 0) << la.err;
+  const json LA = read_json(laws_all);
+  EXPECT_EQ(LA["cohesion"]["p"]["runs"].size(), 12u);
+  EXPECT_TRUE(LA["cohesion"]["p"]["left_out"].empty());
+  EXPECT_EQ(LA["selection"]["source"], sel.string());
+  std::ofstream(sel) << "[laws.E12]\ngamma = [0.1, 0]\n";
+  const Result bad = run("laws" + join(calib) + " --out " + laws_all.string() + " --select " + sel.string());
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("laws.E12.gamma"), std::string::npos) << bad.err;
 
   // Degenerate across-run input: different geometry; a missing V_b = 0 run.
   test::SyntheticRun other = liquid(0.02, 0.0, 99);

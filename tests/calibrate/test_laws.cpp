@@ -2,7 +2,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <numbers>
 #include <random>
@@ -61,7 +64,8 @@ std::vector<RunSummary> sweep(unsigned seed, double sigma_c, bool energy = false
       r.torque = macro_torque(M, t.mu, t.p_avg, c) + sigma_T * N(rng);  // E14
       r.torque_se = sigma_T;
       r.solid_fraction = 0.6;
-      r.geometry = {0.110, 0.0147, 0.085, 0.040, std::numbers::pi / 6};
+      r.geometry = {0.110, 0.0147, 0.085, 0.040, std::numbers::pi / 6, 0.040};
+      r.M_star = M;
       out.push_back(r);
     }
   return out;
@@ -109,6 +113,9 @@ std::vector<Check> checks(bool energy, const Truth& t = {}) {
   return c;
 }
 
+/// The recovery tests fit every law to every run (no selection).
+LawsOptions all_runs(bool allow_partial = false) { return {.allow_partial = allow_partial, .selection = Selection::everything()}; }
+
 std::pair<double, double> estimate(const json& doc, const std::string& pointer) {
   const json& j = doc.at(json::json_pointer(pointer));
   return {j.at("value").get<double>(), j.at("stderr").get<double>()};
@@ -119,7 +126,7 @@ std::pair<double, double> estimate(const json& doc, const std::string& pointer) 
 TEST(Laws, RecoverKnownParametersWithinThreeStderr) {
   for (bool energy : {false, true})
     for (const auto& [seed, noise] : std::vector<std::pair<unsigned, double>>{{1, 0.002}, {3, 0.002}, {3, 0.05}, {4, 0.05}}) {
-      const json doc = fit_laws(sweep(seed, noise, energy));
+      const json doc = fit_laws(sweep(seed, noise, energy), all_runs());
       for (const auto& c : checks(energy)) {
         const auto [v, se] = estimate(doc, c.pointer);
         EXPECT_NEAR(v, c.truth, 3.0 * se) << c.pointer << " seed " << seed << " noise " << noise;
@@ -140,7 +147,7 @@ TEST(Laws, StderrMatchesScatterOverSeeds) {
       std::map<std::string, std::vector<double>> est, se;
       std::size_t beyond3 = 0, total = 0;
       for (unsigned seed = 100; seed < 260; ++seed) {
-        const json doc = fit_laws(sweep(seed, noise, energy));
+        const json doc = fit_laws(sweep(seed, noise, energy), all_runs());
         for (const auto& c : checks(energy)) {
           const auto [v, s] = estimate(doc, c.pointer);
           est[c.pointer].push_back(v);
@@ -176,13 +183,13 @@ TEST(Laws, MissingZeroVolumeRunIsAnErrorUnlessPartial) {
   auto runs = sweep(1, 0.01);
   std::erase_if(runs, [](const RunSummary& r) { return r.gamma == 0.04 && r.vb_nl == 0.0; });
   try {
-    fit_laws(runs);
+    fit_laws(runs, all_runs());
     FAIL();
   } catch (const ws::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no V_b = 0"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("0.04"), std::string::npos) << e.what();
   }
-  const json doc = fit_laws(runs, {.allow_partial = true});
+  const json doc = fit_laws(runs, all_runs(true));
   EXPECT_EQ(doc["families"]["liquid"]["c0"]["gamma=0.04"]["status"], "not fitted");
   EXPECT_EQ(doc["families"]["liquid"]["E10"]["gamma=0.04"]["status"], "not fitted");
   EXPECT_FALSE(doc["families"]["liquid"]["E10"]["gamma=0.04"].contains("value"));
@@ -203,7 +210,7 @@ TEST(Laws, DegenerateLawIsReportedNotNumbered) {
   const std::string s14 = "S_c_star=" + key(ws::dem::law::rupture_distance(14e-12, kTheta) / 2.2e-3);
   {
     // two gammas, one wet volume: E18 (a line in S_c*) sees a single x -> degenerate
-    const json doc = fit_laws(keep({{0.02, 0}, {0.04, 0}, {0.02, 14}, {0.04, 14}}));
+    const json doc = fit_laws(keep({{0.02, 0}, {0.04, 0}, {0.02, 14}, {0.04, 14}}), all_runs());
     const json& e18 = doc["families"]["liquid"]["E18"];
     EXPECT_EQ(e18["status"], "error");
     EXPECT_NE(e18["reason"].get<std::string>().find("degenerate x"), std::string::npos) << e18["reason"];
@@ -212,7 +219,7 @@ TEST(Laws, DegenerateLawIsReportedNotNumbered) {
   }
   {
     // one gamma, one wet volume: E11 at that volume has one point for two parameters
-    const json doc = fit_laws(keep({{0.02, 0}, {0.02, 14}}));
+    const json doc = fit_laws(keep({{0.02, 0}, {0.02, 14}}), all_runs());
     const json& e11 = doc["families"]["liquid"]["E11"][s14];
     EXPECT_EQ(e11["status"], "error");
     EXPECT_NE(e11["reason"].get<std::string>().find("fewer points than parameters"), std::string::npos);
@@ -240,7 +247,7 @@ TEST(Laws, FamiliesAreFittedApart) {
     d.c = 0.01 * k;
     runs.push_back(d);
   }
-  const json doc = fit_laws(runs);
+  const json doc = fit_laws(runs, all_runs());
   const auto& f = doc["families"];
   EXPECT_TRUE(f.contains("liquid") && f.contains("linear:energy") && f.contains("dry"));
   EXPECT_NEAR(f["liquid"]["E12"]["value"].get<double>(), 3.0, 0.05);
@@ -250,4 +257,70 @@ TEST(Laws, FamiliesAreFittedApart) {
   EXPECT_FALSE(f["dry"].contains("E12"));
   EXPECT_EQ(doc["mu"]["n_points"].get<int>(), 103);  // mu over all runs of all families
   EXPECT_EQ(f["liquid"]["mu"]["n_points"].get<int>(), 50);
+}
+
+TEST(Selection, StudyDefaultsChooseTheRunsOfEachLaw) {
+  auto runs = sweep(7, 0.002);  // gamma 0.01 ... 0.10, V_b 0 ... 200
+  RunSummary d = runs.front();   // the dry run: gamma* = 0 point of E13
+  d.source = "dry";
+  d.family = "dry";
+  d.gamma = d.gamma_star = d.sc_star = d.energy_star = d.vb_nl = 0.0;
+  d.c = 0.0;
+  d.torque = 1234.5;
+  runs.push_back(d);
+  const json doc = fit_laws(runs);  // the reference study's selection
+  const auto& L = doc["families"]["liquid"];
+  // mu for the continuum: 0.02 <= gamma <= 0.04 only (2 gammas x 10 volumes).
+  EXPECT_EQ(doc["mu"]["n_points"].get<int>(), 20);
+  EXPECT_EQ(doc["mu"]["left_out"].size(), 31u);  // 0.01, 0.06, 0.10 and the dry run
+  EXPECT_EQ(doc["mu_by_run"].size(), runs.size());
+  // E11 where c* is linear in gamma: gamma <= 0.04 (3 of 5 surface tensions).
+  const std::string s14 = "S_c_star=" + key(ws::dem::law::rupture_distance(14e-12, kTheta) / 2.2e-3);
+  const auto& e11 = L["E11"][s14];
+  EXPECT_EQ(e11["n_points"].get<int>(), 3);
+  ASSERT_EQ(e11["left_out"].size(), 2u);
+  EXPECT_NE(e11["left_out"][0]["reason"].get<std::string>().find("gamma = 0.06 N/m not in [0, 0.04] N/m"),
+            std::string::npos)
+      << e11["left_out"][0]["reason"];
+  EXPECT_EQ(e11["left_out_data"]["x"].size(), 2u);
+  // E13 includes the dry run as gamma* = 0: t is its torque, not an extrapolation.
+  const auto& e13 = L["E13"][s14];
+  EXPECT_EQ(e13["n_points"].get<int>(), 5);  // dry, 0.01, 0.02, 0.04, 0.06
+  EXPECT_EQ(e13["data"]["x"][0].get<double>(), 0.0);
+  EXPECT_EQ(e13["runs"][0], "dry");
+  // E18 at gamma = 0.02 only: 9 wet volumes.
+  EXPECT_EQ(L["E18"]["n_points"].get<int>(), 9);
+  // E12: gamma <= 0.04 and V_b <= 200 (all volumes here): 3 gammas x 9.
+  EXPECT_EQ(doc["cohesion"]["p"]["n_points"].get<int>(), 27);
+  EXPECT_NEAR(doc["cohesion"]["p"]["value"].get<double>(), 3.0, 0.05);
+  EXPECT_EQ(doc["selection"]["source"], "defaults of the reference study");
+}
+
+TEST(Selection, SweepFileOverridesAndBadTablesAreErrors) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ws_sel_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  const Selection s = Selection::from_toml(write("ok.toml", "scene = \"quick\"\n[laws.E10]\nvb_nl = [0, 20]\n"
+                                                            "[laws.mu]\nmodels = [\"liquid\", \"linear\"]\n"));
+  EXPECT_EQ(s["E10"].vb_max, 20.0);
+  EXPECT_EQ(s["E10"].refuses("liquid", 0.02, 75.0), "V_b = 75 nl not in [0, 20] nl");
+  EXPECT_EQ(s["E10"].refuses("liquid", 0.02, 20.0), "");
+  EXPECT_EQ(s["mu"].families.size(), 2u);
+  EXPECT_EQ(s["mu"].gamma_max, 0.04);  // the defaults stay where the table is silent
+  EXPECT_EQ(s["E11"].gamma_max, 0.04);
+  EXPECT_EQ(Selection::from_toml(write("none.toml", "scene = \"quick\"\n"))["E18"].gamma_min, 0.02);
+  try {
+    Selection::from_toml(write("bad.toml", "[laws.E99]\ngamma = [0, 1]\n[laws.E10]\nvb = [0, 1]\n"
+                                           "[laws.E11]\ngamma = [0.04, 0.01]\n"));
+    FAIL();
+  } catch (const ws::InputError& e) {
+    ASSERT_EQ(e.messages().size(), 3u) << e.what();
+    const std::string all = e.what();
+    EXPECT_NE(all.find("laws.E99: unknown law"), std::string::npos) << all;
+    EXPECT_NE(all.find("laws.E10.vb: unknown key"), std::string::npos) << all;
+    EXPECT_NE(all.find("laws.E11.gamma = 0.04, 0.01: expected [min, max]"), std::string::npos) << all;
+  }
 }

@@ -1,0 +1,141 @@
+#include "calibrate/selection.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <vector>
+
+#include "common/error.hpp"
+
+namespace ws::calib {
+
+namespace {
+
+std::string range_text(double lo, double hi, const char* unit) {
+  if (lo == hi) return fmt::format("= {:g} {}", lo, unit);
+  if (std::isinf(hi)) return fmt::format(">= {:g} {}", lo, unit);
+  return fmt::format("in [{:g}, {:g}] {}", lo, hi, unit);
+}
+
+nlohmann::json range_json(double lo, double hi) {
+  return nlohmann::json::array({lo, std::isinf(hi) ? nlohmann::json("inf") : nlohmann::json(hi)});
+}
+
+}  // namespace
+
+std::string LawFilter::refuses(const std::string& family, double gamma, double vb_nl) const {
+  // A relative tolerance, so that 0.04 N/m written in a sweep matches the run's 0.04.
+  const auto in = [](double v, double lo, double hi) {
+    const double tol = 1e-9 * std::max({std::abs(v), std::abs(lo), std::isinf(hi) ? 0.0 : std::abs(hi)});
+    return v >= lo - tol && v <= hi + tol;
+  };
+  if (!families.empty() && !families.count(family))
+    return fmt::format("model {} not among {}", family, fmt::join(families, ", "));
+  if (!in(gamma, gamma_min, gamma_max))
+    return fmt::format("gamma = {:g} N/m not {}", gamma, range_text(gamma_min, gamma_max, "N/m"));
+  if (!in(vb_nl, vb_min, vb_max)) return fmt::format("V_b = {:g} nl not {}", vb_nl, range_text(vb_min, vb_max, "nl"));
+  return "";
+}
+
+nlohmann::json LawFilter::to_json() const {
+  return {{"models", families.empty() ? nlohmann::json("all") : nlohmann::json(families)},
+          {"gamma_N_m", range_json(gamma_min, gamma_max)},
+          {"vb_nl", range_json(vb_min, vb_max)}};
+}
+
+Selection Selection::study_defaults() {
+  Selection s;
+  for (const auto& n : selectable_laws()) s.filters[n] = LawFilter{};
+  s.filters["mu"] = {{"liquid"}, 0.02, 0.04};
+  s.filters["E10"].vb_max = 200.0;
+  s.filters["E11"].gamma_max = 0.04;
+  for (const char* n : {"E12", "E17", "energy"}) {
+    s.filters[n].gamma_max = 0.04;
+    s.filters[n].vb_max = 200.0;
+  }
+  s.filters["E13"].gamma_max = 0.06;
+  s.filters["E18"].gamma_min = s.filters["E18"].gamma_max = 0.02;
+  return s;
+}
+
+Selection Selection::everything() {
+  Selection s;
+  s.source = "every run (no selection)";
+  for (const auto& n : selectable_laws()) s.filters[n] = LawFilter{};
+  return s;
+}
+
+Selection Selection::from_toml(const std::filesystem::path& path) {
+  Selection s = study_defaults();
+  s.source = path.string();
+  toml::table root;
+  try {
+    root = toml::parse_file(path.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}: {}", path.string(), e.description()));
+  }
+  const toml::table* laws = root["laws"].as_table();
+  if (!laws) {
+    s.source += " (no [laws] table: the reference study's defaults)";
+    return s;
+  }
+  std::vector<std::string> errors;
+  const auto where = [&](const std::string& key) { return fmt::format("{}: laws.{}", path.string(), key); };
+  for (const auto& [name_view, node] : *laws) {
+    const std::string name(name_view.str());
+    if (!selectable_laws().count(name)) {
+      errors.push_back(fmt::format("{}: unknown law; allowed {}", where(name), fmt::join(selectable_laws(), ", ")));
+      continue;
+    }
+    const toml::table* t = node.as_table();
+    if (!t) {
+      errors.push_back(fmt::format("{}: expected a table with models, gamma and/or vb_nl", where(name)));
+      continue;
+    }
+    LawFilter& f = s.filters[name];
+    for (const auto& [key_view, v] : *t) {
+      const std::string key(key_view.str()), full = name + "." + key;
+      if (key == "models") {
+        const toml::array* a = v.as_array();
+        f.families.clear();
+        if (!a) {
+          errors.push_back(fmt::format("{}: expected a list of model families (e.g. [\"liquid\"])", where(full)));
+          continue;
+        }
+        for (const auto& e : *a) {
+          const auto m = e.value<std::string>();
+          if (!m || m->empty()) errors.push_back(fmt::format("{}: every entry must be a family name", where(full)));
+          else f.families.insert(*m);
+        }
+      } else if (key == "gamma" || key == "vb_nl") {
+        const toml::array* a = v.as_array();
+        std::vector<double> r;
+        if (a)
+          for (const auto& e : *a)
+            if (auto d = e.value<double>()) r.push_back(*d);
+        if (!a || r.size() != 2 || a->size() != 2 || !(r[0] >= 0.0) || !(r[1] >= r[0])) {
+          errors.push_back(fmt::format("{} = {}: expected [min, max] with 0 <= min <= max ({})", where(full),
+                                       a ? fmt::format("{}", fmt::join(r, ", ")) : "not a list",
+                                       key == "gamma" ? "N/m" : "nl"));
+          continue;
+        }
+        (key == "gamma" ? f.gamma_min : f.vb_min) = r[0];
+        (key == "gamma" ? f.gamma_max : f.vb_max) = r[1];
+      } else {
+        errors.push_back(fmt::format("{}: unknown key; allowed models, gamma, vb_nl", where(full)));
+      }
+    }
+  }
+  if (!errors.empty()) throw InputError(errors);
+  return s;
+}
+
+nlohmann::json Selection::to_json() const {
+  nlohmann::json j = {{"source", source}};
+  for (const auto& [n, f] : filters) j["laws"][n] = f.to_json();
+  return j;
+}
+
+}  // namespace ws::calib
