@@ -51,7 +51,11 @@ struct BandPoint {
 
 struct BandSolution {
   double r_surface = 0.0;  ///< r_c(H), band centre at the free surface [m]
-  double torque = 0.0;     ///< T[r_c], the torque integrated along the surface [N m]
+  double torque = 0.0;     ///< T[r_c], the torque integrated along the surface [N m]: what the
+                           ///< rotating side transmits across it, the outer wall's torque (E9)
+  /// The net torque of E9 (outer - inner) this band predicts: twice the surface torque, since
+  /// in steady state the static side takes the same torque back (docs/physics.md §8).
+  double net_torque() const { return 2.0 * torque; }
   std::vector<BandPoint> profile;  ///< z ascending from 0 to H
   int n_stationary = 0;            ///< stationary surfaces found with R_i < r_c(H) < R_s
   double other_r_surface = 0.0;    ///< the other stationary surface (saddle), 0 if none

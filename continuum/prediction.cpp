@@ -32,7 +32,8 @@ Prediction predict(const Laws& laws, const PredictionCase& in, const BandOptions
   p.torque_e14 = p.M.total() * (laws.mu * p.P_avg + p.cohesion.c);  // E14
   try {
     p.band = solve_band(yield, in.geometry, options);
-    p.c_eq_band = p.band->torque / p.M.total() - laws.mu * p.P_avg;  // E16 with the band torque
+    // E16 on the net-torque footing of M: the band's net torque 2 T_band.
+    p.c_eq_band = p.band->net_torque() / p.M.total() - laws.mu * p.P_avg;
   } catch (const NumericalError& e) {
     p.band_error = e.what();
   }
@@ -72,7 +73,8 @@ nlohmann::json to_json(const Prediction& p, const Laws& laws) {
   j["torque_E14"] = {{"T", quantity(p.torque_e14, "N m")},
                      {"T_star", p.torque_e14 / sc.torque()},
                      {"T_stderr_from_mu", quantity(p.M.total() * laws.mu_stderr * p.P_avg, "N m")},
-                     {"formula", "M (mu P_avg + c)"}};
+                     {"formula", "M (mu P_avg + c)"},
+                     {"predicts", "E9's net torque (outer - inner): M counts rotating minus static parts"}};
   if (p.band) {
     const auto& b = *p.band;
     const double fvh = g.R_s * (1.0 - std::pow(g.H / g.R_s, 2.5));  // Fenistein & van Hecke (§8)
@@ -83,6 +85,10 @@ nlohmann::json to_json(const Prediction& p, const Laws& laws) {
                  {"fenistein_van_hecke_r", quantity(fvh, "m")},
                  {"torque", quantity(b.torque, "N m")},
                  {"torque_star", b.torque / sc.torque()},
+                 {"torque_definition", "the torque across the band surface: predicts the outer wall's torque"},
+                 {"torque_net", quantity(b.net_torque(), "N m")},
+                 {"torque_net_star", b.net_torque() / sc.torque()},
+                 {"torque_net_definition", "2 x torque: predicts E9's net torque (outer - inner), as E14 does"},
                  {"c_eq_E16", quantity(p.c_eq_band, "Pa")},
                  {"c_eq_E16_star", p.c_eq_band / sc.stress()},
                  {"n_stationary", b.n_stationary},

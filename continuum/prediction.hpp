@@ -31,7 +31,7 @@ struct Prediction {
   double torque_e14 = 0.0;  ///< E14: M (mu P_avg + c) [N m]
   std::optional<BandSolution> band;
   std::string band_error;   ///< why no band, when band is empty
-  double c_eq_band = 0.0;   ///< E16 with the band torque: T_band / M - mu P_avg [Pa]
+  double c_eq_band = 0.0;   ///< E16 with the band's net torque: 2 T_band / M - mu P_avg [Pa]
 };
 
 Prediction predict(const Laws& laws, const PredictionCase& input, const BandOptions& options = {});

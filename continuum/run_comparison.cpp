@@ -19,7 +19,9 @@ MeasuredRun parse_run_calibration(const nlohmann::json& doc, const std::string& 
   };
   MeasuredRun run;
   run.name = doc.value("run_file", source);
-  run.geometry = {num("/geometry/R_o_m"), num("/geometry/R_i_m"), num("/geometry/R_s_m"), num("/geometry/H_m")};
+  // E15 and the pressure profile at the settled bed height, the nominal H reported beside it.
+  run.geometry = {num("/geometry/R_o_m"), num("/geometry/R_i_m"), num("/geometry/R_s_m"), num("/geometry/H_bed_m")};
+  run.H_nominal = num("/geometry/H_m");
   run.scales.d_p = num("/scales/d_p_m");
   run.scales.rho = num("/scales/rho_kg_m3");
   run.scales.g = num("/scales/g_m_s2");
@@ -27,6 +29,15 @@ MeasuredRun parse_run_calibration(const nlohmann::json& doc, const std::string& 
   run.torque = num("/torque/mean_N_m");
   const nlohmann::json::json_pointer se("/torque/stderr_N_m");
   run.torque_stderr = doc.contains(se) && doc.at(se).is_number() ? doc.at(se).get<double>() : 0.0;
+  const auto optional_number = [&](const char* pointer) -> std::optional<double> {
+    const nlohmann::json::json_pointer ptr(pointer);
+    if (doc.contains(ptr) && doc.at(ptr).is_number()) return doc.at(ptr).get<double>();
+    return std::nullopt;
+  };
+  run.torque_outer = optional_number("/torque/outer/mean_N_m");
+  run.torque_outer_stderr = optional_number("/torque/outer/stderr_N_m");
+  run.torque_inner = optional_number("/torque/inner/mean_N_m");
+  run.torque_inner_stderr = optional_number("/torque/inner/stderr_N_m");
   const nlohmann::json::json_pointer pavg("/band/P_avg_Pa");
   if (doc.contains(pavg) && doc.at(pavg).is_number()) run.P_avg = doc.at(pavg).get<double>();
   const nlohmann::json::json_pointer heights("/band/heights");
@@ -73,19 +84,33 @@ nlohmann::json compare_with_run(const Laws& laws, const MeasuredRun& run, const 
   const Prediction p = predict(laws, in, options);
   nlohmann::json j;
   j["run"] = run.name;
-  j["measured"] = {{"torque_N_m", run.torque}, {"torque_stderr_N_m", run.torque_stderr}};
-  if (run.band_centre) {
-    j["measured"]["band_centre_m"] = *run.band_centre;
-    j["measured"]["band_centre_z_m"] = *run.band_centre_z;
+  j["fill_height"] = {{"H_bed_m", run.geometry.H}, {"H_nominal_m", run.H_nominal},
+                      {"used", "H_bed, the settled bed height, for M (E15) and the pressure profile"}};
+  nlohmann::json measured = {{"torque_net_N_m", run.torque}, {"torque_net_stderr_N_m", run.torque_stderr}};
+  if (run.torque_outer) {
+    measured["torque_outer_N_m"] = *run.torque_outer;
+    measured["torque_outer_stderr_N_m"] = run.torque_outer_stderr.value_or(0.0);
   }
-  if (run.P_avg) j["measured"]["P_avg_Pa"] = *run.P_avg;
+  if (run.torque_inner) {
+    measured["torque_inner_N_m"] = *run.torque_inner;
+    measured["torque_inner_stderr_N_m"] = run.torque_inner_stderr.value_or(0.0);
+  }
+  if (run.band_centre) {
+    measured["band_centre_m"] = *run.band_centre;
+    measured["band_centre_z_m"] = *run.band_centre_z;
+  }
+  if (run.P_avg) measured["P_avg_Pa"] = *run.P_avg;
+  j["measured"] = measured;
   j["predicted"] = to_json(p, laws);
-  nlohmann::json rel = {{"torque_E14", relative(p.torque_e14, run.torque)}};
-  // E16 (docs/physics.md) with the measured torque and the calibrated mu (the band's measured P_avg when available).
+  // Like with like (§8): E14 (M counts rotating minus static parts) and twice the band integral
+  // predict the net torque; the band integral alone predicts the outer wall's torque.
+  nlohmann::json rel = {{"torque_net_E14", relative(p.torque_e14, run.torque)}};
+  // E16 with the measured net torque and the calibrated mu (the band's measured P_avg when available).
   const double P_avg = run.P_avg.value_or(p.P_avg);
   j["c_eq_E16_from_measured_torque_Pa"] = run.torque / p.M.total() - laws.mu * P_avg;
   if (p.band) {
-    rel["torque_band"] = relative(p.band->torque, run.torque);
+    rel["torque_net_band"] = relative(p.band->net_torque(), run.torque);
+    if (run.torque_outer) rel["torque_outer_band"] = relative(p.band->torque, *run.torque_outer);
     if (run.band_centre) {
       const double r_model = band_radius_at(*p.band, *run.band_centre_z);
       j["predicted"]["band"]["r_at_measured_height_m"] = r_model;

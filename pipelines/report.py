@@ -66,7 +66,11 @@ def law_plot(ax, law, kind, label, what, color=None):
     d = law["data"]
     x, y = np.array(d["x"], float), np.array(d["y"], float)
     s = np.array([np.nan if v is None else v for v in d.get("sigma", [np.nan] * len(x))], float)
-    ax.errorbar(x, y, yerr=s, fmt="o", ms=4, capsize=2, color=color, label=f"{label} data")
+    bar = ax.errorbar(x, y, yerr=s, fmt="o", ms=4, capsize=2, color=color, label=f"{label} data")
+    left = law.get("left_out_data")
+    if left and left.get("x"):  # runs the law's selection left out: hollow, same colour
+        ax.plot(left["x"], left["y"], "o", ms=5, mfc="none", color=bar[0].get_color(),
+                label=f"{label}: left out ({len(left['x'])})")
     p = law["parameters"]
     xs = np.linspace(min(0.0, x.min()), x.max() * 1.05 if x.max() > 0 else 1.0, 100)
     if kind == "prop":
@@ -153,20 +157,24 @@ def mode(values):
 vb_fixed = mode([r["vb_nl"] for r in runs if r["family"] == "liquid" and r["vb_nl"] > 0])
 g_fixed = mode([r["gamma"] for r in runs if r["family"] == "liquid"])
 
-# 3. mu against gamma* (fixed V_b) and against S_c* (fixed gamma).
+# 3. mu of every run against gamma* and against V_b; the runs the continuum's mu used filled.
 fig, axs = plt.subplots(1, 2, figsize=(10, 4))
-sel = liquid(lambda r: r["vb_nl"] == vb_fixed)
-axs[0].errorbar([r["calib"]["model"]["gamma_star"] for r in sel], [r["calib"]["yield"]["mu"]["value"] for r in sel],
-                yerr=[val(r["calib"]["yield"]["mu"], "stderr") for r in sel], fmt="o", capsize=2)
-axs[0].set(xlabel="γ*", ylabel="μ", title=f"V_b = {vb_fixed} nl")
-sel = liquid(lambda r: r["gamma"] == g_fixed)
-axs[1].errorbar([r["calib"]["model"]["S_c_star"] for r in sel], [r["calib"]["yield"]["mu"]["value"] for r in sel],
-                yerr=[val(r["calib"]["yield"]["mu"], "stderr") for r in sel], fmt="o", capsize=2)
-axs[1].set(xlabel="S_c*", ylabel="μ", title=f"γ = {g_fixed} N/m")
+used = set(laws["mu"].get("runs", []))
+for fam, color in (("liquid", "C0"), ("dry", "k"), ("linear:equal-distance", "C1"), ("linear:equal-energy", "C2")):
+    rs = [m for m in laws.get("mu_by_run", []) if m["family"] == fam or (fam == "dry" and m["gamma_N_m"] == 0)]
+    for k, ax in enumerate(axs):
+        for filled in (True, False):
+            sub = [m for m in rs if (m["run"] in used) == filled]
+            if sub:
+                ax.errorbar([m["gamma_star"] if k == 0 else m["vb_nl"] for m in sub], [m["mu"] for m in sub],
+                            yerr=[m["mu_stderr"] for m in sub], fmt="o", capsize=2, color=color,
+                            mfc=color if filled else "none", label=f"{fam}{'' if filled else ' (not in μ)'}")
+axs[0].set(xlabel="γ*", ylabel="μ", title="μ against γ* (all runs)")
+axs[1].set(xlabel="V_b [nl]", ylabel="μ", title="μ against V_b (all runs)")
 for ax in axs:
     ax.axhline(val(laws["mu"]), color="r", lw=1, label=f"macroscopic μ = {val(laws['mu']):.4f}")
-    ax.legend(fontsize=7)
-save(fig, "03_mu", "Macroscopic friction μ against surface tension and rupture distance")
+    ax.legend(fontsize=6)
+save(fig, "03_mu", "Friction μ of every run; filled: the runs of the macroscopic μ (selection)")
 
 # 4. c* - c0* against S_c* (E10), runs outside the pendular regime (V_b > 200 nl) marked.
 fig, ax = plt.subplots(figsize=(6, 4.2))
@@ -268,18 +276,25 @@ for r in runs[:6]:
     axs[0].plot([h["erf"]["centre_m"]["value"] for h in hs], [h["z_m"] for h in hs], "o", ms=3, color=color)
 axs[0].set(xlabel="r [m]", ylabel="z [m]", title="band centre: model (lines), DEM erf fits (points)")
 axs[0].legend(fontsize=6)
-pred = {"E14": ([], [], []), "band integral": ([], [], [])}
+# Like with like (§8): E14 and twice the band integral predict the net torque (E9), the band
+# integral alone the outer wall's torque.
+pred = {"E14 vs net": ([], [], []), "2 × band vs net": ([], [], []), "band vs outer": ([], [], [])}
 for r in runs:
     p = (r["pred"] or {}).get("prediction", {})
-    meas, err = r["calib"]["torque"]["mean_N_m"], val(r["calib"]["torque"], "stderr_N_m")
+    t = r["calib"]["torque"]
+    meas, err = t["mean_N_m"], val(t, "stderr_N_m")
     if "torque_E14" in p:
-        pred["E14"][0].append(p["torque_E14"]["T"]["value"])
-        pred["E14"][1].append(meas)
-        pred["E14"][2].append(err)
+        pred["E14 vs net"][0].append(p["torque_E14"]["T"]["value"])
+        pred["E14 vs net"][1].append(meas)
+        pred["E14 vs net"][2].append(err)
     if p.get("band", {}).get("status") == "solved":
-        pred["band integral"][0].append(p["band"]["torque"]["value"])
-        pred["band integral"][1].append(meas)
-        pred["band integral"][2].append(err)
+        pred["2 × band vs net"][0].append(p["band"]["torque_net"]["value"])
+        pred["2 × band vs net"][1].append(meas)
+        pred["2 × band vs net"][2].append(err)
+        if "outer" in t:
+            pred["band vs outer"][0].append(p["band"]["torque"]["value"])
+            pred["band vs outer"][1].append(t["outer"]["mean_N_m"])
+            pred["band vs outer"][2].append(val(t["outer"], "stderr_N_m"))
 top = 0.0
 for label, (x, y, e) in pred.items():
     if x:
@@ -342,7 +357,40 @@ for r in runs:
               f"{val(c['yield']['mu'], 'stderr'):.2g} | {c['yield']['c_star']['value']:.4f} ± "
               f"{val(c['yield']['c_star'], 'stderr'):.2g} | {c['torque']['mean_N_m']:.4g} ± "
               f"{val(c['torque'], 'stderr_N_m'):.2g} | {wall:.1f} | {rate:.3g} |")
-md += ["", f"Total DEM wall time: {total:.0f} s ({total / 60:.1f} min of one core each).", "", "## Plots", ""]
+md += ["", f"Total DEM wall time: {total:.0f} s ({total / 60:.1f} min of one core each).", ""]
+
+# Torques like with like (§8): measured outer, inner, net and their balance; E14 and the band
+# model's predictions of the net torque; relative differences (predicted - measured) / measured.
+md += ["## Torque: DEM against the continuum", "",
+       "Measured: block-averaged steady-state means ± standard errors (E9, net = outer − inner; balance = "
+       "outer + inner, zero in steady state). Predicted: E14 = M (μ P_avg + c) and 2 × the band integral, both "
+       "for the net torque, with M at the run's bed height.", "",
+       "| run | outer [N m] | inner [N m] | net [N m] | balance / outer | E14 [N m] | Δ E14 | 2 × band [N m] | Δ band |",
+       "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+rel_e14, rel_band = [], []
+for r in runs:
+    t = r["calib"]["torque"]
+    p = (r["pred"] or {})
+    rel = (p.get("runs") or [{}])[0].get("relative_difference", {})
+    pr = p.get("prediction", {})
+    e14 = pr.get("torque_E14", {}).get("T", {}).get("value", float("nan"))
+    band = pr.get("band", {}).get("torque_net", {}).get("value", float("nan"))
+    de, db = rel.get("torque_net_E14"), rel.get("torque_net_band")
+    if de is not None:
+        rel_e14.append(de)
+    if db is not None:
+        rel_band.append(db)
+    o, i = t.get("outer", {}), t.get("inner", {})
+    md.append(f"| {r['name']} | {val(o, 'mean_N_m'):.4g} ± {val(o, 'stderr_N_m'):.2g} | "
+              f"{val(i, 'mean_N_m'):.4g} ± {val(i, 'stderr_N_m'):.2g} | {t['mean_N_m']:.4g} ± "
+              f"{val(t, 'stderr_N_m'):.2g} | {val(t.get('balance', {}), 'relative_to_outer'):+.3f} | {e14:.4g} | "
+              f"{'–' if de is None else f'{100 * de:+.1f} %'} | {band:.4g} | {'–' if db is None else f'{100 * db:+.1f} %'} |")
+for name, v in (("E14", rel_e14), ("2 × band", rel_band)):
+    if v:
+        md.append("")
+        md.append(f"{name} against the measured net torque over {len(v)} runs: mean {100 * np.mean(v):+.1f} %, "
+                  f"range {100 * min(v):+.1f} % to {100 * max(v):+.1f} %, standard deviation {100 * np.std(v, ddof=1) if len(v) > 1 else float('nan'):.1f} %.")
+md += ["", "## Plots", ""]
 md += [f"![{t}]({n}.png)  \n{t}" for n, t in figs]
 tmp = f"{REP}/report.md.partial"
 with open(tmp, "w") as f:

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
@@ -63,7 +64,16 @@ TEST(Prediction, HydrostaticPressureAndE14Torque) {
   ASSERT_TRUE(p.band.has_value()) << p.band_error;
   // E16 inverts E14: with the E14 torque it would return c itself.
   EXPECT_NEAR(p.torque_e14 / p.M.total() - laws.mu * p.P_avg, p.cohesion.c, 1e-9);
-  EXPECT_NEAR(p.c_eq_band, p.band->torque / p.M.total() - 0.16 * 227.592, 1e-9);
+  // E16 on M's footing (net torque): the band's net torque is twice its surface torque.
+  EXPECT_NEAR(p.band->net_torque(), 2.0 * p.band->torque, 1e-15);
+  EXPECT_NEAR(p.c_eq_band, 2.0 * p.band->torque / p.M.total() - 0.16 * 227.592, 1e-9);
+  // Like with like: the band model's net torque and E14's agree to a few per cent (E14 charges
+  // the yield stress on every boundary, the band only on the shearing surface); comparing E14
+  // with the surface torque alone would be 48 % off.
+  const double rel = (p.band->net_torque() - p.torque_e14) / p.torque_e14;
+  std::printf("band net torque %.5g N m, E14 %.5g N m: %+.2f %%\n", p.band->net_torque(), p.torque_e14, 100 * rel);
+  EXPECT_LT(std::abs(rel), 0.08);
+  EXPECT_GT(std::abs((p.band->torque - p.torque_e14) / p.torque_e14), 0.4);
   // Cohesion moves the band inward relative to the dry band (surface yield stress c > 0).
   const wc::Prediction dry = wc::predict(laws, reference_case(14.0, 0.0));
   ASSERT_TRUE(dry.band.has_value());
@@ -114,13 +124,42 @@ TEST(RunComparison, ReadsCalibrationOutputAndComparesSideBySide) {
   ASSERT_TRUE(run.band_centre.has_value());
   EXPECT_NEAR(*run.band_centre, 0.071, 1e-12);  // the highest fitted height (z = 0.036 m)
   EXPECT_NEAR(*run.band_centre_z, 0.036, 1e-12);
+  EXPECT_NEAR(run.geometry.H, 0.039, 1e-15);  // the bed height, not the nominal 0.040
+  EXPECT_NEAR(run.H_nominal, 0.040, 1e-15);
+  ASSERT_TRUE(run.torque_outer.has_value());
+  EXPECT_NEAR(*run.torque_outer, 0.0601, 1e-12);
   const auto j = wc::compare_with_run(laws, run);
   const double T_e14 = j["predicted"]["torque_E14"]["T"]["value"];
-  EXPECT_NEAR(j["relative_difference"]["torque_E14"].get<double>(), (T_e14 - 0.12) / 0.12, 1e-12);
-  EXPECT_TRUE(j["relative_difference"].contains("band_centre"));
-  EXPECT_LT(std::abs(j["relative_difference"]["band_centre"].get<double>()), 0.1);
-  // E16 with the measured torque and the run's band pressure.
-  EXPECT_NEAR(j["c_eq_E16_from_measured_torque_Pa"].get<double>(), 0.12 / 3.2086043391e-3 - 0.16 * 230.0, 1e-6);
+  const double T_band = j["predicted"]["band"]["torque"]["value"];
+  const double T_band_net = j["predicted"]["band"]["torque_net"]["value"];
+  EXPECT_NEAR(T_band_net, 2.0 * T_band, 1e-15);
+  // Like with like: E14 and 2 T_band against the net torque, T_band against the outer torque.
+  const auto& rel = j["relative_difference"];
+  EXPECT_NEAR(rel["torque_net_E14"].get<double>(), (T_e14 - 0.12) / 0.12, 1e-12);
+  EXPECT_NEAR(rel["torque_net_band"].get<double>(), (2.0 * T_band - 0.12) / 0.12, 1e-12);
+  EXPECT_NEAR(rel["torque_outer_band"].get<double>(), (T_band - 0.0601) / 0.0601, 1e-12);
+  EXPECT_NEAR(rel["torque_net_band"].get<double>(), rel["torque_outer_band"].get<double>(), 0.01);
+  EXPECT_TRUE(rel.contains("band_centre"));
+  EXPECT_LT(std::abs(rel["band_centre"].get<double>()), 0.1);
+  // E16 with the measured torque and the run's band pressure, M at the bed height (E15).
+  const double M39 = wc::geometry_factor({0.110, 0.0147, 0.085, 0.039}).total();
+  EXPECT_NEAR(j["predicted"]["geometry_factor"]["M_m3"].get<double>(), M39, 1e-15);
+  EXPECT_NEAR(j["c_eq_E16_from_measured_torque_Pa"].get<double>(), 0.12 / M39 - 0.16 * 230.0, 1e-6);
+  EXPECT_NEAR(j["fill_height"]["H_nominal_m"].get<double>(), 0.040, 1e-15);
+}
+
+TEST(RunComparison, GeometricFactorFollowsTheRunsBedHeight) {
+  const wc::Laws laws = wc::read_laws(kData / "laws.json");
+  auto doc = wc::read_json_file(kData / "run.calib.json");
+  const auto a = wc::compare_with_run(laws, wc::parse_run_calibration(doc, "a"));
+  doc["geometry"]["H_bed_m"] = 0.036;
+  const auto b = wc::compare_with_run(laws, wc::parse_run_calibration(doc, "b"));
+  // E15: dM/dH = 2 pi (R_o^2 - R_i^2); the hydrostatic P_avg = rho_bulk g H / 2 follows H too.
+  const double dMdH = 2.0 * std::numbers::pi * (0.110 * 0.110 - 0.0147 * 0.0147);
+  const double Ma = a["predicted"]["geometry_factor"]["M_m3"], Mb = b["predicted"]["geometry_factor"]["M_m3"];
+  EXPECT_NEAR(Ma - Mb, dMdH * 0.003, 1e-12);
+  const double Pa = a["predicted"]["pressure"]["P_avg"]["value"], Pb = b["predicted"]["pressure"]["P_avg"]["value"];
+  EXPECT_NEAR(Pa / Pb, 0.039 / 0.036, 1e-9);
 }
 
 TEST(Laws, SlightlyNegativeFittedCohesionIsZeroWithAWarningLargeNegativeIsAnError) {
