@@ -41,11 +41,30 @@ for run in man["runs"]:
     check(c["schema"] == "wetshear-calibrate/run/1" and c["yield"]["n_points"] > 2, f"{run['name']}.calib.json parses")
     mu = c["yield"]["mu"]["value"]
     check(0.05 < mu < 1.0, f"{run['name']}: mu = {mu:.3f} is a friction coefficient")
+    T = c["torque"]
+    net, outer, inner = T["mean_N_m"], T["outer"]["mean_N_m"], T["inner"]["mean_N_m"]
+    check(abs(net - (outer - inner)) <= 1e-9 * abs(net), f"{run['name']}: net torque = outer - inner (E9)")
+    check(outer > 0 > inner, f"{run['name']}: the rotating walls drive ({outer:.3g}), the static ones hold ({inner:.3g})")
+    bal = T["balance"]
+    check(abs(bal["mean_N_m"]) < 0.5 * outer, f"{run['name']}: outer + inner = {bal['mean_N_m']:.3g} N m is small "
+          f"against the outer torque {outer:.3g} N m")
+    check(c["geometry"]["H_bed_m"] < c["geometry"]["H_m"] + 1e-3, f"{run['name']}: M at the bed height")
     p = json.load(open(base + ".pred.json"))
     check(p["schema"] == "wetshear-continuum/prediction/1" and p["prediction"]["torque_E14"]["T"]["value"] > 0,
           f"{run['name']}.pred.json parses with a positive torque")
+    rel = p["runs"][0]["relative_difference"]
+    band = p["prediction"]["band"]
+    if band["status"] == "solved":
+        check(abs(band["torque_net"]["value"] - 2 * band["torque"]["value"]) < 1e-12,
+              f"{run['name']}: the band's net torque is twice its surface torque")
+        check(abs(rel["torque_net_band"] - (band["torque_net"]["value"] - net) / net) < 1e-9,
+              f"{run['name']}: the band model is compared with the net torque")
 laws = json.load(open(os.path.join(out, "laws.json")))
 check(laws["mu"]["value"] > 0 and laws["cohesion"]["p"]["status"] == "fitted", "laws.json has mu and p")
+check(all("runs" in law and "left_out" in law for law in (laws["mu"], laws["cohesion"]["p"])),
+      "laws.json lists the runs used and left out")
+check("## Torque: DEM against the continuum" in open(os.path.join(out, "report", "report.md")).read(),
+      "report.md compares the torques like with like")
 rep = os.path.join(out, "report")
 pngs = sorted(f for f in os.listdir(rep) if f.endswith(".png"))
 check(len(pngs) == 12, f"12 plots in the report ({len(pngs)})")
