@@ -276,7 +276,15 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
 
 }  // namespace
 
-RunSummary summary_from_json(const json& doc, const std::string& source) {
+CohesionBasis parse_basis(const std::string& text) {
+  if (text == "yield") return CohesionBasis::yield;
+  if (text == "torque") return CohesionBasis::torque;
+  throw InputError(fmt::format("--basis {}: expected yield (E8's c*) or torque (c_T*, E52)", text));
+}
+
+const char* basis_name(CohesionBasis b) { return b == CohesionBasis::yield ? "yield" : "torque"; }
+
+RunSummary summary_from_json(const json& doc, const std::string& source, CohesionBasis basis) {
   if (doc.value("schema", "") != "wetshear-calibrate/run/1")
     throw InputError(fmt::format("{}: not a per-run result (schema '{}', expected wetshear-calibrate/run/1)", source,
                                  doc.value("schema", "")));
@@ -292,8 +300,16 @@ RunSummary summary_from_json(const json& doc, const std::string& source) {
   r.f_max = G("/model/f_max_N");
   r.mu = G("/yield/mu/value");
   r.mu_se = G("/yield/mu/stderr");
-  r.c = G("/yield/c_star/value");
-  r.c_se = G("/yield/c_star/stderr");
+  if (basis == CohesionBasis::yield) {
+    r.c = G("/yield/c_star/value");
+    r.c_se = G("/yield/c_star/stderr");
+  } else {
+    if (!doc.contains("torque_cohesion"))
+      throw InputError(fmt::format("{}: no torque_cohesion section: the torque basis needs `wetshear-continuum invert` "
+                                   "output (RUN.ct.json)", source));
+    r.c = G("/torque_cohesion/c_T_star/value");  // E52
+    r.c_se = G("/torque_cohesion/c_T_star/stderr");
+  }
   r.torque = G("/torque/mean_star");
   r.torque_se = G("/torque/stderr_star");
   r.p_avg = G("/band/P_avg_star");
@@ -350,6 +366,13 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
                      {"H_bed_m", H_bed}, {"Phi_rad", g.Phi},   {"M_m3", M},         {"M_star", M_star},
                      {"M_definition", "E15 at H_bed, the mean settled bed height of the runs"}};
   doc["selection"] = sel.to_json();
+  doc["cohesion_basis"] = {
+      {"basis", basis_name(opt.basis)},
+      {"definition", opt.basis == CohesionBasis::yield
+                         ? "c*: the intercept of E8 fitted to the band's (P*, tau*) points"
+                         : "c_T*: the cohesion at which the band model's net torque equals the measured one (E52)"},
+      {"laws", "c0, E10, E11, E12, E18, c0_over_gamma, energy (and the contract's cohesion); E13 uses T_z*, E17 c_eq* "
+               "(E16), whatever the basis"}};
 
   std::vector<const RunSummary*> all;
   for (const auto& r : runs) all.push_back(&r);
@@ -471,7 +494,7 @@ void write_laws_h5(const json& laws, const std::filesystem::path& path) {
 void run_laws(const std::vector<std::filesystem::path>& calib_files, const std::filesystem::path& out,
               const LawsOptions& opt) {
   std::vector<RunSummary> runs;
-  for (const auto& f : calib_files) runs.push_back(summary_from_json(read_json(f), f.string()));
+  for (const auto& f : calib_files) runs.push_back(summary_from_json(read_json(f), f.string(), opt.basis));
   const json doc = fit_laws(runs, opt);
   std::filesystem::path h5 = out;
   h5.replace_extension(".h5");

@@ -26,12 +26,21 @@ struct RunSummary {
   Scales scales;
 };
 
+/// The cohesion the laws are fitted on: E8's intercept c* (`yield`) or the cohesion from the
+/// torque through the band model, c_T* (`torque`, E52; the document needs the
+/// torque_cohesion section of `wetshear-continuum invert`).
+enum class CohesionBasis { yield, torque };
+CohesionBasis parse_basis(const std::string& text);
+const char* basis_name(CohesionBasis b);
+
 /// Read the fields the laws use from a per-run document; InputError naming the file and key.
-RunSummary summary_from_json(const nlohmann::json& doc, const std::string& source);
+RunSummary summary_from_json(const nlohmann::json& doc, const std::string& source,
+                             CohesionBasis basis = CohesionBasis::yield);
 
 struct LawsOptions {
   bool allow_partial = false;                       ///< do not fail when a contract law is not fitted
   Selection selection = Selection::study_defaults();  ///< which runs feed each law
+  CohesionBasis basis = CohesionBasis::yield;         ///< recorded in LAWS.json (the summaries carry it)
 };
 
 /// The LAWS.json document (schema "wetshear-calibrate/laws/1"). Throws InputError

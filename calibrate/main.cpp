@@ -62,7 +62,11 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     laws->add_option("--out", laws_out, "output LAWS.json (arrays also in LAWS.h5 beside it)")->required();
-    std::string select_file;
+    std::string select_file, basis_text = "yield";
+    laws->add_option("--basis", basis_text,
+                     "cohesion the laws are fitted on: yield (E8's c*) or torque (c_T* from `wetshear-continuum "
+                     "invert`, E52; the inputs must then be RUN.ct.json)")
+        ->capture_default_str();
     laws->add_option("--select", select_file,
                      "TOML file whose [laws] table says which runs feed each law (a sweep file; default: the "
                      "reference study's selection, docs/calibration-output.md)")
@@ -102,6 +106,7 @@ int main(int argc, char** argv) {
     } else if (laws->parsed()) {
       std::vector<std::filesystem::path> files(calib_files.begin(), calib_files.end());
       if (!select_file.empty()) lopt.selection = ws::calib::Selection::from_toml(select_file);
+      lopt.basis = ws::calib::parse_basis(basis_text);
       ws::calib::run_laws(files, laws_out, lopt);
     } else if (eq->parsed()) {
       if (!(theta_deg >= 0.0 && theta_deg < 90.0))

@@ -59,6 +59,16 @@ std::pair<double, std::size_t> bulk_solid_fraction(const RunData& run, double ma
   return {s / static_cast<double>(n), n};
 }
 
+/// The parameter covariance of the E8 fit (mu, c*), for propagating the error of
+/// tau* = mu P* + c* and for comparing c* with quantities that depend on mu.
+nlohmann::json yield_covariance(const YieldFit& y) {
+  const auto& C = y.fit.covariance;  // 2 x 2, row-major, parameters (mu, c)
+  if (C.size() != 4) return nullptr;
+  const double corr = C[1] / std::sqrt(C[0] * C[3]);
+  return {{"parameters", {"mu", "c_star"}}, {"mu_mu", number(C[0])}, {"mu_c_star", number(C[1])},
+          {"c_star_c_star", number(C[3])}, {"correlation_mu_c_star", number(corr)}};
+}
+
 /// A block-averaged steady-state mean of one torque series (E9) over the fields' window.
 nlohmann::json torque_estimate(const RunData& run, const std::vector<double>& series, double t0, const Scales& sc) {
   std::vector<double> T;
@@ -170,6 +180,7 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                   {"mu", estimate(y.mu, y.mu_se)},
                   {"c_star", estimate(y.c, y.c_se)},
                   {"c_Pa", estimate(y.c * sc.stress(), y.c_se * sc.stress())},
+                  {"covariance", yield_covariance(y)},
                   {"residual", {{"rss", y.fit.rss}, {"rms", y.fit.rms}, {"dof", y.fit.dof}}}};
 
   // Steady-state torques (E9) with block-averaged standard errors: net = outer - inner, each

@@ -387,4 +387,16 @@ BandSolution solve_band(const YieldProfile& yield, const CellGeometry& geometry,
   return sol;
 }
 
+BandMoments band_moments(const BandSolution& band) {
+  const auto& q = band.profile;
+  if (q.size() < 3 || q.size() % 2 == 0) throw NumericalError("band_moments: the profile needs an odd number (>= 3) of points");
+  std::vector<double> z(q.size()), a(q.size()), b(q.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    z[k] = q[k].z;
+    a[k] = 2.0 * std::numbers::pi * q[k].r * q[k].r * std::sqrt(1.0 + q[k].drdz * q[k].drdz);
+    b[k] = q[k].P * a[k];
+  }
+  return {simpson(z, a), simpson(z, b)};
+}
+
 }  // namespace ws::continuum

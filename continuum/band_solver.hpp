@@ -71,6 +71,16 @@ struct BandSolution {
 /// no admissible surface exists, NumericalError when a solver or a check fails.
 BandSolution solve_band(const YieldProfile& yield, const CellGeometry& geometry, const BandOptions& options = {});
 
+/// Moments of the solved surface: A = 2 pi int r^2 sqrt(1 + r'^2) dz [m^3] and
+/// B = 2 pi int P r^2 sqrt(1 + r'^2) dz [Pa m^3], so that T_band = mu B + c A. By the envelope
+/// theorem (the band minimises T), dT_band/dc = A and dT_band/dmu = B at fixed P (E52,
+/// docs/physics.md). Simpson's rule on the output grid.
+struct BandMoments {
+  double area_moment = 0.0;      ///< A [m^3]
+  double pressure_moment = 0.0;  ///< B [Pa m^3]
+};
+BandMoments band_moments(const BandSolution& band);
+
 /// One shot from the free surface at radius r_surface down to z = 0: returns r(0) [m].
 double shoot_bottom_radius(const YieldProfile& yield, const CellGeometry& geometry, const BandOptions& options,
                            double r_surface);

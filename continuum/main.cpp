@@ -1,9 +1,11 @@
 // wetshear-continuum: the shear-band model that predicts the torque (docs/physics.md §8).
 //   geometry-factor  M of E15 and its boundary parts (JSON on stdout)
 //   predict          pressure, cohesion, E14 torque, minimum-torque band, runs side by side
+//   invert           cohesion from a run's measured torque through the band model (E52)
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <numbers>
 #include <optional>
@@ -15,6 +17,7 @@
 #include "continuum/geometry.hpp"
 #include "continuum/prediction.hpp"
 #include "continuum/run_comparison.hpp"
+#include "continuum/torque_cohesion.hpp"
 #include "dem/scene_schema.hpp"
 
 namespace wc = ws::continuum;
@@ -123,6 +126,15 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     pr->add_option("--runs", pa.runs, "per-run calibration JSON (wetshear-calibrate run): compare side by side")
         ->check(CLI::ExistingFile);
+    std::vector<std::string> inv_files;
+    std::string inv_out;
+    auto* inv = app.add_subcommand("invert",
+                                   "cohesion c_T from each run's measured net torque through the band model (E52): "
+                                   "writes RUN.ct.json, the per-run calibration with a torque_cohesion section");
+    inv->add_option("RUN.calib.json", inv_files, "per-run calibration JSON (wetshear-calibrate run)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    inv->add_option("--out", inv_out, "output JSON (one run only; default RUN.ct.json beside each input)");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -131,6 +143,30 @@ int main(int argc, char** argv) {
     }
     if (*gf) {
       std::cout << geometry_factor_json(g).dump(2) << '\n';
+      return 0;
+    }
+    if (*inv) {
+      if (!inv_out.empty() && inv_files.size() != 1)
+        throw ws::InputError("--out names one file but " + std::to_string(inv_files.size()) + " inputs were given");
+      for (const auto& f : inv_files) {
+        std::filesystem::path out = inv_out;
+        if (out.empty()) {
+          out = f;
+          const std::string name = out.filename().string();
+          const std::string stem = name.size() > 11 && name.ends_with(".calib.json") ? name.substr(0, name.size() - 11)
+                                                                                     : out.stem().string();
+          out.replace_filename(stem + ".ct.json");
+        }
+        const auto doc = wc::add_torque_cohesion(wc::read_json_file(f), f);
+        wc::write_file_atomic(out, doc.dump(2) + "\n");
+        if (!doc["torque_cohesion"]["compare"]["agree"].get<bool>())
+          std::cerr << "wetshear-continuum: note: " << f << ": "
+                    << doc["torque_cohesion"]["compare"]["note"].get<std::string>() << '\n';
+        if (doc["torque_cohesion"].contains("warning"))
+          std::cerr << "wetshear-continuum: warning: " << f << ": "
+                    << doc["torque_cohesion"]["warning"].get<std::string>() << '\n';
+        std::cout << out.string() << '\n';
+      }
       return 0;
     }
     if (pa.vb_nl && *pa.vb_nl < 0.0) throw ws::InputError("--vb-nl must be >= 0");
