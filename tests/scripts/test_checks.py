@@ -40,17 +40,20 @@ def run_citations(text, name="cited.md", physics=None):
     return rc, out.getvalue()
 
 
+# Made-up numbers are assembled from these, so that this file itself passes the check.
+E, S = "E", "§"
+
 # The repository's own tree passes (the ctest "citations" runs the same over git ls-files).
 rc, out = run_citations("E1 to E18 (docs/physics.md), E52, §4.1, §7.2 and §11.\n")
 check(rc == 0, f"defined equations and sections pass (rc {rc}: {out.strip()})")
 
-rc, out = run_citations("line one\nthe torque E9 and the made-up E999 (docs/physics.md)\n")
-check(rc == 1 and "cited.md:2: E999 not defined" in out, f"a made-up equation fails with file:line ({out.strip()})")
+rc, out = run_citations(f"line one\nthe torque E9 and the made-up {E}999 (docs/physics.md)\n")
+check(rc == 1 and f"cited.md:2: {E}999 not defined" in out, f"a made-up equation fails with file:line ({out.strip()})")
 
-rc, out = run_citations("laws E17–E60\n")
-check(rc == 1 and "E53" in out and "E60" in out and "E17," not in out, f"a range reaching past the last equation fails ({out.strip()})")
+rc, out = run_citations(f"laws E17–{E}60\n")
+check(rc == 1 and f"{E}53" in out and f"{E}60" in out and "E17," not in out, f"a range reaching past the last equation fails ({out.strip()})")
 
-rc, out = run_citations("E7-E3\n")
+rc, out = run_citations(f"E7-{E}3\n")
 check(rc == 1 and "ascending" in out, "a descending range fails")
 
 lookalikes = ("tolerance 1e-5, 1E-5, 2.5E3, 0xE5, x.E5, v+E5, E5a, E5_b, DE5, CE15\n"
@@ -58,16 +61,16 @@ lookalikes = ("tolerance 1e-5, 1E-5, 2.5E3, 0xE5, x.E5, v+E5, E5a, E5_b, DE5, CE
 rc, out = run_citations(lookalikes)
 check(rc == 0, f"numbers, hex, words and linter codes are not citations ({out.strip()})")
 
-rc, out = run_citations("torque_E99 in a JSON key\n")
-check(rc == 1 and "E99" in out, "a citation after an underscore is checked")
+rc, out = run_citations(f"torque_{E}99 in a JSON key\n")
+check(rc == 1 and f"{E}99" in out, "a citation after an underscore is checked")
 
-rc, out = run_citations("see docs/physics.md §12\n")
-check(rc == 1 and "§12 not defined" in out, f"a made-up section fails ({out.strip()})")
+rc, out = run_citations(f"see docs/physics.md {S}12\n")
+check(rc == 1 and f"{S}12 not defined" in out, f"a made-up section fails ({out.strip()})")
 
-rc, out = run_citations("per physics.md, the band of §4.4 and §3–4\n")
-check(rc == 1 and "§4.4" in out and "§3 " not in out, f"a bare made-up subsection fails in a file citing physics.md ({out.strip()})")
+rc, out = run_citations(f"per physics.md, the band of {S}4.4 and §3–4\n")
+check(rc == 1 and f"{S}4.4" in out and "§3 " not in out, f"a bare made-up subsection fails in a file citing physics.md ({out.strip()})")
 
-rc, out = run_citations("a file of its own: §12 of the manual\n")
+rc, out = run_citations(f"a file of its own: {S}12 of the manual\n")
 check(rc == 0, "a bare section sign in a file that does not cite physics.md is not checked")
 
 rc, out = run_citations("the " + "SP" + "EC says so\n")
