@@ -47,6 +47,18 @@ add_subdirectory(dem)
 add_subdirectory(calibrate)
 add_subdirectory(continuum)
 
+# Each stage depends on common/ (ws_common, the physics core ws_physics) and on nothing of the
+# other stages (ARCHITECTURE.md). The includes are checked by scripts/check_layers.py (ctest
+# "layers"); the links here, at configure time.
+foreach(stage ws_calibrate ws_continuum)
+  get_target_property(stage_links ${stage} LINK_LIBRARIES)
+  foreach(forbidden ws_dem ws_cg ws_calibrate ws_continuum)
+    if(NOT forbidden STREQUAL stage AND forbidden IN_LIST stage_links)
+      message(FATAL_ERROR "wetshear: ${stage} links ${forbidden}; a stage may depend on common/ only")
+    endif()
+  endforeach()
+endforeach()
+
 if(WETSHEAR_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -3,10 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <limits>
 
 #include "common/error.hpp"
-#include "dem/contact/adhesion.hpp"
+#include "common/physics/contact.hpp"
 
 namespace ws::calib {
 
@@ -14,18 +13,16 @@ Equivalence equivalence(double gamma, double theta, double vb, const Scales& sca
   if (!(gamma >= 0.0) || !std::isfinite(gamma)) throw InputError(fmt::format("--gamma {:g}: must be >= 0 N/m", gamma));
   if (!(vb >= 0.0) || !std::isfinite(vb)) throw InputError(fmt::format("--vb-nl: bridge volume {:g} m^3 must be >= 0", vb));
   if (!(scales.d_p > 0.0)) throw InputError(fmt::format("--diameter {:g}: must be > 0 m", scales.d_p));
-  namespace law = ws::dem::law;
-  const double inf = std::numeric_limits<double>::infinity();
   const double d = scales.d_p;
   Equivalence e;
   e.vb = vb;
-  e.f_max = law::bridge_max_force(d, gamma, theta);  // E3 (docs/physics.md) (r = d/2: f_max (2r/d_p) = f_max)
-  e.s_c = law::rupture_distance(vb, theta);          // E4
+  e.f_max = physics::bridge_max_force(d, gamma, theta);  // E3 (docs/physics.md) (r = d/2: f_max (2r/d_p) = f_max)
+  e.s_c = physics::rupture_distance(vb, theta);          // E4
   e.sc_star = e.s_c / scales.length();
-  e.energy = law::capillary_energy(0.5 * d, vb, theta, e.f_max);  // E7 for E5
+  e.energy = physics::capillary_energy(0.5 * d, vb, theta, e.f_max);  // E7 for E5
   e.energy_star = e.energy / scales.energy();
-  e.kc_equal_distance = e.s_c > 0.0 ? e.f_max / e.s_c : inf;                        // §5.4: k_c = f_max / S_c
-  e.kc_equal_energy = e.energy > 0.0 ? e.f_max * e.f_max / (2.0 * e.energy) : inf;  // §5.4: k_c = f_max^2 / (2E)
+  e.kc_equal_distance = physics::kc_equal_distance(e.f_max, e.s_c);  // E23: k_c = f_max / S_c
+  e.kc_equal_energy = physics::kc_equal_energy(e.f_max, e.energy);   // E24: k_c = f_max^2 / (2E)
   return e;
 }
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "common/scaling.hpp"
+#include "common/physics/scaling.hpp"
 
 namespace ws::calib {
 

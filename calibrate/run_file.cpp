@@ -9,7 +9,7 @@
 #include "calibrate/least_squares.hpp"
 #include "common/error.hpp"
 #include "common/h5.hpp"
-#include "dem/contact/adhesion.hpp"
+#include "common/physics/contact.hpp"
 
 namespace ws::calib {
 
@@ -90,11 +90,10 @@ RunData read_run(const std::filesystem::path& path) {
   p.f_max = p.model == "dry" ? 0.0 : R("f_max");
   p.s_c = p.model == "dry" ? 0.0 : R("S_c");
   p.kc = p.model == "linear" ? R("linear.kc") : std::numeric_limits<double>::infinity();
-  namespace law = ws::dem::law;
   if (p.model == "liquid")  // E7 (docs/physics.md) for mean particles (r = d_p / 2, contact force f_max)
-    p.energy = law::capillary_energy(0.5 * p.scales.d_p, p.vb_nl * kNanolitre, p.theta, p.f_max);
+    p.energy = physics::capillary_energy(0.5 * p.scales.d_p, p.vb_nl * kNanolitre, p.theta, p.f_max);
   else if (p.model == "linear")  // E6/E7: E_lin = f_max^2 / (2 k_c)
-    p.energy = law::linear_energy(p.f_max, p.kc);
+    p.energy = physics::linear_energy(p.f_max, p.kc);
   for (double v : {p.scales.d_p, p.scales.rho, p.scales.g, p.geometry.R_o, p.geometry.H, p.geometry.Phi})
     if (!(v > 0.0) || !std::isfinite(v))
       throw InputError(s.item("parameters: d_p, rho, g, R_o, H and Phi must be positive and finite"));

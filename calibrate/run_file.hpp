@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "calibrate/band.hpp"
-#include "common/scaling.hpp"
+#include "common/physics/scaling.hpp"
 
 namespace ws::calib {
 

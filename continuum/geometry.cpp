@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "common/error.hpp"
@@ -37,22 +36,12 @@ CellGeometry geometry_from_scene(const config::Config& scene) {
 
 GeometryFactor geometry_factor(const CellGeometry& g) {
   g.validate();
-  constexpr double pi = std::numbers::pi;
-  const auto cube = [](double x) { return x * x * x; };
-  GeometryFactor m;
-  m.outer_wall = 2.0 * pi * g.H * g.R_o * g.R_o;                       // E15 (docs/physics.md), first term (+R_o^2)
-  m.inner_wall = -2.0 * pi * g.H * g.R_i * g.R_i;                      // E15, first term (-R_i^2)
-  m.rotating_bottom = 2.0 / 3.0 * pi * (cube(g.R_o) - cube(g.R_s));    // E15, second term
-  m.static_bottom = -2.0 / 3.0 * pi * (cube(g.R_s) - cube(g.R_i));     // E15, second term
-  return m;
+  return physics::geometry_factor_parts(g.R_o, g.R_i, g.R_s, g.H);  // E15 (docs/physics.md)
 }
 
 double geometry_factor_e15(const CellGeometry& g) {
   g.validate();
-  constexpr double pi = std::numbers::pi;
-  // E15
-  return 2.0 * pi * g.H * (g.R_o * g.R_o - g.R_i * g.R_i) +
-         2.0 / 3.0 * pi * (g.R_o * g.R_o * g.R_o + g.R_i * g.R_i * g.R_i - 2.0 * g.R_s * g.R_s * g.R_s);
+  return physics::geometric_factor(g.R_o, g.R_i, g.R_s, g.H);  // E15
 }
 
 }  // namespace ws::continuum

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/config.hpp"
+#include "common/physics/torque.hpp"
 
 namespace ws::continuum {
 
@@ -20,23 +21,10 @@ struct CellGeometry {
 /// The scene's geometry with geometry.scale applied (as dem/ simulates it).
 CellGeometry geometry_from_scene(const config::Config& scene);
 
-/// E15 split into the boundary surfaces it sums over [m^3]. With a uniform
-/// yield stress tau on every boundary, each part times tau is the torque that
-/// surface transmits; rotating parts count +, static parts - (as the torque
-/// difference of E9):
-///   outer wall       +2 pi H R_o^2
-///   inner wall       -2 pi H R_i^2
-///   rotating bottom  +(2/3) pi (R_o^3 - R_s^3)   (annulus R_s < r < R_o)
-///   static bottom    -(2/3) pi (R_s^3 - R_i^3)   (annulus R_i < r < R_s)
-struct GeometryFactor {
-  double outer_wall = 0.0;
-  double inner_wall = 0.0;
-  double rotating_bottom = 0.0;
-  double static_bottom = 0.0;
-  /// E15: M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3).
-  double total() const { return outer_wall + inner_wall + rotating_bottom + static_bottom; }
-};
+/// E15 by parts (common/physics/torque.hpp).
+using physics::GeometryFactor;
 
+/// E15 by parts for a validated geometry (throws InputError otherwise).
 GeometryFactor geometry_factor(const CellGeometry& g);
 
 /// E15 evaluated directly in its printed form (a cross-check of the parts).

@@ -9,7 +9,7 @@
 
 #include "common/error.hpp"
 #include "common/files.hpp"
-#include "dem/contact/adhesion.hpp"
+#include "common/physics/contact.hpp"
 
 namespace ws::continuum {
 
@@ -71,7 +71,7 @@ Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales) 
     throw InputError(fmt::format("liquid: V_b = {} m^3 and gamma = {} N/m must be >= 0", liquid.vb, liquid.gamma));
   Cohesion c;
   c.gamma_star = liquid.gamma / scales.surface_tension();                            // §2
-  c.sc_star = dem::law::rupture_distance(liquid.vb, liquid.theta) / scales.length();  // E4, §2
+  c.sc_star = physics::rupture_distance(liquid.vb, liquid.theta) / scales.length();     // E4, §2
   c.c_star = c.gamma_star * (laws.c0_over_gamma + laws.p * c.sc_star);               // E12
   c.c_star_stderr = c.gamma_star * std::hypot(laws.c0_over_gamma_stderr, laws.p_stderr * c.sc_star);
   if (c.c_star < 0.0) {

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/scaling.hpp"
+#include "common/physics/scaling.hpp"
 
 namespace ws::continuum {
 

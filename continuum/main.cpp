@@ -15,7 +15,7 @@
 #include "continuum/geometry.hpp"
 #include "continuum/prediction.hpp"
 #include "continuum/run_comparison.hpp"
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 
 namespace wc = ws::continuum;
 
@@ -46,7 +46,7 @@ struct PredictArgs {
 
 int run_predict(const PredictArgs& a) {
   const wc::Laws laws = wc::read_laws(a.laws);
-  const auto scene = ws::dem::scene_schema().load(a.config);
+  const auto scene = ws::scene_schema().load(a.config);
   wc::PredictionCase in;
   in.geometry = wc::geometry_from_scene(scene);
   in.scales.d_p = scene.real("particles.d_mean");

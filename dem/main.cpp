@@ -10,7 +10,7 @@
 #include "dem/bench.hpp"
 #include "dem/cg/snapshot.hpp"
 #include "dem/scene/run.hpp"
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 #include "dem/two_particle.hpp"
 
 int main(int argc, char** argv) {
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     std::uint64_t ckpt_steps = 0;
     run_cmd->add_option("--checkpoint-steps", ckpt_steps,
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
-    run_cmd->footer("\n" + ws::dem::scene_schema().help());
+    run_cmd->footer("\n" + ws::scene_schema().help());
 
     auto* fill_cmd = app.add_subcommand("fill", "fill and settle the cell; write the packing that runs start from");
     std::string fill_config, fill_out;
@@ -112,9 +112,9 @@ int main(int argc, char** argv) {
                      "regenerate with `make docs`). A scene file is TOML: the part of a key before the dot is\n"
                      "the table, e.g. `[contact]` then `k = 120`. Override any key with `--set key=value`.\n"
                      "Units are SI unless stated; `d_p` means multiples of the mean diameter.\n\n"
-                  << ws::dem::scene_schema().markdown();
+                  << ws::scene_schema().markdown();
       } else {
-        std::cout << ws::dem::scene_schema().help();
+        std::cout << ws::scene_schema().help();
       }
       return 0;
     }
@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
       if (!std::filesystem::exists(scene)) throw ws::InputError("--preset " + bench_preset + ": no scene file " + scene.string());
       bench_sets.push_back("contact.model=" + bench_model);
       if (bench_fast) bench_sets.push_back("run.deterministic=false");
-      const auto cfg = ws::dem::scene_schema().load(scene, bench_sets);
+      const auto cfg = ws::scene_schema().load(scene, bench_sets);
       const auto r = ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
                                                                    : std::optional<std::filesystem::path>(bench_packing),
                                         bench_steps, bench_warmup, bench_threads, bench_replicate);
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run_cmd) {
-      const auto cfg = ws::dem::scene_schema().load(
+      const auto cfg = ws::scene_schema().load(
           config_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(config_file), sets);
       ws::dem::scene::RunOptions ro;
       ro.out = out_file;
@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*fill_cmd) {
-      const auto cfg = ws::dem::scene_schema().load(
+      const auto cfg = ws::scene_schema().load(
           fill_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(fill_config), fill_sets);
       ws::dem::scene::fill_split_bottom(cfg, fill_out, !quiet);
     }

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "common/error.hpp"
-#include "common/scaling.hpp"
+#include "common/physics/scaling.hpp"
 #include "dem/contact/pair.hpp"
 
 namespace ws::dem {

@@ -5,47 +5,22 @@
 // The state "bridge exists" lives in the pair's history, not in the law (STYLE.md point 3).
 // Net normal force of §5.3: (delta >= 0) f_n - f_a; (-S_c <= delta < 0, bridge) -f_a; else 0.
 #include <cmath>
-#include <limits>
 #include <numbers>
 
+#include "common/physics/contact.hpp"
 #include "dem/vec3.hpp"
 
 namespace ws::dem::law {
 
-/// E3: maximum adhesive force f_max = pi d gamma cos(theta) [N] (d: diameter).
-inline double bridge_max_force(double d, double gamma, double theta) {
-  return std::numbers::pi * d * gamma * std::cos(theta);
-}
-
-/// E4: rupture distance S_c = (1 + theta/2) V_b^(1/3) [m], theta in radians.
-inline double rupture_distance(double vb, double theta) { return (1.0 + 0.5 * theta) * std::cbrt(vb); }
-
-/// E5 denominator variable: Sbar = S sqrt(r / V_b).
-inline double scaled_separation(double s, double r, double vb) { return s * std::sqrt(r / vb); }
-
-/// E5: the Willett decay 1 / (1 + 1.05 Sbar + 2.5 Sbar^2) of the capillary force.
-inline double willett_decay(double sbar) { return 1.0 / (1.0 + 1.05 * sbar + 2.5 * sbar * sbar); }
-
-/// E5: Willett capillary force at separation s >= 0 for a pair of effective radius r.
-/// f0 = f_max (2 r / d_p) = 2 pi r gamma cos(theta) is the force at contact.
-inline double capillary_force(double s, double r, double vb, double f0) {
-  if (s <= 0.0) return f0;
-  if (vb <= 0.0) return 0.0;
-  return f0 * willett_decay(scaled_separation(s, r, vb));
-}
-
-/// E7 for E5: adhesive energy E = int_0^{S_c} f_a(S) dS in closed form [J].
-/// With x = Sbar: int dx / (1 + 1.05 x + 2.5 x^2) = (2/q) atan((5 x + 1.05)/q), q = sqrt(10 - 1.05^2).
-inline double capillary_energy(double r, double vb, double theta, double f0) {
-  if (vb <= 0.0) return 0.0;
-  const double s = std::sqrt(r / vb);
-  const double xc = rupture_distance(vb, theta) * s;
-  const double q = std::sqrt(10.0 - 1.05 * 1.05);
-  return f0 / s * (2.0 / q) * (std::atan((5.0 * xc + 1.05) / q) - std::atan(1.05 / q));
-}
-
-/// E6/E7: adhesive energy of the linear model, E_lin = f_max^2 / (2 k_c) [J].
-inline double linear_energy(double fmax, double kc) { return std::isinf(kc) ? 0.0 : fmax * fmax / (2.0 * kc); }
+// The pure formulas live in the physics core (common/physics/contact.hpp), shared with the
+// calibration and continuum stages; the laws below call them.
+using physics::bridge_max_force;   // E3
+using physics::capillary_energy;   // E7 for E5
+using physics::capillary_force;    // E5
+using physics::linear_energy;      // E7 for E6
+using physics::rupture_distance;   // E4
+using physics::scaled_separation;  // E5
+using physics::willett_decay;      // E5
 
 /// Shared hysteresis (§5.3): bridge forms on touch, ruptures beyond range.
 /// Returns true if the pair carries adhesion now.
@@ -113,12 +88,10 @@ struct LinearAdhesion {
   double scale(double r) const { return size_scaled ? 2.0 * r / d_p : 1.0; }
   double contact_force(double r) const { return fmax * scale(r); }
   /// E6: S_c^lin = f_max^lin / k_c (pair independent).
-  double range(double) const { return std::isinf(kc) ? 0.0 : fmax / kc; }
+  double range(double) const { return physics::linear_range(fmax, kc); }
   WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
     if (!update_bridge(delta, range(r), bridge)) return 0.0;
-    const double s = scale(r);
-    if (delta >= 0.0) return s * fmax;
-    return s * (fmax + kc * delta);  // E6: f_a = f_max^lin + k_c delta, delta < 0
+    return scale(r) * physics::linear_adhesion(delta, fmax, kc);  // E6 (E22 when size scaled)
   }
 };
 

@@ -1,9 +1,10 @@
 #pragma once
 // docs/physics.md §5.1: normal linear spring-dashpot.
+#include "common/physics/contact.hpp"
+
 namespace ws::dem::law {
 
-/// E1: effective radius of a pair, r = 2 r_i r_j / (r_i + r_j).
-constexpr double effective_radius(double ri, double rj) { return 2.0 * ri * rj / (ri + rj); }
+using physics::effective_radius;  // E1, common/physics/contact.hpp
 
 struct NormalLinear {
   double k = 120.0;        ///< normal stiffness [N/m]

@@ -9,7 +9,7 @@
 
 #include "common/error.hpp"
 #include "dem/periodicity.hpp"
-#include "dem/timestep.hpp"
+#include "common/physics/timestep.hpp"
 
 namespace ws::dem::scene {
 namespace {
@@ -123,10 +123,10 @@ SceneParams params_from(const config::Config& c) {
                                  2.0 * s.d_p));
   // The neighbour list's largest centre-to-centre cut: 2 r_max + rupture distance + skin.
   if (const std::string w = wedge_problem(g, s.d_max + s.max_range() + s.skin, s.d_max); !w.empty()) errors.push_back(w);
-  s.t_col = collision_time(s.normal.k, s.normal.gamma0, 0.5 * s.mass_mean());  // §5.5, two mean particles
+  s.t_col = physics::collision_time(s.normal.k, s.normal.gamma0, 0.5 * s.mass_mean());  // E25, two mean particles
   s.dt = c.real("time.dt_over_tcol") * s.t_col;
   const double m_min = s.rho * std::numbers::pi / 6.0 * s.d_min * s.d_min * s.d_min;
-  s.dt_limit = stability_limit(s.normal.k, s.tangential.kt, s.normal.gamma0, m_min);
+  s.dt_limit = physics::stability_limit(s.normal.k, s.tangential.kt, s.normal.gamma0, m_min);
   s.fill_dt = c.real("fill.dt_over_tcol") * s.t_col;
   for (const auto& [key, dt] : {std::pair{"time.dt_over_tcol", s.dt}, std::pair{"fill.dt_over_tcol", s.fill_dt}})
     if (!(dt <= s.dt_limit))

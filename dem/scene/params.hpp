@@ -8,7 +8,7 @@
 #include <variant>
 
 #include "common/config.hpp"
-#include "common/scaling.hpp"
+#include "common/physics/scaling.hpp"
 #include "dem/contact/pair.hpp"
 
 namespace ws::dem::scene {

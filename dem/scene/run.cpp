@@ -19,7 +19,7 @@
 #include "dem/io/vtu.hpp"
 #include "dem/scene/fill.hpp"
 #include "dem/scene/params.hpp"
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 #include "dem/validate.hpp"
 #include "wetshear_version.hpp"
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "common/h5.hpp"
-#include "common/scaling.hpp"
+#include "common/physics/scaling.hpp"
 #include "dem/contact/adhesion.hpp"
 
 namespace ws::calib::test {

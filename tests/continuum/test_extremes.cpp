@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "common/scaling.hpp"
+#include "common/physics/scaling.hpp"
 #include "continuum/band_solver.hpp"
 
 namespace wc = ws::continuum;

@@ -9,10 +9,12 @@
 
 #include "common/error.hpp"
 #include "dem/engine.hpp"
-#include "dem/timestep.hpp"
+#include "common/physics/timestep.hpp"
 #include "dem/validate.hpp"
 
 using namespace ws::dem;
+using ws::physics::collision_time;
+using ws::physics::stability_limit;
 
 namespace {
 constexpr double kPi = std::numbers::pi;

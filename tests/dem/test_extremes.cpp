@@ -14,9 +14,9 @@
 #include "dem/scene/fill.hpp"
 #include "dem/scene/params.hpp"
 #include "dem/scene/run.hpp"
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 #include "scene_fixture.hpp"
-#include "dem/timestep.hpp"
+#include "common/physics/timestep.hpp"
 
 namespace fs = std::filesystem;
 using namespace ws::dem;
@@ -29,7 +29,7 @@ fs::path dir() { return ws::dem::test::scratch_dir("extremes"); }
 
 fs::path packing() {
   const fs::path p = dir() / "pack.h5";
-  if (!fs::exists(p)) scene::fill_split_bottom(ws::dem::scene_schema().load(fs::path(kTiny), {}), p, false);
+  if (!fs::exists(p)) scene::fill_split_bottom(ws::scene_schema().load(fs::path(kTiny), {}), p, false);
   return p;
 }
 
@@ -42,7 +42,7 @@ void check_run(const std::string& name, std::vector<std::string> sets) {
   // Rows every 0.2 ms: the walls' work below is integrated from the sampled torque, and the
   // spin-up at the start (an impulsive start of the rotation) lasts about a millisecond.
   sets.push_back("output.ts_interval=2e-4");
-  const auto cfg = ws::dem::scene_schema().load(fs::path(kTiny), sets);
+  const auto cfg = ws::scene_schema().load(fs::path(kTiny), sets);
   const auto sp = scene::params_from(cfg);
   scene::RunOptions ro;
   ro.out = dir() / (name + ".h5");
@@ -94,11 +94,11 @@ TEST(Extremes, InfiniteAdhesiveStiffness) { check_run("kc_inf", {"contact.model=
 TEST(Extremes, FastRotation) { check_run("frot_x20", {"drive.f_rot=10"}); }
 
 TEST(Extremes, TimeStepAtNineTenthsOfTheLimitRunsAndAboveIsRefused) {
-  const auto sp = scene::params_from(ws::dem::scene_schema().load(fs::path(kTiny), {}));
+  const auto sp = scene::params_from(ws::scene_schema().load(fs::path(kTiny), {}));
   const double ratio = 0.9 * sp.dt_limit / sp.t_col;
   // The run's own fill settles at fill.dt_over_tcol; the shear runs at 0.9 of the limit.
   const std::string set = "time.dt_over_tcol=" + std::to_string(ratio);
-  const auto cfg = ws::dem::scene_schema().load(fs::path(kTiny), {set, "time.t_end=0.05", "cg.t_start=0"});
+  const auto cfg = ws::scene_schema().load(fs::path(kTiny), {set, "time.t_end=0.05", "cg.t_start=0"});
   scene::RunOptions ro;
   ro.out = dir() / "dt09.h5";
   ro.progress = false;
@@ -109,7 +109,7 @@ TEST(Extremes, TimeStepAtNineTenthsOfTheLimitRunsAndAboveIsRefused) {
   auto refusal = [&](const std::string& key) {
     const std::string set_above = key + "=" + std::to_string(1.05 * sp.dt_limit / sp.t_col);
     try {
-      scene::params_from(ws::dem::scene_schema().load(fs::path(kTiny), {set_above}));
+      scene::params_from(ws::scene_schema().load(fs::path(kTiny), {set_above}));
     } catch (const ws::InputError& e) {
       return std::string(e.what());
     }
@@ -154,7 +154,7 @@ TEST(Extremes, HeadOnCollisionAtTenMetresPerSecond) {
   p.vel[0] = {5, 0, 0};
   p.vel[1] = {-5, 0, 0};
   EngineSettings s;
-  s.dt = 0.02 * collision_time(120, 0.5e-3, 0.5 * p.mass[0]);
+  s.dt = 0.02 * ws::physics::collision_time(120, 0.5e-3, 0.5 * p.mass[0]);
   s.gravity = {};
   s.skin = 1e-4;
   Engine<LiquidContact> e({{120, 0.5e-3}, {120, 0.5e-3, 0.3}, {0.02, 20 * kPi / 180, 14e-12}}, p, Periodicity(), {}, s);
@@ -168,7 +168,7 @@ TEST(Extremes, HeadOnCollisionAtTenMetresPerSecond) {
 
 TEST(Extremes, ParticleAtTheSeamNextToTheInnerWall) {
   // A free particle sitting across the seam (phi just below Phi) against the inner wall.
-  const auto cfg = ws::dem::scene_schema().load(fs::path(kTiny), {});
+  const auto cfg = ws::scene_schema().load(fs::path(kTiny), {});
   const auto sp = scene::params_from(cfg);
   Particles p = scene::load_packing(packing(), cfg).particles;
   const double r = 0.5 * sp.d_p, rr = sp.geom.R_i + r + 1e-6, phi = sp.geom.Phi - 1e-7;

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 
 namespace {
 /// Output (stdout, plus stderr if the command redirects it) and exit status of a command.
@@ -27,13 +27,13 @@ TEST(SchemaDoc, ConfigReferenceIsUpToDate) {
   std::stringstream committed;
   committed << in.rdbuf();
   EXPECT_EQ(committed.str(), generated) << "docs/config-reference.md is stale: run `make docs`";
-  for (const auto& k : ws::dem::scene_schema().keys()) EXPECT_NE(generated.find("`" + k.name + "`"), std::string::npos);
+  for (const auto& k : ws::scene_schema().keys()) EXPECT_NE(generated.find("`" + k.name + "`"), std::string::npos);
 }
 
 TEST(SchemaDoc, RunHelpListsEveryKeyWithUnitDefaultAndRange) {
   const auto [help, status] = capture(std::string(WS_BINARY_DIR) + "/bin/wetshear-dem run --help");
   EXPECT_EQ(status, 0);
-  for (const auto& k : ws::dem::scene_schema().keys()) EXPECT_NE(help.find(k.name), std::string::npos) << k.name;
+  for (const auto& k : ws::scene_schema().keys()) EXPECT_NE(help.find(k.name), std::string::npos) << k.name;
   EXPECT_NE(help.find("[N/m] default 120 range (0, 1e+09]"), std::string::npos) << help;
 }
 

@@ -20,7 +20,7 @@
 #include "dem/scene/fill.hpp"
 #include "dem/scene/params.hpp"
 #include "dem/scene/run.hpp"
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 #include "scene_fixture.hpp"
 
 namespace fs = std::filesystem;
@@ -33,7 +33,7 @@ using ws::dem::test::kTiny;
 fs::path workdir() { return ws::dem::test::scratch_dir("scene"); }
 
 ws::config::Config tiny(std::vector<std::string> sets = {}) {
-  return scene_schema().load(fs::path(kTiny), sets);
+  return ws::scene_schema().load(fs::path(kTiny), sets);
 }
 
 /// Run a tiny scene once per set of overrides (cached for the test binary).
@@ -407,7 +407,7 @@ TEST(Scene, TenDegreeWedgesOfTheReferenceCellAreAccepted) {
   // docs/physics.md §4.1: images up to +-2 at R_i = 14.7 mm, +-3 in the half-size cell (R_i = 7.35 mm).
   const std::string paper = std::string(WS_SOURCE_DIR) + "/pipelines/scenes/paper.toml";
   for (const auto& [scale, images] : {std::pair{"1", 2}, std::pair{"0.5", 3}}) {
-    const auto cfg = scene_schema().load(fs::path(paper), {"geometry.phi_deg=10", std::string("geometry.scale=") + scale});
+    const auto cfg = ws::scene_schema().load(fs::path(paper), {"geometry.phi_deg=10", std::string("geometry.scale=") + scale});
     scene::SceneParams sp;
     ASSERT_NO_THROW(sp = scene::params_from(cfg)) << "scale " << scale;
     const double reach = sp.d_max + sp.max_range() + sp.skin;

@@ -1,6 +1,6 @@
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 
-namespace ws::dem {
+namespace ws {
 
 const config::Schema& scene_schema() {
   using config::Range;
@@ -80,4 +80,4 @@ const config::Schema& scene_schema() {
   return schema;
 }
 
-}  // namespace ws::dem
+}  // namespace ws
