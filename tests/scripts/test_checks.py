@@ -76,7 +76,7 @@ check(rc == 0, "a bare section sign in a file that does not cite physics.md is n
 rc, out = run_citations("the " + "SP" + "EC says so\n")
 check(rc == 1 and "outside the repository" in out, "a reference to the external specification fails")
 
-rc, out = run_citations("read ../" + "shared/notes.md\n")
+rc, out = run_citations("read ../" + "sha" + "red/notes.md\n")
 check(rc == 1 and "outside the repository" in out, "a reference to the shared folder fails")
 
 # Definitions come from the physics page: drop one and its citation fails.
