@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
     run->add_option("--t-steady", t_steady, "start of the steady state for the torque [s] (default: fields t_start)");
     run->add_option("--wall-margin", ropt.wall_margin, "bulk solid fraction: distance from walls, bottom and H [d_p]")
         ->capture_default_str();
+    run->add_option("--bulk-fraction", ropt.bulk_fraction,
+                    "band heights need a mean solid fraction >= this x the bulk's (excludes the wall layer and the "
+                    "free surface)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
 
     // laws
     auto* laws = app.add_subcommand("laws", "fit the across-run laws (E10-E18, energy scaling) to per-run results");
@@ -57,6 +62,11 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     laws->add_option("--out", laws_out, "output LAWS.json (arrays also in LAWS.h5 beside it)")->required();
+    std::string select_file;
+    laws->add_option("--select", select_file,
+                     "TOML file whose [laws] table says which runs feed each law (a sweep file; default: the "
+                     "reference study's selection, docs/calibration-output.md)")
+        ->check(CLI::ExistingFile);
     laws->add_flag("--allow-partial", lopt.allow_partial,
                    "write the document even if a law the continuum stage needs (mu, cohesion.p, "
                    "cohesion.c0_over_gamma, density) could not be fitted");
@@ -91,6 +101,7 @@ int main(int argc, char** argv) {
       }
     } else if (laws->parsed()) {
       std::vector<std::filesystem::path> files(calib_files.begin(), calib_files.end());
+      if (!select_file.empty()) lopt.selection = ws::calib::Selection::from_toml(select_file);
       ws::calib::run_laws(files, laws_out, lopt);
     } else if (eq->parsed()) {
       if (!(theta_deg >= 0.0 && theta_deg < 90.0))
