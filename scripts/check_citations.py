@@ -15,9 +15,11 @@ by a heading "## §6." or "### §4.1.". Prints one "file:line: message" per prob
 if there is any, 0 otherwise (2 for bad usage, e.g. a physics.md without definitions).
 
 Usage: check_citations.py [--root DIR] [--physics FILE] [FILE ...]
-Without FILEs, the files `git ls-files` lists under DIR are checked.
+Without FILEs, the files `git ls-files` lists under DIR are checked (outside a git checkout:
+every file but build*/, results/ and .git/).
 """
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -57,11 +59,27 @@ def definitions(physics):
     return eqs, secs, problems
 
 
+# Outside a git checkout (an unpacked archive), every file except these folders.
+SKIP_DIRS = {".git", "results", "__pycache__"}
+
+
+def repository_files(root):
+    """The repository's files relative to root: `git ls-files`, or a walk outside git."""
+    try:
+        out = subprocess.run(["git", "-C", str(root), "ls-files", "-z"], check=True, capture_output=True).stdout
+        files = [Path(n) for n in out.decode().split("\0") if n]
+    except (OSError, subprocess.CalledProcessError):
+        files = []
+    if not files:  # not a checkout, or a folder inside another repository that does not track it
+        for dirpath, dirnames, filenames in os.walk(root):
+            dirnames[:] = [d for d in dirnames if d not in SKIP_DIRS and not d.startswith("build")]
+            files += [Path(dirpath, f).relative_to(root) for f in filenames]
+    return sorted(files)
+
+
 def tracked_files(root):
-    out = subprocess.run(["git", "-C", str(root), "ls-files", "-z"], check=True, capture_output=True).stdout
-    for name in out.decode().split("\0"):
-        p = Path(name)
-        if name and (p.suffix in SUFFIXES or p.name in NAMES):
+    for p in repository_files(root):
+        if p.suffix in SUFFIXES or p.name in NAMES:
             yield root / p
 
 

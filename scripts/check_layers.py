@@ -9,13 +9,15 @@ Rules (ARCHITECTURE.md, "Where things live"):
 dem/ may include common/ only (besides itself).
 
 Prints one "file:line: message" per violation and exits 1 if there is any.
-Usage: check_layers.py [--root DIR]   (the files `git ls-files` lists under DIR)
+Usage: check_layers.py [--root DIR]   (the files `git ls-files` lists under DIR, or all outside git)
 """
 import argparse
 import re
-import subprocess
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from check_citations import repository_files  # noqa: E402  (one file list for both checks)
 
 STAGES = ("common", "dem", "calibrate", "continuum")
 ALLOWED = {
@@ -26,11 +28,6 @@ ALLOWED = {
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](?:\.\./)*([A-Za-z_]+)/')
 CMAKE_DEM = re.compile(r"\bws_dem\b|/dem/|\bws_cg\b")
-
-
-def tracked(root):
-    out = subprocess.run(["git", "-C", str(root), "ls-files", "-z"], check=True, capture_output=True).stdout
-    return [Path(n) for n in out.decode().split("\0") if n]
 
 
 def check(root, files):
@@ -62,7 +59,7 @@ def main(argv=None):
     ap.add_argument("--root", type=Path, default=Path(__file__).resolve().parent.parent)
     args = ap.parse_args(argv)
     root = args.root.resolve()
-    files = tracked(root)
+    files = repository_files(root)
     problems = check(root, files)
     for p in problems:
         print(p)

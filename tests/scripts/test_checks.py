@@ -89,6 +89,18 @@ short.write_text(page + "\n**(E5)** again\n", encoding="utf-8")
 rc, out = run_citations("E1\n", physics=short)
 check(rc == 1 and "defined twice" in out, "an equation defined twice fails")
 
+# Outside a git checkout every file is read (build*/ and results/ skipped).
+plain = tmp / "plain"
+(plain / "docs").mkdir(parents=True)
+(plain / "build").mkdir()
+(plain / "docs" / "a.md").write_text(f"cites {E}77\n", encoding="utf-8")
+(plain / "build" / "b.md").write_text(f"cites {E}78\n", encoding="utf-8")
+out = io.StringIO()
+with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+    rc = citations.main(["--root", str(plain), "--physics", str(ROOT / "docs" / "physics.md")])
+check(rc == 1 and f"docs/a.md:1: {E}77" in out.getvalue() and f"{E}78" not in out.getvalue(),
+      f"outside git the tree is walked, build folders skipped ({out.getvalue().strip()})")
+
 # Layers: a stage including another stage, or linking it, fails.
 lay = tmp / "layers"
 (lay / "calibrate").mkdir(parents=True)
