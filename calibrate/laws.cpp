@@ -420,24 +420,43 @@ void write_h5_node(h5::Group& g, const json& j) {
 
 }  // namespace
 
-void write_laws_h5(const json& laws, const std::filesystem::path& path) {
-  h5::Writer w(path);
+namespace {
+void fill_laws_h5(const json& laws, h5::Writer& w) {
   w.root().attr("schema", "wetshear-calibrate/laws/1");
   w.root().attr("version", laws.value("version", "").c_str());
   for (const auto& [k, v] : laws["scales"].items()) w.root().attr(k, v.get<double>());
   write_h5_node(w.root(), json{{"mu", laws["mu"]}, {"cohesion", laws["cohesion"]}, {"families", laws["families"]}});
+}
+}  // namespace
+
+void write_laws_h5(const json& laws, const std::filesystem::path& path) {
+  h5::Writer w(path);
+  fill_laws_h5(laws, w);
   w.commit();
 }
 
 void run_laws(const std::vector<std::filesystem::path>& calib_files, const std::filesystem::path& out,
               const LawsOptions& opt) {
   std::vector<RunSummary> runs;
-  for (const auto& f : calib_files) runs.push_back(summary_from_json(read_json(f), f.string()));
+  for (const auto& f : calib_files) {
+    const json doc = read_json(f);
+    try {
+      runs.push_back(summary_from_json(doc, f.string()));
+    } catch (const json::exception& e) {
+      throw InputError(json_error_message(f, e));
+    }
+  }
   const json doc = fit_laws(runs, opt);
   std::filesystem::path h5 = out;
   h5.replace_extension(".h5");
-  write_json_atomic(out, doc);
-  write_laws_h5(doc, h5);
+  // LAWS.json and LAWS.h5 together or neither (common/files.hpp FileGroup).
+  FileGroup group;
+  group.add_text(out, doc.dump(2) + "\n");
+  h5::Writer w(h5);
+  fill_laws_h5(doc, w);
+  w.stage();
+  group.add_staged(w.temporary_path(), h5);
+  group.commit();
 }
 
 }  // namespace ws::calib

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 #include <numbers>
 
@@ -14,6 +15,7 @@
 #include "calibrate/run_analysis.hpp"
 #include "common/cli.hpp"
 #include "common/error.hpp"
+#include "common/files.hpp"
 
 namespace {
 
@@ -21,6 +23,24 @@ std::filesystem::path default_calib_path(const std::filesystem::path& run) {
   std::filesystem::path p = run;
   p.replace_extension(".calib.json");
   return p;
+}
+
+/// "1,2.5,14": bridge volumes in nl, each a finite number >= 0 (no empty items).
+std::vector<double> parse_volumes(const std::string& text) {
+  std::vector<double> v;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x) || x < 0.0)
+      throw ws::InputError(fmt::format("--vb-nl {}: item \"{}\" is not a volume; expected numbers >= 0 in nl, comma "
+                                       "separated", text, item));
+    v.push_back(x);
+    if (comma == std::string::npos) return v;
+    start = comma + 1;
+  }
 }
 
 }  // namespace
@@ -64,9 +84,9 @@ int main(int argc, char** argv) {
     // equivalence
     auto* eq = app.add_subcommand("equivalence", "k_c of the linear model equivalent to a liquid bridge (§5.4), CSV");
     double gamma = 0.0, diameter = 2.2e-3, density = 2000.0, theta_deg = 20.0;
-    std::vector<double> vb_nl;
+    std::string vb_nl_text;
     eq->add_option("--gamma", gamma, "surface tension [N/m]")->required();
-    eq->add_option("--vb-nl", vb_nl, "bridge volumes [nl], comma separated")->required()->delimiter(',');
+    eq->add_option("--vb-nl", vb_nl_text, "bridge volumes [nl], comma separated")->required();
     eq->add_option("--diameter", diameter, "particle diameter d_p [m]")->capture_default_str();
     eq->add_option("--density", density, "particle density [kg/m^3]")->capture_default_str();
     eq->add_option("--theta-deg", theta_deg, "contact angle [deg]")->capture_default_str();
@@ -80,9 +100,21 @@ int main(int argc, char** argv) {
 
     if (run->parsed()) {
       ropt.loss = ws::calib::LossSpec::parse(loss_text);
-      if (t_steady >= 0.0) ropt.t_steady = t_steady;
+      std::vector<std::string> errors;
+      if (!(ropt.band_fraction > 0.0 && ropt.band_fraction <= 1.0))
+        errors.push_back(fmt::format("--band-fraction {}: allowed (0, 1]", ropt.band_fraction));
+      if (!std::isfinite(ropt.p_min)) errors.push_back(fmt::format("--p-min {}: must be a finite number", ropt.p_min));
+      if (!(std::isfinite(ropt.wall_margin) && ropt.wall_margin >= 0.0))
+        errors.push_back(fmt::format("--wall-margin {}: allowed a finite number >= 0 (d_p)", ropt.wall_margin));
+      if (!std::isfinite(t_steady)) errors.push_back(fmt::format("--t-steady {}: must be a finite time in s", t_steady));
       if (!run_out.empty() && run_files.size() != 1)
-        throw ws::InputError(fmt::format("--out names one file but {} run files were given", run_files.size()));
+        errors.push_back(fmt::format("--out names one file but {} run files were given", run_files.size()));
+      if (!errors.empty()) throw ws::InputError(errors);
+      if (t_steady >= 0.0) ropt.t_steady = t_steady;
+      const std::vector<std::filesystem::path> inputs(run_files.begin(), run_files.end());
+      std::vector<ws::OutputLock> locks;  // every output checked before the first analysis
+      for (const auto& f : run_files)
+        locks.emplace_back("--out", run_out.empty() ? default_calib_path(f) : std::filesystem::path(run_out), inputs);
       for (const auto& f : run_files) {
         const auto doc = ws::calib::analyse_run(ws::calib::read_run(f), ropt);
         const std::filesystem::path out = run_out.empty() ? default_calib_path(f) : std::filesystem::path(run_out);
@@ -91,11 +123,19 @@ int main(int argc, char** argv) {
       }
     } else if (laws->parsed()) {
       std::vector<std::filesystem::path> files(calib_files.begin(), calib_files.end());
+      std::filesystem::path laws_h5 = laws_out;
+      laws_h5.replace_extension(".h5");
+      const ws::OutputLock lock_json("--out", laws_out, files), lock_h5("--out (its .h5)", laws_h5, files);
       ws::calib::run_laws(files, laws_out, lopt);
     } else if (eq->parsed()) {
       if (!(theta_deg >= 0.0 && theta_deg < 90.0))
         throw ws::InputError(fmt::format("--theta-deg {:g}: must be in [0, 90)", theta_deg));
-      if (!(density > 0.0)) throw ws::InputError(fmt::format("--density {:g}: must be > 0 kg/m^3", density));
+      if (!(density > 0.0 && std::isfinite(density)))
+        throw ws::InputError(fmt::format("--density {:g}: must be > 0 kg/m^3", density));
+      if (!(gamma >= 0.0 && std::isfinite(gamma))) throw ws::InputError(fmt::format("--gamma {:g}: must be >= 0 N/m", gamma));
+      if (!(diameter > 0.0 && std::isfinite(diameter)))
+        throw ws::InputError(fmt::format("--diameter {:g}: must be > 0 m", diameter));
+      const std::vector<double> vb_nl = parse_volumes(vb_nl_text);
       ws::Scales sc;
       sc.d_p = diameter;
       sc.rho = density;

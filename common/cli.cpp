@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "common/h5.hpp"
 #include "wetshear_version.hpp"
 
@@ -17,7 +18,9 @@ std::string version_string(const std::string& program) {
 
 int guarded_main(const std::string& program, const std::function<int()>& body) {
   try {
-    return body();
+    const int rc = body();
+    check_stdout();  // exit 0 only if standard output took everything
+    return rc;
   } catch (const InputError& e) {
     const auto& msgs = e.messages();
     std::cerr << program << ": " << msgs.size() << (msgs.size() == 1 ? " error" : " errors") << " in the input:\n";
@@ -26,6 +29,13 @@ int guarded_main(const std::string& program, const std::function<int()>& body) {
   } catch (const h5::IncompleteFile& e) {
     std::cerr << program << ": " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const nlohmann::json::exception& e) {  // a document whose reader did not name the file
+    std::cerr << program << ": error in an input document: " << json_error_message("input", e) << '\n';
+    return kExitBadInput;
+  } catch (const UnphysicalState& e) {
+    std::cerr << program << ": the run became unphysical and was stopped (exit " << kExitUnphysical << "): " << e.what()
+              << '\n';
+    return kExitUnphysical;
   } catch (const std::exception& e) {
     std::cerr << program << ": error: " << e.what() << '\n';
     return kExitFailure;

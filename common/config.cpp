@@ -53,6 +53,7 @@ std::string expected(const Key& k) {
 std::string range_text(const Key& k) {
   std::string s = k.range.to_string();
   if (!k.unit.empty() && k.unit != "1") s += " " + k.unit;
+  if (!k.range.why.empty()) s += " (" + k.range.why + ")";
   return s;
 }
 

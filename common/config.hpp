@@ -20,13 +20,20 @@ struct Range {
   double hi = std::numeric_limits<double>::infinity();
   bool lo_inclusive = true;
   bool hi_inclusive = true;
+  std::string why;  ///< why the range ends where it does, appended to range errors ("" if obvious)
 
   static Range any() { return {}; }
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), false, true}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), true, true}; }
-  static Range closed(double a, double b) { return {a, b, true, true}; }
-  static Range open_closed(double a, double b) { return {a, b, false, true}; }
-  static Range closed_open(double a, double b) { return {a, b, true, false}; }
+  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), false, true, {}}; }
+  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), true, true, {}}; }
+  static Range closed(double a, double b) { return {a, b, true, true, {}}; }
+  static Range open_closed(double a, double b) { return {a, b, false, true, {}}; }
+  static Range closed_open(double a, double b) { return {a, b, true, false, {}}; }
+  /// This range with a reason for its bounds (shown with every out-of-range error).
+  Range because(std::string reason) const {
+    Range r = *this;
+    r.why = std::move(reason);
+    return r;
+  }
   bool contains(double x) const;
   std::string to_string() const;
 };

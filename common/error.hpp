@@ -1,6 +1,6 @@
 #pragma once
 // Typed exceptions. Library code throws; only main() turns them into exit codes
-// (STYLE.md point 8): InputError -> 2, everything else -> 1.
+// (STYLE.md point 8): InputError -> 2, UnphysicalState -> 3, everything else -> 1.
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,9 +34,19 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The simulated system left the physically possible (the run's sanity guard: kinetic
+/// energy above what the drive, gravity and adhesion can supply, a particle outside the
+/// cell, a non-finite value). The parameters, although each in its range, do not give a
+/// stable run together; the run file is not written (exit 3).
+class UnphysicalState : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Exit codes shared by all stage programs.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitUnphysical = 3;
 
 }  // namespace ws

@@ -1,46 +1,234 @@
 #include "common/files.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <climits>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <iostream>
 
 #include "common/error.hpp"
 
 namespace ws {
+namespace fs = std::filesystem;
 
-void write_text_atomic(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".partial-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(fmt::format("cannot write {}", tmp.string()));
-    out << text;
-    out.close();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error(fmt::format("writing {} failed", tmp.string()));
-    }
+namespace {
+
+fs::path temporary_for(const fs::path& path) { return path.string() + ".partial-" + std::to_string(::getpid()); }
+
+fs::path directory_of(const fs::path& path) { return path.has_parent_path() ? path.parent_path() : fs::path("."); }
+
+/// The suffixes the programs append to an output name (".ckpt.partial-4194304" is the longest).
+constexpr std::size_t kLongestSuffix = 24;
+
+/// The JSON library's text without its code: "[json.exception.type_error.302] type must be
+/// string, but is null" -> "type must be string, but is null".
+std::string without_library_code(const std::exception& e) {
+  std::string what = e.what();
+  if (what.starts_with("[json.exception.")) {
+    const auto close = what.find("] ");
+    if (close != std::string::npos) what.erase(0, close + 2);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message()));
-  }
+  return what;
 }
 
-void write_json_atomic(const std::filesystem::path& path, const nlohmann::json& doc) {
+}  // namespace
+
+std::string write_failure(const fs::path& path, int err) {
+  std::string s = fmt::format("writing {} failed", path.string());
+  if (err != 0) s += fmt::format(": {}", std::strerror(err));
+  struct statvfs st {};
+  const fs::path dir = directory_of(path);
+  const bool full = err == ENOSPC || err == EDQUOT ||
+                    (::statvfs(dir.c_str(), &st) == 0 && st.f_bavail * st.f_frsize < 64 * 1024);
+  if (full) s += fmt::format(" (the file system holding {} is full)", dir.string());
+  return s;
+}
+
+fs::path stage_text(const fs::path& path, const std::string& text) {
+  const fs::path tmp = temporary_for(path);
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error(write_failure(tmp, errno));
+  errno = 0;
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
+                  ::fsync(::fileno(f)) == 0;
+  const int err = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw std::runtime_error(write_failure(path, err != 0 ? err : errno));
+  }
+  return tmp;
+}
+
+void write_text_atomic(const fs::path& path, const std::string& text) {
+  FileGroup g;
+  g.add_text(path, text);
+  g.commit();
+}
+
+void write_json_atomic(const fs::path& path, const nlohmann::json& doc) {
   write_text_atomic(path, doc.dump(2) + "\n");
 }
 
-nlohmann::json read_json(const std::filesystem::path& path) {
+nlohmann::json read_json(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
+    throw InputError(fmt::format("{}: not valid JSON: {}", path.string(), without_library_code(e)));
+  }
+}
+
+std::string json_error_message(const fs::path& file, const std::exception& e) {
+  std::string what = without_library_code(e);
+  std::string where;
+  if (what.starts_with("(")) {
+    const auto close = what.find(") ");
+    if (close != std::string::npos) {
+      where = what.substr(1, close - 1);
+      what.erase(0, close + 2);
+    }
+  }
+  return fmt::format("{}: {}{} (not the document this program expects here)", file.string(),
+                     where.empty() ? "" : "at " + where + ": ", what);
+}
+
+FileGroup::~FileGroup() {
+  if (committed_) return;
+  std::error_code ec;
+  for (const auto& m : members_) fs::remove(m.first, ec);
+}
+
+void FileGroup::add_text(const fs::path& path, const std::string& text) {
+  members_.emplace_back(stage_text(path, text), path);
+}
+
+void FileGroup::add_staged(const fs::path& temporary, const fs::path& path) { members_.emplace_back(temporary, path); }
+
+void FileGroup::commit() {
+  if (committed_) throw std::logic_error("FileGroup committed twice");
+  // Keep the earlier files under a second name until every rename has succeeded.
+  std::vector<fs::path> backup(members_.size());
+  std::error_code ec;
+  for (std::size_t i = 0; i < members_.size(); ++i) {
+    const fs::path& final = members_[i].second;
+    if (!fs::exists(final, ec)) continue;
+    backup[i] = final.string() + ".previous-" + std::to_string(::getpid());
+    fs::remove(backup[i], ec);
+    fs::create_hard_link(final, backup[i], ec);
+    if (ec) backup[i].clear();  // no hard links here: a failure below can only remove the new file
+  }
+  std::size_t done = 0;
+  std::string failure;
+  for (std::size_t k = members_.size(); k-- > 0; ++done) {  // the first member last
+    fs::rename(members_[k].first, members_[k].second, ec);
+    if (ec) {
+      failure = fmt::format("cannot rename {} to {}: {}", members_[k].first.string(), members_[k].second.string(),
+                            ec.message());
+      break;
+    }
+  }
+  if (!failure.empty()) {
+    for (std::size_t j = 0; j < done; ++j) {  // undo the renames made
+      const std::size_t k = members_.size() - 1 - j;
+      std::error_code e2;
+      if (!backup[k].empty()) {
+        fs::rename(backup[k], members_[k].second, e2);
+      } else {
+        fs::remove(members_[k].second, e2);
+      }
+      backup[k].clear();
+    }
+    for (const auto& b : backup)
+      if (!b.empty()) fs::remove(b, ec);
+    throw std::runtime_error(failure + "; no file of the group was changed");
+  }
+  for (const auto& b : backup)
+    if (!b.empty()) fs::remove(b, ec);
+  committed_ = true;
+}
+
+OutputLock::OutputLock(const std::string& option, const fs::path& path, const std::vector<fs::path>& inputs) {
+  if (path.empty()) throw InputError(option + " \"\": an output file name is needed");
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw InputError(fmt::format("{} {}: is a directory; give the name of the file to write", option, path.string()));
+  if (!path.has_filename())
+    throw InputError(fmt::format("{} {}: names a directory; give the name of the file to write", option, path.string()));
+  const std::string name = path.filename().string();
+  if (name.size() + kLongestSuffix > NAME_MAX)
+    throw InputError(fmt::format("{} {}...: the file name has {} characters; allowed at most {} (the file system's "
+                                 "limit of {} less the temporary suffixes)", option, name.substr(0, 40), name.size(),
+                                 NAME_MAX - kLongestSuffix, NAME_MAX));
+  const fs::path dir = directory_of(path);
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec))
+    throw InputError(fmt::format("{} {}: the directory {} does not exist and cannot be created", option,
+                                 path.string(), dir.string()));
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError(fmt::format("{} {}: cannot write in the directory {}: {}", option, path.string(), dir.string(),
+                                 std::strerror(errno)));
+  const fs::path canonical_out = fs::weakly_canonical(path, ec);
+  for (const auto& in : inputs) {
+    std::error_code e2;
+    const bool same = fs::weakly_canonical(in, e2) == canonical_out || (fs::exists(path, e2) && fs::equivalent(in, path, e2));
+    if (same)
+      throw InputError(fmt::format("{} {}: is also an input of this command; writing it would destroy the input "
+                                   "(choose another output name)", option, path.string()));
+  }
+  lock_ = path.string() + ".lock";
+  fd_ = ::open(lock_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw InputError(fmt::format("{} {}: cannot create {}: {}", option, path.string(), lock_.string(), std::strerror(errno)));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(fmt::format("{} {}: another process is writing this output now (it holds {}); wait for it or "
+                                 "choose another output name", option, path.string(), lock_.string()));
+  }
+  // Under the lock, temporaries of this output are those of writers that died.
+  for (const std::string& prefix : {name + ".partial-", name + ".ckpt.partial-"})
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      const std::string n = entry.path().filename().string();
+      if (!n.starts_with(prefix)) continue;
+      const std::string pid = n.substr(prefix.size());
+      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
+      const long p = std::stol(pid);
+      if (p == static_cast<long>(::getpid()) || ::kill(static_cast<pid_t>(p), 0) == 0 || errno == EPERM)
+        continue;  // its writer is alive
+      std::error_code e2;
+      fs::remove(entry.path(), e2);
+    }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  std::error_code ec;
+  fs::remove(lock_, ec);
+  ::close(fd_);
+}
+
+void check_stdout() {
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  if (!std::cout || !flushed || std::ferror(stdout)) {
+    const int err = errno;
+    std::cout.clear();
+    std::clearerr(stdout);
+    throw std::runtime_error(fmt::format("writing to standard output failed{}{}; the output is incomplete",
+                                         err ? ": " : "", err ? std::strerror(err) : ""));
   }
 }
 

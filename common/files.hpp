@@ -1,9 +1,13 @@
 #pragma once
 // Whole-file text and JSON I/O: written atomically ("<path>.partial-<pid>", then rename),
 // so a failed or killed writer never leaves a file that looks complete; read back with
-// errors that name the file.
+// errors that name the file. Also the checks every stage program makes on its outputs
+// before any compute (OutputLock), groups of files committed together (FileGroup), and
+// the check that standard output took what was written to it.
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -12,10 +16,71 @@ namespace ws {
 /// Write `text` to a temporary file beside `path`, then rename it into place.
 void write_text_atomic(const std::filesystem::path& path, const std::string& text);
 
+/// Write `text` completely to the temporary file "<path>.partial-<pid>" and return its name
+/// (for FileGroup); throws naming the file and the reason (e.g. a full disk).
+std::filesystem::path stage_text(const std::filesystem::path& path, const std::string& text);
+
 /// `doc` indented, atomically.
 void write_json_atomic(const std::filesystem::path& path, const nlohmann::json& doc);
 
 /// Parse a JSON file; InputError naming the file if it is missing or malformed.
 nlohmann::json read_json(const std::filesystem::path& path);
+
+/// "FILE: what (...)" for a JSON library error met while interpreting the document of FILE
+/// (a value of the wrong type or a missing member), without the library's error code.
+std::string json_error_message(const std::filesystem::path& file, const std::exception& e);
+
+/// Why writing `path` failed, for messages: the errno text, and whether the file system
+/// holding it is full.
+std::string write_failure(const std::filesystem::path& path, int err);
+
+/// Files that are committed together or not at all (LAWS.json with LAWS.h5). Each member
+/// is first written completely to its temporary file; commit() then renames them into
+/// place, the first member added last (readers look for it). If a rename fails, the
+/// members already renamed are put back as they were (the earlier files, or none), so a
+/// failure leaves either every earlier file or every new one. Without commit() the
+/// temporary files are removed.
+class FileGroup {
+ public:
+  FileGroup() = default;
+  FileGroup(const FileGroup&) = delete;
+  FileGroup& operator=(const FileGroup&) = delete;
+  ~FileGroup();
+  /// Write `text` for `path` now (to its temporary file).
+  void add_text(const std::filesystem::path& path, const std::string& text);
+  /// A member written elsewhere to `temporary` (h5::Writer::stage()), to become `path`.
+  void add_staged(const std::filesystem::path& temporary, const std::filesystem::path& path);
+  void commit();
+
+ private:
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> members_;  // temporary, final
+  bool committed_ = false;
+};
+
+/// The checks on an output path made before any compute, and the claim on it while the
+/// program writes. The constructor refuses (InputError, exit 2, naming `option`) an empty
+/// path, an existing directory, a directory that cannot be created or written, a name too
+/// long for the file system, and a path that is one of `inputs` (the same file under any
+/// name). It then takes an exclusive lock on "<path>.lock", so that a second command
+/// writing the same output fails at once instead of both reporting success, and removes
+/// the temporary files "<path>.partial-PID" and "<path>.ckpt.partial-PID" that writers
+/// killed earlier left. The destructor releases the lock and removes the lock file.
+class OutputLock {
+ public:
+  OutputLock(const std::string& option, const std::filesystem::path& path,
+             const std::vector<std::filesystem::path>& inputs = {});
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  OutputLock(OutputLock&& o) noexcept : lock_(std::move(o.lock_)), fd_(o.fd_) { o.fd_ = -1; }
+  ~OutputLock();
+
+ private:
+  std::filesystem::path lock_;
+  int fd_ = -1;
+};
+
+/// Flush standard output and throw (exit 1) if any write to it failed (/dev/full, a full
+/// disk): a program must not exit 0 having lost its output.
+void check_stdout();
 
 }  // namespace ws

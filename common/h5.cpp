@@ -2,9 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
 
 #include <fmt/format.h>
+
+#include "common/files.hpp"
 
 namespace ws::h5 {
 namespace {
@@ -13,11 +17,22 @@ void check(herr_t status, const std::string& what) {
   if (status < 0) throw Error("HDF5: " + what + " failed");
 }
 
-/// Silence HDF5's own error stack printing: we throw with our own message.
+/// Silence HDF5's own error stack printing: we throw with our own message. And keep the
+/// library from closing, at exit, files whose close failed (a full disk): its exit handler
+/// then crashed in H5F__close_cb. Every file is closed by its Handle, and a file whose close
+/// failed is removed by its Writer; nothing is left for the exit handler to do.
 struct QuietErrors {
-  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  QuietErrors() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const QuietErrors quiet_errors_once;
+
+/// A failed write of `path`: the reason (errno, and whether the disk is full) and the file.
+void check_write(herr_t status, const std::string& what, const std::filesystem::path& path) {
+  if (status < 0) throw Error("HDF5: " + what + ": " + write_failure(path, errno));
+}
 
 Handle string_type(std::size_t len) {
   Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
@@ -50,9 +65,13 @@ Handle& Handle::operator=(Handle&& o) noexcept {
   return *this;
 }
 
-void Handle::reset() {
-  if (id_ >= 0 && closer_) closer_(id_);
+void Handle::reset() { (void)close(); }
+
+herr_t Handle::close() {
+  herr_t status = 0;
+  if (id_ >= 0 && closer_) status = closer_(id_);
   id_ = H5I_INVALID_HID;
+  return status;
 }
 
 Group Group::create_group(const std::string& name) {
@@ -128,6 +147,16 @@ std::vector<std::string> Group::attr_names() const {
 }
 
 namespace {
+/// The name of the file holding `obj`, for messages.
+std::string file_name(hid_t obj) {
+  const ssize_t n = H5Fget_name(obj, nullptr, 0);
+  if (n <= 0) return "<unnamed file>";
+  std::string s(static_cast<std::size_t>(n) + 1, '\0');
+  H5Fget_name(obj, s.data(), s.size());
+  s.resize(static_cast<std::size_t>(n));
+  return s;
+}
+
 template <class T>
 void write_array(hid_t group, const std::string& name, const T* data, std::size_t count,
                  const std::vector<std::size_t>& dims, hid_t mem_type, hid_t file_type) {
@@ -140,10 +169,25 @@ void write_array(hid_t group, const std::string& name, const T* data, std::size_
   if (n != count) throw Error(fmt::format("HDF5: dataset '{}' has {} values but dims give {}", name, count, n));
   if (H5Lexists(group, name.c_str(), H5P_DEFAULT) > 0) check(H5Ldelete(group, name.c_str(), H5P_DEFAULT), "delete " + name);
   Handle space(H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr), H5Sclose, "dataspace " + name);
-  Handle ds(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+  // Every non-empty dataset carries a Fletcher32 checksum per chunk, verified by H5Dread:
+  // a flipped bit in the raw data makes the read fail instead of changing a result.
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "dataset properties " + name);
+  if (n > 0) {
+    std::vector<hsize_t> chunk = hd;  // rows of at most ~1 MiB per chunk
+    std::size_t row = 1;
+    for (std::size_t i = 1; i < chunk.size(); ++i) row *= chunk[i];
+    chunk[0] = std::clamp<hsize_t>((std::size_t{1} << 17) / std::max<std::size_t>(row, 1), 1, hd[0]);
+    check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "chunk " + name);
+    check(H5Pset_fletcher32(dcpl.get()), "checksum filter " + name);
+  }
+  Handle ds(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose,
             "create dataset " + name);
-  if (n > 0) check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+  if (n > 0)
+    check_write(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name,
+                file_name(group));
+  check_write(ds.close(), "close dataset " + name, file_name(group));
 }
+
 
 template <class T>
 std::vector<T> read_array(hid_t group, const std::string& name, std::vector<std::size_t>* dims, hid_t mem_type) {
@@ -160,7 +204,9 @@ std::vector<T> read_array(hid_t group, const std::string& name, std::vector<std:
     if (dims) dims->push_back(d);
   }
   std::vector<T> out(n);
-  if (n > 0) check(H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read dataset " + name);
+  if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw CorruptFile(fmt::format("{}: dataset '{}' cannot be read: its checksum does not match or its data are "
+                                  "damaged (a corrupt or truncated file)", file_name(group), name));
   return out;
 }
 }  // namespace
@@ -198,8 +244,12 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   tmp_ = final_;
   tmp_ += fmt::format(".partial-{}", static_cast<long>(::getpid()));
   if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
-  file_ = Handle(H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                 "create file " + tmp_.string());
+  // File format 1.8 or later: object headers (attributes included) carry checksums too.
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "file format version");
+  const hid_t f = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  if (f < 0) throw Error("HDF5: cannot create " + tmp_.string() + ": " + write_failure(tmp_, errno));
+  file_ = Handle(f, H5Fclose, "create file " + tmp_.string());
   root_ = std::make_unique<Group>(Handle(H5Gopen2(file_.get(), "/", H5P_DEFAULT), H5Gclose, "open root"));
 }
 
@@ -213,13 +263,23 @@ Writer::~Writer() {
 
 void Writer::commit() {
   if (committed_) throw Error("HDF5: file committed twice: " + final_.string());
-  root_->attr(kCompleteAttr, 1LL);
-  root_.reset();
-  check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flush " + tmp_.string());
-  file_.reset();
-  std::filesystem::rename(tmp_, final_);
+  stage();
+  std::error_code ec;
+  std::filesystem::rename(tmp_, final_, ec);
+  if (ec) throw Error(fmt::format("cannot rename {} to {}: {}", tmp_.string(), final_.string(), ec.message()));
   committed_ = true;
 }
+
+void Writer::stage() {
+  if (staged_) return;
+  root_->attr(kCompleteAttr, 1LL);
+  root_.reset();
+  check_write(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flush", tmp_);
+  check_write(file_.close(), "close", tmp_);
+  staged_ = true;
+}
+
+
 
 Reader::Reader(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw Error("no such file: " + path.string());

@@ -26,6 +26,12 @@ class IncompleteFile : public Error {
  public:
   using Error::Error;
 };
+/// A dataset failed its Fletcher32 checksum or could not be read: the file is damaged.
+/// An input problem like IncompleteFile (exit 2).
+class CorruptFile : public IncompleteFile {
+ public:
+  using IncompleteFile::IncompleteFile;
+};
 
 /// Name of the attribute written last by Writer::commit().
 inline constexpr const char* kCompleteAttr = "wetshear_complete";
@@ -43,6 +49,8 @@ class Handle {
   ~Handle() { reset(); }
   hid_t get() const { return id_; }
   void reset();
+  /// Close now and return the library's status (reset() ignores it).
+  herr_t close();
 
  private:
   hid_t id_ = H5I_INVALID_HID;
@@ -99,12 +107,17 @@ class Writer {
   const std::filesystem::path& final_path() const { return final_; }
   /// Write the completion attribute, flush, close and rename into place.
   void commit();
+  /// commit() without the rename: the complete file stays at temporary_path(), for a
+  /// FileGroup (common/files.hpp) that renames several files together. The destructor
+  /// still removes it unless it was moved away.
+  void stage();
 
  private:
   std::filesystem::path final_, tmp_;
   Handle file_;
   std::unique_ptr<Group> root_;
   bool committed_ = false;
+  bool staged_ = false;
 };
 
 /// Reader of complete files only.

@@ -2,6 +2,7 @@
 //   geometry-factor  M of E15 and its boundary parts (JSON on stdout)
 //   predict          pressure, cohesion, E14 torque, minimum-torque band, runs side by side
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <iostream>
@@ -12,6 +13,7 @@
 
 #include "common/cli.hpp"
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "continuum/geometry.hpp"
 #include "continuum/prediction.hpp"
 #include "continuum/run_comparison.hpp"
@@ -44,8 +46,26 @@ struct PredictArgs {
   std::optional<double> vb_nl, gamma;
 };
 
+/// A JSON input read by `read`, with library errors reported as bad input naming the file
+/// and the key.
+template <class F>
+auto read_document(const std::string& path, F&& read) {
+  try {
+    return read();
+  } catch (const nlohmann::json::exception& e) {
+    throw ws::InputError(ws::json_error_message(path, e));
+  }
+}
+
 int run_predict(const PredictArgs& a) {
-  const wc::Laws laws = wc::read_laws(a.laws);
+  // Every output checked and claimed before any compute; none may be an input.
+  std::vector<std::filesystem::path> inputs{a.laws, a.config};
+  if (!a.density_from.empty()) inputs.emplace_back(a.density_from);
+  inputs.insert(inputs.end(), a.runs.begin(), a.runs.end());
+  std::optional<ws::OutputLock> lock_out, lock_csv;
+  if (!a.out.empty()) lock_out.emplace("--out", a.out, inputs);
+  if (!a.csv.empty()) lock_csv.emplace("--csv", a.csv + ".band.csv", inputs);
+  const wc::Laws laws = read_document(a.laws, [&] { return wc::read_laws(a.laws); });
   const auto scene = ws::dem::scene_schema().load(a.config);
   wc::PredictionCase in;
   in.geometry = wc::geometry_from_scene(scene);
@@ -59,6 +79,11 @@ int run_predict(const PredictArgs& a) {
   if (!a.density_from.empty()) {
     in.density = wc::read_density_column(a.density_from);
     in.density_source = a.density_from;
+    for (std::size_t i = 0; i < in.density->rho.size(); ++i)
+      if (!std::isfinite(in.density->rho[i]) || !std::isfinite(in.density->z[i]))
+        throw ws::InputError(fmt::format("--density-from {}: /fields/density has a non-finite value at z = {} m "
+                                         "(row {}); the profile cannot be integrated", a.density_from,
+                                         in.density->z[i], i));
   }
   const wc::Prediction p = wc::predict(laws, in);
   nlohmann::json doc;
@@ -77,7 +102,8 @@ int run_predict(const PredictArgs& a) {
   if (!p.cohesion.warning.empty()) warnings.push_back(p.cohesion.warning);
   nlohmann::json runs = nlohmann::json::array();
   for (const auto& path : a.runs) {
-    const auto run = wc::parse_run_calibration(wc::read_json_file(path), path);
+    const auto run =
+        read_document(path, [&] { return wc::parse_run_calibration(wc::read_json_file(path), path); });
     runs.push_back(wc::compare_with_run(laws, run));
     if (runs.back()["predicted"]["band"]["status"] != "solved")
       warnings.push_back(path + ": no band: " + runs.back()["predicted"]["band"]["reason"].get<std::string>());
@@ -85,12 +111,14 @@ int run_predict(const PredictArgs& a) {
   if (!a.runs.empty()) doc["runs"] = runs;
   doc["warnings"] = warnings;
   const std::string text = doc.dump(2) + "\n";
+  ws::FileGroup files;  // the JSON and the CSV together or neither
   if (a.out.empty()) {
     std::cout << text;
   } else {
-    wc::write_file_atomic(a.out, text);
+    files.add_text(a.out, text);
   }
-  if (!a.csv.empty()) wc::write_file_atomic(a.csv + ".band.csv", wc::band_csv(p));
+  if (!a.csv.empty()) files.add_text(a.csv + ".band.csv", wc::band_csv(p));
+  files.commit();
   for (const auto& w : warnings) std::cerr << "wetshear-continuum: warning: " << w << '\n';
   return 0;
 }
@@ -130,11 +158,16 @@ int main(int argc, char** argv) {
       return rc == 0 ? 0 : ws::kExitBadInput;
     }
     if (*gf) {
+      if (!(std::isfinite(g.R_o) && std::isfinite(g.H) && g.R_i >= 0.0 && g.R_i < g.R_s && g.R_s < g.R_o && g.H > 0.0))
+        throw ws::InputError(fmt::format("--R_i {} --R_s {} --R_o {} --H {}: need finite 0 <= R_i < R_s < R_o and H > 0 (m)",
+                                         g.R_i, g.R_s, g.R_o, g.H));
       std::cout << geometry_factor_json(g).dump(2) << '\n';
       return 0;
     }
-    if (pa.vb_nl && *pa.vb_nl < 0.0) throw ws::InputError("--vb-nl must be >= 0");
-    if (pa.gamma && *pa.gamma < 0.0) throw ws::InputError("--gamma must be >= 0");
+    if (pa.vb_nl && !(*pa.vb_nl >= 0.0 && std::isfinite(*pa.vb_nl)))
+      throw ws::InputError(fmt::format("--vb-nl {}: must be a finite volume >= 0 nl", *pa.vb_nl));
+    if (pa.gamma && !(*pa.gamma >= 0.0 && std::isfinite(*pa.gamma)))
+      throw ws::InputError(fmt::format("--gamma {}: must be a finite surface tension >= 0 N/m", *pa.gamma));
     return run_predict(pa);
   });
 }

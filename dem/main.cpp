@@ -2,16 +2,50 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "common/cli.hpp"
 #include "common/error.hpp"
+#include "common/files.hpp"
 #include "common/h5.hpp"
 #include "dem/bench.hpp"
 #include "dem/cg/snapshot.hpp"
 #include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
 #include "dem/two_particle.hpp"
+
+namespace {
+
+/// A command-line number checked against the range of the scene key it stands for (the
+/// same bounds as in a scene file), e.g. `contact --k` against contact.k.
+void check_like_key(std::vector<std::string>& errors, const std::string& option, double value, const std::string& key) {
+  const ws::config::Key* k = ws::dem::scene_schema().find(key);
+  const bool inf_ok = k->allow_inf && value == HUGE_VAL;
+  if (!inf_ok && !(std::isfinite(value) && k->range.contains(value)))
+    errors.push_back(fmt::format("{} {}: allowed {} {} (as {}){}", option, value, k->range.to_string(), k->unit, key,
+                                 k->range.why.empty() ? "" : " (" + k->range.why + ")"));
+}
+
+/// "t0,t1": exactly two numbers in s with t1 > t0 >= 0.
+std::pair<double, double> parse_window(const std::string& text) {
+  const auto bad = [&] {
+    return ws::InputError("--window " + text + ": expected t0,t1 in s (two numbers, 0 <= t0 < t1)");
+  };
+  const auto comma = text.find(',');
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos) throw bad();
+  double v[2];
+  const std::string part[2] = {text.substr(0, comma), text.substr(comma + 1)};
+  for (int i = 0; i < 2; ++i) {
+    char* end = nullptr;
+    v[i] = std::strtod(part[i].c_str(), &end);
+    if (part[i].empty() || *end != '\0' || !std::isfinite(v[i])) throw bad();
+  }
+  if (!(v[0] >= 0.0 && v[1] > v[0])) throw bad();
+  return {v[0], v[1]};
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   return ws::cli::guarded_main("wetshear-dem", [&]() -> int {
@@ -35,7 +69,7 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--no-resume", no_resume, "ignore an existing checkpoint OUT.ckpt and start afresh");
     run_cmd->add_flag("--quiet", quiet, "no progress output");
-    std::uint64_t ckpt_steps = 0;
+    std::int64_t ckpt_steps = 0;
     run_cmd->add_option("--checkpoint-steps", ckpt_steps,
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
     run_cmd->footer("\n" + ws::dem::scene_schema().help());
@@ -139,14 +173,17 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*cg_cmd) {
-      const auto comma = cg_window.find(',');
-      char* e1 = nullptr;
-      char* e2 = nullptr;
-      const double t0 = comma == std::string::npos ? NAN : std::strtod(cg_window.substr(0, comma).c_str(), &e1);
-      const double t1 = comma == std::string::npos ? NAN : std::strtod(cg_window.substr(comma + 1).c_str(), &e2);
-      if (!(t1 > t0)) throw ws::InputError("--window " + cg_window + ": expected t0,t1 in s with t1 > t0");
-      if (!(cg_width > 0)) throw ws::InputError(fmt::format("--width {}: must be > 0 (units of d_p)", cg_width));
-      const double d_p = ws::h5::Reader(cg_run).root().open_group("parameters").attr_real("d_p");
+      const auto [t0, t1] = parse_window(cg_window);
+      std::vector<std::string> errors;
+      check_like_key(errors, "--width", cg_width, "cg.width");
+      if (!errors.empty()) throw ws::InputError(errors);
+      double d_p = 0;
+      {
+        const ws::h5::Reader reader(cg_run);
+        if (!reader.root().has("parameters") || !reader.root().open_group("parameters").has_attr("d_p"))
+          throw ws::InputError(cg_run + ": not a run file of `wetshear-dem run` (no /parameters with d_p)");
+        d_p = reader.root().open_group("parameters").attr_real("d_p");
+      }
       ws::dem::cg::Options o;
       o.kernel = ws::dem::cg::kernel_from_name(cg_kernel);
       o.width = cg_width * d_p;
@@ -156,6 +193,7 @@ int main(int argc, char** argv) {
         if (stem.ends_with(".h5")) stem.resize(stem.size() - 3);
         cg_out = fmt::format("{}.cg-w{:g}.h5", stem, cg_width);
       }
+      const ws::OutputLock lock("--out", cg_out, {cg_run});
       ws::dem::cg::recompute(cg_run, o, t0, t1, cg_out);
       std::cerr << "wrote " << cg_out << "\n";
       return 0;
@@ -164,6 +202,16 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       tp.kc = std::strtod(kc_text.c_str(), &end);
       if (end == kc_text.c_str() || *end != '\0') throw ws::InputError("--kc " + kc_text + ": expected a number in N/m or inf");
+      std::vector<std::string> errors;
+      check_like_key(errors, "--diameter", tp.diameter, "particles.d_mean");
+      check_like_key(errors, "--k", tp.k, "contact.k");
+      check_like_key(errors, "--gamma0", tp.gamma0, "contact.gamma0");
+      check_like_key(errors, "--vb-nl", tp.vb_nl, "liquid.vb_nl");
+      check_like_key(errors, "--gamma", tp.gamma, "liquid.gamma");
+      check_like_key(errors, "--theta-deg", tp.theta_deg, "liquid.theta_deg");
+      check_like_key(errors, "--kc", tp.kc, "linear.kc");
+      if (contact_cmd->count("--fmax")) check_like_key(errors, "--fmax", tp.fmax, "linear.fmax");
+      if (!errors.empty()) throw ws::InputError(errors);
       const auto res = ws::dem::run_two_particle(tp);
       std::cout << "delta,force,phase\n";
       for (const auto& r : res.rows)
@@ -175,18 +223,26 @@ int main(int argc, char** argv) {
     if (*run_cmd) {
       const auto cfg = ws::dem::scene_schema().load(
           config_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(config_file), sets);
+      if (ckpt_steps < 0) throw ws::InputError(fmt::format("--checkpoint-steps {}: allowed >= 0 (0: by wall time)", ckpt_steps));
+      std::vector<std::filesystem::path> inputs;
+      if (!config_file.empty()) inputs.emplace_back(config_file);
+      if (!packing_file.empty()) inputs.emplace_back(packing_file);
+      const ws::OutputLock lock("--out", out_file, inputs);
       ws::dem::scene::RunOptions ro;
       ro.out = out_file;
       if (!packing_file.empty()) ro.packing = packing_file;
       ro.resume = !no_resume;
       ro.progress = !quiet;
-      ro.checkpoint_every_steps = ckpt_steps;
+      ro.checkpoint_every_steps = static_cast<std::uint64_t>(ckpt_steps);
       ws::dem::scene::run_split_bottom(cfg, ro);
       return 0;
     }
     if (*fill_cmd) {
       const auto cfg = ws::dem::scene_schema().load(
           fill_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(fill_config), fill_sets);
+      const ws::OutputLock lock("--out", fill_out,
+                                fill_config.empty() ? std::vector<std::filesystem::path>{}
+                                                    : std::vector<std::filesystem::path>{fill_config});
       ws::dem::scene::fill_split_bottom(cfg, fill_out, !quiet);
     }
     return 0;

@@ -10,7 +10,10 @@ const config::Schema& scene_schema() {
     s.choice("scene.type", {"split-bottom"}, "split-bottom", "scene to simulate (docs/physics.md §10)");
     s.string("scene.name", "custom", "label stored in the run file");
     // --- particles (§3, §4.2)
-    s.real("particles.d_mean", "m", "2.2e-3", Range::open_closed(0, 1), "mean particle diameter d_p");
+    s.real("particles.d_mean", "m", "2.2e-3",
+           Range::closed(1e-6, 1).because("the contact and bridge laws (docs/physics.md §5) are for non-Brownian "
+                                          "grains of at least a micrometre"),
+           "mean particle diameter d_p");
     s.real("particles.size_ratio", "1", "2.0", Range::closed(1, 10),
            "d_max/d_min of the uniform diameter distribution (1 = monodisperse)");
     s.real("particles.density", "kg/m^3", "2000", Range::open_closed(0, 1e5), "particle density rho");
@@ -19,7 +22,10 @@ const config::Schema& scene_schema() {
              "adhesion law: dry (none), liquid (Willett bridge, E3-E5), linear (irreversible, E6)");
     s.real("contact.k", "N/m", "120", Range::open_closed(0, 1e9), "normal elastic stiffness k (E2)");
     s.real("contact.gamma0", "kg/s", "0.5e-3", Range::closed(0, 1e3), "normal viscous damping gamma_0 (E2)");
-    s.real("contact.kt_over_k", "1", "1.0", Range::closed(0, 10), "tangential stiffness k_t / k (§5.2)");
+    s.real("contact.kt_over_k", "1", "1.0",
+           Range::open_closed(0, 10).because("the tangential spring's slip limit divides by k_t; for no tangential "
+                                             "force set contact.mu_p = 0"),
+           "tangential stiffness k_t / k (§5.2)");
     s.real("contact.gammat_over_gamma0", "1", "1.0", Range::closed(0, 10),
            "tangential damping gamma_t / gamma_0 (§5.2)");
     s.real("contact.mu_p", "1", "0.01", Range::closed(0, 10), "sliding friction coefficient mu_p (§5.2)");
@@ -68,8 +74,13 @@ const config::Schema& scene_schema() {
     s.real("output.checkpoint_interval", "s", "600", Range::positive(), "wall-clock time between checkpoints");
     // --- coarse-graining (§6)
     s.choice("cg.kernel", {"gaussian", "lucy"}, "gaussian", "coarse-graining kernel (Gaussian cut at 3w, or Lucy)");
-    s.real("cg.width", "d_p", "1.0", Range::open_closed(0, 10), "kernel width w in units of d_p");
-    s.real("cg.spacing", "d_p", "1.0", Range::open_closed(0, 10), "(r, z) grid spacing in units of d_p");
+    s.real("cg.width", "d_p", "1.0",
+           Range::closed(0.1, 10).because("a narrower kernel resolves single particles, not a field (§6), and "
+                                          "falls between the grid nodes"),
+           "kernel width w in units of d_p");
+    s.real("cg.spacing", "d_p", "1.0",
+           Range::closed(0.05, 10).because("a finer grid adds nodes, not information, below the narrowest kernel"),
+           "(r, z) grid spacing in units of d_p");
     s.real("cg.t_start", "s", "80", Range::non_negative(), "start of the averaging window (time since rotation began)");
     s.real("cg.interval", "s", "0.5", Range::positive(), "simulated time between coarse-graining snapshots");
     return s;

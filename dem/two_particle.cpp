@@ -75,6 +75,9 @@ TwoParticleResult run_two_particle(const TwoParticleOptions& o) {
   check(std::isfinite(o.speed) && o.speed > 0, fmt::format("--speed {}: must be > 0 m/s", o.speed));
   check(o.rows_per_phase >= 200, fmt::format("rows per phase {}: at least 200", o.rows_per_phase));
   check(o.k > 0 && std::isfinite(o.k), fmt::format("--k {}: must be > 0 N/m", o.k));
+  check(std::isfinite(o.gamma0) && o.gamma0 >= 0, fmt::format("--gamma0 {}: must be >= 0 kg/s", o.gamma0));
+  check(o.fmax == -1.0 || (std::isfinite(o.fmax) && o.fmax >= 0),
+        fmt::format("--fmax {}: must be >= 0 N (default: the liquid f_max)", o.fmax));
   check(o.substeps_per_phase >= o.rows_per_phase, "substeps per phase must be >= rows per phase");
   if (!errors.empty()) throw InputError(errors);
 

@@ -18,6 +18,7 @@
 namespace ws::dem::scene {
 namespace {
 constexpr double kPi = std::numbers::pi;
+constexpr long kMaxInsertTries = 1000000;
 
 /// Spatial hash for random sequential addition (cells of the largest diameter, which is
 /// also the largest centre distance of an overlap).
@@ -184,6 +185,8 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   // ones).
   const Periodicity per(g.Phi);
   auto insert = [&](Particles& parts, std::size_t count, double z_lo) {
+    if (!std::isfinite(z_lo))
+      throw UnphysicalState(fmt::format("fill: the settled bed has no finite height (z = {}); the settling diverged", z_lo));
     SpatialHash hash(sp.d_max, per, g.R_i);
     for (std::size_t i = 0; i < parts.size(); ++i) hash.insert(parts.pos[i], parts.radius[i]);
     double height = count * v_mean / (0.25 * area);
@@ -196,6 +199,11 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
         throw std::logic_error(fmt::format("fill: a sphere of radius {:.4g} m fits nowhere in the wedge", r));
       for (long tries = 0;; ++tries) {
         if (tries > 0 && tries % 20000 == 0) height *= 1.2;  // crowded: use a taller region
+        // The region grows 1.2x every 20000 tries, so a finite bed always leaves room: this
+        // many tries (a region 9000x taller) means the bed itself is broken (NaN heights).
+        if (tries >= kMaxInsertTries)
+          throw UnphysicalState(fmt::format("fill: no free place for particle {} of {} after {} tries above z = {} m",
+                                            k + 1, count, tries, z_lo));
         const double rr = std::sqrt(std::pow(r_lo, 2) + u(rng) * (std::pow(g.R_o - r, 2) - std::pow(r_lo, 2)));
         const double phi = g.Phi * u(rng);
         const Vec3 x{rr * std::cos(phi), rr * std::sin(phi), z_lo + r + u(rng) * height};
@@ -224,6 +232,9 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
     for (;;) {
       e.run(500);
       const double ke = e.kinetic_energy() / static_cast<double>(std::max<std::size_t>(nfree, 1));
+      if (!std::isfinite(ke) || !std::isfinite(e.time()))
+        throw UnphysicalState(fmt::format("fill ({}): the kinetic energy per particle became {} J at t = {} s; the "
+                                          "parameters do not give a stable settling", stage, ke, e.time()));
       if (progress) progress(stage, pk.settle_time + e.time());
       if (e.time() >= t_min && ke < sp.ke_threshold * e_ref) break;
       if (e.time() >= sp.fill_t_max) {
@@ -294,6 +305,10 @@ void save_packing(const std::filesystem::path& path, const Packing& pk, const co
 Packing load_packing(const std::filesystem::path& path, const config::Config& cfg) {
   h5::Reader r(path);
   const auto& root = r.root();
+  if (!root.has_attr("packing_keys") || !root.has("particles"))
+    throw InputError(fmt::format("--packing {}: not a packing written by `wetshear-dem fill` (it has no packing_keys "
+                                 "and /particles{})", path.string(),
+                                 root.has("timeseries") ? "; it looks like a run file" : ""));
   const std::string have = root.attr_string("packing_keys");
   const std::string want = fingerprint(cfg, &defines_packing);
   if (have != want) {

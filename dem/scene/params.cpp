@@ -8,12 +8,18 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "common/scaling.hpp"
 #include "dem/periodicity.hpp"
 #include "dem/timestep.hpp"
 
 namespace ws::dem::scene {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kMaxSteps = 1e12;       ///< steps of a run or a settling (the counter is exact far beyond)
+constexpr double kMaxRows = 1e7;         ///< time-series rows or output files of one run
+constexpr double kMaxParticles = 5e7;    ///< particles of a cell, nodes of a field grid
+constexpr std::size_t kMaxNameLength = 1024;
+constexpr double kMaxStartOverlap = 0.05;  ///< validate_particles' limit at the start of a run
 
 /// Problems of a periodic wedge (docs/physics.md §4.1), or "": at most 180 deg, the images needed at
 /// the inner wall (no particle centre is nearer the axis than R_i) within m Phi < pi, and
@@ -128,6 +134,21 @@ SceneParams params_from(const config::Config& c) {
   const double m_min = s.rho * std::numbers::pi / 6.0 * s.d_min * s.d_min * s.d_min;
   s.dt_limit = stability_limit(s.normal.k, s.tangential.kt, s.normal.gamma0, m_min);
   s.fill_dt = c.real("fill.dt_over_tcol") * s.t_col;
+  // The derived quantities, each blamed on the keys it comes from (a NaN must not reach a
+  // message about another key).
+  if (!(m_min > 0.0) || !std::isfinite(m_min)) {
+    errors.push_back(fmt::format("particles.d_mean = {} m, particles.density = {} kg/m^3: the smallest particle's mass "
+                                 "{} kg is not a positive number", s.d_p, s.rho, m_min));
+    throw InputError(errors);
+  }
+  if (!std::isfinite(s.t_col)) {
+    const double m_r = 0.5 * s.mass_mean(), critical = 2.0 * std::sqrt(s.normal.k * m_r);
+    errors.push_back(fmt::format(
+        "contact.gamma0 = {} kg/s with contact.k = {} N/m: the contact of two mean particles (reduced mass {:.4g} kg) "
+        "is overdamped, so it has no collision time t_col to set the time step (§5.5); allowed contact.gamma0 < "
+        "2 sqrt(k m_r) = {:.4g} kg/s, or a larger contact.k", s.normal.gamma0, s.normal.k, m_r, critical));
+    throw InputError(errors);
+  }
   for (const auto& [key, dt] : {std::pair{"time.dt_over_tcol", s.dt}, std::pair{"fill.dt_over_tcol", s.fill_dt}})
     if (!(dt <= s.dt_limit))
       errors.push_back(fmt::format(
@@ -136,6 +157,54 @@ SceneParams params_from(const config::Config& c) {
           key, dt / s.t_col, dt, s.dt_limit, s.d_min, key, s.dt_limit / s.t_col));
   if (s.model == "linear" && !(fmax > 0))
     errors.push_back("linear.fmax: the linear model needs f_max > 0 (set linear.fmax or liquid.gamma > 0)");
+  // Counts that must fit the integers and the memory they are kept in.
+  const double steps = s.t_end / s.dt, fill_steps = s.fill_t_max / s.fill_dt;
+  if (!(steps <= kMaxSteps))
+    errors.push_back(fmt::format("time.t_end = {} s with time.dt_over_tcol = {} (dt = {:.4g} s): {:.4g} steps; allowed "
+                                 "at most {:.0e} (a longer time or a smaller step does not fit the step counter)",
+                                 s.t_end, c.real("time.dt_over_tcol"), s.dt, steps, kMaxSteps));
+  if (!(fill_steps <= kMaxSteps))
+    errors.push_back(fmt::format("fill.t_max = {} s with fill.dt_over_tcol = {} (dt = {:.4g} s): {:.4g} settling steps; "
+                                 "allowed at most {:.0e}", s.fill_t_max, c.real("fill.dt_over_tcol"), s.fill_dt,
+                                 fill_steps, kMaxSteps));
+  for (const auto& [key, interval] : {std::pair{"output.ts_interval", s.ts_interval},
+                                       std::pair{"output.snapshot_interval", s.snapshot_interval},
+                                       std::pair{"cg.interval", s.cg_interval}})
+    if (interval > 0 && !(s.t_end / std::max(interval, s.dt) <= kMaxRows))
+      errors.push_back(fmt::format("{} = {} s: {:.4g} outputs over time.t_end = {} s; allowed at most {:.0e} (each "
+                                   "is kept or written)", key, interval, s.t_end / std::max(interval, s.dt), s.t_end,
+                                   kMaxRows));
+  // The explicit drag term of the settling (v -= drag v dt/2 per half kick) needs drag dt <= 1.
+  if (!(s.fill_drag * s.fill_dt <= 1.0))
+    errors.push_back(fmt::format("fill.drag = {} 1/s: with the settling step {:.4g} s the explicit drag is unstable; "
+                                 "allowed fill.drag <= 1 / dt = {:.4g} 1/s", s.fill_drag, s.fill_dt, 1.0 / s.fill_dt));
+  {
+    const double v_mean = std::numbers::pi / 6.0 * s.d_p * s.d_p * s.d_p;
+    const double n = 0.66 * 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i) * g.H / v_mean;
+    if (!(n <= kMaxParticles))
+      errors.push_back(fmt::format("geometry and particles.d_mean = {} m: the cell would hold about {:.3g} particles; "
+                                   "allowed at most {:.0e} (memory)", s.d_p, n, kMaxParticles));
+    const double nodes = (g.R_o - g.R_i) / s.cg_spacing * (g.H + s.d_p) / s.cg_spacing;
+    if (!(nodes <= kMaxParticles))
+      errors.push_back(fmt::format("cg.spacing = {} d_p: the field grid would have {:.3g} nodes; allowed at most {:.0e}",
+                                   c.real("cg.spacing"), nodes, kMaxParticles));
+  }
+  {
+    // The bed's own weight compresses the bottom contacts: pressure rho g H on a contact
+    // area d_p^2 (the solid fraction ~0.6 lowers it, force chains raise it), overlap F / k. A run refuses start overlaps
+    // above kMaxStartOverlap of the smaller diameter (validate_particles), so a fill whose
+    // settled bed would exceed it is refused here, before the compute.
+    const double overlap = s.rho * kGravity * g.H * s.d_p * s.d_p / s.normal.k;
+    if (!(overlap <= kMaxStartOverlap * s.d_min))
+      errors.push_back(fmt::format(
+          "contact.k = {} N/m with particles.density = {} kg/m^3 and geometry.H = {:.4g} m (scaled): the settled bed "
+          "would overlap by about {:.3g} of the smallest diameter under its own weight, more than the {} a run "
+          "accepts at its start; allowed contact.k >= {:.4g} N/m (or a lighter or lower bed)",
+          s.normal.k, s.rho, g.H, overlap / s.d_min, kMaxStartOverlap, s.normal.k * overlap / (kMaxStartOverlap * s.d_min)));
+  }
+  if (const std::string& name = c.str("scene.name"); name.size() > kMaxNameLength)
+    errors.push_back(fmt::format("scene.name = \"{}...\": {} characters; allowed at most {} (stored as an attribute)",
+                                 name.substr(0, 20), name.size(), kMaxNameLength));
   if (s.cg_t_start > s.t_end)
     errors.push_back(fmt::format("cg.t_start = {} s is after time.t_end = {} s: no averaging window", s.cg_t_start,
                                  s.t_end));

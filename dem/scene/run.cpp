@@ -176,6 +176,75 @@ void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams
   g.attr("settle_hit_cap", static_cast<long long>(pk.hit_cap));
 }
 
+/// The physical sanity guard of the time loop (docs/reliability.md): a run that leaves the
+/// possible ends with UnphysicalState (exit 3) and no run file, instead of a file marked
+/// complete. Checked on every time-series row and before each checkpoint (O(N), cheap).
+///  - the kinetic energy of the free particles may not exceed 10 times what gravity (their
+///    fall to the bottom), the drive (each at twice the outer wall's speed) and adhesion (a
+///    bridge force f_max over S_c + d_max per bridge, 6 bridges per particle) can supply;
+///  - every free particle stays in the cell's bounding box (one d_max outside the walls and
+///    the bottom; below three times the shells' height plus the height the drive can throw);
+///  - positions and velocities are finite.
+class SanityGuard {
+ public:
+  SanityGuard(const SceneParams& sp, const Particles& p) {
+    const double v_drive = 2.0 * sp.omega_rot * sp.geom.R_o;
+    const double adhesion = 6.0 * sp.f_max() * (sp.rupture() + sp.d_max);
+    double grav = 0, drive = 0, adh = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!p.is_free(i)) continue;
+      grav += p.mass[i] * kGravity * (std::max(p.pos[i].z, 0.0) + sp.d_max);
+      drive += 0.5 * p.mass[i] * v_drive * v_drive;
+      adh += adhesion;
+    }
+    ke_max_ = 10.0 * (grav + drive + adh);
+    r_lo_ = sp.geom.R_i > 0 ? sp.geom.R_i - sp.d_max : -1.0;
+    r_hi_ = sp.geom.R_o + sp.d_max;
+    z_lo_ = -sp.d_max;
+    z_hi_ = 3.0 * (sp.geom.H + 2.0 * sp.d_max) + v_drive * v_drive / kGravity;
+  }
+  void check(const Particles& p, double ke, double t) const {
+    if (!std::isfinite(ke) || ke > ke_max_)
+      throw UnphysicalState(fmt::format(
+          "at t = {:.6g} s the kinetic energy of the free particles is {:.4g} J, above {:.4g} J (10 times what gravity, "
+          "the drive and adhesion can supply); the time step is too large for these forces (e.g. linear.fmax, "
+          "linear.kc, contact.k) or the forces are too large for the particles", t, ke, ke_max_));
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!p.is_free(i)) continue;
+      const Vec3& x = p.pos[i];
+      const double r = std::hypot(x.x, x.y);
+      if (!std::isfinite(r) || !std::isfinite(x.z) || !std::isfinite(norm2(p.vel[i])))
+        throw UnphysicalState(fmt::format("at t = {:.6g} s particle {} has a non-finite position or velocity", t, p.id[i]));
+      if (r < r_lo_ || r > r_hi_ || x.z < z_lo_ || x.z > z_hi_)
+        throw UnphysicalState(fmt::format("at t = {:.6g} s particle {} is at r = {:.4g} m, z = {:.4g} m, outside the cell "
+                                          "(r in [{:.4g}, {:.4g}] m, z in [{:.4g}, {:.4g}] m)",
+                                          t, p.id[i], r, x.z, std::max(r_lo_, 0.0), r_hi_, z_lo_, z_hi_));
+    }
+  }
+
+ private:
+  double ke_max_ = 0, r_lo_ = 0, r_hi_ = 0, z_lo_ = 0, z_hi_ = 0;
+};
+
+/// What a failed run removes: its VTU snapshots (OUT.pvd, OUT_vtu/) if it wrote any, its
+/// kept coarse-graining snapshots unless a checkpoint still needs them, and, after the
+/// sanity guard stopped it, the checkpoint too (resuming would only repeat the blow-up).
+struct FailedRunCleanup {
+  std::filesystem::path out, ckpt, pvd, vtu_dir;
+  std::optional<std::filesystem::path> keep_dir;
+  bool wrote_vtu = false, unphysical = false, done = false;
+  ~FailedRunCleanup() {
+    if (done) return;
+    std::error_code ec;
+    if (wrote_vtu) {
+      std::filesystem::remove(pvd, ec);
+      std::filesystem::remove_all(vtu_dir, ec);
+    }
+    if (unphysical) std::filesystem::remove(ckpt, ec);
+    if (keep_dir && !std::filesystem::exists(ckpt, ec)) std::filesystem::remove_all(*keep_dir, ec);
+  }
+};
+
 cg::Grid cg_grid(const SceneParams& sp) {
   return {sp.geom.R_i + 0.5 * sp.cg_spacing, sp.geom.R_o, 0.0, sp.geom.H + sp.d_p, sp.cg_spacing};
 }
@@ -248,6 +317,19 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   const auto vtu_dir = std::filesystem::path(opts.out.string() + "_vtu");
   std::optional<std::filesystem::path> keep_dir;
   if (sp.keep_snapshots) keep_dir = opts.out.string() + "_snapshots";
+  FailedRunCleanup cleanup{opts.out, ckpt, opts.out.string() + ".pvd", vtu_dir, keep_dir};
+  const bool fresh = e.steps() == 0;
+  std::error_code rm_ec;
+  if (fresh && keep_dir) std::filesystem::remove_all(*keep_dir, rm_ec);  // of a run killed before its checkpoint
+  const SanityGuard guard(sp, e.particles());
+  auto guarded = [&] {
+    try {
+      guard.check(e.particles(), e.kinetic_energy(), e.time());
+    } catch (const UnphysicalState&) {
+      cleanup.unphysical = true;
+      throw;
+    }
+  };
   std::vector<std::uint8_t> is_free;
   std::vector<std::uint16_t> coord, bridges;
   std::vector<cg::ContactView> contacts;
@@ -276,12 +358,16 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     const std::uint64_t next = e.steps() + 1;  // keep the pair results only where output reads them
     e.step(next % every_ts == 0 || next % every_cg == 0 || (every_snap && next % every_snap == 0));
     const std::uint64_t k = e.steps();
-    if (k % every_ts == 0) record_row(e, sp, ts);
+    if (k % every_ts == 0) {
+      record_row(e, sp, ts);
+      guarded();
+    }
     if (k % every_cg == 0 && e.time() >= sp.cg_t_start) add_cg_snapshot(e, acc, is_free, coord, bridges, contacts, keep_dir);
     if (every_snap && k % every_snap == 0) {
       std::filesystem::create_directories(vtu_dir);
       per_particle_counts(e, coord, bridges);
       const std::string name = fmt::format("snap_{:07d}.vtu", k / every_snap);
+      cleanup.wrote_vtu = true;
       io::write_vtu(vtu_dir / name, e.particles(), coord, bridges);
       snaps.push_back({e.time(), (vtu_dir.filename() / name).string()});
       io::write_pvd(opts.out.string() + ".pvd", snaps);
@@ -289,6 +375,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     if (opts.checkpoint_every_steps ? k % opts.checkpoint_every_steps == 0 : (k & 1023) == 0) {
       const auto now = std::chrono::steady_clock::now();
       if (opts.checkpoint_every_steps || std::chrono::duration<double>(now - last_ckpt).count() > sp.checkpoint_wall) {
+        guarded();  // never checkpoint a state past the guard
         write_checkpoint();
         last_ckpt = now;
       }
@@ -298,6 +385,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = io::process_cpu_seconds() - cpu0;
   const double steps_done = static_cast<double>(e.steps() - start_steps);
+  guarded();
 
   // The run file: parameters, time series, fields; completion mark last (h5::Writer).
   h5::Writer w(opts.out);
@@ -338,6 +426,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     }
   }
   w.commit();
+  cleanup.done = true;
   std::error_code ec;
   std::filesystem::remove(ckpt, ec);
   if (keep_dir) std::filesystem::remove_all(*keep_dir, ec);
@@ -361,6 +450,12 @@ void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& o
   if (sp.threads > 0) omp_set_num_threads(sp.threads);
   io::Progress pr("fill (settling, capped at fill.t_max)", progress, "sim s/s");
   const Packing pk = make_packing(sp, [&](const std::string&, double t) { pr.update(t, sp.fill_t_max, t); });
+  try {  // never write a packing that a run would refuse
+    validate_particles(pk.particles, 0.05);
+  } catch (const InputError& e) {
+    throw InputError("the settled bed fails the start checks of a run (too soft a contact.k for its weight?): " +
+                     e.messages().front());
+  }
   save_packing(out, pk, cfg);
   pr.finish(fmt::format("{} free + {} wall particles, bed height {:.4g} m (H = {:.4g} m), bulk solid fraction {:.3f}, "
                         "settled in {:.3g} s{}; wrote {}",
