@@ -9,7 +9,7 @@ ifneq ($(CI),)
   CMAKE_ARGS += -DWETSHEAR_WERROR=ON
 endif
 
-.PHONY: all deps build test test-sanitize test-slow pipeline bench accuracy docs clean help
+.PHONY: all deps build test test-fuzz test-sanitize test-slow pipeline bench accuracy docs clean help
 
 all: build
 
@@ -18,6 +18,7 @@ help:
 	@echo "make test       build and run the unit and regression tests (what CI runs)"
 	@echo "make deps       install the missing Debian packages listed in packages.txt"
 	@echo "make build      CMake Release build into $(BUILD)/ (programs in $(BUILD)/bin)"
+	@echo "make test-fuzz  fuzz suite: >= 5000 hostile inputs and faults, outcome table (docs/reliability.md)"
 	@echo "make test-sanitize  ASan+UBSan build of the unit tests in build-sanitize/"
 	@echo "make test-slow  long physics validation (not run by CI)"
 	@echo "make bench      DEM throughput benchmarks into results/bench/"
@@ -35,6 +36,11 @@ build: deps $(BUILD)/CMakeCache.txt
 
 test: build
 	ctest --test-dir $(BUILD) -LE slow --output-on-failure -j $(JOBS) --timeout 900
+
+FUZZ_CASES ?= 5000
+FUZZ_SEED  ?= 20261215
+test-fuzz: build
+	/usr/bin/python3 tests/fuzz/fuzz.py --bin $(BUILD)/bin --work $(BUILD)/fuzz --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) --jobs 2
 
 test-slow: build
 	ctest --test-dir $(BUILD) -L slow --output-on-failure --timeout 7200

@@ -259,6 +259,8 @@ RunSummary summary_from_json(const json& doc, const std::string& source) {
   RunSummary r;
   r.source = source;
   r.family = doc.at("model").value("family", "");
+  if (r.family.empty())  // the laws are fitted per family; LAWS.h5 names a group after it
+    throw InputError(fmt::format("{}: /model/family is missing or empty (expected dry, liquid or linear/...)", source));
   const auto G = [&](const std::string& p) { return get(doc, source, p); };
   r.gamma = G("/model/gamma_N_m");
   r.gamma_star = G("/model/gamma_star");

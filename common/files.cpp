@@ -152,6 +152,7 @@ void FileGroup::commit() {
     }
     for (const auto& b : backup)
       if (!b.empty()) fs::remove(b, ec);
+    for (const auto& m : members_) fs::remove(m.first, ec);
     throw std::runtime_error(failure + "; no file of the group was changed");
   }
   for (const auto& b : backup)

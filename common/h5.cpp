@@ -29,6 +29,16 @@ struct QuietErrors {
 };
 const QuietErrors quiet_errors_once;
 
+/// The name of the file holding `obj`, for messages.
+std::string file_name(hid_t obj) {
+  const ssize_t n = H5Fget_name(obj, nullptr, 0);
+  if (n <= 0) return "<unnamed file>";
+  std::string s(static_cast<std::size_t>(n) + 1, '\0');
+  H5Fget_name(obj, s.data(), s.size());
+  s.resize(static_cast<std::size_t>(n));
+  return s;
+}
+
 /// A failed write of `path`: the reason (errno, and whether the disk is full) and the file.
 void check_write(herr_t status, const std::string& what, const std::filesystem::path& path) {
   if (status < 0) throw Error("HDF5: " + what + ": " + write_failure(path, errno));
@@ -80,8 +90,12 @@ Group Group::create_group(const std::string& name) {
 }
 
 Group Group::open_group(const std::string& name) const {
-  if (!has(name)) throw Error("HDF5: no group '" + name + "'");
-  return Group(Handle(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), H5Gclose, "open group " + name));
+  if (!has(name))
+    throw CorruptFile(fmt::format("{}: no group '{}' (not the kind of file expected here, or damaged)",
+                                  file_name(id()), name));
+  const hid_t g = H5Gopen2(id(), name.c_str(), H5P_DEFAULT);
+  if (g < 0) throw CorruptFile(fmt::format("{}: group '{}' cannot be opened (a damaged file)", file_name(id()), name));
+  return Group(Handle(g, H5Gclose, "open group " + name));
 }
 
 bool Group::has(const std::string& name) const { return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0; }
@@ -147,16 +161,6 @@ std::vector<std::string> Group::attr_names() const {
 }
 
 namespace {
-/// The name of the file holding `obj`, for messages.
-std::string file_name(hid_t obj) {
-  const ssize_t n = H5Fget_name(obj, nullptr, 0);
-  if (n <= 0) return "<unnamed file>";
-  std::string s(static_cast<std::size_t>(n) + 1, '\0');
-  H5Fget_name(obj, s.data(), s.size());
-  s.resize(static_cast<std::size_t>(n));
-  return s;
-}
-
 template <class T>
 void write_array(hid_t group, const std::string& name, const T* data, std::size_t count,
                  const std::vector<std::size_t>& dims, hid_t mem_type, hid_t file_type) {
@@ -191,8 +195,13 @@ void write_array(hid_t group, const std::string& name, const T* data, std::size_
 
 template <class T>
 std::vector<T> read_array(hid_t group, const std::string& name, std::vector<std::size_t>* dims, hid_t mem_type) {
-  if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0) throw Error("HDF5: no dataset '" + name + "'");
-  Handle ds(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+  // An input without the dataset, or whose dataset cannot be opened, is the wrong or a damaged file (exit 2).
+  if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0)
+    throw CorruptFile(fmt::format("{}: no dataset '{}' (not the kind of file expected here, or damaged)",
+                                  file_name(group), name));
+  const hid_t d = H5Dopen2(group, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw CorruptFile(fmt::format("{}: dataset '{}' cannot be opened (a damaged file)", file_name(group), name));
+  Handle ds(d, H5Dclose, "open dataset " + name);
   Handle space(H5Dget_space(ds.get()), H5Sclose, "dataspace " + name);
   const int rank = H5Sget_simple_extent_ndims(space.get());
   std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 0)));
@@ -248,7 +257,12 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "file format version");
   const hid_t f = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
-  if (f < 0) throw Error("HDF5: cannot create " + tmp_.string() + ": " + write_failure(tmp_, errno));
+  if (f < 0) {
+    const int err = errno;
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+    throw Error("HDF5: cannot create " + tmp_.string() + ": " + write_failure(tmp_, err));
+  }
   file_ = Handle(f, H5Fclose, "create file " + tmp_.string());
   root_ = std::make_unique<Group>(Handle(H5Gopen2(file_.get(), "/", H5P_DEFAULT), H5Gclose, "open root"));
 }
@@ -286,7 +300,16 @@ Reader::Reader(const std::filesystem::path& path) {
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw IncompleteFile(path.string() + ": not a readable HDF5 file (incomplete or corrupt)");
   file_ = Handle(f, H5Fclose, "open file");
-  root_ = std::make_unique<Group>(Handle(H5Gopen2(file_.get(), "/", H5P_DEFAULT), H5Gclose, "open root"));
+  // Visit every object once: each object header (attributes included) is read, which checks
+  // its checksum, so a damaged file is refused here (exit 2) rather than failing somewhere
+  // in its reader with HDF5's own text. Raw data are checked by H5Dread (Fletcher32).
+  const auto visit = [](hid_t, const char*, const H5O_info_t*, void*) -> herr_t { return 0; };
+  if (H5Ovisit2(file_.get(), H5_INDEX_NAME, H5_ITER_NATIVE, visit, nullptr, H5O_INFO_ALL) < 0)
+    throw CorruptFile(path.string() + ": damaged HDF5 file (an object fails its checksum or cannot be read); refusing "
+                                      "to read it");
+  const hid_t root = H5Gopen2(file_.get(), "/", H5P_DEFAULT);
+  if (root < 0) throw CorruptFile(path.string() + ": damaged HDF5 file (its root group cannot be opened)");
+  root_ = std::make_unique<Group>(Handle(root, H5Gclose, "open root"));
   if (!root_->has_attr(kCompleteAttr) || root_->attr_int(kCompleteAttr) != 1)
     throw IncompleteFile(path.string() + ": the writer did not finish this file (no completion mark); refusing to read it");
 }

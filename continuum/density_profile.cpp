@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/error.hpp"
 #include "common/h5.hpp"
@@ -21,6 +22,11 @@ DensityColumn read_density_column(const std::filesystem::path& run_file) {
   if (dims.size() != 2 || dims[0] != r.size() || dims[1] != col.z.size())
     throw InputError(fmt::format("{}: /fields/density must have shape (nr, nz) = ({}, {})", run_file.string(),
                                  r.size(), col.z.size()));
+  for (std::size_t k = 0; k < rho.size(); ++k)  // a NaN would be skipped by the averaging below, silently
+    if (!std::isfinite(rho[k]))
+      throw InputError(fmt::format("{}: /fields/density has the non-finite value {} at node {} (r index {}, z index {}); "
+                                   "the profile cannot be used", run_file.string(), rho[k], k, k / col.z.size(),
+                                   k % col.z.size()));
   const double rho_max = *std::max_element(rho.begin(), rho.end());
   if (!(rho_max > 0.0)) throw InputError(fmt::format("{}: /fields/density is zero everywhere", run_file.string()));
   col.rho.assign(col.z.size(), 0.0);

@@ -79,11 +79,6 @@ int run_predict(const PredictArgs& a) {
   if (!a.density_from.empty()) {
     in.density = wc::read_density_column(a.density_from);
     in.density_source = a.density_from;
-    for (std::size_t i = 0; i < in.density->rho.size(); ++i)
-      if (!std::isfinite(in.density->rho[i]) || !std::isfinite(in.density->z[i]))
-        throw ws::InputError(fmt::format("--density-from {}: /fields/density has a non-finite value at z = {} m "
-                                         "(row {}); the profile cannot be integrated", a.density_from,
-                                         in.density->z[i], i));
   }
   const wc::Prediction p = wc::predict(laws, in);
   nlohmann::json doc;

@@ -177,9 +177,19 @@ void recompute(const std::filesystem::path& run_file, Options options, double t0
   }
   // The time series travel along unchanged, so the file is a complete run file for
   // `wetshear-calibrate run` (its torque window is the fields' window).
-  if (root.has("timeseries") &&
-      H5Ocopy(root.id(), "timeseries", out.root().id(), "timeseries", H5P_DEFAULT, H5P_DEFAULT) < 0)
-    throw std::runtime_error(fmt::format("{}: could not copy /timeseries", out_file.string()));
+  // Copied column by column through h5::Group, not with H5Ocopy: on a full disk HDF5 1.10's
+  // H5Ocopy crashed (SIGSEGV in H5T_close_real) instead of failing (docs/reliability.md).
+  if (root.has("timeseries")) {
+    const h5::Group ts = root.open_group("timeseries");
+    h5::Group copy = out.root().create_group("timeseries");
+    for (const std::string& name : snapshot_names(ts)) {
+      std::vector<std::size_t> dims;
+      const std::vector<double> column = ts.read(name, &dims);
+      const h5::Group ds(h5::Handle(H5Oopen(ts.id(), name.c_str(), H5P_DEFAULT), H5Oclose, "open " + name));
+      copy.write_nd(name, column, dims, ts.dataset_unit(name),
+                    ds.has_attr("description") ? ds.attr_string("description") : "");
+    }
+  }
   h5::Group fg = out.root().create_group("fields");
   write_fields(fg, fields);
   out.commit();

@@ -1,0 +1,151 @@
+// Faults of writing and reading files (docs/reliability.md): group commits, output checks,
+// checksums. The command-line regressions of issue 22 are in tests/fuzz/regressions.py.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "common/error.hpp"
+#include "common/files.hpp"
+#include "common/h5.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ws_reliability_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+void spit(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+std::vector<std::string> names(const fs::path& d) {
+  std::vector<std::string> v;
+  for (const auto& e : fs::directory_iterator(d)) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+}  // namespace
+
+TEST(FileGroup, CommitsEveryMemberIncludingAStagedHdf5File) {
+  const fs::path d = scratch("group_ok");
+  spit(d / "laws.json", "earlier json");
+  {
+    ws::FileGroup g;
+    g.add_text(d / "laws.json", "new json");
+    ws::h5::Writer w(d / "laws.h5");
+    w.root().attr("x", 2.5);
+    w.stage();
+    EXPECT_FALSE(fs::exists(d / "laws.h5")) << "staged, not yet renamed";
+    g.add_staged(w.temporary_path(), d / "laws.h5");
+    EXPECT_EQ(slurp(d / "laws.json"), "earlier json") << "nothing changes before commit()";
+    g.commit();
+  }
+  EXPECT_EQ(slurp(d / "laws.json"), "new json");
+  EXPECT_DOUBLE_EQ(ws::h5::Reader(d / "laws.h5").root().attr_real("x"), 2.5);
+  EXPECT_EQ(names(d), (std::vector<std::string>{"laws.h5", "laws.json"})) << "no temporary or backup left";
+}
+
+TEST(FileGroup, AFailedRenamePutsBackTheMembersAlreadyRenamed) {
+  const fs::path d = scratch("group_fail");
+  spit(d / "b.csv", "earlier b");
+  fs::create_directories(d / "a.json" / "occupied");  // renaming a file onto a non-empty directory fails
+  ws::FileGroup g;
+  g.add_text(d / "a.json", "new a");  // renamed last
+  g.add_text(d / "b.csv", "new b");   // renamed first, then put back
+  EXPECT_THROW(g.commit(), std::runtime_error);
+  EXPECT_EQ(slurp(d / "b.csv"), "earlier b") << "the group is committed together or not at all";
+  EXPECT_TRUE(fs::is_directory(d / "a.json" / "occupied"));
+  EXPECT_EQ(names(d), (std::vector<std::string>{"a.json", "b.csv"}));
+}
+
+TEST(FileGroup, WithoutCommitNothingChangesAndTemporariesGo) {
+  const fs::path d = scratch("group_abandon");
+  {
+    ws::FileGroup g;
+    g.add_text(d / "x.json", "never");
+  }
+  EXPECT_TRUE(names(d).empty());
+}
+
+TEST(OutputLock, RefusesEmptyDirectoryAndInputUnderAnyName) {
+  const fs::path d = scratch("lock_checks");
+  spit(d / "in.h5", "input");
+  fs::create_hard_link(d / "in.h5", d / "alias.h5");
+  EXPECT_THROW(ws::OutputLock("--out", ""), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "in.h5", {d / "in.h5"}), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "." / "in.h5", {d / "in.h5"}), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "alias.h5", {d / "in.h5"}), ws::InputError) << "hard link";
+  EXPECT_THROW(ws::OutputLock("--out", d / std::string(250, 'n'), {}), ws::InputError) << "name too long";
+  EXPECT_EQ(slurp(d / "in.h5"), "input");
+}
+
+TEST(OutputLock, ASecondWriterIsRefusedWhileTheFirstHoldsTheLock) {
+  const fs::path d = scratch("lock_two");
+  {
+    const ws::OutputLock first("--out", d / "run.h5");
+    EXPECT_TRUE(fs::exists(d / "run.h5.lock"));
+    EXPECT_THROW(ws::OutputLock("--out", d / "run.h5"), ws::InputError);
+  }
+  EXPECT_FALSE(fs::exists(d / "run.h5.lock")) << "released and removed";
+  EXPECT_NO_THROW(ws::OutputLock("--out", d / "run.h5"));
+}
+
+TEST(OutputLock, RemovesTemporariesOfDeadWritersOnly) {
+  const fs::path d = scratch("lock_stale");
+  spit(d / "run.h5.partial-999999999", "");       // no such process
+  spit(d / "run.h5.ckpt.partial-999999998", "");  // no such process
+  const std::string alive = "run.h5.partial-" + std::to_string(::getppid());
+  spit(d / alive, "");
+  spit(d / "other.h5.partial-999999999", "");  // another output's
+  const ws::OutputLock lock("--out", d / "run.h5");
+  EXPECT_EQ(names(d), (std::vector<std::string>{"other.h5.partial-999999999", "run.h5.lock", alive}));
+}
+
+TEST(Checksum, EveryDatasetIsCheckedAndAFlippedBitIsRefused) {
+  const fs::path d = scratch("checksum");
+  const fs::path p = d / "data.h5";
+  std::vector<double> v(1000);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 0.5 * static_cast<double>(i);
+  {
+    ws::h5::Writer w(p);
+    w.root().write("v", v, "m");
+    w.commit();
+  }
+  haddr_t offset = 0;
+  {
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t ds = H5Dopen2(f, "v", H5P_DEFAULT);
+    const hid_t dcpl = H5Dget_create_plist(ds);
+    unsigned flags = 0;
+    EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_FLETCHER32, &flags, nullptr, nullptr, 0, nullptr, nullptr), 0)
+        << "the Fletcher32 filter is on the dataset";
+    hsize_t origin[1] = {0};
+    EXPECT_GE(H5Dget_chunk_info_by_coord(ds, origin, nullptr, &offset, nullptr), 0);
+    H5Pclose(dcpl);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  EXPECT_EQ(ws::h5::Reader(p).root().read("v"), v) << "undamaged: read back exactly";
+  {
+    std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(offset + 800));
+    char c = 0;
+    f.read(&c, 1);
+    c = static_cast<char>(c ^ 0x04);
+    f.seekp(static_cast<std::streamoff>(offset + 800));
+    f.write(&c, 1);
+  }
+  const ws::h5::Reader r(p);
+  EXPECT_THROW(r.root().read("v"), ws::h5::CorruptFile) << "a flipped bit in the raw data is not read silently";
+}

@@ -1,0 +1,10 @@
+# Reliability (issue 22, docs/reliability.md): the regression of each reported fault, and a
+# fixed-seed sample of the fuzz suite (the full >= 5000 cases: `make test-fuzz`).
+add_test(NAME reliability_regressions
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regressions.py ${PROJECT_BINARY_DIR}/bin
+                 ${CMAKE_CURRENT_BINARY_DIR}/regressions)
+set_tests_properties(reliability_regressions PROPERTIES LABELS unit TIMEOUT 600)
+add_test(NAME fuzz_sample
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.py --bin ${PROJECT_BINARY_DIR}/bin
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/sample --cases 200 --seed 7 --jobs 1)
+set_tests_properties(fuzz_sample PROPERTIES LABELS unit TIMEOUT 600)
