@@ -156,6 +156,20 @@ a, b = subprocess.Popen(argv, stderr=subprocess.PIPE), subprocess.Popen(argv, st
 rcs = sorted([a.wait(), b.wait()])
 check(rcs == [0, 2], f"7 two writers on one --out: one succeeds, the other exits 2 ({rcs})")
 
+# SIGKILL leaves an earlier result intact (and a resume finishes it).
+out = f"{S}/killed.h5"
+with open(out, "w") as f:
+    f.write("earlier result\n")
+argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--no-resume", "--checkpoint-steps", "200",
+        "--set", "time.t_end=0.2", "--set", "cg.t_start=0"]
+p = subprocess.Popen(argv, stderr=subprocess.DEVNULL)
+time.sleep(0.4)
+p.send_signal(signal.SIGKILL)
+p.wait()
+check(open(out).read() == "earlier result\n", "7 SIGKILL during a run: the earlier file at --out is intact")
+rc, err, _ = run(argv[:argv.index("--no-resume")] + argv[argv.index("--no-resume") + 1:])
+check(rc == 0 and h5py.is_hdf5(out) and leftovers(S) == [], f"7 after SIGKILL a resume completes, nothing left ({leftovers(S)})")
+
 # 8. Writes to stdout are checked.
 for argv in [[DEM, "contact", "--rows", "200"], [DEM, "schema"],
              [CAL, "equivalence", "--gamma", "0.02", "--vb-nl", "1,14"],
