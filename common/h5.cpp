@@ -152,6 +152,7 @@ std::vector<std::string> Group::attr_names() const {
   check(H5Oget_info2(id(), &info, H5O_INFO_NUM_ATTRS), "H5Oget_info");
   for (hsize_t i = 0; i < info.num_attrs; ++i) {
     const ssize_t n = H5Aget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (n < 0) throw CorruptFile(fmt::format("{}: attribute {} cannot be read (a damaged file)", file_name(id()), i));
     std::string s(static_cast<std::size_t>(n) + 1, '\0');
     H5Aget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), s.size(), H5P_DEFAULT);
     s.resize(static_cast<std::size_t>(n));
@@ -253,9 +254,10 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   tmp_ = final_;
   tmp_ += fmt::format(".partial-{}", static_cast<long>(::getpid()));
   if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
-  // File format 1.8 or later: object headers (attributes included) carry checksums too.
+  // File format 1.10 or later: object headers (attributes included) and the chunk indexes
+  // carry checksums too (with 1.8's B-tree index a damaged entry read as zeros, silently).
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
-  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "file format version");
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), "file format version");
   const hid_t f = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
   if (f < 0) {
     const int err = errno;
@@ -303,7 +305,12 @@ Reader::Reader(const std::filesystem::path& path) {
   // Visit every object once: each object header (attributes included) is read, which checks
   // its checksum, so a damaged file is refused here (exit 2) rather than failing somewhere
   // in its reader with HDF5's own text. Raw data are checked by H5Dread (Fletcher32).
-  const auto visit = [](hid_t, const char*, const H5O_info_t*, void*) -> herr_t { return 0; };
+  // The attributes too: many are stored apart from the header (dense storage, own checksums).
+  const auto visit = [](hid_t file, const char* name, const H5O_info_t*, void*) -> herr_t {
+    const auto each = [](hid_t, const char*, const H5A_info_t*, void*) -> herr_t { return 0; };
+    return H5Aiterate_by_name(file, name, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, each, nullptr, H5P_DEFAULT) < 0 ? -1
+                                                                                                                   : 0;
+  };
   if (H5Ovisit2(file_.get(), H5_INDEX_NAME, H5_ITER_NATIVE, visit, nullptr, H5O_INFO_ALL) < 0)
     throw CorruptFile(path.string() + ": damaged HDF5 file (an object fails its checksum or cannot be read); refusing "
                                       "to read it");

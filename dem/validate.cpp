@@ -18,6 +18,10 @@ void validate_particles(const Particles& p, double max_overlap) {
       errors.push_back(fmt::format("particle {}: radius {} m is not allowed (must be > 0 and finite)", p.id[i], p.radius[i]));
     if (!finite(p.pos[i]))
       errors.push_back(fmt::format("particle {}: position ({}, {}, {}) m is not finite", p.id[i], p.pos[i].x, p.pos[i].y, p.pos[i].z));
+    if (p.is_free(i) && (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i]) || !(p.inertia[i] > 0.0) ||
+                         !std::isfinite(p.inertia[i])))
+      errors.push_back(fmt::format("particle {}: mass {} kg and moment of inertia {} kg m^2 must be > 0 and finite",
+                                   p.id[i], p.mass[i], p.inertia[i]));
     if (!finite(p.vel[i]) || !finite(p.omega[i]))
       errors.push_back(fmt::format("particle {}: velocity or angular velocity is not finite", p.id[i]));
   }

@@ -6,7 +6,8 @@
 
 namespace ws::dem {
 
-/// Radii > 0 and finite, finite positions and velocities, and no pair overlapping by more
+/// Radii > 0 and finite, masses and moments of inertia of free particles > 0 and finite,
+/// finite positions and velocities, and no pair overlapping by more
 /// than max_overlap (a fraction of the smaller diameter) at the start.
 void validate_particles(const Particles& p, double max_overlap = 0.05);
 

@@ -267,7 +267,10 @@ def too_costly(name, text):
     try:
         x = float(text)
     except ValueError:
-        return False
+        try:
+            x = float(int(text.replace("_", ""), 0))  # TOML integers: 0x10, 1_000
+        except ValueError:
+            return False
     lo, hi = COSTLY[name]
     return math.isfinite(x) and x > 0 and not (lo <= x <= hi)
 
@@ -653,10 +656,14 @@ def main():
         d = f"{s.work}/w{i:04d}"
         os.makedirs(d)
         record("writers", *s.case_writers(d))
+        shutil.rmtree(d, ignore_errors=True)
     for i in range(n_serial["kill"]):
         d = f"{s.work}/k{i:04d}"
         os.makedirs(d)
-        record("kill", *s.case_kill(d))
+        outcome, flags, detail = s.case_kill(d)
+        record("kill", outcome, flags, detail)
+        if not flags:
+            shutil.rmtree(d, ignore_errors=True)
     if root:
         mount = f"{s.work}/tmpfs"
         os.makedirs(mount)

@@ -168,7 +168,7 @@ p.send_signal(signal.SIGKILL)
 p.wait()
 check(open(out).read() == "earlier result\n", "7 SIGKILL during a run: the earlier file at --out is intact")
 rc, err, _ = run(argv[:argv.index("--no-resume")] + argv[argv.index("--no-resume") + 1:])
-check(rc == 0 and h5py.is_hdf5(out) and leftovers(S) == [], f"7 after SIGKILL a resume completes, nothing left ({leftovers(S)})")
+check(rc == 0 and h5py.is_hdf5(out) and leftovers(S) == [], f"7 after SIGKILL a resume completes, nothing left (rc {rc}, {leftovers(S)}) {err[-300:]}")
 
 # 8. Writes to stdout are checked.
 for argv in [[DEM, "contact", "--rows", "200"], [DEM, "schema"],
