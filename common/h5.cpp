@@ -258,6 +258,11 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   // carry checksums too (with 1.8's B-tree index a damaged entry read as zeros, silently).
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
   check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), "file format version");
+  // H5Fclose in stage() closes the file for real even while the caller still holds groups of
+  // it (they are closed with it): the file must be closed, its superblock's "open for
+  // writing" mark cleared, before it is renamed into place. Otherwise a process killed
+  // between the rename and the last group's close left an unreadable file.
+  check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "file close degree");
   const hid_t f = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
   if (f < 0) {
     const int err = errno;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -148,4 +149,16 @@ TEST(Checksum, EveryDatasetIsCheckedAndAFlippedBitIsRefused) {
   }
   const ws::h5::Reader r(p);
   EXPECT_THROW(r.root().read("v"), ws::h5::CorruptFile) << "a flipped bit in the raw data is not read silently";
+}
+
+TEST(Writer, TheRenamedFileIsClosedEvenWhileTheCallerHoldsAGroup) {
+  // A process killed between commit() and the destruction of its groups must not leave a
+  // file marked "open for writing" (HDF5 1.10 format): another process must read it now.
+  const fs::path p = scratch("closed") / "run.h5";
+  ws::h5::Writer w(p);
+  ws::h5::Group g = w.root().create_group("timeseries");
+  g.write("t", std::vector<double>{0.0, 1.0}, "s");
+  w.commit();  // g is still alive here
+  const std::string cmd = "/usr/bin/python3 -c \"import h5py, sys; h5py.File(sys.argv[1], 'r')\" " + p.string();
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << "another process can open the committed file";
 }
