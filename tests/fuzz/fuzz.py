@@ -613,7 +613,10 @@ def main():
     s.setup()
     weights = [("config", 0.45), ("garbage", 0.12), ("h5", 0.17), ("json", 0.16), ("same-out", 0.04),
                ("stdout", 0.04)]
-    root = os.geteuid() == 0
+    mount = f"{s.work}/tmpfs"
+    os.makedirs(mount)
+    root = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", mount],
+                                                stderr=subprocess.DEVNULL).returncode == 0
     n_serial = {"disk-full": max(3, args.cases // 50) if root else 0, "writers": max(1, args.cases // 500),
                 "kill": max(1, args.cases // 500)}
     n_parallel = args.cases - sum(n_serial.values())
@@ -665,9 +668,6 @@ def main():
         if not flags:
             shutil.rmtree(d, ignore_errors=True)
     if root:
-        mount = f"{s.work}/tmpfs"
-        os.makedirs(mount)
-        subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", mount], check=True)
         try:
             for i in range(n_serial["disk-full"]):
                 case = s.case_disk_full(mount, mount)
@@ -676,7 +676,7 @@ def main():
         finally:
             subprocess.run(["umount", mount], check=False)
     else:
-        print("disk-full: skipped (needs root to mount a small tmpfs)")
+        print("disk-full: skipped (cannot mount a small tmpfs: needs root and the right to mount)")
 
     total = {o: sum(r[o] for r in table.values()) for o in OUTCOMES} | {"cases": sum(r["cases"] for r in table.values())}
     cols = ["cases"] + OUTCOMES

@@ -63,10 +63,11 @@ subprocess.run([CAL, "run", R, "--out", C, "--p-min", "0"], check=True, stdout=s
 
 # 1. Disk full: no SIGSEGV at exit, the message says the disk is full and names the file,
 #    an earlier result stays.
-if os.geteuid() == 0:
-    m = f"{S}/tmpfs"
-    os.makedirs(m)
-    subprocess.run(["mount", "-t", "tmpfs", "-o", "size=200k", "tmpfs", m], check=True)
+m = f"{S}/tmpfs"
+os.makedirs(m)
+mounted = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=200k", "tmpfs", m],
+                                               stderr=subprocess.DEVNULL).returncode == 0
+if mounted:
     try:
         for name, argv in [("fill", [DEM, "fill", "--config", TINY, "--out", f"{m}/out.h5", "--quiet"]),
                            ("run", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{m}/out.h5", "--quiet"] + SHORT),
@@ -86,7 +87,7 @@ if os.geteuid() == 0:
     finally:
         subprocess.run(["umount", m], check=False)
 else:
-    print("skip 1 disk full: needs root to mount a small tmpfs")
+    print("skip 1 disk full: cannot mount a small tmpfs (needs root and the right to mount)")
 
 # 2. Values that hung the insertion loop are refused at once, with the reason.
 for kv, word in [("contact.kt_over_k=0", "contact.kt_over_k"), ("fill.drag=1e6", "fill.drag"),
