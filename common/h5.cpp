@@ -2,9 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
 
 #include <fmt/format.h>
+
+#include "common/files.hpp"
 
 namespace ws::h5 {
 namespace {
@@ -13,11 +17,32 @@ void check(herr_t status, const std::string& what) {
   if (status < 0) throw Error("HDF5: " + what + " failed");
 }
 
-/// Silence HDF5's own error stack printing: we throw with our own message.
+/// Silence HDF5's own error stack printing: we throw with our own message. And keep the
+/// library from closing, at exit, files whose close failed (a full disk): its exit handler
+/// then crashed in H5F__close_cb. Every file is closed by its Handle, and a file whose close
+/// failed is removed by its Writer; nothing is left for the exit handler to do.
 struct QuietErrors {
-  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  QuietErrors() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const QuietErrors quiet_errors_once;
+
+/// The name of the file holding `obj`, for messages.
+std::string file_name(hid_t obj) {
+  const ssize_t n = H5Fget_name(obj, nullptr, 0);
+  if (n <= 0) return "<unnamed file>";
+  std::string s(static_cast<std::size_t>(n) + 1, '\0');
+  H5Fget_name(obj, s.data(), s.size());
+  s.resize(static_cast<std::size_t>(n));
+  return s;
+}
+
+/// A failed write of `path`: the reason (errno, and whether the disk is full) and the file.
+void check_write(herr_t status, const std::string& what, const std::filesystem::path& path) {
+  if (status < 0) throw Error("HDF5: " + what + ": " + write_failure(path, errno));
+}
 
 Handle string_type(std::size_t len) {
   Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
@@ -50,9 +75,13 @@ Handle& Handle::operator=(Handle&& o) noexcept {
   return *this;
 }
 
-void Handle::reset() {
-  if (id_ >= 0 && closer_) closer_(id_);
+void Handle::reset() { (void)close(); }
+
+herr_t Handle::close() {
+  herr_t status = 0;
+  if (id_ >= 0 && closer_) status = closer_(id_);
   id_ = H5I_INVALID_HID;
+  return status;
 }
 
 Group Group::create_group(const std::string& name) {
@@ -61,8 +90,12 @@ Group Group::create_group(const std::string& name) {
 }
 
 Group Group::open_group(const std::string& name) const {
-  if (!has(name)) throw Error("HDF5: no group '" + name + "'");
-  return Group(Handle(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), H5Gclose, "open group " + name));
+  if (!has(name))
+    throw CorruptFile(fmt::format("{}: no group '{}' (not the kind of file expected here, or damaged)",
+                                  file_name(id()), name));
+  const hid_t g = H5Gopen2(id(), name.c_str(), H5P_DEFAULT);
+  if (g < 0) throw CorruptFile(fmt::format("{}: group '{}' cannot be opened (a damaged file)", file_name(id()), name));
+  return Group(Handle(g, H5Gclose, "open group " + name));
 }
 
 bool Group::has(const std::string& name) const { return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0; }
@@ -119,6 +152,7 @@ std::vector<std::string> Group::attr_names() const {
   check(H5Oget_info2(id(), &info, H5O_INFO_NUM_ATTRS), "H5Oget_info");
   for (hsize_t i = 0; i < info.num_attrs; ++i) {
     const ssize_t n = H5Aget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (n < 0) throw CorruptFile(fmt::format("{}: attribute {} cannot be read (a damaged file)", file_name(id()), i));
     std::string s(static_cast<std::size_t>(n) + 1, '\0');
     H5Aget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), s.size(), H5P_DEFAULT);
     s.resize(static_cast<std::size_t>(n));
@@ -140,15 +174,35 @@ void write_array(hid_t group, const std::string& name, const T* data, std::size_
   if (n != count) throw Error(fmt::format("HDF5: dataset '{}' has {} values but dims give {}", name, count, n));
   if (H5Lexists(group, name.c_str(), H5P_DEFAULT) > 0) check(H5Ldelete(group, name.c_str(), H5P_DEFAULT), "delete " + name);
   Handle space(H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr), H5Sclose, "dataspace " + name);
-  Handle ds(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
+  // Every non-empty dataset carries a Fletcher32 checksum per chunk, verified by H5Dread:
+  // a flipped bit in the raw data makes the read fail instead of changing a result.
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "dataset properties " + name);
+  if (n > 0) {
+    std::vector<hsize_t> chunk = hd;  // rows of at most ~1 MiB per chunk
+    std::size_t row = 1;
+    for (std::size_t i = 1; i < chunk.size(); ++i) row *= chunk[i];
+    chunk[0] = std::clamp<hsize_t>((std::size_t{1} << 17) / std::max<std::size_t>(row, 1), 1, hd[0]);
+    check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "chunk " + name);
+    check(H5Pset_fletcher32(dcpl.get()), "checksum filter " + name);
+  }
+  Handle ds(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), H5Dclose,
             "create dataset " + name);
-  if (n > 0) check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+  if (n > 0)
+    check_write(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name,
+                file_name(group));
+  check_write(ds.close(), "close dataset " + name, file_name(group));
 }
+
 
 template <class T>
 std::vector<T> read_array(hid_t group, const std::string& name, std::vector<std::size_t>* dims, hid_t mem_type) {
-  if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0) throw Error("HDF5: no dataset '" + name + "'");
-  Handle ds(H5Dopen2(group, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+  // An input without the dataset, or whose dataset cannot be opened, is the wrong or a damaged file (exit 2).
+  if (H5Lexists(group, name.c_str(), H5P_DEFAULT) <= 0)
+    throw CorruptFile(fmt::format("{}: no dataset '{}' (not the kind of file expected here, or damaged)",
+                                  file_name(group), name));
+  const hid_t d = H5Dopen2(group, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw CorruptFile(fmt::format("{}: dataset '{}' cannot be opened (a damaged file)", file_name(group), name));
+  Handle ds(d, H5Dclose, "open dataset " + name);
   Handle space(H5Dget_space(ds.get()), H5Sclose, "dataspace " + name);
   const int rank = H5Sget_simple_extent_ndims(space.get());
   std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 0)));
@@ -160,7 +214,9 @@ std::vector<T> read_array(hid_t group, const std::string& name, std::vector<std:
     if (dims) dims->push_back(d);
   }
   std::vector<T> out(n);
-  if (n > 0) check(H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read dataset " + name);
+  if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw CorruptFile(fmt::format("{}: dataset '{}' cannot be read: its checksum does not match or its data are "
+                                  "damaged (a corrupt or truncated file)", file_name(group), name));
   return out;
 }
 }  // namespace
@@ -198,8 +254,23 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   tmp_ = final_;
   tmp_ += fmt::format(".partial-{}", static_cast<long>(::getpid()));
   if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
-  file_ = Handle(H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                 "create file " + tmp_.string());
+  // File format 1.10 or later: object headers (attributes included) and the chunk indexes
+  // carry checksums too (with 1.8's B-tree index a damaged entry read as zeros, silently).
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), "file format version");
+  // H5Fclose in stage() closes the file for real even while the caller still holds groups of
+  // it (they are closed with it): the file must be closed, its superblock's "open for
+  // writing" mark cleared, before it is renamed into place. Otherwise a process killed
+  // between the rename and the last group's close left an unreadable file.
+  check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "file close degree");
+  const hid_t f = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  if (f < 0) {
+    const int err = errno;
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+    throw Error("HDF5: cannot create " + tmp_.string() + ": " + write_failure(tmp_, err));
+  }
+  file_ = Handle(f, H5Fclose, "create file " + tmp_.string());
   root_ = std::make_unique<Group>(Handle(H5Gopen2(file_.get(), "/", H5P_DEFAULT), H5Gclose, "open root"));
 }
 
@@ -213,20 +284,44 @@ Writer::~Writer() {
 
 void Writer::commit() {
   if (committed_) throw Error("HDF5: file committed twice: " + final_.string());
-  root_->attr(kCompleteAttr, 1LL);
-  root_.reset();
-  check(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flush " + tmp_.string());
-  file_.reset();
-  std::filesystem::rename(tmp_, final_);
+  stage();
+  std::error_code ec;
+  std::filesystem::rename(tmp_, final_, ec);
+  if (ec) throw Error(fmt::format("cannot rename {} to {}: {}", tmp_.string(), final_.string(), ec.message()));
   committed_ = true;
 }
+
+void Writer::stage() {
+  if (staged_) return;
+  root_->attr(kCompleteAttr, 1LL);
+  root_.reset();
+  check_write(H5Fflush(file_.get(), H5F_SCOPE_GLOBAL), "flush", tmp_);
+  check_write(file_.close(), "close", tmp_);
+  staged_ = true;
+}
+
+
 
 Reader::Reader(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw Error("no such file: " + path.string());
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw IncompleteFile(path.string() + ": not a readable HDF5 file (incomplete or corrupt)");
   file_ = Handle(f, H5Fclose, "open file");
-  root_ = std::make_unique<Group>(Handle(H5Gopen2(file_.get(), "/", H5P_DEFAULT), H5Gclose, "open root"));
+  // Visit every object once: each object header (attributes included) is read, which checks
+  // its checksum, so a damaged file is refused here (exit 2) rather than failing somewhere
+  // in its reader with HDF5's own text. Raw data are checked by H5Dread (Fletcher32).
+  // The attributes too: many are stored apart from the header (dense storage, own checksums).
+  const auto visit = [](hid_t file, const char* name, const H5O_info_t*, void*) -> herr_t {
+    const auto each = [](hid_t, const char*, const H5A_info_t*, void*) -> herr_t { return 0; };
+    return H5Aiterate_by_name(file, name, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, each, nullptr, H5P_DEFAULT) < 0 ? -1
+                                                                                                                   : 0;
+  };
+  if (H5Ovisit2(file_.get(), H5_INDEX_NAME, H5_ITER_NATIVE, visit, nullptr, H5O_INFO_ALL) < 0)
+    throw CorruptFile(path.string() + ": damaged HDF5 file (an object fails its checksum or cannot be read); refusing "
+                                      "to read it");
+  const hid_t root = H5Gopen2(file_.get(), "/", H5P_DEFAULT);
+  if (root < 0) throw CorruptFile(path.string() + ": damaged HDF5 file (its root group cannot be opened)");
+  root_ = std::make_unique<Group>(Handle(root, H5Gclose, "open root"));
   if (!root_->has_attr(kCompleteAttr) || root_->attr_int(kCompleteAttr) != 1)
     throw IncompleteFile(path.string() + ": the writer did not finish this file (no completion mark); refusing to read it");
 }
