@@ -33,14 +33,14 @@ if(WETSHEAR_NATIVE)
   add_compile_options(-march=native)
 endif()
 
-# Version string: project version plus git description when available.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE WETSHEAR_GIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT WETSHEAR_GIT)
-  set(WETSHEAR_GIT "unknown")
-endif()
-configure_file(common/version.hpp.in ${CMAKE_BINARY_DIR}/generated/wetshear_version.hpp @ONLY)
+# Version header: project version plus the git state, refreshed on every build (not only
+# at configure time) by a custom target; the header changes only when the state does.
+set(WETSHEAR_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/wetshear_version.hpp)
+set(wetshear_version_cmd ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
+    -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/GitVersion.cmake)
+execute_process(COMMAND ${wetshear_version_cmd})  # so that the header exists at configure time too
+add_custom_target(wetshear_version ALL COMMAND ${wetshear_version_cmd} BYPRODUCTS ${WETSHEAR_VERSION_HEADER}
+                  COMMENT "git state for the version header" VERBATIM)
 
 add_subdirectory(common)
 add_subdirectory(dem)
