@@ -10,7 +10,7 @@ endmacro()
 find_package(Eigen3 3.3 QUIET NO_MODULE)
 wetshear_require(Eigen3_FOUND libeigen3-dev "Eigen3")
 
-find_package(HDF5 QUIET COMPONENTS C)
+find_package(HDF5 QUIET COMPONENTS C HL)  # HL: dimension scales (H5DS)
 wetshear_require(HDF5_FOUND libhdf5-dev "HDF5 (C library)")
 
 find_package(GSL QUIET)

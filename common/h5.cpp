@@ -1,7 +1,9 @@
 #include "common/h5.hpp"
 
+#include <hdf5_hl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -23,6 +25,23 @@ Handle string_type(std::size_t len) {
   Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
   check(H5Tset_size(t.get(), std::max<std::size_t>(len, 1)), "H5Tset_size");
   check(H5Tset_strpad(t.get(), H5T_STR_NULLTERM), "H5Tset_strpad");
+  return t;
+}
+
+/// Variable-length UTF-8 string: h5py reads it as str (attrs['unit'] == 'Pa' holds).
+Handle vl_string_type() {
+  Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy");
+  check(H5Tset_size(t.get(), H5T_VARIABLE), "H5Tset_size");
+  check(H5Tset_cset(t.get(), H5T_CSET_UTF8), "H5Tset_cset");
+  return t;
+}
+
+/// h5py's boolean: an enum {FALSE = 0, TRUE = 1} over a signed 8-bit integer.
+Handle bool_type(hid_t base) {
+  Handle t(H5Tenum_create(base), H5Tclose, "H5Tenum_create");
+  const std::int8_t no = 0, yes = 1;
+  check(H5Tenum_insert(t.get(), "FALSE", &no), "H5Tenum_insert");
+  check(H5Tenum_insert(t.get(), "TRUE", &yes), "H5Tenum_insert");
   return t;
 }
 
@@ -80,8 +99,15 @@ void Group::attr(const std::string& name, long long value, const std::string& un
 }
 
 void Group::attr(const std::string& name, const std::string& value) {
-  Handle t = string_type(value.size() + 1);
-  write_scalar_attr(id(), name, t.get(), t.get(), value.c_str());
+  Handle t = vl_string_type();
+  const char* p = value.c_str();
+  write_scalar_attr(id(), name, t.get(), t.get(), &p);
+}
+
+void Group::attr(const std::string& name, bool value) {
+  Handle mem = bool_type(H5T_NATIVE_INT8), file = bool_type(H5T_STD_I8LE);
+  const std::int8_t v = value ? 1 : 0;
+  write_scalar_attr(id(), name, mem.get(), file.get(), &v);
 }
 
 double Group::attr_real(const std::string& name) const {
@@ -95,17 +121,34 @@ double Group::attr_real(const std::string& name) const {
 long long Group::attr_int(const std::string& name) const {
   if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
   Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+  Handle ft(H5Aget_type(a.get()), H5Tclose, "attribute type " + name);
+  if (H5Tget_class(ft.get()) == H5T_ENUM) {  // a boolean
+    Handle mem = bool_type(H5T_NATIVE_INT8);
+    std::int8_t b = 0;
+    check(H5Aread(a.get(), mem.get(), &b), "read attribute " + name);
+    return b;
+  }
   std::int64_t v = 0;
   check(H5Aread(a.get(), H5T_NATIVE_INT64, &v), "read attribute " + name);
   return v;
 }
+
+bool Group::attr_bool(const std::string& name) const { return attr_int(name) != 0; }
 
 std::string Group::attr_string(const std::string& name) const {
   if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
   Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
   Handle ft(H5Aget_type(a.get()), H5Tclose, "attribute type " + name);
   if (H5Tget_class(ft.get()) != H5T_STRING) throw Error("HDF5: attribute '" + name + "' is not a string");
-  const std::size_t n = H5Tget_size(ft.get());
+  if (H5Tis_variable_str(ft.get()) > 0) {
+    Handle mt = vl_string_type();
+    char* p = nullptr;
+    check(H5Aread(a.get(), mt.get(), &p), "read attribute " + name);
+    std::string v = p ? p : "";
+    H5free_memory(p);
+    return v;
+  }
+  const std::size_t n = H5Tget_size(ft.get());  // fixed length (files of earlier versions)
   std::string buf(n, '\0');
   Handle mt = string_type(n);
   check(H5Aread(a.get(), mt.get(), buf.data()), "read attribute " + name);
@@ -192,6 +235,73 @@ std::vector<std::int64_t> Group::read_int(const std::string& name, std::vector<s
 std::string Group::dataset_unit(const std::string& name) const {
   Group ds(Handle(H5Oopen(id(), name.c_str(), H5P_DEFAULT), H5Oclose, "open " + name));
   return ds.attr_string("unit");
+}
+
+std::vector<std::string> Group::dataset_names() const {
+  std::vector<std::string> names;
+  H5G_info_t info;
+  check(H5Gget_info(id(), &info), "H5Gget_info");
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t n = H5Lget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    std::string s(static_cast<std::size_t>(n) + 1, '\0');
+    H5Lget_name_by_idx(id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), s.size(), H5P_DEFAULT);
+    s.resize(static_cast<std::size_t>(n));
+    H5O_info_t oi;
+    if (H5Oget_info_by_name2(id(), s.c_str(), &oi, H5O_INFO_BASIC, H5P_DEFAULT) >= 0 && oi.type == H5O_TYPE_DATASET)
+      names.push_back(s);
+  }
+  return names;
+}
+
+namespace {
+std::vector<hsize_t> dataset_extent(hid_t ds, const std::string& name) {
+  Handle space(H5Dget_space(ds), H5Sclose, "dataspace " + name);
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> d(static_cast<std::size_t>(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space.get(), d.data(), nullptr);
+  return d;
+}
+}  // namespace
+
+void Group::attach_scales(const std::vector<std::string>& axes) {
+  // Start from no attachments: a group copied from another file (H5Ocopy) carries
+  // references into that file, which H5DS cannot follow.
+  for (const std::string& name : dataset_names())
+    for (const char* list : {"DIMENSION_LIST", "REFERENCE_LIST"})
+      if (H5Aexists_by_name(id(), name.c_str(), list, H5P_DEFAULT) > 0)
+        check(H5Adelete_by_name(id(), name.c_str(), list, H5P_DEFAULT), std::string("delete ") + list + " of " + name);
+  std::vector<Handle> scale;
+  std::vector<hsize_t> length;
+  for (const std::string& a : axes) {
+    scale.emplace_back(H5Dopen2(id(), a.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + a);
+    const auto d = dataset_extent(scale.back().get(), a);
+    if (d.size() != 1) throw Error("HDF5: dimension scale '" + a + "' is not 1-D");
+    length.push_back(d[0]);
+    if (H5DSis_scale(scale.back().get()) <= 0) check(H5DSset_scale(scale.back().get(), a.c_str()), "H5DSset_scale " + a);
+  }
+  for (const std::string& name : dataset_names()) {
+    if (std::find(axes.begin(), axes.end(), name) != axes.end()) continue;
+    Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+    const auto d = dataset_extent(ds.get(), name);
+    if (d != length) continue;
+    for (unsigned k = 0; k < axes.size(); ++k)
+      check(H5DSattach_scale(ds.get(), scale[k].get(), k), "H5DSattach_scale " + axes[k] + " to " + name);
+  }
+}
+
+std::vector<std::string> Group::attached_scales(const std::string& name, unsigned dim) const {
+  Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+  std::vector<std::string> out;
+  const auto visit = [](hid_t, unsigned, hid_t scale, void* data) -> herr_t {
+    const ssize_t n = H5DSget_scale_name(scale, nullptr, 0);
+    std::string s(static_cast<std::size_t>(std::max<ssize_t>(n, 0)) + 1, '\0');
+    if (n > 0) H5DSget_scale_name(scale, s.data(), s.size());
+    s.resize(static_cast<std::size_t>(std::max<ssize_t>(n, 0)));
+    static_cast<std::vector<std::string>*>(data)->push_back(s);
+    return 0;
+  };
+  if (H5DSget_num_scales(ds.get(), dim) > 0) check(H5DSiterate_scales(ds.get(), dim, nullptr, visit, &out), "H5DSiterate_scales");
+  return out;
 }
 
 Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path)) {

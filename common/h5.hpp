@@ -5,6 +5,9 @@
 //   a run that dies never leaves a file that looks complete.
 // - Reader refuses a file without the completion attribute.
 // - Every numeric dataset and attribute can carry its unit as an attribute "unit".
+// - Written for clients nobody here wrote (h5py, xarray, h5dump, ParaView): strings are
+//   variable-length UTF-8, integers 64-bit integers, booleans the enum {FALSE, TRUE} h5py
+//   reads as numpy.bool_, and axes are HDF5 dimension scales (hdf5_hl H5DS).
 #include <hdf5.h>
 
 #include <cstdint>
@@ -65,9 +68,11 @@ class Group {
   void attr(const std::string& name, long long value, const std::string& unit = "");
   void attr(const std::string& name, const std::string& value);
   void attr(const std::string& name, const char* value) { attr(name, std::string(value)); }
+  void attr(const std::string& name, bool value);  ///< enum {FALSE = 0, TRUE = 1} on int8 (h5py: bool)
   double attr_real(const std::string& name) const;
-  long long attr_int(const std::string& name) const;
-  std::string attr_string(const std::string& name) const;
+  long long attr_int(const std::string& name) const;  ///< integer or boolean attribute
+  bool attr_bool(const std::string& name) const;       ///< boolean (or integer: != 0)
+  std::string attr_string(const std::string& name) const;  ///< variable- or fixed-length string
   std::vector<std::string> attr_names() const;
 
   // Datasets of doubles (row-major, dims given) or 64-bit integers, with a "unit" attribute.
@@ -82,6 +87,16 @@ class Group {
   std::vector<double> read(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
   std::vector<std::int64_t> read_int(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
   std::string dataset_unit(const std::string& name) const;
+  std::vector<std::string> dataset_names() const;  ///< child datasets, in name order
+
+  /// Dimension scales (HDF5 H5DS): make each dataset named in `axes` a scale (its NAME the
+  /// dataset name) and attach axis d to dimension d of every other dataset of this group
+  /// whose rank is axes.size() and whose extent along every d is that axis's length.
+  /// E.g. {"r", "z"} in /fields, {"t"} in /timeseries. Attachments made before are
+  /// replaced (so this also repairs a group copied from another file with H5Ocopy).
+  void attach_scales(const std::vector<std::string>& axes);
+  /// Names of the dimension scales attached to dimension `dim` of dataset `name`.
+  std::vector<std::string> attached_scales(const std::string& name, unsigned dim) const;
 
  private:
   Handle h_;

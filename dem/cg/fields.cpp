@@ -73,6 +73,7 @@ void write_fields(h5::Group& g, const Fields& f) {
   g.write("r", f.r, "m", "radial node coordinates");
   g.write("z", f.z, "m", "vertical node coordinates");
   for (const FieldInfo& fi : field_table()) g.write_nd(fi.name, f.*fi.member, {f.nr, f.nz}, fi.unit, fi.description);
+  g.attach_scales({"r", "z"});  // dimension scales: dims[0] is r, dims[1] is z (h5py, xarray)
   g.attr("t_start", f.t_start, "s");
   g.attr("t_end", f.t_end, "s");
   g.attr("n_snapshots", f.n_snapshots);

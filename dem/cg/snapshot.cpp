@@ -36,7 +36,7 @@ std::vector<T> narrow(const h5::Group& g, const std::string& name) {
   return {d.begin(), d.end()};
 }
 
-/// Copy every attribute of `from` to `to` by its HDF5 type class (float, integer, string).
+/// Copy every attribute of `from` to `to` by its HDF5 type class (float, integer, string, boolean).
 void copy_attributes(const h5::Group& from, h5::Group& to, const std::string& skip = "") {
   for (const std::string& name : from.attr_names()) {
     if (name == skip) continue;
@@ -46,6 +46,7 @@ void copy_attributes(const h5::Group& from, h5::Group& to, const std::string& sk
       case H5T_FLOAT: to.attr(name, from.attr_real(name)); break;
       case H5T_INTEGER: to.attr(name, from.attr_int(name)); break;
       case H5T_STRING: to.attr(name, from.attr_string(name)); break;
+      case H5T_ENUM: to.attr(name, from.attr_bool(name)); break;  // booleans
       default: break;  // not written by wetshear; left out
     }
   }
@@ -180,6 +181,7 @@ void recompute(const std::filesystem::path& run_file, Options options, double t0
   if (root.has("timeseries") &&
       H5Ocopy(root.id(), "timeseries", out.root().id(), "timeseries", H5P_DEFAULT, H5P_DEFAULT) < 0)
     throw std::runtime_error(fmt::format("{}: could not copy /timeseries", out_file.string()));
+  if (root.has("timeseries")) out.root().open_group("timeseries").attach_scales({"t"});  // copied refs dangle
   h5::Group fg = out.root().create_group("fields");
   write_fields(fg, fields);
   out.commit();

@@ -55,6 +55,7 @@ struct TimeSeries {
   }
   void write(h5::Group& g) const {
     for (const auto& c : columns()) g.write(c.name, this->*c.member, c.unit, c.description);
+    g.attach_scales({"t"});  // t is the dimension scale of every column (h5py .dims, xarray)
   }
   void read(const h5::Group& g) {
     for (const auto& c : columns()) this->*c.member = g.read(c.name);
@@ -147,8 +148,12 @@ void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams
   const config::Schema& schema = scene_schema();
   for (const auto& [key, value] : cfg.values()) {
     const config::Key* k = schema.find(key);
-    if (k && (k->type == config::Type::Real || k->type == config::Type::Integer) && !value.is_auto) {
+    if (k && k->type == config::Type::Real && !value.is_auto) {
       g.attr(key, cfg.real(key), k->unit);
+    } else if (k && k->type == config::Type::Integer && !value.is_auto) {
+      g.attr(key, cfg.integer(key), k->unit.empty() ? std::string("1") : k->unit);
+    } else if (k && k->type == config::Type::Boolean) {
+      g.attr(key, cfg.boolean(key));
     } else {
       g.attr(key, cfg.text(key));
     }
@@ -168,12 +173,12 @@ void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams
   g.attr("dt", sp.dt, "s");
   g.attr("t_col", sp.t_col, "s");
   g.attr("dt_limit", sp.dt_limit, "s");
-  g.attr("n_free", static_cast<long long>(pk.n_free));
-  g.attr("n_wall", static_cast<long long>(pk.n_wall));
+  g.attr("n_free", static_cast<long long>(pk.n_free), "1");
+  g.attr("n_wall", static_cast<long long>(pk.n_wall), "1");
   g.attr("bed_height", pk.bed_height, "m");
   g.attr("solid_fraction_settled", pk.solid_fraction, "1");
   g.attr("settle_time", pk.settle_time, "s");
-  g.attr("settle_hit_cap", static_cast<long long>(pk.hit_cap));
+  g.attr("settle_hit_cap", pk.hit_cap);
 }
 
 cg::Grid cg_grid(const SceneParams& sp) {
@@ -304,13 +309,15 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   auto& root = w.root();
   root.attr("wetshear_version", kVersion);
   root.attr("git", kGitDescribe);
+  root.attr("git_hash", kGitHash);
+  root.attr("git_dirty", kGitDirty);
   root.attr("scene", "split-bottom");
   root.attr("scene_name", cfg.str("scene.name"));
   root.attr("seed", cfg.integer("run.seed"));
   root.attr("wall_time", wall_before + wall, "s");
   root.attr("cpu_time", cpu_before + cpu, "s");  // all threads, shear loop only (not fill)
   root.attr("threads", static_cast<long long>(omp_get_max_threads()));
-  root.attr("deterministic", static_cast<long long>(sp.deterministic ? 1 : 0));  // run.deterministic
+  root.attr("deterministic", sp.deterministic);  // run.deterministic
   root.attr("particle_steps_per_s", steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
             "1/s");
   auto pg = root.create_group("parameters");

@@ -109,3 +109,60 @@ TEST(H5, ReaderRefusesFileWithoutCompletionMark) {
   EXPECT_THROW(ws::h5::Reader{p}, ws::h5::IncompleteFile);
   EXPECT_THROW(ws::h5::Reader{temp_dir() / "missing.h5"}, ws::h5::Error);
 }
+
+// What h5py and xarray see (issue 20): variable-length UTF-8 strings, booleans as the enum
+// h5py maps to numpy.bool_, integers as integers, and dimension scales on the axes.
+TEST(H5, TypesForOtherClients) {
+  const fs::path p = temp_dir() / "types.h5";
+  {
+    ws::h5::Writer w(p);
+    w.root().attr("unit_text", "Pa · s");  // UTF-8 survives
+    w.root().attr("flag", true);
+    w.root().attr("off", false);
+    w.root().attr("n", 7LL);
+    // A fixed-length string as earlier versions wrote it must still read.
+    ws::h5::Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "copy");
+    H5Tset_size(t.get(), 6);
+    ws::h5::Handle sp(H5Screate(H5S_SCALAR), H5Sclose, "space");
+    ws::h5::Handle a(H5Acreate2(w.root().id(), "old", t.get(), sp.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "attr");
+    H5Awrite(a.get(), t.get(), "fixed");
+    w.commit();
+  }
+  ws::h5::Reader r(p);
+  EXPECT_EQ(r.root().attr_string("unit_text"), "Pa · s");
+  EXPECT_EQ(r.root().attr_string("old"), "fixed");
+  EXPECT_TRUE(r.root().attr_bool("flag"));
+  EXPECT_FALSE(r.root().attr_bool("off"));
+  EXPECT_EQ(r.root().attr_int("flag"), 1);
+  EXPECT_EQ(r.root().attr_int("n"), 7);
+  EXPECT_DOUBLE_EQ(r.root().attr_real("n"), 7.0);  // integers still read as reals (HDF5 converts)
+  ws::h5::Handle a(H5Aopen(r.root().id(), "unit_text", H5P_DEFAULT), H5Aclose, "open");
+  ws::h5::Handle t(H5Aget_type(a.get()), H5Tclose, "type");
+  EXPECT_GT(H5Tis_variable_str(t.get()), 0);
+  EXPECT_EQ(H5Tget_cset(t.get()), H5T_CSET_UTF8);
+  ws::h5::Handle b(H5Aopen(r.root().id(), "flag", H5P_DEFAULT), H5Aclose, "open");
+  ws::h5::Handle bt(H5Aget_type(b.get()), H5Tclose, "type");
+  EXPECT_EQ(H5Tget_class(bt.get()), H5T_ENUM);
+}
+
+TEST(H5, DimensionScalesAttachByShape) {
+  const fs::path p = temp_dir() / "scales.h5";
+  {
+    ws::h5::Writer w(p);
+    auto g = w.root().create_group("fields");
+    const std::vector<double> r{1, 2, 3}, z{0, 1}, f(6, 1.0), other(4, 0.0);
+    g.write("r", r, "m");
+    g.write("z", z, "m");
+    g.write_nd("f", f, {3, 2}, "Pa");
+    g.write_nd("square", other, {2, 2}, "1");  // (nz, nz): does not match (nr, nz), left alone
+    g.attach_scales({"r", "z"});
+    g.attach_scales({"r", "z"});  // again: replaces, does not duplicate
+    w.commit();
+  }
+  ws::h5::Reader rd(p);
+  const auto g = rd.root().open_group("fields");
+  EXPECT_EQ(g.attached_scales("f", 0), std::vector<std::string>{"r"});
+  EXPECT_EQ(g.attached_scales("f", 1), std::vector<std::string>{"z"});
+  EXPECT_TRUE(g.attached_scales("square", 0).empty());
+  EXPECT_EQ(g.dataset_names(), (std::vector<std::string>{"f", "r", "square", "z"}));
+}
