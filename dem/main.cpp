@@ -9,6 +9,7 @@
 #include "common/h5.hpp"
 #include "dem/bench.hpp"
 #include "dem/cg/snapshot.hpp"
+#include "dem/io/xdmf.hpp"
 #include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
 #include "dem/two_particle.hpp"
@@ -74,6 +75,14 @@ int main(int argc, char** argv) {
     cg_cmd->add_option("--window", cg_window, "averaging window t0,t1 in s (time since the rotation started)")
         ->required();
     cg_cmd->add_option("--out", cg_out, "output file (default RUN.cg-w<W>.h5)");
+
+    auto* xdmf_cmd = app.add_subcommand(
+        "xdmf", "write the XDMF sidecar RUN.h5.xmf that opens a run file's /fields in ParaView (run and cg write it)");
+    std::string xdmf_run;
+    int xdmf_revolve = 0;
+    xdmf_cmd->add_option("run", xdmf_run, "complete run file or cg output (HDF5)")->required()->check(CLI::ExistingFile);
+    xdmf_cmd->add_option("--revolve", xdmf_revolve,
+                         "also RUN.h5.revolved.vts: the fields swept over the wedge angle, N angular nodes (3-D grid)");
 
     auto* bench_cmd = app.add_subcommand("bench", "throughput of the sheared split-bottom cell (particle-steps/s)");
     std::string bench_preset = "paper", bench_config, bench_packing, bench_model = "liquid";
@@ -157,7 +166,13 @@ int main(int argc, char** argv) {
         cg_out = fmt::format("{}.cg-w{:g}.h5", stem, cg_width);
       }
       ws::dem::cg::recompute(cg_run, o, t0, t1, cg_out);
-      std::cerr << "wrote " << cg_out << "\n";
+      std::cerr << "wrote " << cg_out << " and " << ws::dem::io::write_fields_xdmf(cg_out).string() << "\n";
+      return 0;
+    }
+    if (*xdmf_cmd) {
+      std::cerr << "wrote " << ws::dem::io::write_fields_xdmf(xdmf_run).string();
+      if (xdmf_revolve) std::cerr << " and " << ws::dem::io::write_revolved_vts(xdmf_run, xdmf_revolve).string();
+      std::cerr << "\n";
       return 0;
     }
     if (*contact_cmd) {

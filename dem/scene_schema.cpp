@@ -61,7 +61,10 @@ const config::Schema& scene_schema() {
     // --- output
     s.real("output.ts_interval", "s", "0.1", Range::positive(), "simulated time between time-series rows");
     s.real("output.snapshot_interval", "s", "0", Range::non_negative(),
-           "simulated time between particle snapshots (VTU); 0 = none");
+           "simulated time between particle snapshots (VTU, with t = 0 and t_end); 0 = none");
+    s.boolean("output.snapshot_contacts", "false",
+              "with each particle snapshot, the contact network (VTP lines with normal and tangential force "
+              "and bridge flag) in the same .pvd series");
     s.boolean("output.keep_snapshots", "false",
               "store every coarse-graining snapshot (particles and contacts) in the run file, so that "
               "`wetshear-dem cg` can recompute the fields with another width or window (large files)");

@@ -105,6 +105,7 @@ SceneParams params_from(const config::Config& c) {
   s.threads = static_cast<int>(c.integer("run.threads"));
   s.deterministic = c.boolean("run.deterministic");
   s.keep_snapshots = c.boolean("output.keep_snapshots");
+  s.snapshot_contacts = c.boolean("output.snapshot_contacts");
   s.cg_kernel = c.str("cg.kernel");
   s.cg_width = c.real("cg.width") * s.d_p;
   s.cg_spacing = c.real("cg.spacing") * s.d_p;

@@ -35,6 +35,7 @@ struct SceneParams {
   int threads = 1;
   bool deterministic = true;  ///< run.deterministic
   bool keep_snapshots = false;
+  bool snapshot_contacts = false;  ///< output.snapshot_contacts
   std::string cg_kernel;
   double cg_width = 0, cg_spacing = 0, cg_t_start = 0, cg_interval = 0;  ///< [m], [m], [s], [s]
 

@@ -17,6 +17,7 @@
 #include "dem/io/progress.hpp"
 #include "dem/io/state_io.hpp"
 #include "dem/io/vtu.hpp"
+#include "dem/io/xdmf.hpp"
 #include "dem/scene/fill.hpp"
 #include "dem/scene/params.hpp"
 #include "dem/scene_schema.hpp"
@@ -144,6 +145,43 @@ void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, std::vector<std
   }
 }
 
+/// One ParaView snapshot at the engine's current step: particles (.vtu) and, when asked,
+/// the contact network (.vtp), both listed in the .pvd series (parts 0 and 1).
+template <class Law>
+void write_vtk_snapshot(const Engine<Law>& e, const SceneParams& sp, const std::filesystem::path& dir,
+                        const std::string& stem, std::vector<std::uint16_t>& coord,
+                        std::vector<std::uint16_t>& bridges, std::vector<io::PvdEntry>& series,
+                        const std::filesystem::path& pvd) {
+  std::filesystem::create_directories(dir);
+  per_particle_counts(e, coord, bridges);
+  io::write_vtu(dir / (stem + ".vtu"), e.particles(), coord, bridges, e.time());
+  series.push_back({e.time(), (dir.filename() / (stem + ".vtu")).string(), 0});
+  if (sp.snapshot_contacts) {
+    const auto& p = e.particles();
+    const auto& nl = e.neighbours();
+    std::vector<io::ContactLine> lines;
+    for (std::size_t k = 0; k < nl.pairs.size(); ++k) {
+      const PairResult& r = e.results()[k];
+      if (!r.interacting) continue;
+      const Pair& q = nl.pairs[k];
+      io::ContactLine c;
+      c.a = p.pos[q.a];
+      c.b = e.periodicity().rotation(q.image)(p.pos[q.b]);
+      c.f_normal = r.f_normal;
+      c.f_tangential = std::sqrt(std::max(0.0, dot(r.force, r.force) - r.f_normal * r.f_normal));
+      c.overlap = r.delta;
+      c.id_a = p.id[q.a];
+      c.id_b = p.id[q.b];
+      c.touching = r.touching ? 1 : 0;
+      c.bridge = nl.history[k].bridge ? 1 : 0;
+      lines.push_back(c);
+    }
+    io::write_contacts_vtp(dir / (stem + ".vtp"), lines, e.time());
+    series.push_back({e.time(), (dir.filename() / (stem + ".vtp")).string(), 1});
+  }
+  io::write_pvd(pvd, series);
+}
+
 void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams& sp, const Packing& pk) {
   const config::Schema& schema = scene_schema();
   for (const auto& [key, value] : cfg.values()) {
@@ -218,7 +256,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   TimeSeries ts;
   cg::Accumulator acc(cg_grid(sp), cg_options(sp));
   Packing pk;
-  std::vector<std::pair<double, std::string>> snaps;
+  std::vector<io::PvdEntry> snaps;
   double wall_before = 0.0, cpu_before = 0.0;  // wall and CPU time of earlier attempts (resumed runs)
   if (opts.resume && std::filesystem::exists(ckpt)) {
     h5::Reader r(ckpt);
@@ -277,20 +315,26 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   };
 
   const std::uint64_t start_steps = e.steps();
+  const std::filesystem::path pvd = opts.out.string() + ".pvd";
+  if (every_snap && e.steps() == 0) {  // t = 0 (the constructor's forces and pair results)
+    write_vtk_snapshot(e, sp, vtu_dir, "snap_0000000", coord, bridges, snaps, pvd);
+  } else if (every_snap) {  // resumed: list the snapshots written before the interruption again
+    for (std::uint64_t j = 0; j * every_snap <= e.steps(); ++j)
+      for (const auto& [ext, part] : {std::pair{".vtu", 0}, std::pair{".vtp", 1}}) {
+        const std::string name = fmt::format("snap_{:07d}{}", j, ext);
+        if (std::filesystem::exists(vtu_dir / name))
+          snaps.push_back({static_cast<double>(j * every_snap) * sp.dt, (vtu_dir.filename() / name).string(), part});
+      }
+  }
   while (e.steps() < n_end) {
     const std::uint64_t next = e.steps() + 1;  // keep the pair results only where output reads them
-    e.step(next % every_ts == 0 || next % every_cg == 0 || (every_snap && next % every_snap == 0));
+    e.step(next % every_ts == 0 || next % every_cg == 0 || (every_snap && (next % every_snap == 0 || next == n_end)));
     const std::uint64_t k = e.steps();
     if (k % every_ts == 0) record_row(e, sp, ts);
     if (k % every_cg == 0 && e.time() >= sp.cg_t_start) add_cg_snapshot(e, acc, is_free, coord, bridges, contacts, keep_dir);
-    if (every_snap && k % every_snap == 0) {
-      std::filesystem::create_directories(vtu_dir);
-      per_particle_counts(e, coord, bridges);
-      const std::string name = fmt::format("snap_{:07d}.vtu", k / every_snap);
-      io::write_vtu(vtu_dir / name, e.particles(), coord, bridges);
-      snaps.push_back({e.time(), (vtu_dir.filename() / name).string()});
-      io::write_pvd(opts.out.string() + ".pvd", snaps);
-    }
+    if (every_snap && (k % every_snap == 0 || k == n_end))  // and t_end, also off the interval
+      write_vtk_snapshot(e, sp, vtu_dir, fmt::format("snap_{:07d}", (k + every_snap - 1) / every_snap), coord,
+                         bridges, snaps, pvd);
     if (opts.checkpoint_every_steps ? k % opts.checkpoint_every_steps == 0 : (k & 1023) == 0) {
       const auto now = std::chrono::steady_clock::now();
       if (opts.checkpoint_every_steps || std::chrono::duration<double>(now - last_ckpt).count() > sp.checkpoint_wall) {
@@ -345,6 +389,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
     }
   }
   w.commit();
+  if (acc.n_snapshots() > 0) io::write_fields_xdmf(opts.out);  // RUN.h5.xmf: the fields for ParaView
   std::error_code ec;
   std::filesystem::remove(ckpt, ec);
   if (keep_dir) std::filesystem::remove_all(*keep_dir, ec);
