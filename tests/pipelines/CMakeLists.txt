@@ -10,3 +10,19 @@ add_test(NAME accuracy_smoke_tiny
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_smoke.py ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/accuracy-smoke)
 set_tests_properties(accuracy_smoke_tiny PROPERTIES LABELS unit TIMEOUT 900)
+
+# What a user opens (issue 20): the run file and a cg output read with h5py (typed attributes,
+# dimension scales), their XDMF sidecars against the HDF5, binary VTU/VTP against /final.
+add_test(NAME user_files_h5py_xdmf_vtk
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/user_files.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/user-files)
+set_tests_properties(user_files_h5py_xdmf_vtk PROPERTIES LABELS unit TIMEOUT 300)
+
+# ParaView itself (Debian paraview, python3-paraview, xvfb): opens the .xmf, the .pvd and the
+# revolved view. Skipped (77) where pvpython or xvfb-run is missing; slow: not in make test.
+add_test(NAME paraview_opens_outputs
+         COMMAND sh -c "command -v pvpython >/dev/null && command -v xvfb-run >/dev/null || exit 77; \
+exec xvfb-run -a pvpython \"$0\" \"$1\" \"$2\" \"$3\""
+                 ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bin
+                 ${CMAKE_CURRENT_BINARY_DIR}/paraview)
+set_tests_properties(paraview_opens_outputs PROPERTIES LABELS slow TIMEOUT 600 SKIP_RETURN_CODE 77)
