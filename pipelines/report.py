@@ -10,12 +10,18 @@ import math
 import os
 import sys
 
+import datetime
+import subprocess
+
 import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from report_laws import curve, line_parameters, power_parameters  # noqa: E402
+
+plt.rcParams.update({"font.size": 11, "axes.titlesize": 11, "axes.labelsize": 11, "legend.fontsize": 9})
 
 OUT = sys.argv[1]
 REP = f"{OUT}/report"
@@ -31,6 +37,24 @@ for r in runs:
     r["family"] = r["calib"]["model"]["family"]
 sc = laws["scales"]
 figs = []
+curves, pending = [], []  # every drawn fit curve, written to report/curves.json (tests compare them)
+
+
+def provenance():
+    """Who made the report from what: the DEM runs' writer, this checkout, date, command."""
+    with h5py.File(runs[0]["h5"]) as f:
+        dem = {k: str(f.attrs[k]) for k in ("wetshear_version", "git", "git_hash") if k in f.attrs}
+    here = os.path.dirname(os.path.abspath(__file__))
+    git = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"], cwd=here, capture_output=True, text=True)
+    return {"wetshear_version": dem.get("wetshear_version", "?"),
+            "git": dem.get("git", "?"), "git_hash": dem.get("git_hash", "?"),
+            "report_git": git.stdout.strip() if git.returncode == 0 else "unknown",
+            "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+            "sweep": man["sweep"], "command": f"python3 pipelines/report.py {OUT}  (all stages: make pipeline "
+                                              f"SWEEP={os.path.splitext(os.path.basename(man['sweep']))[0]})"}
+
+
+PROV = provenance()
 
 
 def val(x, key="value"):
@@ -46,7 +70,14 @@ def save(fig, name, title):
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     path = f"{REP}/{name}.png"
-    fig.savefig(path + ".partial.png", dpi=110)
+    meta = {"Title": title, "Software": f"wetshear {PROV['wetshear_version']} (git {PROV['git']}) pipelines/report.py",
+            "Source": f"sweep {PROV['sweep']}; DEM git {PROV['git_hash']}; report git {PROV['report_git']}",
+            "Creation Time": PROV["date"], "Comment": PROV["command"]}
+    fig.savefig(path + ".partial.png", dpi=110, metadata=meta)
+    for c in pending:
+        c["figure"] = name
+    curves.extend(pending)
+    pending.clear()
     os.replace(path + ".partial.png", path)
     plt.close(fig)
     figs.append((name, title))
@@ -54,8 +85,8 @@ def save(fig, name, title):
 
 def not_fitted(ax, law, what):
     reason = law.get("reason", "not in the sweep") if isinstance(law, dict) else "not in the sweep"
-    ax.text(0.5, 0.5, f"{what}: not fitted\n{reason}", ha="center", va="center", wrap=True, fontsize=8,
-            transform=ax.transAxes)
+    ax.text(0.5, 0.97, f"{what}: not fitted\n{reason}", ha="center", va="top", wrap=True, fontsize=9,
+            transform=ax.transAxes, bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "0.7"})
 
 
 def law_plot(ax, law, kind, label, what, color=None):
@@ -66,23 +97,25 @@ def law_plot(ax, law, kind, label, what, color=None):
     d = law["data"]
     x, y = np.array(d["x"], float), np.array(d["y"], float)
     s = np.array([np.nan if v is None else v for v in d.get("sigma", [np.nan] * len(x))], float)
-    ax.errorbar(x, y, yerr=s, fmt="o", ms=4, capsize=2, color=color, label=f"{label} data")
+    data = ax.errorbar(x, y, yerr=s, fmt="o", ms=4, capsize=2, color=color, label=f"{label} data")
+    color = data[0].get_color()  # the fit in the colour of its data
     p = law["parameters"]
     xs = np.linspace(min(0.0, x.min()), x.max() * 1.05 if x.max() > 0 else 1.0, 100)
     if kind == "prop":
         (name,) = p.keys()
-        ys, txt = p[name]["value"] * xs, f"{name} = {p[name]['value']:.4g} ± {val(p[name], 'stderr'):.2g}"
+        txt = f"{name} = {p[name]['value']:.4g} ± {val(p[name], 'stderr'):.2g}"
     elif kind == "line":
-        k = list(p.keys())
-        ys = p[k[0]]["value"] * xs + p[k[1]]["value"]
-        txt = ", ".join(f"{n} = {p[n]['value']:.4g} ± {val(p[n], 'stderr'):.2g}" for n in k[:2])
-    else:  # power law: first parameter the exponent, last the prefactor
-        k = list(p.keys())
+        k = line_parameters(law)
+        txt = ", ".join(f"{n} = {p[n]['value']:.4g} ± {val(p[n], 'stderr'):.2g}" for n in k)
+    else:  # power law y = b x^alpha (b from the law, not its logarithm k)
         xs = np.geomspace(x[x > 0].min() * 0.8, x.max() * 1.2, 100)
-        ys = p[k[-1]]["value"] * xs ** p[k[0]]["value"]
-        txt = f"{k[0]} = {p[k[0]]['value']:.4g} ± {val(p[k[0]], 'stderr'):.2g}"
+        alpha, b = power_parameters(law)
+        txt = f"α = {alpha:.4g} ± {val(p['alpha'], 'stderr') if 'alpha' in p else float('nan'):.2g}, b = {b:.4g}"
+    ys = curve(law, kind, xs)
     ax.plot(xs, ys, "-", color=color, label=f"{label}: {txt}")
-    ax.legend(fontsize=7)
+    pending.append({"label": label, "what": what, "kind": kind, "relation": law.get("relation", ""),
+                    "data_x": x.tolist(), "data_y": y.tolist(), "x": xs.tolist(), "y": ys.tolist()})
+    ax.legend(fontsize=8)
 
 
 def family_law(fam, key):
@@ -97,16 +130,19 @@ def read_loop(path):
             [r["phase"] for r in rows])
 
 
-fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+fig, axs = plt.subplots(1, 3, figsize=(16, 4.8))
 d_p, f_g = sc["d_p_m"], sc["f_g_N"]
+adhesive = []  # the attractive part of every liquid loop, for the zoomed panel
 for vb in man["contact_vb_nl"]:
     path = f"{OUT}/contact/liquid_v{vb:g}.csv"
     if os.path.exists(path):
         x, fo, ph = read_loop(path)
-        axs[0].plot(x / d_p, fo / f_g, label=f"liquid V_b = {vb:g} nl")
+        line, = axs[0].plot(x / d_p, fo / f_g, label=f"liquid V_b = {vb:g} nl")
+        axs[2].plot(x / d_p, fo / f_g, color=line.get_color(), label=f"V_b = {vb:g} nl")
+        adhesive += [(xi / d_p, fi / f_g) for xi, fi in zip(x, fo) if fi < 0]
 axs[0].set(xlabel="overlap δ/d_p", ylabel="normal force F/f_g", title=f"liquid bridge, γ = {man['contact_gamma']} N/m")
 axs[0].axhline(0, color="k", lw=0.5)
-axs[0].legend(fontsize=7)
+axs[0].legend(fontsize=9)
 vb_show = next((v for v in man["contact_vb_nl"] if v > 0 and os.path.exists(f"{OUT}/contact/linear-ed_v{v:g}.csv")), None)
 if vb_show is not None:
     for tag, lab in (("liquid", "liquid"), ("linear-ed", "linear, equal distance"), ("linear-ee", "linear, equal energy")):
@@ -115,7 +151,17 @@ if vb_show is not None:
     axs[1].set(title=f"models at V_b = {vb_show:g} nl")
 axs[1].set(xlabel="overlap δ/d_p", ylabel="F/f_g")
 axs[1].axhline(0, color="k", lw=0.5)
-axs[1].legend(fontsize=7)
+axs[1].legend(fontsize=9)
+# 3rd panel: the adhesive range (bridge, rupture), which the elastic branch flattens in the first.
+if adhesive:
+    ax_, af_ = np.array(adhesive).T
+    axs[2].set(xlim=(ax_.min() * 1.1 if ax_.min() < 0 else -0.01, max(0.02, 0.2 * abs(ax_.min()))),
+               ylim=(af_.min() * 1.2, -0.3 * af_.min()))
+axs[2].set(xlabel="overlap δ/d_p (negative: bridge stretched)", ylabel="F/f_g",
+           title="adhesive range (liquid bridge)")
+axs[2].axhline(0, color="k", lw=0.5)
+axs[2].axvline(0, color="k", lw=0.5, ls=":")
+axs[2].legend(fontsize=9)
 save(fig, "01_force_overlap", "Force-overlap loops of the contact models (§5)")
 
 # 2. tau* against P* in the band, per run, with the E8 fit.
@@ -133,9 +179,9 @@ for ax, r in zip(axs.flat, runs):
     mu, cs = c["yield"]["mu"]["value"], c["yield"]["c_star"]["value"]
     xs = np.linspace(0, max(P.max() if P.size else 1, 1), 50)
     ax.plot(xs, mu * xs + cs, "r-", lw=1)
-    ax.set_title(f"{r['name']}\nμ={mu:.3f} c*={cs:.3f}", fontsize=7)
-    ax.set_xlabel("P*", fontsize=7)
-    ax.set_ylabel("τ*", fontsize=7)
+    ax.set_title(f"{r['name']}\nμ={mu:.3f} c*={cs:.3f}", fontsize=9)
+    ax.set_xlabel("P*", fontsize=9)
+    ax.set_ylabel("τ*", fontsize=9)
 for ax in list(axs.flat)[n:]:
     ax.axis("off")
 save(fig, "02_tau_vs_P", "τ* against P* in the shear band with the fit τ* = μ P* + c* (E8); grey: P* ≤ P*_min")
@@ -165,7 +211,7 @@ axs[1].errorbar([r["calib"]["model"]["S_c_star"] for r in sel], [r["calib"]["yie
 axs[1].set(xlabel="S_c*", ylabel="μ", title=f"γ = {g_fixed} N/m")
 for ax in axs:
     ax.axhline(val(laws["mu"]), color="r", lw=1, label=f"macroscopic μ = {val(laws['mu']):.4f}")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=9)
 save(fig, "03_mu", "Macroscopic friction μ against surface tension and rupture distance")
 
 # 4. c* - c0* against S_c* (E10), runs outside the pendular regime (V_b > 200 nl) marked.
@@ -175,7 +221,7 @@ for gl, law in e10.items():
     law_plot(ax, law, "prop", gl, "E10")
 outside = [r for r in runs if r["family"] == "liquid" and r["vb_nl"] > 200]
 for r in outside:
-    ax.annotate("outside pendular", (r["calib"]["model"]["S_c_star"], 0), fontsize=7, color="r")
+    ax.annotate("outside pendular", (r["calib"]["model"]["S_c_star"], 0), fontsize=9, color="r")
 ax.set(xlabel="S_c*", ylabel="c* − c0*")
 save(fig, "04_E10", "c* − c0* = a S_c* (E10) per surface tension")
 
@@ -201,7 +247,7 @@ for r in ([wet[0], wet[-1]] if len(wet) > 1 else wet):
         ax.plot(ts["rotation_angle"][:] / (2 * np.pi), ts["torque_net"][:] / sc["torque_N_m"], lw=0.8,
                 label=f"V_b = {r['vb_nl']} nl")
 ax.set(xlabel="θ_rot* (turns)", ylabel="T_z*")
-ax.legend(fontsize=7)
+ax.legend(fontsize=9)
 save(fig, "07_torque_evolution", f"Torque evolution (E9), γ = {g_fixed} N/m")
 
 # 8. T_z* against gamma* per V_b (E13).
@@ -222,7 +268,7 @@ axs[1].errorbar(tm, tz, yerr=te, fmt="o", capsize=2)
 lim = [0, max(tm.max(), tz.max()) * 1.1]
 axs[1].plot(lim, lim, "k--", lw=0.8, label="T_z = T_z^macro")
 axs[1].set(xlabel="T_z^macro* = M*(μ P_avg* + c*) (E14)", ylabel="measured T_z*")
-axs[1].legend(fontsize=7)
+axs[1].legend(fontsize=9)
 save(fig, "09_E17_E14", "Equivalent cohesion from the torque (E16, E17) and the macroscopic torque (E14)")
 
 # 10. E18 for the liquid model and the two linear equivalents.
@@ -242,7 +288,7 @@ for fam, color in (("liquid", "C0"), ("linear:equal-distance", "C1"), ("linear:e
                         yerr=[val(r["calib"]["yield"]["c_star"], "stderr") for r in sel], fmt="o", capsize=2,
                         color=color, label=fam)
 axs[0].set(xlabel="E*", ylabel="c*")
-axs[0].legend(fontsize=7)
+axs[0].legend(fontsize=9)
 law_plot(axs[1], family_law("liquid", "energy").get("scaling_line", {}), "line", "liquid", "energy scaling")
 axs[1].set(xlabel="E*/γ*", ylabel="c*/γ*")
 save(fig, "11_energy", "Cohesion against adhesive energy (E7): model families and the energy scaling")
@@ -267,7 +313,7 @@ for r in runs[:6]:
     hs = [h for h in r["calib"]["band"]["heights"] if h.get("erf", {}).get("fitted")]
     axs[0].plot([h["erf"]["centre_m"]["value"] for h in hs], [h["z_m"] for h in hs], "o", ms=3, color=color)
 axs[0].set(xlabel="r [m]", ylabel="z [m]", title="band centre: model (lines), DEM erf fits (points)")
-axs[0].legend(fontsize=6)
+axs[0].legend(fontsize=8)
 pred = {"E14": ([], [], []), "band integral": ([], [], [])}
 for r in runs:
     p = (r["pred"] or {}).get("prediction", {})
@@ -287,7 +333,7 @@ for label, (x, y, e) in pred.items():
         top = max(top, max(x), max(y))
 axs[1].plot([0, top * 1.1], [0, top * 1.1], "k--", lw=0.8)
 axs[1].set(xlabel="predicted torque [N m]", ylabel="DEM torque [N m]")
-axs[1].legend(fontsize=7)
+axs[1].legend(fontsize=9)
 save(fig, "12_continuum", "Continuum model (§8) against the DEM")
 
 # report.md
@@ -318,6 +364,9 @@ rows += [("u (c*/γ* = u E*/γ* + v)", en.get("scaling_line", {}), "u"), ("v", e
          ("β ((c*−c0*)/γ* = A (E*/γ*)^β)", en.get("scaling_power", {}), "beta")]
 
 md = [f"# wetshear report: {man['sweep']}", "",
+      f"wetshear {PROV['wetshear_version']}, DEM runs by git {PROV['git']} ({PROV['git_hash']}), report by git "
+      f"{PROV['report_git']}; made {PROV['date']} from the sweep `{PROV['sweep']}`. Reproduce: `{PROV['command']}`. "
+      "The same is in every PNG's metadata (Software, Source, Creation Time, Comment).", "",
       f"Scene `{man['scene']}`, {len(runs)} DEM runs. Units: §2 (* quantities scaled by d_p = {sc['d_p_m']} m, "
       f"f_g = {sc['f_g_N']:.5g} N, stress unit {sc['stress_Pa']:.4g} Pa).", "",
       "## Fitted constants", "", "| constant | value | standard error | basis |", "| --- | --- | --- | --- |"]
@@ -344,6 +393,9 @@ for r in runs:
               f"{val(c['torque'], 'stderr_N_m'):.2g} | {wall:.1f} | {rate:.3g} |")
 md += ["", f"Total DEM wall time: {total:.0f} s ({total / 60:.1f} min of one core each).", "", "## Plots", ""]
 md += [f"![{t}]({n}.png)  \n{t}" for n, t in figs]
+with open(f"{REP}/curves.json.partial", "w") as f:
+    json.dump({"provenance": PROV, "curves": curves}, f)
+os.replace(f"{REP}/curves.json.partial", f"{REP}/curves.json")
 tmp = f"{REP}/report.md.partial"
 with open(tmp, "w") as f:
     f.write("\n".join(md) + "\n")

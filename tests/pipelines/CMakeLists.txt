@@ -26,3 +26,11 @@ exec xvfb-run -a pvpython \"$0\" \"$1\" \"$2\" \"$3\""
                  ${CMAKE_CURRENT_SOURCE_DIR}/paraview_check.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bin
                  ${CMAKE_CURRENT_BINARY_DIR}/paraview)
 set_tests_properties(paraview_opens_outputs PROPERTIES LABELS slow TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# The report draws the fitted laws (issue 20): report_laws.curve() on synthetic laws, and every
+# curve of the smoke sweep's report/curves.json against laws.json; provenance in report.md/PNGs.
+set_tests_properties(pipeline_smoke_tiny PROPERTIES FIXTURES_SETUP smoke_results)
+add_test(NAME report_curves_match_laws
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_curves.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny)
+set_tests_properties(report_curves_match_laws PROPERTIES LABELS unit TIMEOUT 120 FIXTURES_REQUIRED smoke_results)
