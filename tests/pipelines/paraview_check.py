@@ -13,7 +13,7 @@ import sys
 import h5py
 import numpy as np
 from paraview import servermanager as sm
-from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetColorTransferFunction, Glyph, OpenDataFile,
+from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetColorTransferFunction, Hide, OpenDataFile,
                              ResetCamera, SaveScreenshot, Show, Text)
 
 src, bindir, scratch = sys.argv[1:4]
@@ -106,16 +106,16 @@ if "--render" in sys.argv:
     ColorBy(d, ("POINTS", "gammadot"))
     d.SetScalarBarVisibility(view, True)
     GetColorTransferFunction("gammadot").ApplyPreset("Viridis (matplotlib)", True)
-    t = Show(Text(Text="gammadot [1/s] in the (r, z) plane: x = r [m] to the right, y = z [m] up"), view)
-    t.FontSize = 14
+    label = Text(Text="gammadot [1/s] in the (r, z) plane: x = r [m] to the right, y = z [m] up")
+    Show(label, view).FontSize = 14
     view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [0, 0, 1], [0, 0, 0], [0, 1, 0]
     ResetCamera(view)
     d.DataAxesGrid.GridAxesVisibility = 1
     d.DataAxesGrid.XTitle, d.DataAxesGrid.YTitle = "r [m]", "z [m]"
     SaveScreenshot(f"{img_dir}/gammadot_rz.png", view, ImageResolution=[1200, 520])
-    for s in list(sm.GetProxiesInGroup("sources").values()):
-        from paraview.simple import Hide
-        Hide(s, view)
+    d.SetScalarBarVisibility(view, False)
+    Hide(fields, view)
+    Hide(label, view)
     pvd = OpenDataFile(pic_run + ".pvd")
     view.ViewTime = pvd.TimestepValues[-1]
     view.ViewSize = [1000, 800]
