@@ -27,7 +27,11 @@ int main(int argc, char** argv) {
     auto* run_cmd = app.add_subcommand("run", "run a scene file");
     std::string config_file, out_file;
     std::vector<std::string> sets;
-    run_cmd->add_option("--config", config_file, "scene file (TOML)")->check(CLI::ExistingFile);
+    std::string run_preset, fill_preset;
+    run_cmd->add_option("--config", config_file, "scene file (TOML); this or --preset is required")
+        ->check(CLI::ExistingFile);
+    run_cmd->add_option("--preset", run_preset, "scene preset in pipelines/scenes (paper, quick, tiny)")
+        ->excludes("--config");
     run_cmd->add_option("--set", sets, "override a key: --set contact.k=150 (repeatable)");
     run_cmd->add_option("--out", out_file, "run file (HDF5) to write")->required();
     std::string packing_file;
@@ -44,7 +48,10 @@ int main(int argc, char** argv) {
     auto* fill_cmd = app.add_subcommand("fill", "fill and settle the cell; write the packing that runs start from");
     std::string fill_config, fill_out;
     std::vector<std::string> fill_sets;
-    fill_cmd->add_option("--config", fill_config, "scene file (TOML)")->check(CLI::ExistingFile);
+    fill_cmd->add_option("--config", fill_config, "scene file (TOML); this or --preset is required")
+        ->check(CLI::ExistingFile);
+    fill_cmd->add_option("--preset", fill_preset, "scene preset in pipelines/scenes (paper, quick, tiny)")
+        ->excludes("--config");
     fill_cmd->add_option("--set", fill_sets, "override a key (repeatable)");
     fill_cmd->add_option("--out", fill_out, "packing file (HDF5) to write")->required();
     fill_cmd->add_flag("--quiet", quiet, "no progress output");
@@ -113,6 +120,17 @@ int main(int argc, char** argv) {
       return rc == 0 ? 0 : ws::kExitBadInput;
     }
 
+    // run and fill need a scene: without one the paper scene's defaults would run (~10 h).
+    const auto scene_of = [](const std::string& cmd, const std::string& config, const std::string& preset) {
+      if (!config.empty()) return std::filesystem::path(config);
+      if (preset.empty())
+        throw ws::InputError(cmd + ": give the scene with --config FILE or --preset NAME (paper, quick, tiny); "
+                                   "there is no default scene");
+      const auto p = std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes" / (preset + ".toml");
+      if (!std::filesystem::exists(p)) throw ws::InputError("--preset " + preset + ": no scene file " + p.string());
+      return p;
+    };
+
     if (*schema_cmd) {
       if (markdown) {
         std::cout << "# Scene configuration reference\n\n"
@@ -128,10 +146,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench_cmd) {
-      const std::filesystem::path scene =
-          bench_config.empty() ? std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes" / (bench_preset + ".toml")
-                               : std::filesystem::path(bench_config);
-      if (!std::filesystem::exists(scene)) throw ws::InputError("--preset " + bench_preset + ": no scene file " + scene.string());
+      const std::filesystem::path scene = scene_of("bench", bench_config, bench_preset);
       bench_sets.push_back("contact.model=" + bench_model);
       if (bench_fast) bench_sets.push_back("run.deterministic=false");
       const auto cfg = ws::dem::scene_schema().load(scene, bench_sets);
@@ -188,8 +203,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run_cmd) {
-      const auto cfg = ws::dem::scene_schema().load(
-          config_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(config_file), sets);
+      const auto cfg = ws::dem::scene_schema().load(scene_of("run", config_file, run_preset), sets);
       ws::dem::scene::RunOptions ro;
       ro.out = out_file;
       if (!packing_file.empty()) ro.packing = packing_file;
@@ -200,8 +214,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*fill_cmd) {
-      const auto cfg = ws::dem::scene_schema().load(
-          fill_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(fill_config), fill_sets);
+      const auto cfg = ws::dem::scene_schema().load(scene_of("fill", fill_config, fill_preset), fill_sets);
       ws::dem::scene::fill_split_bottom(cfg, fill_out, !quiet);
     }
     return 0;

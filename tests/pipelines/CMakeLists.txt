@@ -34,3 +34,9 @@ add_test(NAME report_curves_match_laws
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_curves.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny)
 set_tests_properties(report_curves_match_laws PROPERTIES LABELS unit TIMEOUT 120 FIXTURES_REQUIRED smoke_results)
+
+# The README's stage-by-stage block runs verbatim on the tiny preset (issue 20).
+add_test(NAME readme_block_runs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/readme-block)
+set_tests_properties(readme_block_runs PROPERTIES LABELS unit TIMEOUT 300)

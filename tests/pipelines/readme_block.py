@@ -1,0 +1,35 @@
+#!/usr/bin/python3
+"""The README's stage-by-stage block runs verbatim (issue 20): extract the first ```sh block
+under "## The stage programs", run each command (continuation lines joined) with the
+programs of BIN_DIR first on PATH, in a scratch folder that sees the repository's pipelines/,
+and check that each exits 0 and the files the block names exist.
+
+Usage: readme_block.py SOURCE_DIR BIN_DIR SCRATCH"""
+import os
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish, fresh  # noqa: E402
+
+src, bindir, scratch = sys.argv[1:4]
+fresh(scratch)
+os.symlink(os.path.abspath(os.path.join(src, "pipelines")), os.path.join(scratch, "pipelines"))
+readme = open(os.path.join(src, "README.md")).read()
+section = readme[readme.index("## The stage programs"):]
+block = re.search(r"```sh\n(.*?)```", section, re.S).group(1)
+commands = [c.strip() for c in block.replace("\\\n", " ").split("\n") if c.strip() and not c.strip().startswith("#")]
+check(len(commands) >= 13, f"{len(commands)} commands in the README block")
+env = dict(os.environ, PATH=os.path.abspath(bindir) + os.pathsep + os.environ["PATH"])
+for cmd in commands:
+    r = subprocess.run(cmd, shell=True, cwd=scratch, env=env, capture_output=True, text=True, timeout=300)
+    check(r.returncode == 0, f"exit 0: {cmd}" + (f"\n{r.stderr[-2000:]}" if r.returncode else ""))
+for name in ("pack.h5", "run.h5", "run.h5.xmf", "run0.h5", "loop.csv", "run.cg-w1.5.h5", "run.h5.revolved.vts",
+             "run.calib.json", "run0.calib.json", "laws.json", "pred.json", "pred.band.csv"):
+    check(os.path.exists(os.path.join(scratch, name)), f"{name} written")
+bad = subprocess.run([os.path.join(bindir, "wetshear-dem"), "run", "--out", os.path.join(scratch, "x.h5")],
+                     capture_output=True, text=True)
+check(bad.returncode == 2 and "--preset" in bad.stderr and not os.path.exists(os.path.join(scratch, "x.h5")),
+      "run without --config or --preset: exit 2 naming --preset, nothing written")
+finish("README block")
