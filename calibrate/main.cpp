@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
     CLI::App app{"wetshear-calibrate: fit the yield law and the cohesion and torque laws from DEM run files"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-calibrate"));
     app.require_subcommand(1);
+    ws::cli::Verbosity verb;
+    ws::cli::add_verbosity_flags(app, verb);
 
     // run
     auto* run = app.add_subcommand("run", "analyse DEM run files: shear band, yield law (E8), torque, band shape");
@@ -87,11 +89,17 @@ int main(int argc, char** argv) {
         const auto doc = ws::calib::analyse_run(ws::calib::read_run(f), ropt);
         const std::filesystem::path out = run_out.empty() ? default_calib_path(f) : std::filesystem::path(run_out);
         ws::calib::write_json_atomic(out, doc);
-        std::cout << out.string() << '\n';
+        if (!verb.quiet) std::cout << out.string() << '\n';
+        if (verb.verbose)
+          std::cerr << fmt::format("{}: mu = {:.4g} +- {:.2g}, c* = {:.4g} +- {:.2g}\n", f,
+                                   doc["yield"]["mu"].value("value", NAN), doc["yield"]["mu"].value("stderr", NAN),
+                                   doc["yield"]["c_star"].value("value", NAN),
+                                   doc["yield"]["c_star"].value("stderr", NAN));
       }
     } else if (laws->parsed()) {
       std::vector<std::filesystem::path> files(calib_files.begin(), calib_files.end());
       ws::calib::run_laws(files, laws_out, lopt);
+      if (verb.verbose) std::cerr << fmt::format("wrote {} from {} runs\n", laws_out, files.size());
     } else if (eq->parsed()) {
       if (!(theta_deg >= 0.0 && theta_deg < 90.0))
         throw ws::InputError(fmt::format("--theta-deg {:g}: must be in [0, 90)", theta_deg));

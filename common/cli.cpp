@@ -32,4 +32,15 @@ int guarded_main(const std::string& program, const std::function<int()>& body) {
   }
 }
 
+void note_deprecated(const std::string& program, int argc, char** argv,
+                     const std::vector<std::pair<std::string, std::string>>& renamed) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    for (const auto& [old_name, new_name] : renamed)
+      if (a == old_name || a.starts_with(old_name + "="))
+        std::cerr << fmt::format("{}: note: {} is deprecated, use {} (the old spelling goes in the next release)\n",
+                                 program, old_name, new_name);
+  }
+}
+
 }  // namespace ws::cli

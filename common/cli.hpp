@@ -3,6 +3,8 @@
 // into messages and exit codes (STYLE.md point 8).
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace ws::cli {
 
@@ -11,5 +13,24 @@ std::string version_string(const std::string& program);
 
 /// Run body(); InputError -> message on stderr, exit 2; other errors -> exit 1.
 int guarded_main(const std::string& program, const std::function<int()>& body);
+
+/// -q/--quiet and -v/--verbose, the same in the three programs.
+struct Verbosity {
+  bool quiet = false;    ///< errors only: no progress, no warnings, no list of written files
+  bool verbose = false;  ///< also what is done: inputs, derived parameters, results
+};
+/// Add -q/--quiet and -v/--verbose to the program (call before adding subcommands: they are
+/// accepted after the subcommand too, `wetshear-dem run ... -q`). App is a CLI::App.
+template <class App>
+void add_verbosity_flags(App& app, Verbosity& v) {
+  app.fallthrough();
+  app.add_flag("-q,--quiet", v.quiet, "print only errors: no progress, warnings or list of written files");
+  app.add_flag("-v,--verbose", v.verbose, "also print inputs, derived parameters and results");
+}
+
+/// Options renamed to kebab-case: {old, new} pairs. Each old spelling found in argv (alone or
+/// as old=VALUE) gets a note on stderr; the old spellings stay accepted for one release.
+void note_deprecated(const std::string& program, int argc, char** argv,
+                     const std::vector<std::pair<std::string, std::string>>& renamed);
 
 }  // namespace ws::cli

@@ -2,6 +2,7 @@
 //   geometry-factor  M of E15 and its boundary parts (JSON on stdout)
 //   predict          pressure, cohesion, E14 torque, minimum-torque band, runs side by side
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <iostream>
@@ -42,6 +43,7 @@ struct PredictArgs {
   std::string laws, config, out, csv, density_from;
   std::vector<std::string> runs;
   std::optional<double> vb_nl, gamma;
+  ws::cli::Verbosity verbosity;
 };
 
 int run_predict(const PredictArgs& a) {
@@ -91,7 +93,11 @@ int run_predict(const PredictArgs& a) {
     wc::write_file_atomic(a.out, text);
   }
   if (!a.csv.empty()) wc::write_file_atomic(a.csv + ".band.csv", wc::band_csv(p));
-  for (const auto& w : warnings) std::cerr << "wetshear-continuum: warning: " << w << '\n';
+  if (!a.verbosity.quiet)  // the warnings are in the JSON too
+    for (const auto& w : warnings) std::cerr << "wetshear-continuum: warning: " << w << '\n';
+  if (a.verbosity.verbose)
+    std::cerr << fmt::format("wetshear-continuum: wrote {}{}\n", a.out.empty() ? "the JSON to stdout" : a.out,
+                             a.csv.empty() ? "" : " and " + a.csv + ".band.csv");
   return 0;
 }
 
@@ -102,12 +108,14 @@ int main(int argc, char** argv) {
     CLI::App app{"wetshear-continuum: predict the shear band and the torque from fitted laws"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-continuum"));
     app.require_subcommand(1);
+    ws::cli::Verbosity verb;
+    ws::cli::add_verbosity_flags(app, verb);
 
     wc::CellGeometry g;
     auto* gf = app.add_subcommand("geometry-factor", "print M of E15 and its boundary parts as JSON [m^3]");
-    gf->add_option("--R_o", g.R_o, "outer cylinder radius [m]")->required();
-    gf->add_option("--R_i", g.R_i, "inner cylinder radius [m]")->required();
-    gf->add_option("--R_s", g.R_s, "split radius [m]")->required();
+    gf->add_option("--R-o,--R_o", g.R_o, "outer cylinder radius [m]")->required();
+    gf->add_option("--R-i,--R_i", g.R_i, "inner cylinder radius [m]")->required();
+    gf->add_option("--R-s,--R_s", g.R_s, "split radius [m]")->required();
     gf->add_option("--H", g.H, "fill height [m]")->required();
 
     PredictArgs pa;
@@ -129,6 +137,8 @@ int main(int argc, char** argv) {
       const int rc = app.exit(e);
       return rc == 0 ? 0 : ws::kExitBadInput;
     }
+    ws::cli::note_deprecated("wetshear-continuum", argc, argv, {{"--R_o", "--R-o"}, {"--R_i", "--R-i"}, {"--R_s", "--R-s"}});
+    pa.verbosity = verb;
     if (*gf) {
       std::cout << geometry_factor_json(g).dump(2) << '\n';
       return 0;

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "common/cli.hpp"
@@ -10,6 +11,7 @@
 #include "dem/bench.hpp"
 #include "dem/cg/snapshot.hpp"
 #include "dem/io/xdmf.hpp"
+#include "dem/scene/params.hpp"
 #include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
 #include "dem/two_particle.hpp"
@@ -19,6 +21,8 @@ int main(int argc, char** argv) {
     CLI::App app{"wetshear-dem: discrete element simulations of wet granular materials in a split-bottom ring shear cell"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-dem"));
     app.require_subcommand(1);
+    ws::cli::Verbosity verb;
+    ws::cli::add_verbosity_flags(app, verb);
 
     auto* schema_cmd = app.add_subcommand("schema", "print the scene configuration reference");
     bool markdown = false;
@@ -35,11 +39,10 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--set", sets, "override a key: --set contact.k=150 (repeatable)");
     run_cmd->add_option("--out", out_file, "run file (HDF5) to write")->required();
     std::string packing_file;
-    bool no_resume = false, quiet = false;
+    bool no_resume = false;
     run_cmd->add_option("--packing", packing_file, "settled packing from `wetshear-dem fill` (else fill first)")
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--no-resume", no_resume, "ignore an existing checkpoint OUT.ckpt and start afresh");
-    run_cmd->add_flag("--quiet", quiet, "no progress output");
     std::uint64_t ckpt_steps = 0;
     run_cmd->add_option("--checkpoint-steps", ckpt_steps,
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
@@ -54,7 +57,6 @@ int main(int argc, char** argv) {
         ->excludes("--config");
     fill_cmd->add_option("--set", fill_sets, "override a key (repeatable)");
     fill_cmd->add_option("--out", fill_out, "packing file (HDF5) to write")->required();
-    fill_cmd->add_flag("--quiet", quiet, "no progress output");
 
     auto* contact_cmd = app.add_subcommand(
         "contact", "two-particle scene: force-overlap loop of a contact law as CSV (delta,force,phase) on stdout");
@@ -131,6 +133,15 @@ int main(int argc, char** argv) {
       return p;
     };
 
+    // -v: what a run or fill will do, before it starts.
+    const auto describe = [](const ws::config::Config& cfg, const std::filesystem::path& scene) {
+      const auto sp = ws::dem::scene::params_from(cfg);
+      std::cerr << fmt::format("scene {} ({}): dt = {:.4g} s = {:.3g} t_col, {:.0f} steps to t_end = {:g} s; "
+                               "d_p = {:g} m, wedge {:.4g} rad, contact.model = {}\n",
+                               scene.string(), cfg.str("scene.name"), sp.dt, sp.dt / sp.t_col,
+                               std::ceil(sp.t_end / sp.dt), sp.t_end, sp.d_p, sp.geom.Phi, cfg.str("contact.model"));
+    };
+
     if (*schema_cmd) {
       if (markdown) {
         std::cout << "# Scene configuration reference\n\n"
@@ -181,13 +192,14 @@ int main(int argc, char** argv) {
         cg_out = fmt::format("{}.cg-w{:g}.h5", stem, cg_width);
       }
       ws::dem::cg::recompute(cg_run, o, t0, t1, cg_out);
-      std::cerr << "wrote " << cg_out << " and " << ws::dem::io::write_fields_xdmf(cg_out).string() << "\n";
+      const auto xmf = ws::dem::io::write_fields_xdmf(cg_out);
+      if (!verb.quiet) std::cerr << "wrote " << cg_out << " and " << xmf.string() << "\n";
       return 0;
     }
     if (*xdmf_cmd) {
-      std::cerr << "wrote " << ws::dem::io::write_fields_xdmf(xdmf_run).string();
-      if (xdmf_revolve) std::cerr << " and " << ws::dem::io::write_revolved_vts(xdmf_run, xdmf_revolve).string();
-      std::cerr << "\n";
+      std::string wrote = ws::dem::io::write_fields_xdmf(xdmf_run).string();
+      if (xdmf_revolve) wrote += " and " + ws::dem::io::write_revolved_vts(xdmf_run, xdmf_revolve).string();
+      if (!verb.quiet) std::cerr << "wrote " << wrote << "\n";
       return 0;
     }
     if (*contact_cmd) {
@@ -204,18 +216,20 @@ int main(int argc, char** argv) {
     }
     if (*run_cmd) {
       const auto cfg = ws::dem::scene_schema().load(scene_of("run", config_file, run_preset), sets);
+      if (verb.verbose) describe(cfg, scene_of("run", config_file, run_preset));
       ws::dem::scene::RunOptions ro;
       ro.out = out_file;
       if (!packing_file.empty()) ro.packing = packing_file;
       ro.resume = !no_resume;
-      ro.progress = !quiet;
+      ro.progress = !verb.quiet;
       ro.checkpoint_every_steps = ckpt_steps;
       ws::dem::scene::run_split_bottom(cfg, ro);
       return 0;
     }
     if (*fill_cmd) {
       const auto cfg = ws::dem::scene_schema().load(scene_of("fill", fill_config, fill_preset), fill_sets);
-      ws::dem::scene::fill_split_bottom(cfg, fill_out, !quiet);
+      if (verb.verbose) describe(cfg, scene_of("fill", fill_config, fill_preset));
+      ws::dem::scene::fill_split_bottom(cfg, fill_out, !verb.quiet);
     }
     return 0;
   });
