@@ -47,6 +47,7 @@ struct PredictArgs {
   std::string laws, config, out, csv, density_from;
   std::vector<std::string> runs;
   std::optional<double> vb_nl, gamma;
+  ws::cli::Verbosity verbosity;
 };
 
 /// A JSON input read by `read`, with library errors reported as bad input naming the file
@@ -117,7 +118,11 @@ int run_predict(const PredictArgs& a) {
   }
   if (!a.csv.empty()) files.add_text(a.csv + ".band.csv", wc::band_csv(p));
   files.commit();
-  for (const auto& w : warnings) std::cerr << "wetshear-continuum: warning: " << w << '\n';
+  if (!a.verbosity.quiet)  // the warnings are in the JSON too
+    for (const auto& w : warnings) std::cerr << "wetshear-continuum: warning: " << w << '\n';
+  if (a.verbosity.verbose)
+    std::cerr << fmt::format("wetshear-continuum: wrote {}{}\n", a.out.empty() ? "the JSON to stdout" : a.out,
+                             a.csv.empty() ? "" : " and " + a.csv + ".band.csv");
   return 0;
 }
 
@@ -128,12 +133,14 @@ int main(int argc, char** argv) {
     CLI::App app{"wetshear-continuum: predict the shear band and the torque from fitted laws"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-continuum"));
     app.require_subcommand(1);
+    ws::cli::Verbosity verb;
+    ws::cli::add_verbosity_flags(app, verb);
 
     wc::CellGeometry g;
     auto* gf = app.add_subcommand("geometry-factor", "print M of E15 and its boundary parts as JSON [m^3]");
-    gf->add_option("--R_o", g.R_o, "outer cylinder radius [m]")->required();
-    gf->add_option("--R_i", g.R_i, "inner cylinder radius [m]")->required();
-    gf->add_option("--R_s", g.R_s, "split radius [m]")->required();
+    gf->add_option("--R-o,--R_o", g.R_o, "outer cylinder radius [m]")->required();
+    gf->add_option("--R-i,--R_i", g.R_i, "inner cylinder radius [m]")->required();
+    gf->add_option("--R-s,--R_s", g.R_s, "split radius [m]")->required();
     gf->add_option("--H", g.H, "fill height [m]")->required();
 
     PredictArgs pa;
@@ -164,6 +171,8 @@ int main(int argc, char** argv) {
       const int rc = app.exit(e);
       return rc == 0 ? 0 : ws::kExitBadInput;
     }
+    ws::cli::note_deprecated("wetshear-continuum", argc, argv, {{"--R_o", "--R-o"}, {"--R_i", "--R-i"}, {"--R_s", "--R-s"}});
+    pa.verbosity = verb;
     if (*gf) {
       if (!(std::isfinite(g.R_o) && std::isfinite(g.H) && g.R_i >= 0.0 && g.R_i < g.R_s && g.R_s < g.R_o && g.H > 0.0))
         throw ws::InputError(fmt::format("--R_i {} --R_s {} --R_o {} --H {}: need finite 0 <= R_i < R_s < R_o and H > 0 (m)",

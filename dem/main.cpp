@@ -11,6 +11,8 @@
 #include "common/h5.hpp"
 #include "dem/bench.hpp"
 #include "dem/cg/snapshot.hpp"
+#include "dem/io/xdmf.hpp"
+#include "dem/scene/params.hpp"
 #include "dem/scene/run.hpp"
 #include "common/scene_schema.hpp"
 #include "dem/two_particle.hpp"
@@ -20,7 +22,7 @@ namespace {
 /// A command-line number checked against the range of the scene key it stands for (the
 /// same bounds as in a scene file), e.g. `contact --k` against contact.k.
 void check_like_key(std::vector<std::string>& errors, const std::string& option, double value, const std::string& key) {
-  const ws::config::Key* k = ws::dem::scene_schema().find(key);
+  const ws::config::Key* k = ws::scene_schema().find(key);
   const bool inf_ok = k->allow_inf && value == HUGE_VAL;
   if (!inf_ok && !(std::isfinite(value) && k->range.contains(value)))
     errors.push_back(fmt::format("{} {}: allowed {} {} (as {}){}", option, value, k->range.to_string(), k->unit, key,
@@ -52,6 +54,8 @@ int main(int argc, char** argv) {
     CLI::App app{"wetshear-dem: discrete element simulations of wet granular materials in a split-bottom ring shear cell"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-dem"));
     app.require_subcommand(1);
+    ws::cli::Verbosity verb;
+    ws::cli::add_verbosity_flags(app, verb);
 
     auto* schema_cmd = app.add_subcommand("schema", "print the scene configuration reference");
     bool markdown = false;
@@ -60,15 +64,18 @@ int main(int argc, char** argv) {
     auto* run_cmd = app.add_subcommand("run", "run a scene file");
     std::string config_file, out_file;
     std::vector<std::string> sets;
-    run_cmd->add_option("--config", config_file, "scene file (TOML)")->check(CLI::ExistingFile);
+    std::string run_preset, fill_preset;
+    run_cmd->add_option("--config", config_file, "scene file (TOML); this or --preset is required")
+        ->check(CLI::ExistingFile);
+    run_cmd->add_option("--preset", run_preset, "scene preset in pipelines/scenes (paper, quick, tiny)")
+        ->excludes("--config");
     run_cmd->add_option("--set", sets, "override a key: --set contact.k=150 (repeatable)");
     run_cmd->add_option("--out", out_file, "run file (HDF5) to write")->required();
     std::string packing_file;
-    bool no_resume = false, quiet = false;
+    bool no_resume = false;
     run_cmd->add_option("--packing", packing_file, "settled packing from `wetshear-dem fill` (else fill first)")
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--no-resume", no_resume, "ignore an existing checkpoint OUT.ckpt and start afresh");
-    run_cmd->add_flag("--quiet", quiet, "no progress output");
     std::int64_t ckpt_steps = 0;
     run_cmd->add_option("--checkpoint-steps", ckpt_steps,
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
@@ -77,10 +84,12 @@ int main(int argc, char** argv) {
     auto* fill_cmd = app.add_subcommand("fill", "fill and settle the cell; write the packing that runs start from");
     std::string fill_config, fill_out;
     std::vector<std::string> fill_sets;
-    fill_cmd->add_option("--config", fill_config, "scene file (TOML)")->check(CLI::ExistingFile);
+    fill_cmd->add_option("--config", fill_config, "scene file (TOML); this or --preset is required")
+        ->check(CLI::ExistingFile);
+    fill_cmd->add_option("--preset", fill_preset, "scene preset in pipelines/scenes (paper, quick, tiny)")
+        ->excludes("--config");
     fill_cmd->add_option("--set", fill_sets, "override a key (repeatable)");
     fill_cmd->add_option("--out", fill_out, "packing file (HDF5) to write")->required();
-    fill_cmd->add_flag("--quiet", quiet, "no progress output");
 
     auto* contact_cmd = app.add_subcommand(
         "contact", "two-particle scene: force-overlap loop of a contact law as CSV (delta,force,phase) on stdout");
@@ -108,6 +117,14 @@ int main(int argc, char** argv) {
     cg_cmd->add_option("--window", cg_window, "averaging window t0,t1 in s (time since the rotation started)")
         ->required();
     cg_cmd->add_option("--out", cg_out, "output file (default RUN.cg-w<W>.h5)");
+
+    auto* xdmf_cmd = app.add_subcommand(
+        "xdmf", "write the XDMF sidecar RUN.h5.xmf that opens a run file's /fields in ParaView (run and cg write it)");
+    std::string xdmf_run;
+    int xdmf_revolve = 0;
+    xdmf_cmd->add_option("run", xdmf_run, "complete run file or cg output (HDF5)")->required()->check(CLI::ExistingFile);
+    xdmf_cmd->add_option("--revolve", xdmf_revolve,
+                         "also RUN.h5.revolved.vts: the fields swept over the wedge angle, N angular nodes (3-D grid)");
 
     auto* bench_cmd = app.add_subcommand("bench", "throughput of the sheared split-bottom cell (particle-steps/s)");
     std::string bench_preset = "paper", bench_config, bench_packing, bench_model = "liquid";
@@ -138,6 +155,26 @@ int main(int argc, char** argv) {
       return rc == 0 ? 0 : ws::kExitBadInput;
     }
 
+    // run and fill need a scene: without one the paper scene's defaults would run (~10 h).
+    const auto scene_of = [](const std::string& cmd, const std::string& config, const std::string& preset) {
+      if (!config.empty()) return std::filesystem::path(config);
+      if (preset.empty())
+        throw ws::InputError(cmd + ": give the scene with --config FILE or --preset NAME (paper, quick, tiny); "
+                                   "there is no default scene");
+      const auto p = std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes" / (preset + ".toml");
+      if (!std::filesystem::exists(p)) throw ws::InputError("--preset " + preset + ": no scene file " + p.string());
+      return p;
+    };
+
+    // -v: what a run or fill will do, before it starts.
+    const auto describe = [](const ws::config::Config& cfg, const std::filesystem::path& scene) {
+      const auto sp = ws::dem::scene::params_from(cfg);
+      std::cerr << fmt::format("scene {} ({}): dt = {:.4g} s = {:.3g} t_col, {:.0f} steps to t_end = {:g} s; "
+                               "d_p = {:g} m, wedge {:.4g} rad, contact.model = {}\n",
+                               scene.string(), cfg.str("scene.name"), sp.dt, sp.dt / sp.t_col,
+                               std::ceil(sp.t_end / sp.dt), sp.t_end, sp.d_p, sp.geom.Phi, cfg.str("contact.model"));
+    };
+
     if (*schema_cmd) {
       if (markdown) {
         std::cout << "# Scene configuration reference\n\n"
@@ -153,10 +190,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bench_cmd) {
-      const std::filesystem::path scene =
-          bench_config.empty() ? std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes" / (bench_preset + ".toml")
-                               : std::filesystem::path(bench_config);
-      if (!std::filesystem::exists(scene)) throw ws::InputError("--preset " + bench_preset + ": no scene file " + scene.string());
+      const std::filesystem::path scene = scene_of("bench", bench_config, bench_preset);
       bench_sets.push_back("contact.model=" + bench_model);
       if (bench_fast) bench_sets.push_back("run.deterministic=false");
       const auto cfg = ws::scene_schema().load(scene, bench_sets);
@@ -195,7 +229,14 @@ int main(int argc, char** argv) {
       }
       const ws::OutputLock lock("--out", cg_out, {cg_run});
       ws::dem::cg::recompute(cg_run, o, t0, t1, cg_out);
-      std::cerr << "wrote " << cg_out << "\n";
+      const auto xmf = ws::dem::io::write_fields_xdmf(cg_out);
+      if (!verb.quiet) std::cerr << "wrote " << cg_out << " and " << xmf.string() << "\n";
+      return 0;
+    }
+    if (*xdmf_cmd) {
+      std::string wrote = ws::dem::io::write_fields_xdmf(xdmf_run).string();
+      if (xdmf_revolve) wrote += " and " + ws::dem::io::write_revolved_vts(xdmf_run, xdmf_revolve).string();
+      if (!verb.quiet) std::cerr << "wrote " << wrote << "\n";
       return 0;
     }
     if (*contact_cmd) {
@@ -221,29 +262,28 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run_cmd) {
-      const auto cfg = ws::scene_schema().load(
-          config_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(config_file), sets);
+      const std::filesystem::path run_scene = scene_of("run", config_file, run_preset);
+      const auto cfg = ws::scene_schema().load(run_scene, sets);
+      if (verb.verbose) describe(cfg, run_scene);
       if (ckpt_steps < 0) throw ws::InputError(fmt::format("--checkpoint-steps {}: allowed >= 0 (0: by wall time)", ckpt_steps));
-      std::vector<std::filesystem::path> inputs;
-      if (!config_file.empty()) inputs.emplace_back(config_file);
+      std::vector<std::filesystem::path> inputs{run_scene};
       if (!packing_file.empty()) inputs.emplace_back(packing_file);
       const ws::OutputLock lock("--out", out_file, inputs);
       ws::dem::scene::RunOptions ro;
       ro.out = out_file;
       if (!packing_file.empty()) ro.packing = packing_file;
       ro.resume = !no_resume;
-      ro.progress = !quiet;
+      ro.progress = !verb.quiet;
       ro.checkpoint_every_steps = static_cast<std::uint64_t>(ckpt_steps);
       ws::dem::scene::run_split_bottom(cfg, ro);
       return 0;
     }
     if (*fill_cmd) {
-      const auto cfg = ws::scene_schema().load(
-          fill_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(fill_config), fill_sets);
-      const ws::OutputLock lock("--out", fill_out,
-                                fill_config.empty() ? std::vector<std::filesystem::path>{}
-                                                    : std::vector<std::filesystem::path>{fill_config});
-      ws::dem::scene::fill_split_bottom(cfg, fill_out, !quiet);
+      const std::filesystem::path fill_scene = scene_of("fill", fill_config, fill_preset);
+      const auto cfg = ws::scene_schema().load(fill_scene, fill_sets);
+      if (verb.verbose) describe(cfg, fill_scene);
+      const ws::OutputLock lock("--out", fill_out, {fill_scene});
+      ws::dem::scene::fill_split_bottom(cfg, fill_out, !verb.quiet);
     }
     return 0;
   });

@@ -36,7 +36,7 @@ std::vector<T> narrow(const h5::Group& g, const std::string& name) {
   return {d.begin(), d.end()};
 }
 
-/// Copy every attribute of `from` to `to` by its HDF5 type class (float, integer, string).
+/// Copy every attribute of `from` to `to` by its HDF5 type class (float, integer, string, boolean).
 void copy_attributes(const h5::Group& from, h5::Group& to, const std::string& skip = "") {
   for (const std::string& name : from.attr_names()) {
     if (name == skip) continue;
@@ -46,6 +46,7 @@ void copy_attributes(const h5::Group& from, h5::Group& to, const std::string& sk
       case H5T_FLOAT: to.attr(name, from.attr_real(name)); break;
       case H5T_INTEGER: to.attr(name, from.attr_int(name)); break;
       case H5T_STRING: to.attr(name, from.attr_string(name)); break;
+      case H5T_ENUM: to.attr(name, from.attr_bool(name)); break;  // booleans
       default: break;  // not written by wetshear; left out
     }
   }
@@ -189,6 +190,7 @@ void recompute(const std::filesystem::path& run_file, Options options, double t0
       copy.write_nd(name, column, dims, ts.dataset_unit(name),
                     ds.has_attr("description") ? ds.attr_string("description") : "");
     }
+    copy.attach_scales({"t"});  // the time axis as a dimension scale of every column
   }
   h5::Group fg = out.root().create_group("fields");
   write_fields(fg, fields);

@@ -17,6 +17,7 @@
 #include "dem/io/progress.hpp"
 #include "dem/io/state_io.hpp"
 #include "dem/io/vtu.hpp"
+#include "dem/io/xdmf.hpp"
 #include "dem/scene/fill.hpp"
 #include "dem/scene/params.hpp"
 #include "common/scene_schema.hpp"
@@ -55,6 +56,7 @@ struct TimeSeries {
   }
   void write(h5::Group& g) const {
     for (const auto& c : columns()) g.write(c.name, this->*c.member, c.unit, c.description);
+    g.attach_scales({"t"});  // t is the dimension scale of every column (h5py .dims, xarray)
   }
   void read(const h5::Group& g) {
     for (const auto& c : columns()) this->*c.member = g.read(c.name);
@@ -143,12 +145,53 @@ void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, std::vector<std
   }
 }
 
+/// One ParaView snapshot at the engine's current step: particles (.vtu) and, when asked,
+/// the contact network (.vtp), both listed in the .pvd series (parts 0 and 1).
+template <class Law>
+void write_vtk_snapshot(const Engine<Law>& e, const SceneParams& sp, const std::filesystem::path& dir,
+                        const std::string& stem, std::vector<std::uint16_t>& coord,
+                        std::vector<std::uint16_t>& bridges, std::vector<io::PvdEntry>& series,
+                        const std::filesystem::path& pvd) {
+  std::filesystem::create_directories(dir);
+  per_particle_counts(e, coord, bridges);
+  io::write_vtu(dir / (stem + ".vtu"), e.particles(), coord, bridges, e.time());
+  series.push_back({e.time(), (dir.filename() / (stem + ".vtu")).string(), 0});
+  if (sp.snapshot_contacts) {
+    const auto& p = e.particles();
+    const auto& nl = e.neighbours();
+    std::vector<io::ContactLine> lines;
+    for (std::size_t k = 0; k < nl.pairs.size(); ++k) {
+      const PairResult& r = e.results()[k];
+      if (!r.interacting) continue;
+      const Pair& q = nl.pairs[k];
+      io::ContactLine c;
+      c.a = p.pos[q.a];
+      c.b = e.periodicity().rotation(q.image)(p.pos[q.b]);
+      c.f_normal = r.f_normal;
+      c.f_tangential = std::sqrt(std::max(0.0, dot(r.force, r.force) - r.f_normal * r.f_normal));
+      c.overlap = r.delta;
+      c.id_a = p.id[q.a];
+      c.id_b = p.id[q.b];
+      c.touching = r.touching ? 1 : 0;
+      c.bridge = nl.history[k].bridge ? 1 : 0;
+      lines.push_back(c);
+    }
+    io::write_contacts_vtp(dir / (stem + ".vtp"), lines, e.time());
+    series.push_back({e.time(), (dir.filename() / (stem + ".vtp")).string(), 1});
+  }
+  io::write_pvd(pvd, series);
+}
+
 void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams& sp, const Packing& pk) {
   const config::Schema& schema = scene_schema();
   for (const auto& [key, value] : cfg.values()) {
     const config::Key* k = schema.find(key);
-    if (k && (k->type == config::Type::Real || k->type == config::Type::Integer) && !value.is_auto) {
+    if (k && k->type == config::Type::Real && !value.is_auto) {
       g.attr(key, cfg.real(key), k->unit);
+    } else if (k && k->type == config::Type::Integer && !value.is_auto) {
+      g.attr(key, cfg.integer(key), k->unit.empty() ? std::string("1") : k->unit);
+    } else if (k && k->type == config::Type::Boolean) {
+      g.attr(key, cfg.boolean(key));
     } else {
       g.attr(key, cfg.text(key));
     }
@@ -168,12 +211,12 @@ void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams
   g.attr("dt", sp.dt, "s");
   g.attr("t_col", sp.t_col, "s");
   g.attr("dt_limit", sp.dt_limit, "s");
-  g.attr("n_free", static_cast<long long>(pk.n_free));
-  g.attr("n_wall", static_cast<long long>(pk.n_wall));
+  g.attr("n_free", static_cast<long long>(pk.n_free), "1");
+  g.attr("n_wall", static_cast<long long>(pk.n_wall), "1");
   g.attr("bed_height", pk.bed_height, "m");
   g.attr("solid_fraction_settled", pk.solid_fraction, "1");
   g.attr("settle_time", pk.settle_time, "s");
-  g.attr("settle_hit_cap", static_cast<long long>(pk.hit_cap));
+  g.attr("settle_hit_cap", pk.hit_cap);
 }
 
 /// The physical sanity guard of the time loop (docs/reliability.md): a run that leaves the
@@ -282,7 +325,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   TimeSeries ts;
   cg::Accumulator acc(cg_grid(sp), cg_options(sp));
   Packing pk;
-  std::vector<std::pair<double, std::string>> snaps;
+  std::vector<io::PvdEntry> snaps;
   double wall_before = 0.0, cpu_before = 0.0;  // wall and CPU time of earlier attempts (resumed runs)
   if (opts.resume && std::filesystem::exists(ckpt)) {
     h5::Reader r(ckpt);
@@ -354,23 +397,31 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   };
 
   const std::uint64_t start_steps = e.steps();
+  const std::filesystem::path pvd = opts.out.string() + ".pvd";
+  if (every_snap && e.steps() == 0) {  // t = 0 (the constructor's forces and pair results)
+    cleanup.wrote_vtu = true;
+    write_vtk_snapshot(e, sp, vtu_dir, "snap_0000000", coord, bridges, snaps, pvd);
+  } else if (every_snap) {  // resumed: list the snapshots written before the interruption again
+    for (std::uint64_t j = 0; j * every_snap <= e.steps(); ++j)
+      for (const auto& [ext, part] : {std::pair{".vtu", 0}, std::pair{".vtp", 1}}) {
+        const std::string name = fmt::format("snap_{:07d}{}", j, ext);
+        if (std::filesystem::exists(vtu_dir / name))
+          snaps.push_back({static_cast<double>(j * every_snap) * sp.dt, (vtu_dir.filename() / name).string(), part});
+      }
+  }
   while (e.steps() < n_end) {
     const std::uint64_t next = e.steps() + 1;  // keep the pair results only where output reads them
-    e.step(next % every_ts == 0 || next % every_cg == 0 || (every_snap && next % every_snap == 0));
+    e.step(next % every_ts == 0 || next % every_cg == 0 || (every_snap && (next % every_snap == 0 || next == n_end)));
     const std::uint64_t k = e.steps();
     if (k % every_ts == 0) {
       record_row(e, sp, ts);
       guarded();
     }
     if (k % every_cg == 0 && e.time() >= sp.cg_t_start) add_cg_snapshot(e, acc, is_free, coord, bridges, contacts, keep_dir);
-    if (every_snap && k % every_snap == 0) {
-      std::filesystem::create_directories(vtu_dir);
-      per_particle_counts(e, coord, bridges);
-      const std::string name = fmt::format("snap_{:07d}.vtu", k / every_snap);
+    if (every_snap && (k % every_snap == 0 || k == n_end)) {  // and t_end, also off the interval
       cleanup.wrote_vtu = true;
-      io::write_vtu(vtu_dir / name, e.particles(), coord, bridges);
-      snaps.push_back({e.time(), (vtu_dir.filename() / name).string()});
-      io::write_pvd(opts.out.string() + ".pvd", snaps);
+      write_vtk_snapshot(e, sp, vtu_dir, fmt::format("snap_{:07d}", (k + every_snap - 1) / every_snap), coord,
+                         bridges, snaps, pvd);
     }
     if (opts.checkpoint_every_steps ? k % opts.checkpoint_every_steps == 0 : (k & 1023) == 0) {
       const auto now = std::chrono::steady_clock::now();
@@ -392,13 +443,15 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   auto& root = w.root();
   root.attr("wetshear_version", kVersion);
   root.attr("git", kGitDescribe);
+  root.attr("git_hash", kGitHash);
+  root.attr("git_dirty", kGitDirty);
   root.attr("scene", "split-bottom");
   root.attr("scene_name", cfg.str("scene.name"));
   root.attr("seed", cfg.integer("run.seed"));
   root.attr("wall_time", wall_before + wall, "s");
   root.attr("cpu_time", cpu_before + cpu, "s");  // all threads, shear loop only (not fill)
   root.attr("threads", static_cast<long long>(omp_get_max_threads()));
-  root.attr("deterministic", static_cast<long long>(sp.deterministic ? 1 : 0));  // run.deterministic
+  root.attr("deterministic", sp.deterministic);  // run.deterministic
   root.attr("particle_steps_per_s", steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
             "1/s");
   auto pg = root.create_group("parameters");
@@ -427,6 +480,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   }
   w.commit();
   cleanup.done = true;
+  if (acc.n_snapshots() > 0) io::write_fields_xdmf(opts.out);  // RUN.h5.xmf: the fields for ParaView
   std::error_code ec;
   std::filesystem::remove(ckpt, ec);
   if (keep_dir) std::filesystem::remove_all(*keep_dir, ec);
