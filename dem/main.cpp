@@ -40,6 +40,15 @@ int main(int argc, char** argv) {
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
     run_cmd->footer("\n" + ws::dem::scene_schema().help());
 
+    auto* plan_cmd = app.add_subcommand(
+        "plan", "what a run costs, as one JSON line: particles, steps, threads (for a scheduler's request, docs/cluster.md)");
+    std::string plan_config, plan_packing;
+    std::vector<std::string> plan_sets;
+    plan_cmd->add_option("--config", plan_config, "scene file (TOML)")->check(CLI::ExistingFile);
+    plan_cmd->add_option("--set", plan_sets, "override a key (repeatable)");
+    plan_cmd->add_option("--packing", plan_packing, "settled packing (else the counts are estimated from the scene)")
+        ->check(CLI::ExistingFile);
+
     auto* fill_cmd = app.add_subcommand("fill", "fill and settle the cell; write the packing that runs start from");
     std::string fill_config, fill_out;
     std::vector<std::string> fill_sets;
@@ -181,7 +190,21 @@ int main(int argc, char** argv) {
       ro.resume = !no_resume;
       ro.progress = !quiet;
       ro.checkpoint_every_steps = ckpt_steps;
-      ws::dem::scene::run_split_bottom(cfg, ro);
+      ws::dem::scene::install_stop_handlers();  // SIGTERM/SIGINT: checkpoint, exit kExitInterrupted
+      if (ws::dem::scene::run_split_bottom(cfg, ro) == ws::dem::scene::RunStatus::Interrupted)
+        return ws::dem::scene::kExitInterrupted;
+      return 0;
+    }
+    if (*plan_cmd) {
+      const auto cfg = ws::dem::scene_schema().load(
+          plan_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_config), plan_sets);
+      const auto p = ws::dem::scene::plan_run(
+          cfg, plan_packing.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_packing));
+      std::cout << fmt::format(
+          "{{\"free\": {}, \"wall\": {}, \"particles_from\": \"{}\", \"steps\": {}, \"fill_free\": {}, "
+          "\"fill_steps_max\": {}, \"threads\": {}, \"checkpoint_interval_s\": {}}}\n",
+          p.free, p.wall, p.from_packing ? "packing" : "estimate", p.steps, p.fill_free, p.fill_steps_max, p.threads,
+          p.checkpoint_interval);
       return 0;
     }
     if (*fill_cmd) {

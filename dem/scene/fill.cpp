@@ -167,17 +167,24 @@ double bulk_solid_fraction(const Particles& p, const SceneParams& sp) {
   return vol / (0.5 * g.Phi * (r1 * r1 - r0 * r0) * (z1 - z0));
 }
 
+std::size_t insert_count(const SceneParams& sp) {
+  // A settled bed of solid fraction ~0.6 up to H, plus 10 % that the trim removes again so the
+  // surface is flat at H.
+  const auto& g = sp.geom;
+  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
+  return static_cast<std::size_t>(std::ceil(1.10 * 0.60 * area * g.H / v_mean));
+}
+
 Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   const auto& g = sp.geom;
   std::mt19937_64 rng(sp.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Particles p = build_walls(sp, sp.seed);
   const std::size_t n_wall = p.size();
-  // Number of free particles: a settled bed of solid fraction ~0.6 up to H, plus 10 % that
-  // the trim removes again so the surface is flat at H.
   const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
   const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
-  const auto n_target = static_cast<std::size_t>(std::ceil(1.10 * 0.60 * area * g.H / v_mean));
+  const std::size_t n_target = insert_count(sp);
   // Insert without overlap into a loose region (solid fraction ~0.25) between z_lo and
   // z_lo + height. Each diameter is drawn once and kept until a free spot is found, so the
   // accepted sizes follow the distribution (retrying with a new diameter would favour small

@@ -27,6 +27,9 @@ using ProgressFn = std::function<void(const std::string&, double)>;
 /// distribution) on the cylinder shells and the bottom; static inside R_s, rotating outside.
 Particles build_walls(const SceneParams& sp, std::uint64_t seed);
 
+/// Free particles the fill inserts before settling (10 % more than the settled bed keeps).
+std::size_t insert_count(const SceneParams& sp);
+
 /// Walls, insertion, settling, trimming to H, settling again.
 Packing make_packing(const SceneParams& sp, const ProgressFn& progress = {});
 

@@ -1,9 +1,11 @@
 #include "dem/scene/run.hpp"
 
 #include <omp.h>
+#include <signal.h>
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -25,6 +27,9 @@
 
 namespace ws::dem::scene {
 namespace {
+
+std::atomic<int> g_stop_signal{0};  // set by request_stop() (signal handler), read once per step
+static_assert(std::atomic<int>::is_always_lock_free, "request_stop() runs in a signal handler");
 
 /// The run's time series (docs/physics.md §9), one row every output.ts_interval.
 struct TimeSeries {
@@ -189,8 +194,12 @@ cg::Options cg_options(const SceneParams& sp) {
   return o;
 }
 
+std::uint64_t shear_steps(const SceneParams& sp) {
+  return static_cast<std::uint64_t>(std::ceil(sp.t_end / sp.dt - 1e-9));
+}
+
 template <class Law>
-void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, const RunOptions& opts) {
+RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp, const RunOptions& opts) {
   const auto ckpt = checkpoint_path(opts.out);
   const std::string fp = fingerprint(cfg, [](const std::string& k) { return !is_output_only(k); });
   const Periodicity per(sp.geom.Phi);
@@ -205,7 +214,7 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   const auto steps_of = [&](double interval) {
     return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / sp.dt)));
   };
-  const std::uint64_t n_end = static_cast<std::uint64_t>(std::ceil(sp.t_end / sp.dt - 1e-9));
+  const std::uint64_t n_end = shear_steps(sp);
   const std::uint64_t every_ts = steps_of(sp.ts_interval), every_cg = steps_of(sp.cg_interval);
   const std::uint64_t every_snap = sp.snapshot_interval > 0 ? steps_of(sp.snapshot_interval) : 0;
 
@@ -273,6 +282,14 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
 
   const std::uint64_t start_steps = e.steps();
   while (e.steps() < n_end) {
+    if (const int sig = stop_requested()) {  // SIGTERM/SIGINT: keep everything up to this step
+      write_checkpoint();
+      std::cerr << fmt::format("{}: stopped by {} at t = {:.6g} s (step {} of {}); checkpoint {} written; the same "
+                               "command resumes (exit {})\n",
+                               opts.out.filename().string(), sig == SIGINT ? "SIGINT" : "SIGTERM", e.time(),
+                               e.steps(), n_end, ckpt.string(), kExitInterrupted);
+      return RunStatus::Interrupted;
+    }
     const std::uint64_t next = e.steps() + 1;  // keep the pair results only where output reads them
     e.step(next % every_ts == 0 || next % every_cg == 0 || (every_snap && next % every_snap == 0));
     const std::uint64_t k = e.steps();
@@ -344,16 +361,48 @@ void shear(const Law& law, const config::Config& cfg, const SceneParams& sp, con
   progress.finish(fmt::format("{} steps in {:.1f} s ({:.3g} particle-steps/s), wrote {}", e.steps(), wall,
                               steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
                               opts.out.string()));
+  return RunStatus::Complete;
 }
 
 }  // namespace
 
+void request_stop(int sig) { g_stop_signal.store(sig, std::memory_order_relaxed); }
+int stop_requested() { return g_stop_signal.load(std::memory_order_relaxed); }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = [](int sig) { request_stop(sig); };
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;  // a second Ctrl-C ends the process at once (the last checkpoint stays valid)
+  for (const int sig : {SIGTERM, SIGINT}) ::sigaction(sig, &sa, nullptr);
+}
+
 std::filesystem::path checkpoint_path(const std::filesystem::path& out) { return out.string() + ".ckpt"; }
 
-void run_split_bottom(const config::Config& cfg, const RunOptions& opts) {
+RunStatus run_split_bottom(const config::Config& cfg, const RunOptions& opts) {
   const SceneParams sp = params_from(cfg);
   if (sp.threads > 0) omp_set_num_threads(sp.threads);
-  std::visit([&](const auto& law) { shear(law, cfg, sp, opts); }, make_contact(sp));
+  return std::visit([&](const auto& law) { return shear(law, cfg, sp, opts); }, make_contact(sp));
+}
+
+Plan plan_run(const config::Config& cfg, const std::optional<std::filesystem::path>& packing) {
+  const SceneParams sp = params_from(cfg);
+  Plan p;
+  p.steps = shear_steps(sp);
+  p.fill_free = insert_count(sp);
+  p.fill_steps_max = static_cast<std::uint64_t>(std::ceil(sp.fill_t_max / sp.fill_dt));
+  p.threads = sp.threads;
+  p.checkpoint_interval = sp.checkpoint_wall;
+  if (packing) {
+    const Packing pk = load_packing(*packing, cfg);
+    p.free = pk.n_free;
+    p.wall = pk.n_wall;
+    p.from_packing = true;
+  } else {
+    p.free = p.fill_free;
+    p.wall = build_walls(sp, sp.seed).size();  // random sequential addition: quick, and exact
+  }
+  return p;
 }
 
 void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress) {

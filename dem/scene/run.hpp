@@ -21,8 +21,37 @@ struct RunOptions {
 /// Checkpoint path for a run file.
 std::filesystem::path checkpoint_path(const std::filesystem::path& out);
 
-/// Run the scene; writes opts.out atomically at the end and removes the checkpoint.
-void run_split_bottom(const config::Config& cfg, const RunOptions& opts);
+/// Exit status of `wetshear-dem run` stopped by SIGTERM or SIGINT: the checkpoint is written,
+/// the run file is not; the same command resumes (EX_TEMPFAIL of sysexits.h; docs/cluster.md).
+inline constexpr int kExitInterrupted = 75;
+
+enum class RunStatus { Complete, Interrupted };
+
+/// Route SIGTERM (Slurm's time limit and preemption) and SIGINT (Ctrl-C) to request_stop().
+/// One-shot (SA_RESETHAND): a second signal of the same kind ends the process as before.
+void install_stop_handlers();
+/// Ask a running shear loop to write its checkpoint and return RunStatus::Interrupted before
+/// its next step; async-signal-safe (the handler's body). `sig` names the cause in messages.
+void request_stop(int sig);
+/// The signal of the pending stop request, 0 if none.
+int stop_requested();
+
+/// Run the scene; writes opts.out atomically at the end and removes the checkpoint. On a stop
+/// request it writes the checkpoint instead and returns RunStatus::Interrupted.
+RunStatus run_split_bottom(const config::Config& cfg, const RunOptions& opts);
+
+/// What a run or a fill will cost, for a scheduler's request (`wetshear-dem plan`,
+/// pipelines/slurm/): particle counts and steps, from the packing where one is given.
+struct Plan {
+  std::size_t free = 0, wall = 0;  ///< particles of the run: the packing's, or the fill's insert count
+  bool from_packing = false;       ///< counts read from a packing (else estimated from the scene)
+  std::uint64_t steps = 0;         ///< shear steps to time.t_end
+  std::size_t fill_free = 0;       ///< free particles the fill inserts
+  std::uint64_t fill_steps_max = 0;  ///< settling steps up to the cap fill.t_max
+  int threads = 1;                 ///< run.threads (0: all cores)
+  double checkpoint_interval = 0;  ///< output.checkpoint_interval [s]
+};
+Plan plan_run(const config::Config& cfg, const std::optional<std::filesystem::path>& packing);
 
 /// Fill and settle, write the packing (wetshear-dem fill).
 void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress);

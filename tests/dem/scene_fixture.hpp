@@ -1,10 +1,14 @@
 #pragma once
 // Shared by the scene tests: the `tiny` preset and a per-process scratch folder.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <string>
+
+#include "common/h5.hpp"
 
 namespace ws::dem::test {
 
@@ -18,6 +22,22 @@ inline std::filesystem::path scratch_dir(const std::string& tag) {
   if (fresh.insert(tag).second) std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
+}
+
+/// Two run files agree bit for bit in the time series, the fields and the final state.
+inline void expect_same_run_bits(const std::filesystem::path& a, const std::filesystem::path& b) {
+  ws::h5::Reader ra(a), rb(b);
+  for (const char* group : {"timeseries", "fields", "final"}) {
+    const auto ga = ra.root().open_group(group), gb = rb.root().open_group(group);
+    for (const char* name : {"t", "torque_outer", "torque_inner", "kinetic_energy", "n_bridges", "density", "tau",
+                             "gammadot", "pos", "vel", "omega"}) {
+      if (!ga.has(name)) continue;
+      const auto va = ga.read(name), vb = gb.read(name);
+      ASSERT_EQ(va.size(), vb.size()) << group << "/" << name;
+      for (std::size_t i = 0; i < va.size(); ++i)
+        ASSERT_EQ(std::memcmp(&va[i], &vb[i], sizeof(double)), 0) << group << "/" << name << "[" << i << "]";
+    }
+  }
 }
 
 }  // namespace ws::dem::test

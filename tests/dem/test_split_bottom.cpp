@@ -348,18 +348,7 @@ TEST(Scene, KilledRunResumesBitwiseIdentical) {
   ro.out = b;
   scene::run_split_bottom(cfg, ro);  // resumes from the checkpoint
   EXPECT_FALSE(fs::exists(ckpt)) << "the checkpoint is removed after a complete run";
-  ws::h5::Reader ra(a), rb(b);
-  for (const char* group : {"timeseries", "fields", "final"}) {
-    const auto ga = ra.root().open_group(group), gb = rb.root().open_group(group);
-    for (const char* name : {"t", "torque_outer", "torque_inner", "kinetic_energy", "n_bridges", "density", "tau",
-                             "gammadot", "pos", "vel", "omega"}) {
-      if (!ga.has(name)) continue;
-      const auto va = ga.read(name), vb = gb.read(name);
-      ASSERT_EQ(va.size(), vb.size()) << group << "/" << name;
-      for (std::size_t i = 0; i < va.size(); ++i)
-        ASSERT_EQ(std::memcmp(&va[i], &vb[i], sizeof(double)), 0) << group << "/" << name << "[" << i << "]";
-    }
-  }
+  ws::dem::test::expect_same_run_bits(a, b);
 }
 
 TEST(Scene, BadGeometryIsRefusedWithTheKeys) {
