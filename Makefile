@@ -4,12 +4,13 @@
 BUILD      ?= build
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 SWEEP      ?= default
+RESULTS    ?= results
 CMAKE_ARGS ?=
 ifneq ($(CI),)
   CMAKE_ARGS += -DWETSHEAR_WERROR=ON
 endif
 
-.PHONY: all deps build test test-sanitize test-slow pipeline bench accuracy docs clean help
+.PHONY: all deps build test test-sanitize test-slow test-slurm pipeline bench accuracy docs clean help
 
 all: build
 
@@ -20,6 +21,7 @@ help:
 	@echo "make build      CMake Release build into $(BUILD)/ (programs in $(BUILD)/bin)"
 	@echo "make test-sanitize  ASan+UBSan build of the unit tests in build-sanitize/"
 	@echo "make test-slow  long physics validation (not run by CI)"
+	@echo "make test-slurm the tiny sweep through a private Slurm cluster started here (root; docs/cluster.md)"
 	@echo "make bench      DEM throughput benchmarks into results/bench/"
 	@echo "make accuracy   speed/accuracy study into results/accuracy/ (hours; docs/speed-accuracy.md)"
 	@echo "make clean      remove build directories"
@@ -39,17 +41,35 @@ test: build
 test-slow: build
 	ctest --test-dir $(BUILD) -L slow --output-on-failure --timeout 7200
 
+# A private single-node Slurm cluster under $(BUILD)/slurm-test (tests/slurm/cluster.sh): the tiny
+# sweep through it, bitwise against the local launcher, and a job stopped by SIGTERM.
+test-slurm: build
+	/usr/bin/python3 tests/slurm/test_slurm.py $(CURDIR) $(abspath $(BUILD))
+
 test-sanitize: deps
 	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWETSHEAR_SANITIZE=ON $(CMAKE_ARGS)
 	cmake --build build-sanitize -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-sanitize -L unit --output-on-failure -j $(JOBS) --timeout 1800
 
-PIPELINE_JOBS ?= $(JOBS)
+# LAUNCHER=slurm: every DEM run and the fill is a Slurm job, all submitted at once (make -j
+# SLURM_JOBS); SLURM_ARGS, SLURM_PARTITION, SLURM_ACCOUNT, SLURM_SAFETY, SLURM_TIME_LIMIT and
+# SLURM_RATE tune the requests (docs/cluster.md). DRY=1 prints the job scripts and core-hours.
+LAUNCHER   ?= local
+SLURM_JOBS ?= 256
+ifeq ($(LAUNCHER),slurm)
+  PIPELINE_JOBS ?= $(SLURM_JOBS)
+else
+  PIPELINE_JOBS ?= $(JOBS)
+endif
 pipeline: build
-	@/usr/bin/python3 pipelines/sweep.py pipelines/sweeps/$(SWEEP).toml --bin $(abspath $(BUILD))/bin --out results/$(SWEEP)
-	@$(MAKE) --no-print-directory -j $(PIPELINE_JOBS) -f results/$(SWEEP)/sweep.mk $(if $(DRY),-n) all
-	@echo "report: results/$(SWEEP)/report/report.md"
+	@/usr/bin/python3 pipelines/sweep.py pipelines/sweeps/$(SWEEP).toml --bin $(abspath $(BUILD))/bin --out $(RESULTS)/$(SWEEP) --launcher $(LAUNCHER)
+ifeq ($(LAUNCHER)$(if $(DRY),-dry),slurm-dry)
+	@$(MAKE) --no-print-directory -f $(RESULTS)/$(SWEEP)/sweep.mk -n all | /usr/bin/python3 pipelines/slurm/launch.py dry $(RESULTS)/$(SWEEP)/slurm-dry.jsonl
+else
+	@$(MAKE) --no-print-directory -j $(PIPELINE_JOBS) -f $(RESULTS)/$(SWEEP)/sweep.mk $(if $(DRY),-n) all
+	@echo "report: $(RESULTS)/$(SWEEP)/report/report.md"
+endif
 
 accuracy: build
 	@/usr/bin/python3 pipelines/accuracy/study.py generate pipelines/accuracy/study.toml --bin $(abspath $(BUILD))/bin --out results/accuracy
