@@ -38,7 +38,10 @@ int main(int argc, char** argv) {
     std::uint64_t ckpt_steps = 0;
     run_cmd->add_option("--checkpoint-steps", ckpt_steps,
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
-    run_cmd->footer("\n" + ws::dem::scene_schema().help());
+    run_cmd->footer(fmt::format("\nSIGTERM or SIGINT: the run writes OUT.ckpt at the step it has reached and exits with {}; "
+                                "the same command resumes, bitwise as if uninterrupted (docs/cluster.md).\n\n",
+                                ws::dem::scene::kExitInterrupted) +
+                    ws::dem::scene_schema().help());
 
     auto* plan_cmd = app.add_subcommand(
         "plan", "what a run costs, as one JSON line: particles, steps, threads (for a scheduler's request, docs/cluster.md)");

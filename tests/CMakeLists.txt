@@ -15,7 +15,7 @@ function(ws_add_tests name library label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(stage common dem cg calibrate continuum pipelines)
+foreach(stage common dem cg calibrate continuum pipelines slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()
