@@ -107,11 +107,12 @@ SwitchType=switch/none
 SchedulerType=sched/backfill
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core_Memory
+DefMemPerCPU=256
 ReturnToService=2
 JobRequeue=1
 KillWait=30
 MinJobAge=10
-SchedulerParameters=defer_batch
+SchedulerParameters=sched_interval=2,bf_interval=2
 NodeName=wsnode NodeAddr=127.0.0.1 NodeHostname=localhost CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
 PartitionName=test Nodes=wsnode Default=YES MaxTime=60 State=UP
 CONF
