@@ -321,4 +321,9 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:  # Ctrl-C on make: the job runs on; the next make re-attaches to it
+        print("launch: interrupted; the job keeps running, and make re-attaches to it (docs/cluster.md)",
+              file=sys.stderr)
+        sys.exit(130)

@@ -7,7 +7,8 @@ BUILD/slurm-test (tests/slurm/cluster.sh), then checks that
      bit (packing, run files), and the same calibration, laws and report;
   2. `DRY=1` prints the job scripts and the core-hours total without submitting anything;
   3. a job sent `scancel --signal=TERM` while running checkpoints, requeues itself, resumes where
-     it stopped and ends bitwise identical to an uninterrupted run;
+     it stopped and ends bitwise identical to an uninterrupted run; a launcher interrupted (as
+     by Ctrl-C on make) while the job runs leaves it running, and started again re-attaches;
 and stops every daemon it started (by pid), also when a check fails or the test is interrupted.
 
     tests/slurm/test_slurm.py SRC BUILD
@@ -146,56 +147,80 @@ def squeue_ids():
     return subprocess.run(["squeue", "-h", "-o", "%i"], env=env, capture_output=True, text=True).stdout.split()
 
 
+def launcher_cmd(out, packing, args):
+    return ["/usr/bin/python3", "pipelines/slurm/launch.py", "job", "--kind", "run", "--name", "ws-term", "--bin",
+            bindir, "--scene", "pipelines/scenes/tiny.toml", "--out", out, "--packing", packing, "--args", args]
+
+
+def wait_for(what, cond, timeout=90):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if cond():
+            return True
+        time.sleep(0.2)
+    check(False, f"{what} within {timeout} s")
+    return False
+
+
 def sigterm_requeue(local):
-    """One run, longer than the sweep's, stopped by scancel --signal=TERM while it runs."""
+    """One run, longer than the sweep's, stopped by scancel --signal=TERM while it runs; then,
+    in its second part, the launcher is interrupted as by Ctrl-C on make and started again."""
     d = os.path.join(root, "term")
     os.makedirs(d)
     lt = os.path.join(local, "tiny")
     name = json.load(open(f"{lt}/manifest.json"))["runs"][-1]["name"]
-    sets = open(f"{lt}/runs/{name}.args").read().split() + ["--set", "time.t_end=1.2"]
+    sets = open(f"{lt}/runs/{name}.args").read().split() + ["--set", "time.t_end=2.0"]
     with open(f"{d}/run.args", "w") as f:
         f.write(" ".join(sets) + "\n")
-    scene = "pipelines/scenes/tiny.toml"
-    ref = f"{d}/uninterrupted.h5"
-    subprocess.run([f"{bindir}/wetshear-dem", "run", "--config", scene, "--packing", f"{lt}/packing.h5", *sets,
-                    "--out", ref, "--quiet"], cwd=src, check=True)
-    out = f"{d}/stopped.h5"
-    launcher = subprocess.Popen(["/usr/bin/python3", "pipelines/slurm/launch.py", "job", "--kind", "run",
-                                 "--name", "ws-term", "--bin", bindir, "--scene", scene, "--out", out,
-                                 "--packing", f"{lt}/packing.h5", "--args", f"{d}/run.args"],
-                                cwd=src, env=env, stderr=subprocess.PIPE, text=True)
-    job_id, deadline = None, time.monotonic() + 60
-    while time.monotonic() < deadline and launcher.poll() is None:
-        if os.path.exists(f"{out}.slurm-job"):
-            job_id = open(f"{out}.slurm-job").read().strip()
-            st = subprocess.run(["squeue", "-h", "-j", job_id, "-o", "%T"], env=env, capture_output=True, text=True)
-            if st.stdout.strip() == "RUNNING" and "job " + job_id in _read(f"{out}.slurm.log"):
-                break
-        time.sleep(0.2)
-    check(job_id is not None and launcher.poll() is None, "the run's job is running")
-    time.sleep(2.0)  # well into the shear loop (the whole run takes ~6 s here)
+    ref, out, log = f"{d}/uninterrupted.h5", f"{d}/stopped.h5", f"{d}/stopped.h5.slurm.log"
+    subprocess.run([f"{bindir}/wetshear-dem", "run", "--config", "pipelines/scenes/tiny.toml", "--packing",
+                    f"{lt}/packing.h5", *sets, "--out", ref, "--quiet"], cwd=src, check=True)
+    first = subprocess.Popen(launcher_cmd(out, f"{lt}/packing.h5", f"{d}/run.args"), cwd=src, env=env,
+                             stderr=subprocess.PIPE, text=True, start_new_session=True)
+    ids = []
+
+    def running(part):
+        if not ids and os.path.exists(f"{out}.slurm-job"):
+            ids.append(open(f"{out}.slurm-job").read().strip())
+        return bool(ids) and squeue_state(ids[0]) == "RUNNING" and f"restart {part}" in _read(log)
+
+    if not wait_for("the run's job is running", lambda: running(0)):
+        first.kill()
+        return
+    job_id = ids[0]
+    time.sleep(2.0)  # well into the shear loop (the whole run takes ~10 s here)
     t_signal = time.monotonic()
     r = subprocess.run(["scancel", "--signal=TERM", job_id], env=env, capture_output=True, text=True)
-    check(r.returncode == 0, "scancel --signal=TERM " + str(job_id) + r.stderr)
-    try:
-        _, err = launcher.communicate(timeout=240)
-    except subprocess.TimeoutExpired:
-        launcher.kill()
-        _, err = launcher.communicate()
-    timings["requeue"] = time.monotonic() - t_signal
-    check(launcher.returncode == 0, "the launcher ends with the run complete: " + err[-1500:])
-    log = _read(f"{out}.slurm.log")
-    stop = re.search(r"stopped by SIGTERM at t = (\S+) s \(step (\d+) of (\d+)\)", log)
+    check(r.returncode == 0, "scancel --signal=TERM " + job_id + r.stderr)
+    # The requeued part: Ctrl-C on make ends the launcher (and its sbatch --wait), not the job.
+    if wait_for("the requeued job runs again", lambda: running(1)):
+        timings["requeue"] = time.monotonic() - t_signal
+    os.killpg(first.pid, signal.SIGINT)
+    _, err1 = first.communicate(timeout=30)
+    check(squeue_state(job_id) in ("RUNNING", "COMPLETING"), "the job runs on after the launcher was interrupted")
+    second = subprocess.run(launcher_cmd(out, f"{lt}/packing.h5", f"{d}/run.args"), cwd=src, env=env,
+                            stderr=subprocess.PIPE, text=True, timeout=240)
+    check(second.returncode == 0, "the launcher started again ends with the run complete: " + second.stderr[-1500:])
+    check(f"re-attaching to job {job_id}" in second.stderr and ": job " not in second.stderr,
+          "it re-attached to the running job instead of submitting another")
+    check(err1.count(": job ") == 1, "one submission: the requeue kept the job id")
+    text = _read(log)
+    stop = re.search(r"stopped by SIGTERM at t = (\S+) s \(step (\d+) of (\d+)\)", text)
     check(stop is not None and 0 < int(stop.group(2)) < int(stop.group(3)),
           "the run checkpointed mid-run on SIGTERM (exit 75)")
-    check("requeueing job " + str(job_id) in log and "restart 1" in log, "the job requeued itself and ran again")
-    resume = re.search(r"resuming \S+ at t = (\S+) s", log)
+    check(f"requeueing job {job_id}" in text and "restart 1" in text, "the job requeued itself and ran again")
+    resume = re.search(r"resuming \S+ at t = (\S+) s", text)
     check(stop is not None and resume is not None and resume.group(1) == stop.group(1),
           "the resumed part starts where the signal stopped it (no simulated time lost)")
-    check("submissions" not in err and err.count(": job ") == 1, "one submission: the requeue kept the job id")
     if os.path.exists(out):
-        same_bits(ref, out, "the SIGTERM-stopped, requeued run against an uninterrupted one")
-    check(not os.path.exists(f"{out}.ckpt"), "the checkpoint is gone once the run is complete")
+        same_bits(ref, out, "the SIGTERM-stopped, requeued, re-attached run against an uninterrupted one")
+    check(not os.path.exists(f"{out}.ckpt") and not os.path.exists(f"{out}.slurm-job"),
+          "checkpoint and job id are gone once the run is complete")
+
+
+def squeue_state(job_id):
+    return subprocess.run(["squeue", "-h", "-j", job_id, "-o", "%T"], env=env, capture_output=True,
+                          text=True).stdout.strip()
 
 
 def _read(path):
