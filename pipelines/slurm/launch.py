@@ -24,6 +24,7 @@ import math
 import os
 import re
 import shlex
+import shutil
 import subprocess
 import sys
 import time
@@ -214,12 +215,19 @@ def submit_and_wait(script_path, id_path):
     return rc
 
 
-def partition_limit(partition):
-    r = subprocess.run(["sinfo", "-h", "-o", "%l", *(["-p", partition] if partition else [])],
-                       capture_output=True, text=True, env=clean_env())
-    limits = [parse_time_limit(x) for x in r.stdout.split()] if r.returncode == 0 else []
-    default = [x for x in limits if x is not None]
-    return min(default) if default else None
+def partition_limit(partition, required=True):
+    """The time limit of the partition (default: the cluster's default partition, marked '*')."""
+    r = subprocess.run(["sinfo", "-h", "-o", "%P %l"], capture_output=True, text=True,
+                       env=clean_env()) if shutil.which("sinfo") else None
+    if (r is None or r.returncode != 0) and not required:
+        return None
+    if r is None or r.returncode != 0:
+        fail(f"sinfo failed ({r.stderr.strip() if r else 'not installed'}); give the partition's limit as SLURM_TIME_LIMIT")
+    for line in r.stdout.splitlines():
+        name, limit = line.split()
+        if (partition and name.rstrip("*") == partition) or (not partition and name.endswith("*")):
+            return parse_time_limit(limit)
+    fail(f"SLURM_PARTITION = {partition!r}: not among the partitions sinfo lists ({r.stdout.split()[::2]})", 2)
 
 
 def job(a):
@@ -235,10 +243,8 @@ def job(a):
     plan = json.loads(r.stdout)
     if a.time_limit:
         limit_s = parse_time_limit(a.time_limit)
-    elif a.dry:
-        limit_s = None
-    else:
-        limit_s = partition_limit(a.partition)
+    else:  # a DRY=1 look away from the cluster finds no limit: no chained parts
+        limit_s = partition_limit(a.partition, required=not a.dry)
     req = request(plan, a.kind, a.safety, limit_s, a.retries, a.rate)
     req["kind"] = a.kind
     if a.kind == "fill":
