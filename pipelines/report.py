@@ -31,10 +31,20 @@ laws = json.load(open(f"{OUT}/laws.json"))
 runs = man["runs"]
 for r in runs:
     base = f"{OUT}/runs/{r['name']}"
-    r["calib"] = json.load(open(f"{base}.calib.json"))
+    # RUN.ct.json is the per-run calibration with the torque cohesion (E52) added; older sweeps have .calib.json only
+    r["calib"] = json.load(open(f"{base}.ct.json" if os.path.exists(f"{base}.ct.json") else f"{base}.calib.json"))
     r["pred"] = json.load(open(f"{base}.pred.json")) if os.path.exists(f"{base}.pred.json") else None
     r["h5"] = f"{base}.h5"
     r["family"] = r["calib"]["model"]["family"]
+# The laws on both cohesion bases (E8's c* and the torque's c_T*, E52): laws.json is on the
+# sweep's basis, laws-OTHER.json on the other one.
+basis = laws.get("cohesion_basis", {}).get("basis", "yield")
+other_path = f"{OUT}/{man.get('laws_other', '')}"
+laws_by_basis = {basis: laws}
+if man.get("laws_other") and os.path.exists(other_path):
+    o = json.load(open(other_path))
+    laws_by_basis[o.get("cohesion_basis", {}).get("basis", "other")] = o
+BASIS_LABEL = {"yield": "yield basis: c* (E8)", "torque": "torque basis: c_T* (E52)"}
 sc = laws["scales"]
 figs = []
 curves, pending = [], []  # every drawn fit curve, written to report/curves.json (tests compare them)
@@ -121,8 +131,8 @@ def law_plot(ax, law, kind, label, what, color=None):
     ax.legend(fontsize=8)
 
 
-def family_law(fam, key):
-    return laws.get("families", {}).get(fam, {}).get(key, {})
+def family_law(fam, key, doc=None):
+    return (doc or laws).get("families", {}).get(fam, {}).get(key, {})
 
 
 # 1. Force-overlap loops (wetshear-dem contact).
@@ -221,16 +231,15 @@ for ax in axs:
     ax.legend(fontsize=8)
 save(fig, "03_mu", "Friction μ of every run; filled: the runs of the macroscopic μ (selection)")
 
-# 4. c* - c0* against S_c* (E10), runs outside the pendular regime (V_b > 200 nl) marked.
-fig, ax = plt.subplots(figsize=(6, 4.2))
-e10 = family_law("liquid", "E10")
-for gl, law in e10.items():
-    law_plot(ax, law, "prop", gl, "E10")
-outside = [r for r in runs if r["family"] == "liquid" and r["vb_nl"] > 200]
-for r in outside:
-    ax.annotate("outside pendular", (r["calib"]["model"]["S_c_star"], 0), fontsize=9, color="r")
-ax.set(xlabel="S_c*", ylabel="c* − c0*")
-save(fig, "04_E10", "c* − c0* = a S_c* (E10) per surface tension")
+# 4. c - c0 against S_c* (E10) on both cohesion bases, runs outside the pendular regime marked.
+fig, axs = plt.subplots(1, len(laws_by_basis), figsize=(6 * len(laws_by_basis), 4.4), squeeze=False)
+for ax, (b, doc) in zip(axs[0], sorted(laws_by_basis.items())):
+    for gl, law in family_law("liquid", "E10", doc).items():
+        law_plot(ax, law, "prop", gl, "E10")
+    for r in (r for r in runs if r["family"] == "liquid" and r["vb_nl"] > 200):
+        ax.annotate("outside pendular", (r["calib"]["model"]["S_c_star"], 0), fontsize=9, color="r")
+    ax.set(xlabel="S_c*", ylabel="c − c0 (scaled)", title=BASIS_LABEL.get(b, b))
+save(fig, "04_E10", "c − c0 = a S_c* (E10) per surface tension, on both cohesion bases")
 
 # 5. c* against gamma*, log-log (E11).
 fig, ax = plt.subplots(figsize=(6, 4.2))
@@ -239,11 +248,12 @@ for sl, law in family_law("liquid", "E11").items():
 ax.set(xscale="log", yscale="log", xlabel="γ*", ylabel="c*")
 save(fig, "05_E11", "c* = b γ*^α (E11), log-log, per bridge volume")
 
-# 6. (c* - c0*)/gamma* against S_c* (E12).
-fig, ax = plt.subplots(figsize=(6, 4.2))
-law_plot(ax, family_law("liquid", "E12"), "prop", "liquid, all γ", "E12")
-ax.set(xlabel="S_c*", ylabel="(c* − c0*)/γ*")
-save(fig, "06_E12", "(c* − c0*)/γ* = p S_c* (E12), all surface tensions")
+# 6. (c - c0)/gamma* against S_c* (E12) on both cohesion bases.
+fig, axs = plt.subplots(1, len(laws_by_basis), figsize=(6 * len(laws_by_basis), 4.4), squeeze=False)
+for ax, (b, doc) in zip(axs[0], sorted(laws_by_basis.items())):
+    law_plot(ax, family_law("liquid", "E12", doc), "prop", "liquid, all γ", "E12")
+    ax.set(xlabel="S_c*", ylabel="(c − c0)/γ*", title=BASIS_LABEL.get(b, b))
+save(fig, "06_E12", "(c − c0)/γ* = p S_c* (E12), all surface tensions, on both cohesion bases")
 
 # 7. T_z* against the rotation angle for a small and a large V_b.
 fig, ax = plt.subplots(figsize=(7, 4.2))
@@ -406,6 +416,48 @@ for r in runs:
               f"{val(c['yield']['c_star'], 'stderr'):.2g} | {c['torque']['mean_N_m']:.4g} ± "
               f"{val(c['torque'], 'stderr_N_m'):.2g} | {wall:.1f} | {rate:.3g} |")
 md += ["", f"Total DEM wall time: {total:.0f} s ({total / 60:.1f} min of one core each).", ""]
+
+# Which constants are resolved (|value| > 3 standard errors), per cohesion basis; for an
+# unresolved one, what it would cost to resolve: the standard error falls as 1/sqrt(N) with
+# N independent points, so 3 sigma needs (3 sigma / |value|)^2 times the law's points.
+cpu_per_run = total / max(len(runs), 1)
+
+
+def resolution_rows(doc):
+    out = []
+    fam = doc.get("families", {}).get("liquid", {})
+    for gl, law in fam.get("E10", {}).items():
+        out.append((f"a (E10, {gl} N/m)", law, "a"))
+    out.append(("p (E12)", fam.get("E12", {}), "p"))
+    out.append(("e (E17)", fam.get("E17", {}), "e"))
+    for sl, law in fam.get("E11", {}).items():
+        out.append((f"α (E11, V_b = {law.get('vb_nl')} nl)", law, "alpha"))
+    for sl, law in fam.get("E13", {}).items():
+        out += [(f"l (E13, V_b = {law.get('vb_nl')} nl)", law, "l"), (f"t (E13, V_b = {law.get('vb_nl')} nl)", law, "t")]
+    return out
+
+
+md += ["## Which laws are resolved", "",
+       "Resolved: |value| > 3 standard errors. For an unresolved constant, the cost to resolve it assumes its "
+       f"standard error falls as 1/√N with more runs like its own (measured {cpu_per_run:.0f} CPU s per run here).", "",
+       "| constant | basis | value ± stderr | value / stderr | points | resolved | to resolve |",
+       "| --- | --- | --- | --- | --- | --- | --- |"]
+for b, doc in sorted(laws_by_basis.items()):
+    for label, law, name in resolution_rows(doc):
+        if not fitted(law):
+            md.append(f"| {label} | {b} | not fitted | – | – | no | {law.get('reason', '') if isinstance(law, dict) else ''} |")
+            continue
+        par = law["parameters"].get(name, {}) if "parameters" in law else {"value": law.get("value"), "stderr": law.get("stderr")}
+        v, e = val(par), val(par, "stderr")
+        n = int(law.get("n_points", 0))
+        ratio = abs(v) / e if e and e > 0 else float("nan")
+        ok = ratio > 3
+        need = "–"
+        if not ok and ratio > 0:
+            extra = max(0, math.ceil(n * ((3 / ratio) ** 2 - 1)))
+            need = f"≈ {extra} more runs ({extra * cpu_per_run / 3600:.1f} CPU h)"
+        md.append(f"| {label} | {b} | {v:.4g} ± {e:.2g} | {ratio:.1f} | {n} | {'yes' if ok else 'no'} | {need} |")
+md.append("")
 
 # Torques like with like (§8): measured outer, inner, net and their balance; E14 and the band
 # model's predictions of the net torque; relative differences (predicted - measured) / measured.

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/error.hpp"
-#include "common/scaling.hpp"
+#include "common/physics/scaling.hpp"
 #include "dem/periodicity.hpp"
 #include "common/physics/timestep.hpp"
 

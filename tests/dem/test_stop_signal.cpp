@@ -13,7 +13,7 @@
 #include "common/h5.hpp"
 #include "dem/scene/fill.hpp"
 #include "dem/scene/run.hpp"
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 #include "scene_fixture.hpp"
 
 namespace fs = std::filesystem;
@@ -47,7 +47,7 @@ TEST_P(StopSignal, CheckpointsExitsWithTheDocumentedCodeAndResumesBitwise) {
   const int sig = GetParam();
   const fs::path dir = test::scratch_dir(std::string("stop_") + std::to_string(sig));
   const fs::path pack = dir / "pack.h5", whole = dir / "uninterrupted.h5", cut = dir / "stopped.h5";
-  const auto cfg = scene_schema().load(fs::path(test::kTiny), {kEnd});
+  const auto cfg = ws::scene_schema().load(fs::path(test::kTiny), {kEnd});
   scene::fill_split_bottom(cfg, pack, false);
   ASSERT_EQ(wait_exit(start_run(pack, whole)), 0);
   const auto n_end = static_cast<long long>(scene::plan_run(cfg, pack).steps);
@@ -75,7 +75,7 @@ INSTANTIATE_TEST_SUITE_P(TermAndInt, StopSignal, ::testing::Values(SIGTERM, SIGI
 
 TEST(StopSignal, RequestBeforeTheLoopCheckpointsTheStartAndReturnsInterrupted) {
   const fs::path dir = test::scratch_dir("stop_request");
-  const auto cfg = scene_schema().load(fs::path(test::kTiny), {"time.t_end=0.05", "cg.t_start=0.02"});
+  const auto cfg = ws::scene_schema().load(fs::path(test::kTiny), {"time.t_end=0.05", "cg.t_start=0.02"});
   const fs::path pack = dir / "pack.h5", out = dir / "run.h5";
   scene::fill_split_bottom(cfg, pack, false);
   scene::RunOptions ro;

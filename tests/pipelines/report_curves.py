@@ -69,6 +69,8 @@ if len(sys.argv) > 2:
         return only * xs
 
     all_laws = list(fitted_laws(laws))
+    for other in glob.glob(os.path.join(res, "laws-*.json")):  # the laws on the other cohesion basis
+        all_laws += list(fitted_laws(json.load(open(other))))
     compared = 0
     for c in drawn["curves"]:
         def same(a, b):
@@ -76,7 +78,7 @@ if len(sys.argv) > 2:
         match = [lw for lw in all_laws if lw.get("relation", "") == c["relation"] and same(lw["data"]["x"], c["data_x"])
                  and same(lw["data"]["y"], c["data_y"])]
         if not match:
-            check(False, f"{c['figure']} {c['label']}: no law in laws.json with the plotted data")
+            check(False, f"{c['figure']} {c['label']}: no law in laws.json or laws-*.json with the plotted data")
             continue
         xs, ys = np.array(c["x"]), np.array(c["y"])
         check(np.allclose(ys, formula(match[0], xs), rtol=1e-12, atol=1e-14),
