@@ -48,7 +48,12 @@ struct Points {
   /// Add the point if the law's filter admits the run; otherwise record it as left out
   /// (with its coordinates, for the plots). Returns whether it was added.
   bool offer(const LawFilter& f, const RunSummary& r, double xi, double yi, double si) {
-    const std::string why = f.refuses(r.family, r.gamma, r.vb_nl);
+    return offer_as(f, r, r.vb_nl, xi, yi, si);
+  }
+  /// The same, judging the run as if its V_b were vb_nl (the dry run is the gamma* = 0 point
+  /// of every V_b of E13).
+  bool offer_as(const LawFilter& f, const RunSummary& r, double vb_nl, double xi, double yi, double si) {
+    const std::string why = f.refuses(r.family, r.gamma, vb_nl);
     if (why.empty()) {
       add(xi, yi, si, r.source);
       return true;
@@ -196,7 +201,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   for (const auto& [s, rs] : by_sc) {
     const std::string sl = "S_c_star=" + s;
     Points pl, pt;
-    for (const auto* r : dry) pt.offer(sel["E13"], *r, 0.0, r->torque, r->torque_se);
+    for (const auto* r : dry) pt.offer_as(sel["E13"], *r, rs.front()->vb_nl, 0.0, r->torque, r->torque_se);
     for (const auto* r : rs) {
       pl.offer(sel["E11"], *r, r->gamma_star, r->c, r->c_se);
       pt.offer(sel["E13"], *r, r->gamma_star, r->torque, r->torque_se);
@@ -311,6 +316,9 @@ RunSummary summary_from_json(const json& doc, const std::string& source, Cohesio
                                    "output (RUN.ct.json)", source));
     r.c = G("/torque_cohesion/c_T_star/value");  // E52
     r.c_se = G("/torque_cohesion/c_T_star/stderr");
+    r.c_dmu = G("/torque_cohesion/sensitivity/dc_dmu_Pa") / G("/scales/stress_Pa");
+    r.c_se_torque = G("/torque_cohesion/c_T_star/stderr_from_torque");
+    r.torque_basis = true;
   }
   r.torque = G("/torque/mean_star");
   r.torque_se = G("/torque/stderr_star");
@@ -372,7 +380,8 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
       {"basis", basis_name(opt.basis)},
       {"definition", opt.basis == CohesionBasis::yield
                          ? "c*: the intercept of E8 fitted to the band's (P*, tau*) points"
-                         : "c_T*: the cohesion at which the band model's net torque equals the measured one (E52)"},
+                         : "c_T*: the cohesion at which the band model's net torque equals the measured one (E52), "
+                           "moved to the macroscopic mu to first order, with the torque's error"},
       {"laws", "c0, E10, E11, E12, E18, c0_over_gamma, energy (and the contract's cohesion); E13 uses T_z*, E17 c_eq* "
                "(E16), whatever the basis"}};
 
@@ -402,9 +411,20 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   }
 
   const double mu_macro = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
+  // Torque basis (E52): each run's c_T* was found with its own mu, whose scatter between runs
+  // (far above the yield fit's stated error) would swamp the torque's information. The laws
+  // take every c_T* at the one macroscopic mu instead, to first order in the difference
+  // (c_T*(mu_macro) = c_T* + dc_T*/dmu (mu_macro - mu)), with the torque's error alone; the
+  // macroscopic mu's own error is common to all points (it cancels in c - c0).
+  std::vector<RunSummary> moved(runs);
+  if (opt.basis == CohesionBasis::torque && std::isfinite(mu_macro))
+    for (auto& r : moved) {
+      r.c += r.c_dmu * (mu_macro - r.mu);
+      r.c_se = r.c_se_torque;
+    }
   std::map<std::string, std::vector<const RunSummary*>> fams;
   // §5.3: gamma = 0 is the plain dry model, whatever contact.model says.
-  for (const auto& r : runs) fams[r.gamma == 0.0 ? std::string("dry") : r.family].push_back(&r);
+  for (const auto& r : moved) fams[r.gamma == 0.0 ? std::string("dry") : r.family].push_back(&r);
   const std::vector<const RunSummary*> dry = fams.count("dry") ? fams.at("dry") : std::vector<const RunSummary*>{};
   json families = json::object();
   std::vector<std::string> missing_liquid_c0;

@@ -22,6 +22,10 @@ struct RunSummary {
   double p_avg = 0;                  ///< P_avg* in the band
   double solid_fraction = 0;
   double M_star = 0;                 ///< E15 at this run's bed height, / d_p^3
+  /// Torque basis only: dc_T*/dmu of the band model (E52) and c_T*'s error from the torque
+  /// alone; the laws move every c_T* to the macroscopic mu with them (see fit_laws).
+  double c_dmu = 0, c_se_torque = 0;
+  bool torque_basis = false;
   RunGeometry geometry;
   Scales scales;
 };

@@ -120,7 +120,7 @@ nlohmann::json add_torque_cohesion(const nlohmann::json& doc, const std::string&
                      "net torque, for this run's mu, bulk density and bed height"},
       {"source", cli::version_string("wetshear-continuum")},
       {"c_T_Pa", {{"value", t.c}, {"stderr", t.se}}},
-      {"c_T_star", {{"value", cT}, {"stderr", cT_se}}},
+      {"c_T_star", {{"value", cT}, {"stderr", cT_se}, {"stderr_from_torque", std::abs(t.dc_dT) * in.torque_se / stress}}},
       {"status", t.extrapolated ? "extrapolated" : "solved"},
       {"sensitivity", {{"dc_dT_Pa_per_N_m", t.dc_dT}, {"dc_dmu_Pa", t.dc_dmu}}},
       {"torque_dry_prediction_N_m", t.torque_dry},

@@ -335,7 +335,7 @@ axs[0].legend(fontsize=8)
 # integral alone the outer wall's torque.
 pred = {"E14 vs net": ([], [], []), "2 × band vs net": ([], [], []), "band vs outer": ([], [], [])}
 for r in runs:
-    p = (r["pred"] or {}).get("prediction", {})
+    p = ((r["pred"] or {}).get("runs") or [{}])[0].get("predicted", {})  # this run's own cell (bed height)
     t = r["calib"]["torque"]
     meas, err = t["mean_N_m"], val(t, "stderr_N_m")
     if "torque_E14" in p:
@@ -451,11 +451,13 @@ for b, doc in sorted(laws_by_basis.items()):
         v, e = val(par), val(par, "stderr")
         n = int(law.get("n_points", 0))
         ratio = abs(v) / e if e and e > 0 else float("nan")
-        ok = ratio > 3
+        ok = ratio > 3 and n >= 4
         need = "–"
-        if not ok and ratio > 0:
+        if ratio <= 3 and ratio > 0:
             extra = max(0, math.ceil(n * ((3 / ratio) ** 2 - 1)))
             need = f"≈ {extra} more runs ({extra * cpu_per_run / 3600:.1f} CPU h)"
+        elif n < 4:
+            need = f"needs >= 4 points (has {n})"
         md.append(f"| {label} | {b} | {v:.4g} ± {e:.2g} | {ratio:.1f} | {n} | {'yes' if ok else 'no'} | {need} |")
 md.append("")
 
@@ -472,7 +474,7 @@ for r in runs:
     t = r["calib"]["torque"]
     p = (r["pred"] or {})
     rel = (p.get("runs") or [{}])[0].get("relative_difference", {})
-    pr = p.get("prediction", {})
+    pr = (p.get("runs") or [{}])[0].get("predicted", {})  # predicted for this run's own cell (bed height)
     e14 = pr.get("torque_E14", {}).get("T", {}).get("value", float("nan"))
     band = pr.get("band", {}).get("torque_net", {}).get("value", float("nan"))
     de, db = rel.get("torque_net_E14"), rel.get("torque_net_band")
