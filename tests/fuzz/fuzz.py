@@ -593,7 +593,7 @@ class Suite:
         detail = f"kill/resume rc {q.returncode}: {q.stderr.decode()[-300:]}"
         if q.returncode != 0 or not same_result(out, ref):
             flags.append("unexpected")
-        left = [n for n in os.listdir(d) if n != "k.h5"]
+        left = [n for n in os.listdir(d) if n not in ("k.h5", "k.h5.xmf")]  # the run file and its ParaView sidecar
         if left:
             flags.append("unexpected")
             detail += f"\nleft behind: {left}"

@@ -240,7 +240,7 @@ os.makedirs(f"{S}/litter.h5_snapshots")
 open(f"{S}/litter.h5_snapshots/stale.h5", "w").close()
 rc, err, _ = run([DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--set",
                   "output.keep_snapshots=true", "--set", "output.snapshot_interval=0.01"] + SHORT)
-check(rc == 0 and not any(n.startswith("litter.h5") and n not in ("litter.h5", "litter.h5.pvd", "litter.h5_vtu")
+check(rc == 0 and not any(n.startswith("litter.h5") and n not in ("litter.h5", "litter.h5.pvd", "litter.h5_vtu", "litter.h5.xmf")
                           for n in os.listdir(S)),
       f"12 a completed run removes stale temporaries and snapshots ({sorted(n for n in os.listdir(S) if 'litter' in n)})")
 

@@ -53,7 +53,7 @@ for run in man["runs"]:
     check(p["schema"] == "wetshear-continuum/prediction/1" and p["prediction"]["torque_E14"]["T"]["value"] > 0,
           f"{run['name']}.pred.json parses with a positive torque")
     rel = p["runs"][0]["relative_difference"]
-    band = p["prediction"]["band"]
+    band = p["runs"][0]["predicted"]["band"]  # the run's own cell, at its bed height
     if band["status"] == "solved":
         check(abs(band["torque_net"]["value"] - 2 * band["torque"]["value"]) < 1e-12,
               f"{run['name']}: the band's net torque is twice its surface torque")
