@@ -33,6 +33,7 @@ BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles 
   r.particles = e.particles().size();
   for (auto k : e.particles().kind) r.free_particles += k == Kind::Free;
   const std::size_t builds0 = e.neighbours().builds;
+  const double build_s0 = e.neighbours().build_seconds;
   double pair_sum = 0, contact_sum = 0, seam_sum = 0;
   const std::uint64_t chunk = std::max<std::uint64_t>(1, steps / 20);
   std::uint64_t done = 0;
@@ -55,6 +56,7 @@ BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles 
   r.contacts = contact_sum / steps;
   r.seam_pairs = seam_sum / steps;
   r.rebuilds = e.neighbours().builds - builds0;
+  r.rebuild_seconds = e.neighbours().build_seconds - build_s0;
   return r;
 }
 

@@ -16,10 +16,12 @@ struct BenchResult {
   double contacts = 0;             ///< mean touching pairs
   double seam_pairs = 0;           ///< mean pairs across the seam (b an image of another angle)
   double seconds = 0;              ///< wall time of the timed steps
+  double rebuild_seconds = 0;      ///< of which in neighbour rebuilds
   std::uint64_t steps = 0, rebuilds = 0;
   double particle_steps_per_s() const { return static_cast<double>(particles) * steps / seconds; }
   double contact_updates_per_s() const { return pairs * steps / seconds; }
   double pairs_per_particle() const { return pairs / static_cast<double>(particles); }
+  double rebuilds_per_1000_steps() const { return 1000.0 * static_cast<double>(rebuilds) / static_cast<double>(steps); }
 };
 
 /// cfg: the scene; packing: a settled packing of it (made by fill when absent). With

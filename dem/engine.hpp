@@ -81,7 +81,7 @@ class Engine {
   Engine(Law law, EngineState st, Periodicity per, SmoothWalls walls, EngineSettings s)
       : law_(law), p_(std::move(st.particles)), per_(per), walls_(walls), s_(s), nl_({s.skin, max_range(), s.sort}),
         results_(std::move(st.results)), t_(st.t), t_ref_(st.t_ref), steps_(st.steps) {
-    nl_.restore(std::move(st.pairs), std::move(st.history), std::move(st.build_pos), p_.size());
+    nl_.restore(std::move(st.pairs), std::move(st.history), std::move(st.build_pos), p_.id);
     results_.resize(nl_.pairs.size());
     results_valid_ = false;  // a saved state's results may be from an earlier step: step first
   }

@@ -134,6 +134,8 @@ int main(int argc, char** argv) {
                                "contacts_per_particle={:.3f} seam_pair_fraction={:.4f}\n",
                                bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,
                                r.rebuilds, r.contacts / r.particles, r.pairs > 0 ? r.seam_pairs / r.pairs : 0.0);
+      std::cout << fmt::format("rebuilds_per_1000_steps={:.4g} rebuild_share={:.4f}\n", r.rebuilds_per_1000_steps(),
+                               r.rebuild_seconds / r.seconds);
       std::cout << fmt::format("particle_steps_per_s={:.6g} contact_updates_per_s={:.6g} pairs_per_particle={:.4g}\n",
                                r.particle_steps_per_s(), r.contact_updates_per_s(), r.pairs_per_particle());
       return 0;

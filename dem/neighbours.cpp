@@ -1,6 +1,7 @@
 #include "dem/neighbours.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -99,10 +100,20 @@ int images_for_build(const Particles& p, const Periodicity& per, double cut) {
 }  // namespace
 
 void NeighbourList::build(Particles& p, const Periodicity& per) {
+  const double t_start = omp_get_wtime();
   const std::size_t n = p.size();
+  const bool par = n > kParallelMin;
+  // The last build's list, kept for the history carry-over (step 5): its pairs and gather
+  // index refer to the particles' indices before this build's re-sort.
+  old_pairs_.swap(pairs);
+  old_history_.swap(history);
+  old_gather_start_.swap(gather_start);
+  old_gather_entry_.swap(gather_entry);
+  const bool carry = !old_pairs_.empty();
   // 1. Wrap moving particles into the wedge; remember the rotation applied (t = -1, 0, 1).
   wrap_.assign(n, 0);
   if (per.periodic()) {
+#pragma omp parallel for schedule(static) if (par)
     for (std::size_t i = 0; i < n; ++i) {
       if (p.kind[i] == Kind::Fixed) continue;
       const int t = per.wrap_sign(p.pos[i]);
@@ -120,44 +131,49 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   const double cut_max = 2.0 * rmax + reach;     // largest centre-to-centre cut
   const int m = images_for_build(p, per, cut_max);
   images_ = m;
-  // 2. Carry non-empty histories by persistent ids; images and springs follow the wrap:
-  //    new image = old image + t_a - t_b, spring rotated with a's frame.
-  carried_.clear();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (history[k].empty()) continue;
-    const Pair& q = pairs[k];
-    const int s = q.image + wrap_[q.a] - wrap_[q.b];
-    if (s < -m || s > m) continue;  // beyond the images of this build: the pair cannot be found
-    PairHistory h = history[k];
-    if (wrap_[q.a] != 0) h.xi = per.rotation(wrap_[q.a])(h.xi);
-    carried_.push_back({pair_key(p.id[q.a], p.id[q.b], s), h});
-  }
-  std::sort(carried_.begin(), carried_.end(), [](const Carried& x, const Carried& y) { return x.key < y.key; });
 
-  // 3. Cell grid; re-sort particles by cell for locality.
+  // 2. Cell grid; re-sort particles by cell for locality. old_of_[k]: the index before
+  //    this build of the particle now at k.
   CellGrid grid;
   grid.setup(p, cut_max);
   cell_of_.resize(n);
+#pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) cell_of_[i] = grid.index(grid.coords(p.pos[i]));
   const std::size_t ncell = grid.count();
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   order_.resize(n);
-  {
-    thread_local std::vector<std::uint32_t> fill;
-    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  pre_of_.resize(n);
   if (s_.sort) {
     p.permute(order_);
-    for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(k);
-    for (std::size_t i = 0; i < n; ++i) cell_of_[i] = grid.index(grid.coords(p.pos[i]));
+    pre_of_.swap(order_);
+    order_.resize(n);
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t k = 0; k < n; ++k) {
+      order_[k] = static_cast<std::uint32_t>(k);
+      cell_of_[k] = grid.index(grid.coords(p.pos[k]));
+    }
+  } else {
+    for (std::size_t k = 0; k < n; ++k) pre_of_[k] = static_cast<std::uint32_t>(k);
+  }
+  // old_of_[k]: the index at the last build of the particle now at k (by persistent id;
+  // kNone for a particle the last build did not see).
+  old_of_.assign(n, kNone);
+  if (carry) {
+    std::uint32_t id_max = 0;
+    for (std::uint32_t x : old_ids_) id_max = std::max(id_max, x);
+    index_of_id_.assign(static_cast<std::size_t>(id_max) + 1, kNone);
+    for (std::size_t i = 0; i < old_ids_.size(); ++i) index_of_id_[old_ids_[i]] = static_cast<std::uint32_t>(i);
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t k = 0; k < n; ++k)
+      if (p.id[k] <= id_max) old_of_[k] = index_of_id_[p.id[k]];
   }
   // order_[cell_start_[c] .. cell_start_[c+1]) lists the particles of cell c.
 
-  // 4. Pairs: direct neighbours, then images across the seam (b near a's image s = 1..m).
-  pairs.clear();
+  // 3. Pairs: direct neighbours, then images across the seam (b near a's image s = 1..m).
   auto within = [&](std::uint32_t a, const Vec3& xb, std::uint32_t b) {
     const double cut = p.radius[a] + p.radius[b] + reach;
     return norm2(p.pos[a] - xb) < cut * cut;
@@ -175,51 +191,118 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
           for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) visit(order_[k]);
         }
   };
-  for (std::uint32_t a = 0; a < n; ++a) {
-    for_each_near(p.pos[a], [&](std::uint32_t b) {
-      if (b <= a || (!p.is_free(a) && !p.is_free(b))) return;
-      if (within(a, p.pos[b], b)) pairs.push_back(canonical(p, a, b, 0));
-    });
-  }
-  // Every ordered (a, b) with s > 0 covers the images +-s of an unordered pair, and a's own
-  // images once each (b == a).
-  for (std::uint32_t a = 0; a < n; ++a) {
-    Vec3 prev = p.pos[a];  // a's image s - 1
-    for (int s = 1; s <= m; ++s) {
-      const Vec3 y = per.rotation(s)(p.pos[a]);  // a's image s, in the wedge [s Phi, (s+1) Phi)
-      // Cheap filter: the image's distance to the wedge, the nearer of its faces Phi (the
-      // distance of image s - 1 to the face 0) and 0 (§4.1).
-      const double gap = std::min(Periodicity::distance_to_face0(prev), Periodicity::distance_to_face0(y));
-      prev = y;
-      if (gap >= cut_max) continue;
-      for_each_near(y, [&](std::uint32_t b) {
-        if (!p.is_free(a) && !p.is_free(b)) return;
-        if (within(b, y, a)) pairs.push_back(canonical(p, b, a, s));  // (b, a's image s Phi)
-      });
+  // Visit the particles of a's cell from a on and of the 13 neighbouring cells with a larger
+  // index (particles sorted by cell: every b > a near a), in index order.
+  auto for_each_later = [&](std::uint32_t a, auto&& visit) {
+    const auto c = grid.coords(p.pos[a]);
+    for (std::uint32_t k = a; k < cell_start_[cell_of_[a] + 1]; ++k) visit(k);
+    for (int dz = 0; dz <= 1; ++dz)
+      for (int dy = dz == 0 ? 0 : -1; dy <= 1; ++dy)
+        for (int dx = dz == 0 && dy == 0 ? 1 : -1; dx <= 1; ++dx) {
+          const std::array<int, 3> cc{c[0] + dx, c[1] + dy, c[2] + dz};
+          if (cc[0] < 0 || cc[1] < 0 || cc[2] < 0 || cc[0] >= grid.n[0] || cc[1] >= grid.n[1] || cc[2] >= grid.n[2])
+            continue;
+          const std::uint32_t ci = grid.index(cc);
+          for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) visit(k);
+        }
+  };
+  // Pairs are listed in the order of the key (earlier partner, later partner, image, a):
+  // a contiguous range of pairs then covers one region of the cell, seam pairs included,
+  // which the pair loop's threads need for balance and locality. The key is unique (a pair
+  // is (a, b, image)), so the order is defined and does not depend on the threads: each
+  // thread lists the direct pairs of a contiguous range of particles (all with the earlier
+  // partner a, sorted per particle), the ranges are joined in order, and the few seam pairs,
+  // sorted apart, are merged in.
+  const int nthreads = par ? omp_get_max_threads() : 1;
+  if (thread_pairs_.size() < static_cast<std::size_t>(nthreads)) thread_pairs_.resize(static_cast<std::size_t>(nthreads));
+  if (thread_seam_.size() < static_cast<std::size_t>(nthreads)) thread_seam_.resize(static_cast<std::size_t>(nthreads));
+  std::vector<std::size_t> offset(static_cast<std::size_t>(nthreads) + 1, 0);
+  std::vector<std::size_t> seam_offset(static_cast<std::size_t>(nthreads) + 1, 0);
+  const auto earlier = [](const Pair& x, const Pair& y) { return pair_order_key(x) < pair_order_key(y); };
+#pragma omp parallel num_threads(nthreads)
+  {
+    const auto id = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<Pair>& mine = thread_pairs_[id];
+    std::vector<Pair>& seam = thread_seam_[id];
+    mine.clear();
+    seam.clear();
+#pragma omp for schedule(static) nowait
+    for (std::uint32_t a = 0; a < n; ++a) {
+      const std::size_t first = mine.size();
+      auto direct = [&](std::uint32_t b) {
+        if (b <= a || (!p.is_free(a) && !p.is_free(b))) return;
+        if (within(a, p.pos[b], b)) mine.push_back(canonical(p, a, b, 0));
+      };
+      if (s_.sort) for_each_later(a, direct);  // sorted by cell: b > a lies in a's cell or a later one
+      else for_each_near(p.pos[a], direct);
+      std::sort(mine.begin() + static_cast<std::ptrdiff_t>(first), mine.end(), earlier);  // a handful
+      // Every ordered (a, b) with s > 0 covers the images +-s of an unordered pair, and a's
+      // own images once each (b == a).
+      Vec3 prev = p.pos[a];  // a's image s - 1
+      for (int s = 1; s <= m; ++s) {
+        const Vec3 y = per.rotation(s)(p.pos[a]);  // a's image s, in the wedge [s Phi, (s+1) Phi)
+        // Cheap filter: the image's distance to the wedge, the nearer of its faces Phi (the
+        // distance of image s - 1 to the face 0) and 0 (§4.1).
+        const double gap = std::min(Periodicity::distance_to_face0(prev), Periodicity::distance_to_face0(y));
+        prev = y;
+        if (gap >= cut_max) continue;
+        for_each_near(y, [&](std::uint32_t b) {
+          if (!p.is_free(a) && !p.is_free(b)) return;
+          if (within(b, y, a)) seam.push_back(canonical(p, b, a, s));  // (b, a's image s Phi)
+        });
+      }
     }
+    offset[id + 1] = mine.size();
+    seam_offset[id + 1] = seam.size();
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int t = 0; t < nthreads; ++t) {
+        offset[static_cast<std::size_t>(t) + 1] += offset[static_cast<std::size_t>(t)];
+        seam_offset[static_cast<std::size_t>(t) + 1] += seam_offset[static_cast<std::size_t>(t)];
+      }
+      direct_.resize(offset.back());
+      seam_.resize(seam_offset.back());
+    }
+    std::copy(mine.begin(), mine.end(), direct_.begin() + static_cast<std::ptrdiff_t>(offset[id]));
+    std::copy(seam.begin(), seam.end(), seam_.begin() + static_cast<std::ptrdiff_t>(seam_offset[id]));
   }
-  // Pairs in the order of their earlier partner (cell order), seam pairs among the direct
-  // ones: a contiguous range of pairs then covers one region of the cell, seam pairs
-  // included, which the pair loop's threads need for balance and locality. The key is
-  // unique (a pair is (a, b, image)), so the order is defined; std::sort does not allocate.
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
-    const auto kx = std::make_tuple(std::min(x.a, x.b), std::max(x.a, x.b), x.image, x.a);
-    const auto ky = std::make_tuple(std::min(y.a, y.b), std::max(y.a, y.b), y.image, y.a);
-    return kx < ky;
-  });
-  // 5. History lookup.
+  std::sort(seam_.begin(), seam_.end(), earlier);
+  pairs.resize(direct_.size() + seam_.size());
+  std::merge(direct_.begin(), direct_.end(), seam_.begin(), seam_.end(), pairs.begin(), earlier);
+
+  // 4. History carried over from the last build by the particles' old indices: new pair
+  //    (A, B, s) was old pair (old A, old B, s - t_A + t_B) of the last list (the images
+  //    follow the wrap t; the orientation, by persistent ids, is the same), its spring
+  //    rotated with a's frame. Each pair looks among its earlier partner's few old pairs.
   history.assign(pairs.size(), PairHistory{});
-  if (!carried_.empty()) {
+  if (carry) {
+#pragma omp parallel for schedule(static) if (par)
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const std::uint64_t key = pair_key(p.id[pairs[k].a], p.id[pairs[k].b], pairs[k].image);
-      const auto it = std::lower_bound(carried_.begin(), carried_.end(), key,
-                                       [](const Carried& x, std::uint64_t v) { return x.key < v; });
-      if (it != carried_.end() && it->key == key) history[k] = it->h;
+      const Pair& q = pairs[k];
+      const std::uint32_t oa = old_of_[q.a], ob = old_of_[q.b];
+      if (oa == kNone || ob == kNone) continue;
+      const int ta = wrap_[pre_of_[q.a]];
+      const int s_old = q.image - ta + wrap_[pre_of_[q.b]];
+      for (std::uint32_t e = old_gather_start_[oa]; e < old_gather_start_[oa + 1]; ++e) {
+        const std::uint32_t entry = old_gather_entry_[e];
+        if (entry & 2u) continue;  // oa is the old pair's b: not this orientation
+        const std::uint32_t ko = entry >> 2;
+        const Pair& o = old_pairs_[ko];
+        if (o.b != ob || o.image != s_old) continue;
+        if (old_history_[ko].empty()) break;
+        PairHistory h = old_history_[ko];
+        if (ta != 0) h.xi = per.rotation(ta)(h.xi);
+        history[k] = h;
+        break;
+      }
     }
   }
   build_gather(n);
   build_pos_ = p.pos;
+  old_ids_ = p.id;
   ++builds;
+  build_seconds += omp_get_wtime() - t_start;
 }
 
 void NeighbourList::build_gather(std::size_t n) {
@@ -244,11 +327,13 @@ void NeighbourList::build_gather(std::size_t n) {
 }
 
 void NeighbourList::restore(std::vector<Pair> p, std::vector<PairHistory> h, std::vector<Vec3> build_pos,
-                            std::size_t n) {
+                            const std::vector<std::uint32_t>& ids) {
   pairs = std::move(p);
   history = std::move(h);
   build_pos_ = std::move(build_pos);
-  build_gather(n);
+  build_gather(ids.size());
+  old_ids_ = ids;  // the saved pairs' indices are the restored particles'
+
 }
 
 std::vector<Pair> NeighbourList::brute_force(const Particles& p, const Periodicity& per, double skin,

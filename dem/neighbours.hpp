@@ -23,6 +23,9 @@ struct Pair {
 
 class NeighbourList {
  public:
+  /// Builds of fewer particles run on one thread.
+  static constexpr std::size_t kParallelMin = 2048;
+  static constexpr std::uint32_t kNone = 0xffffffffu;
   struct Settings {
     double skin = 0.0;       ///< Verlet skin [m]
     double range_max = 0.0;  ///< largest interaction distance beyond contact (rupture) [m]
@@ -36,11 +39,15 @@ class NeighbourList {
   int images() const { return images_; }
 
   /// Wrap particles into the wedge, optionally re-sort by cell, find pairs (direct and with
-  /// the images 1..m the particles nearest the axis need), carry history. Throws
+  /// the images 1..m the particles nearest the axis need), carry history. Runs on the
+  /// OpenMP threads above kParallelMin particles; the list (order included) and the
+  /// histories do not depend on the thread count. Throws
   /// std::runtime_error where m exceeds Periodicity::max_images().
   void build(Particles& p, const Periodicity& per);
-  /// Take over a saved list (checkpoint restart): pairs, histories, positions at the build.
-  void restore(std::vector<Pair> p, std::vector<PairHistory> h, std::vector<Vec3> build_pos, std::size_t n);
+  /// Take over a saved list (checkpoint restart): pairs, histories, positions at the build,
+  /// the ids of the particles the pairs index.
+  void restore(std::vector<Pair> p, std::vector<PairHistory> h, std::vector<Vec3> build_pos,
+               const std::vector<std::uint32_t>& ids);
   const std::vector<Vec3>& build_positions() const { return build_pos_; }
   /// The last build saw n particles (else the list must be rebuilt).
   bool tracks(std::size_t n) const { return build_pos_.size() == n; }
@@ -57,6 +64,7 @@ class NeighbourList {
   /// finds each particle's first pair and its deferred shares here.
   std::vector<std::uint32_t> gather_start, gather_entry;
   std::size_t builds = 0;
+  double build_seconds = 0.0;  ///< wall time spent in build() (benchmarks report its share)
 
   /// Brute-force reference search (O(N^2 max_images), for tests): every valid image checked,
   /// the same pairs as build().
@@ -68,18 +76,28 @@ class NeighbourList {
   void build_gather(std::size_t n);
   std::vector<Vec3> build_pos_;
   // scratch, reused between builds (no allocation in steady state)
-  std::vector<std::uint32_t> cell_of_, cell_start_, order_;
+  std::vector<std::uint32_t> cell_of_, cell_start_, order_, fill_;
   std::vector<std::int8_t> wrap_;
-  struct Carried {
-    std::uint64_t key;
-    PairHistory h;
-  };
-  std::vector<Carried> carried_;
+  /// The last build's list, its gather index and its particles' ids (history carry-over).
+  std::vector<Pair> old_pairs_;
+  std::vector<PairHistory> old_history_;
+  std::vector<std::uint32_t> old_gather_start_, old_gather_entry_, old_ids_;
+  /// Per particle after the re-sort: index before it (wrap_'s), index at the last build.
+  std::vector<std::uint32_t> pre_of_, old_of_, index_of_id_;
+  std::vector<std::vector<Pair>> thread_pairs_, thread_seam_;  ///< per-thread search results
+  std::vector<Pair> direct_, seam_;
 };
 
 /// Persistent ids below this fit pair_key (build() throws std::length_error beyond).
 inline constexpr std::uint32_t kPairKeyIds = 1u << 28;
 /// Canonical key of a pair for history lookup: ids below kPairKeyIds, |image| <= kMaxImage.
 std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b, int image);
+
+/// The list's order: (earlier partner, later partner, image, a) by index, packed in one
+/// integer (indices below 2^28, |image| <= kMaxImage). Unique per pair.
+inline std::uint64_t pair_order_key(const Pair& q) {
+  const std::uint64_t lo = q.a < q.b ? q.a : q.b, hi = q.a < q.b ? q.b : q.a;
+  return (lo << 36) | (hi << 8) | static_cast<std::uint64_t>(q.image + Periodicity::kMaxImage);
+}
 
 }  // namespace ws::dem
