@@ -11,27 +11,40 @@
 #include "common/error.hpp"
 
 #include "dem/engine.hpp"
+#include "dem/io/lammps_data.hpp"
 #include "dem/scene/fill.hpp"
 #include "dem/scene/params.hpp"
 
 namespace ws::dem {
 namespace {
 
-template <class Law>
-BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles p, std::uint64_t steps,
-                        std::uint64_t warmup) {
+/// The engine of a bench case, built from the scene's contact and time parameters; a
+/// bed (no rotation, omega_rot = 0) or the sheared cell.
+EngineSettings engine_settings(const scene::SceneParams& sp) {
   EngineSettings es;
   es.dt = sp.dt;
   es.gravity = {0, 0, -kGravity};
   es.omega_rot = sp.omega_rot;
   es.skin = sp.skin;
   es.deterministic = sp.deterministic;
-  Engine<Law> e(law, std::move(p), Periodicity(sp.geom.Phi), SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal},
-                es);
+  return es;
+}
+
+/// Kinetic energy and mean overlap of the engine's current state (its last step's pairs).
+template <class Law>
+BedState bed_state(const Engine<Law>& e) {
+  const PairStats st = e.stats();
+  return {e.kinetic_energy(), st.contacts > 0 ? st.overlap_sum / static_cast<double>(st.contacts) : 0.0,
+          static_cast<double>(st.contacts)};
+}
+
+template <class Law>
+BenchResult time_engine(Engine<Law>& e, std::uint64_t steps, std::uint64_t warmup) {
   e.run(warmup);
   BenchResult r;
   r.particles = e.particles().size();
   for (auto k : e.particles().kind) r.free_particles += k == Kind::Free;
+  r.start = bed_state(e);
   const std::size_t builds0 = e.neighbours().builds;
   const double build_s0 = e.neighbours().build_seconds;
   double pair_sum = 0, contact_sum = 0, seam_sum = 0;
@@ -50,11 +63,13 @@ BenchResult time_engine(const Law& law, const scene::SceneParams& sp, Particles 
     seam_sum += static_cast<double>(seam) * n;
     done += n;
   }
+  r.end = bed_state(e);
   r.steps = steps;
   r.seconds = seconds;
-  r.pairs = pair_sum / steps;
-  r.contacts = contact_sum / steps;
-  r.seam_pairs = seam_sum / steps;
+  const double per_step = steps > 0 ? 1.0 / static_cast<double>(steps) : 0.0;
+  r.pairs = pair_sum * per_step;
+  r.contacts = contact_sum * per_step;
+  r.seam_pairs = seam_sum * per_step;
   r.rebuilds = e.neighbours().builds - builds0;
   r.rebuild_seconds = e.neighbours().build_seconds - build_s0;
   return r;
@@ -87,8 +102,41 @@ BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesy
   const scene::Packing pk = packing ? scene::load_packing(*packing, cfg) : scene::make_packing(sp);
   Particles parts = replicate > 1 ? replicate_wedge(pk.particles, sp.geom.Phi, replicate) : pk.particles;
   sp.geom.Phi *= replicate;
-  return std::visit([&](const auto& law) { return time_engine(law, sp, std::move(parts), steps, warmup); },
-                    scene::make_contact(sp));
+  return std::visit(
+      [&](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        Engine<Law> e(law, std::move(parts), Periodicity(sp.geom.Phi),
+                      SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal}, engine_settings(sp));
+        return time_engine(e, steps, warmup);
+      },
+      scene::make_contact(sp));
+}
+
+BenchResult run_bed_bench(const config::Config& cfg, const std::filesystem::path& data, std::uint64_t steps,
+                          int threads) {
+  auto sp = scene::params_from(cfg);
+  sp.omega_rot = 0.0;  // a bed at rest: nothing turns
+  const io::LammpsData d = io::read_lammps_data(data);
+  const BedContainer c = bed_container(d, data);
+  omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
+  return std::visit(
+      [&](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        Engine<Law> e(law, io::particles_from(d), Periodicity(),
+                      SmoothWalls{true, 0.0, c.radius, c.z_floor, sp.normal}, engine_settings(sp));
+        return time_engine(e, steps, 0);
+      },
+      scene::make_contact(sp));
+}
+
+BedContainer bed_container(const io::LammpsData& d, const std::filesystem::path& data) {
+  const double wx = d.hi.x - d.lo.x, wy = d.hi.y - d.lo.y;
+  const double off = std::max(std::abs(d.lo.x + d.hi.x), std::abs(d.lo.y + d.hi.y));
+  if (std::abs(wx - wy) > 1e-9 * wx || off > 1e-9 * wx)
+    throw InputError(fmt::format("{}: the bed's box must be a square centred on the z axis (x [{:g}, {:g}], y [{:g}, {:g}]): "
+                                 "its container is the cylinder inscribed in it",
+                                 data.string(), d.lo.x, d.hi.x, d.lo.y, d.hi.y));
+  return {0.5 * wx, d.lo.z};
 }
 
 }  // namespace ws::dem

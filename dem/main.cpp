@@ -9,6 +9,8 @@
 #include "common/h5.hpp"
 #include "dem/bench.hpp"
 #include "dem/cg/snapshot.hpp"
+#include "dem/scene/params.hpp"
+#include "dem/scene/fill.hpp"
 #include "dem/scene/run.hpp"
 #include "dem/scene_schema.hpp"
 #include "dem/two_particle.hpp"
@@ -92,6 +94,14 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--threads", bench_threads, "OpenMP threads")->capture_default_str();
     bool bench_fast = false;
     bench_cmd->add_flag("--fast", bench_fast, "fast mode: run.deterministic = false (per-thread force sums)");
+    std::string bench_bed;
+    bench_cmd->add_option("--bed", bench_bed,
+                          "peer benchmark: the grains of a LAMMPS write_data file in a cylinder on a floor (no shear, no "
+                          "warm-up; docs/performance.md)")
+        ->check(CLI::ExistingFile);
+    bool bench_params = false;
+    bench_cmd->add_flag("--params", bench_params,
+                        "print the scene's contact and time parameters (and the particle count of --packing) and exit");
     int bench_replicate = 1;
     bench_cmd->add_option("--replicate", bench_replicate,
                           "copy the periodic wedge K times around the axis (K times the particles)")
@@ -126,16 +136,38 @@ int main(int argc, char** argv) {
       bench_sets.push_back("contact.model=" + bench_model);
       if (bench_fast) bench_sets.push_back("run.deterministic=false");
       const auto cfg = ws::dem::scene_schema().load(scene, bench_sets);
-      const auto r = ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
-                                                                   : std::optional<std::filesystem::path>(bench_packing),
-                                        bench_steps, bench_warmup, bench_threads, bench_replicate);
-      std::cout << fmt::format("replicate={} mode={} ", bench_replicate, bench_fast ? "fast" : "deterministic");
+      if (bench_params) {
+        const auto sp = ws::dem::scene::params_from(cfg);
+        std::cout << fmt::format("k={:.17g} kt={:.17g} gamma0={:.17g} gammat={:.17g} mu={:.17g} dt={:.17g} t_col={:.17g} "
+                                 "skin={:.17g} d_p={:.17g} d_min={:.17g} d_max={:.17g} density={:.17g} g={:.17g} "
+                                 "mass_mean={:.17g}",
+                                 sp.normal.k, sp.tangential.kt, sp.normal.gamma0, sp.tangential.gammat, sp.tangential.mu,
+                                 sp.dt, sp.t_col, sp.skin, sp.d_p, sp.d_min, sp.d_max, sp.rho, ws::kGravity,
+                                 sp.mass_mean());
+        if (!bench_packing.empty())
+          std::cout << fmt::format(" particles={}", ws::dem::scene::load_packing(bench_packing, cfg).particles.size());
+        std::cout << "\n";
+        return 0;
+      }
+      const bool bed = !bench_bed.empty();
+      if (bed && (!bench_packing.empty() || bench_replicate != 1))
+        throw ws::InputError("--bed: takes neither --packing nor --replicate (the bed file is the packing)");
+      const auto r = bed ? ws::dem::run_bed_bench(cfg, bench_bed, bench_steps, bench_threads)
+                         : ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
+                                                                         : std::optional<std::filesystem::path>(bench_packing),
+                                              bench_steps, bench_warmup, bench_threads, bench_replicate);
+      std::cout << fmt::format("scene={} replicate={} mode={} ", bed ? "bed" : "cell", bench_replicate,
+                               bench_fast ? "fast" : "deterministic");
       std::cout << fmt::format("model={} threads={} particles={} free={} steps={} seconds={:.4g} rebuilds={} "
                                "contacts_per_particle={:.3f} seam_pair_fraction={:.4f}\n",
                                bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,
                                r.rebuilds, r.contacts / r.particles, r.pairs > 0 ? r.seam_pairs / r.pairs : 0.0);
+      std::cout << fmt::format("ke_start={:.10e} mean_overlap_start={:.10e} contacts_start={:g} ke_end={:.10e} "
+                               "mean_overlap_end={:.10e} contacts_end={:g}\n",
+                               r.start.kinetic_energy, r.start.mean_overlap, r.start.contacts, r.end.kinetic_energy,
+                               r.end.mean_overlap, r.end.contacts);
       std::cout << fmt::format("rebuilds_per_1000_steps={:.4g} rebuild_share={:.4f}\n", r.rebuilds_per_1000_steps(),
-                               r.rebuild_seconds / r.seconds);
+                               r.seconds > 0 ? r.rebuild_seconds / r.seconds : 0.0);
       std::cout << fmt::format("particle_steps_per_s={:.6g} contact_updates_per_s={:.6g} pairs_per_particle={:.4g}\n",
                                r.particle_steps_per_s(), r.contact_updates_per_s(), r.pairs_per_particle());
       return 0;

@@ -1,0 +1,147 @@
+#include "dem/io/lammps_data.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "common/error.hpp"
+
+namespace ws::dem::io {
+namespace {
+
+std::string trim_comment(const std::string& line) {
+  const auto hash = line.find('#');
+  std::string s = hash == std::string::npos ? line : line.substr(0, hash);
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+/// The numbers of a section line; throws unless there are at least `min` of them.
+std::vector<double> numbers(const std::string& s, std::size_t min, const std::string& where) {
+  std::istringstream in(s);
+  std::vector<double> v;
+  std::string tok;
+  while (in >> tok) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(tok, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != tok.size()) throw InputError(fmt::format("{}: '{}' is not a number", where, tok));
+    v.push_back(x);
+  }
+  if (v.size() < min) throw InputError(fmt::format("{}: expected at least {} numbers, found {}", where, min, v.size()));
+  return v;
+}
+
+std::uint64_t atom_id(double x, const std::string& where) {
+  if (!(x >= 1.0) || x != static_cast<double>(static_cast<std::uint64_t>(x)))
+    throw InputError(fmt::format("{}: atom id {} must be a positive integer", where, x));
+  return static_cast<std::uint64_t>(x);
+}
+
+}  // namespace
+
+LammpsData read_lammps_data(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("{}: cannot open the LAMMPS data file", file.string()));
+  LammpsData d;
+  std::string line;
+  std::size_t lineno = 0;
+  long long natoms = -1;
+  bool box[3] = {false, false, false};
+  std::getline(in, line);  // the first line is a title
+  ++lineno;
+  std::string section;
+  std::map<std::uint64_t, LammpsData::Atom> atoms;
+  std::map<std::uint64_t, bool> has_velocity;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string where = fmt::format("{}:{}", file.string(), lineno);
+    const std::string s = trim_comment(line);
+    if (s.empty()) continue;
+    const bool header_line = section.empty();
+    // A section keyword: a line starting with a letter.
+    if (std::isalpha(static_cast<unsigned char>(s[0]))) {
+      section = s;
+      if (section == "Atoms") {
+        const auto hash = line.find('#');
+        const std::string style = hash == std::string::npos ? "" : trim_comment(line.substr(hash + 1) + " ");
+        if (!style.empty() && style != "sphere")
+          throw InputError(fmt::format("{}: Atoms section of style '{}', expected sphere", where, style));
+      }
+      continue;
+    }
+    if (header_line) {
+      std::istringstream hs(s);
+      std::vector<std::string> w;
+      for (std::string t; hs >> t;) w.push_back(t);
+      if (w.size() == 2 && w[1] == "atoms") {
+        natoms = static_cast<long long>(numbers(w[0], 1, where)[0]);
+        if (natoms < 0) throw InputError(fmt::format("{}: atom count {} must be >= 0", where, natoms));
+      } else if (w.size() == 4 && w[2].size() == 3 && w[2][1] == 'l' && w[2][2] == 'o' && w[3] == std::string(1, w[2][0]) + "hi") {
+        const int axis = w[2][0] - 'x';
+        if (axis < 0 || axis > 2) throw InputError(fmt::format("{}: unknown box bound '{}'", where, w[2]));
+        const double lo = numbers(w[0], 1, where)[0], hi = numbers(w[1], 1, where)[0];
+        if (!(hi > lo)) throw InputError(fmt::format("{}: box bound {} {} needs hi > lo", where, lo, hi));
+        (axis == 0 ? d.lo.x : axis == 1 ? d.lo.y : d.lo.z) = lo;
+        (axis == 0 ? d.hi.x : axis == 1 ? d.hi.y : d.hi.z) = hi;
+        box[axis] = true;
+      }  // other header lines (atom types, tilt factors, ...) are not needed
+      continue;
+    }
+    if (section == "Atoms") {
+      const auto v = numbers(s, 7, where);  // id type diameter density x y z [ix iy iz]
+      LammpsData::Atom a;
+      a.id = atom_id(v[0], where);
+      a.diameter = v[2];
+      a.density = v[3];
+      if (!(a.diameter > 0.0)) throw InputError(fmt::format("{}: diameter {} must be > 0", where, a.diameter));
+      if (!(a.density > 0.0)) throw InputError(fmt::format("{}: density {} must be > 0", where, a.density));
+      a.x = {v[4], v[5], v[6]};
+      if (!atoms.emplace(a.id, a).second) throw InputError(fmt::format("{}: atom id {} listed twice", where, a.id));
+    } else if (section == "Velocities") {
+      const auto v = numbers(s, 7, where);  // id vx vy vz wx wy wz
+      const std::uint64_t id = atom_id(v[0], where);
+      const auto it = atoms.find(id);
+      if (it == atoms.end())
+        throw InputError(fmt::format("{}: velocity of atom {}, which the Atoms section (before it) does not list", where, id));
+      if (has_velocity[id]) throw InputError(fmt::format("{}: velocity of atom {} given twice", where, id));
+      has_velocity[id] = true;
+      it->second.v = {v[1], v[2], v[3]};
+      it->second.omega = {v[4], v[5], v[6]};
+    }  // other sections skipped
+  }
+  if (natoms < 0) throw InputError(fmt::format("{}: no 'N atoms' line in the header", file.string()));
+  for (int a = 0; a < 3; ++a)
+    if (!box[a]) throw InputError(fmt::format("{}: no '{}lo {}hi' box line in the header", file.string(), "xyz"[a], "xyz"[a]));
+  if (static_cast<long long>(atoms.size()) != natoms)
+    throw InputError(fmt::format("{}: the header says {} atoms, the Atoms section lists {}", file.string(), natoms,
+                                 atoms.size()));
+  d.atoms.reserve(atoms.size());
+  for (auto& [id, a] : atoms) d.atoms.push_back(a);
+  return d;
+}
+
+Particles particles_from(const LammpsData& d) {
+  Particles p;
+  p.reserve(d.atoms.size());
+  for (const auto& a : d.atoms) {
+    const std::size_t i = p.add(a.x, 0.5 * a.diameter, a.density, Kind::Free, kBulk);
+    p.vel[i] = a.v;
+    p.omega[i] = a.omega;
+  }
+  return p;
+}
+
+}  // namespace ws::dem::io

@@ -1,0 +1,144 @@
+// The LAMMPS write_data reader (peer benchmark): a file of known content read back
+// number for number, the particles it makes, the bed's container, and bad files refused
+// with the line named.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include "common/error.hpp"
+#include "dem/bench.hpp"
+#include "dem/io/lammps_data.hpp"
+
+using namespace ws::dem;
+
+namespace {
+
+std::filesystem::path write_file(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("ws_lmp_" + std::to_string(::getpid()) + "_" + name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+// As LAMMPS 29 Sep 2021 writes it (atom_style sphere), ids out of order, a Masses-like
+// section to skip, image flags present, comments.
+const char* kGood = R"(LAMMPS data file via write_data, version 29 Sep 2021, timestep = 2500
+
+3 atoms
+1 atom types
+
+-0.02 0.02 xlo xhi
+-0.02 0.02 ylo yhi
+0 0.1 zlo zhi
+
+Pair Coeffs # gran/hooke/history
+
+1
+
+Atoms # sphere
+
+7 1 0.002 2000 0.001 -0.002 0.003 0 0 0
+2 1 0.0015 2500 -0.01 0.0 0.0008 0 0 0
+5 1 0.0025 2000 0.0 0.01 0.02 0 0 0
+
+Velocities
+
+2 0.1 -0.2 0.3 1.0 2.0 -3.0
+7 0 0 -0.5 0 10 0
+5 0 0 0 0 0 0
+)";
+
+TEST(LammpsData, ReadsAFileOfKnownContent) {
+  const auto f = write_file("good.data", kGood);
+  const auto d = io::read_lammps_data(f);
+  EXPECT_DOUBLE_EQ(d.lo.x, -0.02);
+  EXPECT_DOUBLE_EQ(d.hi.y, 0.02);
+  EXPECT_DOUBLE_EQ(d.hi.z, 0.1);
+  ASSERT_EQ(d.atoms.size(), 3u);
+  // increasing id order
+  EXPECT_EQ(d.atoms[0].id, 2u);
+  EXPECT_EQ(d.atoms[1].id, 5u);
+  EXPECT_EQ(d.atoms[2].id, 7u);
+  EXPECT_DOUBLE_EQ(d.atoms[0].diameter, 0.0015);
+  EXPECT_DOUBLE_EQ(d.atoms[0].density, 2500);
+  EXPECT_DOUBLE_EQ(d.atoms[0].x.x, -0.01);
+  EXPECT_DOUBLE_EQ(d.atoms[0].x.z, 0.0008);
+  EXPECT_DOUBLE_EQ(d.atoms[0].v.y, -0.2);
+  EXPECT_DOUBLE_EQ(d.atoms[0].omega.z, -3.0);
+  EXPECT_DOUBLE_EQ(d.atoms[2].x.y, -0.002);
+  EXPECT_DOUBLE_EQ(d.atoms[2].v.z, -0.5);
+  EXPECT_DOUBLE_EQ(d.atoms[2].omega.y, 10.0);
+
+  const Particles p = io::particles_from(d);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_DOUBLE_EQ(p.radius[0], 0.00075);
+  const double m0 = 2500.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(0.00075, 3);
+  EXPECT_NEAR(p.mass[0], m0, 1e-15 * m0);  // LAMMPS's rmass = 4/3 pi r^3 rho
+  EXPECT_NEAR(p.inertia[0], 0.4 * m0 * 0.00075 * 0.00075, 1e-15 * p.inertia[0]);
+  EXPECT_TRUE(p.is_free(0) && p.is_free(1) && p.is_free(2));
+  EXPECT_DOUBLE_EQ(p.vel[2].z, -0.5);
+  EXPECT_DOUBLE_EQ(p.omega[0].x, 1.0);
+
+  const BedContainer c = bed_container(d, f);
+  EXPECT_DOUBLE_EQ(c.radius, 0.02);
+  EXPECT_DOUBLE_EQ(c.z_floor, 0.0);
+  std::filesystem::remove(f);
+}
+
+TEST(LammpsData, WithoutVelocitiesTheGrainsAreAtRest) {
+  std::string s = kGood;
+  s = s.substr(0, s.find("Velocities"));
+  const auto f = write_file("novel.data", s);
+  const auto d = io::read_lammps_data(f);
+  ASSERT_EQ(d.atoms.size(), 3u);
+  EXPECT_EQ(d.atoms[1].v.x, 0.0);
+  EXPECT_EQ(d.atoms[1].omega.z, 0.0);
+  std::filesystem::remove(f);
+}
+
+/// The reader's message for a copy of kGood with `from` replaced by `to`.
+std::string error_for(const std::string& from, const std::string& to) {
+  std::string s = kGood;
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  s.replace(at, from.size(), to);
+  const auto f = write_file("bad.data", s);
+  std::string msg;
+  try {
+    io::read_lammps_data(f);
+  } catch (const ws::InputError& e) {
+    msg = e.what();
+  }
+  std::filesystem::remove(f);
+  return msg;
+}
+
+TEST(LammpsData, BadFilesAreRefusedWithTheLineNamed) {
+  EXPECT_NE(error_for("3 atoms", "4 atoms").find("header says 4 atoms, the Atoms section lists 3"), std::string::npos);
+  EXPECT_NE(error_for("3 atoms\n", "").find("no 'N atoms' line"), std::string::npos);
+  EXPECT_NE(error_for("0 0.1 zlo zhi\n", "").find("no 'zlo zhi'"), std::string::npos);
+  EXPECT_NE(error_for("0.0015 2500", "0.0015 25x0").find(":17: '25x0' is not a number"), std::string::npos);
+  EXPECT_NE(error_for("0.0015 2500", "-0.0015 2500").find(":17: diameter -0.0015 must be > 0"), std::string::npos);
+  EXPECT_NE(error_for("0.0015 2500", "0.0015 0").find("density 0 must be > 0"), std::string::npos);
+  EXPECT_NE(error_for("5 1 0.0025", "7 1 0.0025").find("atom id 7 listed twice"), std::string::npos);
+  EXPECT_NE(error_for("5 0 0 0 0 0 0", "9 0 0 0 0 0 0").find("velocity of atom 9"), std::string::npos);
+  EXPECT_NE(error_for("Atoms # sphere", "Atoms # atomic").find("style 'atomic', expected sphere"), std::string::npos);
+  EXPECT_NE(error_for("2 1 0.0015 2500 -0.01 0.0 0.0008 0 0 0", "2 1 0.0015 2500 -0.01").find("expected at least 7 numbers"),
+            std::string::npos);
+  EXPECT_THROW(io::read_lammps_data("/nonexistent/bed.data"), ws::InputError);
+}
+
+TEST(LammpsData, ABoxOffTheAxisHasNoContainer) {
+  std::string s = kGood;
+  s.replace(s.find("-0.02 0.02 xlo xhi"), 18, "0.00 0.04 xlo xhi");
+  const auto f = write_file("offaxis.data", s);
+  const auto d = io::read_lammps_data(f);
+  EXPECT_THROW(bed_container(d, f), ws::InputError);
+  std::filesystem::remove(f);
+}
+
+}  // namespace
