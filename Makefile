@@ -9,7 +9,7 @@ ifneq ($(CI),)
   CMAKE_ARGS += -DWETSHEAR_WERROR=ON
 endif
 
-.PHONY: all deps build test test-sanitize test-slow pipeline bench accuracy docs clean help
+.PHONY: all deps build test test-sanitize test-slow pipeline bench bench-peers accuracy docs clean help
 
 all: build
 
@@ -20,7 +20,8 @@ help:
 	@echo "make build      CMake Release build into $(BUILD)/ (programs in $(BUILD)/bin)"
 	@echo "make test-sanitize  ASan+UBSan build of the unit tests in build-sanitize/"
 	@echo "make test-slow  long physics validation (not run by CI)"
-	@echo "make bench      DEM throughput benchmarks into results/bench/"
+	@echo "make bench      DEM throughput benchmarks into results/bench/ (paper and quick settings)"
+	@echo "make bench-peers  wetshear against LAMMPS on one settled bed (installs Debian's lammps)"
 	@echo "make accuracy   speed/accuracy study into results/accuracy/ (hours; docs/speed-accuracy.md)"
 	@echo "make clean      remove build directories"
 
@@ -59,6 +60,10 @@ accuracy: build
 
 bench: build
 	$(MAKE) --no-print-directory -f pipelines/bench.mk BIN=$(abspath $(BUILD))/bin
+
+bench-peers: build
+	@scripts/install-deps.sh lammps openmpi-bin
+	$(MAKE) --no-print-directory -f pipelines/bench.mk BIN=$(abspath $(BUILD))/bin peers
 
 docs: build
 	$(BUILD)/bin/wetshear-dem schema --markdown > docs/config-reference.md

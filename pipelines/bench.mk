@@ -1,4 +1,5 @@
-# make bench: DEM throughput of the sheared `paper` wedge (issue 8), written to results/bench/.
+# make bench: DEM throughput of the sheared `paper` wedge (issue 8), written to results/bench/,
+# at the paper's settings and at those of `quick` (f_rot 0.05, dt 0.05 t_col: rebuilds every ~30 steps).
 # One settled packing of the 30 degree wedge; wider wedges (60, 120 degrees) are rotated
 # copies of it (wetshear-dem bench --replicate). A 7.5 degree wedge (its own packing; several
 # periodic images at the inner wall) is the small case, so the set spans ~3.4k to ~54k particles.
@@ -7,8 +8,12 @@ OUT := results/bench
 PY := /usr/bin/python3
 NARROW := 7.5
 
-.PHONY: all
+.PHONY: all peers
 all: $(OUT)/bench.csv
+# make bench-peers: LAMMPS settles a bed, both programs integrate it (pipelines/bench/peers.py);
+# always re-measured (the bed itself is kept while its inputs are unchanged).
+peers: $(OUT)/paper_pack.h5
+	$(PY) pipelines/bench/peers.py --bin $(BIN) --packing $(OUT)/paper_pack.h5 --out $(OUT)
 
 $(OUT)/paper_pack.h5: pipelines/scenes/paper.toml
 	@mkdir -p $(OUT)

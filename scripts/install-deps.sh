@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
-# Installs the Debian packages listed in packages.txt that are missing (apt-get, as root or via sudo).
+# Installs the Debian packages listed in packages.txt that are missing (apt-get, as root or via sudo);
+# with arguments, those packages instead (a target that needs an extra package: make bench-peers).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-mapfile -t wanted < <(grep -vE '^\s*(#|$)' "$here/packages.txt")
+if [ $# -gt 0 ]; then
+  wanted=("$@")
+else
+  mapfile -t wanted < <(grep -vE '^\s*(#|$)' "$here/packages.txt")
+fi
 missing=()
 for p in "${wanted[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
