@@ -38,8 +38,9 @@ struct BenchResult {
 /// cfg: the scene; packing: a settled packing of it (made by fill when absent). With
 /// replicate = K > 1 the periodic wedge is copied K times around the axis: a K times wider
 /// wedge (K Phi <= 360 deg) with K times the particles, for scaling studies without refilling.
+/// vector: the SIMD pair kernel (EngineSettings::vector).
 BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
-                      std::uint64_t steps, std::uint64_t warmup, int threads, int replicate = 1);
+                      std::uint64_t steps, std::uint64_t warmup, int threads, int replicate = 1, bool vector = false);
 
 namespace io {
 struct LammpsData;
@@ -50,7 +51,8 @@ struct LammpsData;
 /// with the scene's contact law and time step, no rotation; `steps` timed steps and no
 /// warm-up (both programs integrate the same steps from the same state). steps = 0: the
 /// file's state only (start == end).
-BenchResult run_bed_bench(const config::Config& cfg, const std::filesystem::path& data, std::uint64_t steps, int threads);
+BenchResult run_bed_bench(const config::Config& cfg, const std::filesystem::path& data, std::uint64_t steps, int threads,
+                          bool vector = false);
 
 /// The container of a bed file: the smooth cylinder inscribed in the box's x-y square
 /// (centred on the z axis, which the box must be) and the floor at zlo. Throws InputError

@@ -40,6 +40,11 @@ struct EngineSettings {
   /// Several threads: sum pair forces in a fixed order (bitwise the one-thread result);
   /// false: per-thread buffers, faster, round-off differences between thread counts.
   bool deterministic = true;
+  /// Evaluate kLanes pairs at once on SIMD lanes (dem/contact/lanes.hpp); false (default):
+  /// the scalar path, one pair at a time, which measures faster on baseline x86-64's two
+  /// lanes (docs/performance.md). The same numbers there (no fused multiply-adds); either
+  /// way bitwise independent of the thread count.
+  bool vector = false;
 };
 
 /// Everything needed to continue a run bitwise identically (checkpoint restart).
@@ -68,6 +73,8 @@ class Engine {
  public:
   /// Loops shorter than this run on one thread (thread start-up would cost more).
   static constexpr std::size_t kParallelMin = 2048;
+  /// Pairs sorted at once by the vector path (live ones onto lanes, the rest set aside).
+  static constexpr std::size_t kBlock = 64;
 
   Engine(Law law, Particles particles, Periodicity per, SmoothWalls walls, EngineSettings s)
       : law_(law), p_(std::move(particles)), per_(per), walls_(walls), s_(s),
@@ -205,6 +212,10 @@ class Engine {
   /// and dt are the callers' local copies: stores into the force sums cannot alias them,
   /// so their constants (1/k_t, ...) stay out of the loop.
   WS_HOT_INLINE void evaluate_pair(std::size_t k, const Law& law, double dt, PairResult& out) {
+    law.evaluate(pair_state(k), nl_.history[k], dt, out);
+  }
+  /// Pair k's kinematics, b's image mapped into a's frame.
+  WS_HOT_INLINE PairState pair_state(std::size_t k) const {
     const Pair& q = nl_.pairs[k];
     PairState st{p_.pos[q.a], p_.vel[q.a], p_.omega[q.a], p_.radius[q.a],
                  p_.pos[q.b], p_.vel[q.b], p_.omega[q.b], p_.radius[q.b]};
@@ -214,7 +225,117 @@ class Engine {
       st.vb = R(st.vb);
       st.wb = R(st.wb);
     }
-    law.evaluate(st, nl_.history[k], dt, out);
+    return st;
+  }
+
+  /// Pairs [k0, k1) evaluated in pair order, sink(k, result) called for each. The vector
+  /// path takes blocks of kBlock pairs: the pairs that are apart without a bridge (the
+  /// scalar law's first return) are sorted out first, the others evaluated kLanes at a time
+  /// (a lane would otherwise be wasted on each pair that does not interact), and the sink
+  /// is then called for the block's pairs in order, so the sums the sinks form are the
+  /// scalar path's.
+  template <bool Keep, class Sink>
+  WS_HOT_INLINE void evaluate_range(std::size_t k0, std::size_t k1, Sink&& sink) {
+    const Law law = law_;
+    const double dt = s_.dt;
+    std::size_t k = k0;
+    if (s_.vector) {
+      std::array<PairResult, kBlock> block;
+      std::array<std::uint32_t, kBlock> live;
+      for (; k < k1; k += kBlock) {
+        const std::size_t end = std::min(k + kBlock, k1);
+        std::size_t m = 0;
+        for (std::size_t j = k; j < end; ++j) {  // the scalar law's first return, apart
+          const Pair& q = nl_.pairs[j];
+          const Vec3 xb = q.image == 0 ? p_.pos[q.b] : per_.rotation(q.image)(p_.pos[q.b]);
+          const double rsum = p_.radius[q.a] + p_.radius[q.b];
+          PairHistory& h = nl_.history[j];
+          if (norm2(p_.pos[q.a] - xb) > rsum * rsum && (!Law::AdhesionLaw::kActive || !h.bridge)) {
+            h.xi = Vec3{};
+            if constexpr (Keep) block[j - k] = PairResult{};  // as the scalar path stores it
+            block[j - k].interacting = block[j - k].touching = false;
+          } else {
+            live[m++] = static_cast<std::uint32_t>(j);
+          }
+        }
+        std::size_t i = 0;
+        for (; i + kLanes <= m; i += kLanes) evaluate_lanes<Keep>(law, dt, &live[i], k, block.data());
+        for (; i < m; ++i) {
+          if constexpr (Keep) block[live[i] - k] = PairResult{};
+          evaluate_pair(live[i], law, dt, block[live[i] - k]);
+        }
+        for (std::size_t j = k; j < end; ++j) sink(j, block[j - k]);
+      }
+      return;
+    }
+    for (; k < k1; ++k) {
+      PairResult res;  // on the stack: what no one reads is never computed
+      evaluate_pair(k, law, dt, res);
+      sink(k, res);
+    }
+  }
+
+  /// Pairs idx[0..kLanes) on the SIMD lanes, their results into block[idx[l] - base] and
+  /// their histories updated.
+  template <bool Keep>
+  WS_HOT_INLINE void evaluate_lanes(const Law& law, double dt, const std::uint32_t* idx, std::size_t base,
+                                    PairResult* block) {
+    alignas(64) double in[23][kLanes];  // xa va wa xb vb wb ra rb xi
+    alignas(64) bool bridge_in[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      const PairState st = pair_state(idx[l]);
+      const PairHistory& h = nl_.history[idx[l]];
+      const Vec3* v[7] = {&st.xa, &st.va, &st.wa, &st.xb, &st.vb, &st.wb, &h.xi};
+      for (int c = 0; c < 7; ++c) {
+        const int row = c < 6 ? 3 * c : 20;
+        in[row][l] = v[c]->x;
+        in[row + 1][l] = v[c]->y;
+        in[row + 2][l] = v[c]->z;
+      }
+      in[18][l] = st.ra;
+      in[19][l] = st.rb;
+      bridge_in[l] = h.bridge != 0;
+    }
+    auto ld = [&](int row) { return Lane(in[row], stdx::vector_aligned); };
+    auto ld3 = [&](int row) { return Vec3L{ld(row), ld(row + 1), ld(row + 2)}; };
+    const PairStateL st{ld3(0), ld3(3), ld3(6), ld(18), ld3(9), ld3(12), ld3(15), ld(19)};
+    Vec3L xi = ld3(20);
+    LaneMask bridge(bridge_in, stdx::vector_aligned);
+    PairResultL out;
+    law.evaluate(st, xi, bridge, dt, out);
+    alignas(64) double res[18][kLanes];
+    const Vec3L* o[5] = {&out.force, &out.torque_a, &out.torque_b, &xi, &out.contact_point};
+    for (int c = 0; c < (Keep ? 5 : 4); ++c) {
+      o[c]->x.copy_to(res[3 * c], stdx::vector_aligned);
+      o[c]->y.copy_to(res[3 * c + 1], stdx::vector_aligned);
+      o[c]->z.copy_to(res[3 * c + 2], stdx::vector_aligned);
+    }
+    if constexpr (Keep) {
+      out.delta.copy_to(res[15], stdx::vector_aligned);
+      out.f_normal.copy_to(res[16], stdx::vector_aligned);
+      out.f_adhesive.copy_to(res[17], stdx::vector_aligned);
+    }
+    alignas(64) bool inter[kLanes], touch[kLanes], br[kLanes];
+    out.interacting.copy_to(inter, stdx::vector_aligned);
+    out.touching.copy_to(touch, stdx::vector_aligned);
+    bridge.copy_to(br, stdx::vector_aligned);
+    for (int l = 0; l < kLanes; ++l) {
+      PairHistory& h = nl_.history[idx[l]];
+      h.xi = {res[9][l], res[10][l], res[11][l]};
+      h.bridge = br[l] ? 1 : 0;
+      PairResult& r = block[idx[l] - base];
+      r.force = {res[0][l], res[1][l], res[2][l]};
+      r.torque_a = {res[3][l], res[4][l], res[5][l]};
+      r.torque_b = {res[6][l], res[7][l], res[8][l]};
+      r.interacting = inter[l];
+      r.touching = touch[l];
+      if constexpr (Keep) {
+        r.contact_point = {res[12][l], res[13][l], res[14][l]};
+        r.delta = res[15][l];
+        r.f_normal = res[16][l];
+        r.f_adhesive = res[17][l];
+      }
+    }
   }
 
   /// Pair result r's share for a (force on a, torque on a).
@@ -373,13 +494,9 @@ class Engine {
     const std::size_t k0 = cuts_[r], k1 = cuts_[r + 1];
     Vec3* f = p_.force.data();
     Vec3* t = p_.torque.data();
-    const Law law = law_;
-    const double dt = s_.dt;
-    for (std::size_t k = k0; k < k1; ++k) {
+    evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) {
       const Pair& q = nl_.pairs[k];
       const bool own_a = first_pair_[q.a] >= k0, own_b = first_pair_[q.b] >= k0;
-      PairResult res;  // on the stack: what no one reads is never computed
-      evaluate_pair(k, law, dt, res);
       if constexpr (Keep) {
         results_[k] = res;
       } else if (!own_a || !own_b) {  // only what finish_range reads
@@ -389,10 +506,10 @@ class Engine {
         d.torque_a = res.torque_a;
         d.torque_b = res.torque_b;
       }
-      if (!res.interacting) continue;
+      if (!res.interacting) return;
       if (own_a) add_a(res, f[q.a], t[q.a]);
       if (own_b) add_b(res, q.image, f[q.b], t[q.b]);
-    }
+    });
   }
 
   /// Particles [i0, i1): their deferred shares added in pair order, then finished.
@@ -414,17 +531,13 @@ class Engine {
   /// stored too).
   template <bool Keep>
   void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t) {
-    const Law law = law_;
-    const double dt = s_.dt;
-    for (std::size_t k = k0; k < k1; ++k) {
-      PairResult res;
-      evaluate_pair(k, law, dt, res);
+    evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) {
       if constexpr (Keep) results_[k] = res;
-      if (!res.interacting) continue;
+      if (!res.interacting) return;
       const Pair& q = nl_.pairs[k];
       add_a(res, f[q.a], t[q.a]);
       add_b(res, q.image, f[q.b], t[q.b]);
-    }
+    });
   }
 
   /// Fast mode, several threads: the pairs are cut into one contiguous range per thread as

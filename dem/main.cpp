@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
                           "peer benchmark: the grains of a LAMMPS write_data file in a cylinder on a floor (no shear, no "
                           "warm-up; docs/performance.md)")
         ->check(CLI::ExistingFile);
+    bool bench_vector = false;
+    bench_cmd->add_flag("--vector", bench_vector, "the SIMD pair kernel instead of the scalar one");
     bool bench_params = false;
     bench_cmd->add_flag("--params", bench_params,
                         "print the scene's contact and time parameters (and the particle count of --packing) and exit");
@@ -152,12 +154,12 @@ int main(int argc, char** argv) {
       const bool bed = !bench_bed.empty();
       if (bed && (!bench_packing.empty() || bench_replicate != 1))
         throw ws::InputError("--bed: takes neither --packing nor --replicate (the bed file is the packing)");
-      const auto r = bed ? ws::dem::run_bed_bench(cfg, bench_bed, bench_steps, bench_threads)
+      const auto r = bed ? ws::dem::run_bed_bench(cfg, bench_bed, bench_steps, bench_threads, bench_vector)
                          : ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
                                                                          : std::optional<std::filesystem::path>(bench_packing),
-                                              bench_steps, bench_warmup, bench_threads, bench_replicate);
-      std::cout << fmt::format("scene={} replicate={} mode={} ", bed ? "bed" : "cell", bench_replicate,
-                               bench_fast ? "fast" : "deterministic");
+                                              bench_steps, bench_warmup, bench_threads, bench_replicate, bench_vector);
+      std::cout << fmt::format("scene={} replicate={} mode={} kernel={} ", bed ? "bed" : "cell", bench_replicate,
+                               bench_fast ? "fast" : "deterministic", bench_vector ? "vector" : "scalar");
       std::cout << fmt::format("model={} threads={} particles={} free={} steps={} seconds={:.4g} rebuilds={} "
                                "contacts_per_particle={:.3f} seam_pair_fraction={:.4f}\n",
                                bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,

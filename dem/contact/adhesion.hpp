@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 
+#include "dem/contact/lanes.hpp"
 #include "dem/vec3.hpp"
 
 namespace ws::dem::law {
@@ -23,8 +24,12 @@ inline double rupture_distance(double vb, double theta) { return (1.0 + 0.5 * th
 /// E5 denominator variable: Sbar = S sqrt(r / V_b).
 inline double scaled_separation(double s, double r, double vb) { return s * std::sqrt(r / vb); }
 
-/// E5: the Willett decay 1 / (1 + 1.05 Sbar + 2.5 Sbar^2) of the capillary force.
-inline double willett_decay(double sbar) { return 1.0 / (1.0 + 1.05 * sbar + 2.5 * sbar * sbar); }
+/// E5: the Willett decay 1 / (1 + 1.05 Sbar + 2.5 Sbar^2) of the capillary force (T: double,
+/// or SIMD lanes).
+template <class T>
+inline T willett_decay(T sbar) {
+  return 1.0 / (1.0 + 1.05 * sbar + 2.5 * sbar * sbar);
+}
 
 /// E5: Willett capillary force at separation s >= 0 for a pair of effective radius r.
 /// f0 = f_max (2 r / d_p) = 2 pi r gamma cos(theta) is the force at contact.
@@ -57,12 +62,18 @@ inline bool update_bridge(double delta, double range, bool& bridge) {
   }
   return bridge;
 }
+/// update_bridge on SIMD lanes.
+WS_HOT_INLINE LaneMask update_bridge(const Lane& delta, double range, LaneMask& bridge) {
+  bridge = (bridge || delta >= 0.0) && !(delta < 0.0 && -delta > range);
+  return bridge;
+}
 
 /// Dry scene: no adhesion code at all.
 struct NoAdhesion {
   static constexpr bool kActive = false;
   double range(double) const { return 0.0; }
   double force(double, double, bool&) const { return 0.0; }
+  Lane force(const Lane&, const Lane&, LaneMask&) const { return Lane(0.0); }
 };
 
 /// §5.3: Willett liquid bridge with hysteresis and rupture. The parameters are fixed
@@ -83,13 +94,23 @@ class LiquidBridge {
   /// E4 (pair independent).
   double range(double) const { return sc_; }
   /// f_max (2 r / d_p) of E5 = 2 pi r gamma cos(theta) (E3 with d = 2 r).
-  double contact_force(double r) const { return two_pi_gamma_cos_ * r; }
+  template <class T>
+  T contact_force(T r) const {
+    return two_pi_gamma_cos_ * r;
+  }
   WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
     if (!update_bridge(delta, sc_, bridge)) return 0.0;
     const double f0 = contact_force(r);
     if (delta >= 0.0) return f0;  // E5 at S = 0: constant while touching
     if (vb_ <= 0.0) return 0.0;
     return f0 * willett_decay(-delta * std::sqrt(r * inv_vb_));  // E5: Sbar = S sqrt(r / V_b)
+  }
+  /// force() on SIMD lanes.
+  WS_HOT_INLINE Lane force(const Lane& delta, const Lane& r, LaneMask& bridge) const {
+    const LaneMask on = update_bridge(delta, sc_, bridge);
+    const Lane f0 = contact_force(r);
+    const Lane apart = vb_ <= 0.0 ? Lane(0.0) : f0 * willett_decay(-delta * sqrt(r * inv_vb_));
+    return select(on, select(delta >= 0.0, f0, apart), Lane(0.0));
   }
 
  private:
@@ -116,6 +137,12 @@ struct LinearAdhesion {
     const double scale = 2.0 * r / d_p;
     if (delta >= 0.0) return scale * fmax;
     return scale * (fmax + kc * delta);  // E6: f_a = f_max^lin + k_c delta, delta < 0
+  }
+  /// force() on SIMD lanes.
+  WS_HOT_INLINE Lane force(const Lane& delta, const Lane& r, LaneMask& bridge) const {
+    const LaneMask on = update_bridge(delta, range(0.0), bridge);
+    const Lane scale = 2.0 * r / d_p;
+    return select(on, select(delta >= 0.0, scale * fmax, scale * (fmax + kc * delta)), Lane(0.0));
   }
 };
 

@@ -2,15 +2,21 @@
 // docs/physics.md §5.1: normal linear spring-dashpot.
 namespace ws::dem::law {
 
-/// E1: effective radius of a pair, r = 2 r_i r_j / (r_i + r_j).
-constexpr double effective_radius(double ri, double rj) { return 2.0 * ri * rj / (ri + rj); }
+/// E1: effective radius of a pair, r = 2 r_i r_j / (r_i + r_j) (T: double, or SIMD lanes).
+template <class T>
+constexpr T effective_radius(T ri, T rj) {
+  return 2.0 * ri * rj / (ri + rj);
+}
 
 struct NormalLinear {
   double k = 120.0;        ///< normal stiffness [N/m]
   double gamma0 = 0.5e-3;  ///< normal viscous damping [kg/s]
 
   /// E2: f_n = k delta + gamma_0 d(delta)/dt, for delta > 0 (positive = repulsive).
-  constexpr double force(double delta, double delta_dot) const { return k * delta + gamma0 * delta_dot; }
+  template <class T>
+  constexpr T force(T delta, T delta_dot) const {
+    return k * delta + gamma0 * delta_dot;
+  }
 };
 
 }  // namespace ws::dem::law

@@ -41,11 +41,27 @@ struct PairResult {
   bool interacting = false;  ///< touching or bridged
 };
 
+/// PairState on SIMD lanes, one pair per lane.
+struct PairStateL {
+  Vec3L xa, va, wa;
+  Lane ra;
+  Vec3L xb, vb, wb;
+  Lane rb;
+};
+
+/// PairResult on SIMD lanes.
+struct PairResultL {
+  Vec3L force, torque_a, torque_b, contact_point;
+  Lane delta, f_normal, f_adhesive;
+  LaneMask touching, interacting;
+};
+
 template <class Adhesion>
 struct Contact {
   law::NormalLinear normal;
   law::TangentialSpring tangential;
   Adhesion adhesion;
+  using AdhesionLaw = Adhesion;
 
   /// Interaction range beyond contact for effective radius r [m].
   double range(double r) const { return adhesion.range(r); }
@@ -112,6 +128,57 @@ struct Contact {
     out.torque_a = -aa * nxft;
     out.torque_b = -ab * nxft;
     out.interacting = out.touching || fa != 0.0;
+  }
+
+  /// evaluate() on SIMD lanes, one pair per lane: every lane computes what evaluate()
+  /// computes for its pair, the early returns as masks (a lane that returns early there
+  /// gets the same spring, bridge, flags and zero results here). xi, bridge: the pairs'
+  /// history, updated.
+  WS_HOT_INLINE void evaluate(const PairStateL& s, Vec3L& xi, LaneMask& bridge, double dt, PairResultL& out) const {
+    const Vec3L d = s.xa - s.xb;
+    const Lane dist2 = norm2(d);
+    const Lane rsum = s.ra + s.rb;
+    // The early returns of the scalar law, in its order.
+    const LaneMask none_left = (dist2 > rsum * rsum) && (Adhesion::kActive ? !bridge : LaneMask(true));
+    const LaneMask coincident = !none_left && dist2 == 0.0;
+    const Lane dist = sqrt(dist2);
+    const Lane delta = rsum - dist;
+    const Lane r = law::effective_radius(s.ra, s.rb);
+    const LaneMask ruptured = !none_left && !coincident && delta < 0.0 && (!bridge || -delta > range(0.0));
+    const LaneMask live = !(none_left || coincident || ruptured);
+    const Vec3L n = (1.0 / dist) * d;
+    const Lane aa = s.ra - 0.5 * delta, ab = s.rb - 0.5 * delta;
+    const LaneMask touch = live && delta >= 0.0;
+    Lane fn(0.0);
+    Vec3L ft{};
+    Vec3L xi_new{};  // the spring is deleted unless the pair touches (or returns at coincidence)
+    if (stdx::any_of(touch)) {
+      const Vec3L vrel = s.va - s.vb;
+      const Lane vn = dot(vrel, n);
+      fn = select(touch, normal.force(delta, Lane(-vn)), Lane(0.0));  // E2
+      const Vec3L vt = vrel - vn * n - cross(aa * s.wa + ab * s.wb, n);
+      Vec3L xt = xi;
+      ft = select(touch, tangential.force(xt, n, vt, dt, fn), Vec3L{});  // §5.2
+      xi_new = select(touch, xt, Vec3L{});
+    }
+    xi = select(coincident, xi, xi_new);
+    Lane fa(0.0);
+    if constexpr (Adhesion::kActive) {
+      LaneMask b = bridge;
+      const Lane f = adhesion.force(delta, r, b);  // E5 / E6 with hysteresis
+      fa = select(live, f, Lane(0.0));
+      bridge = (live && b) || (!live && !ruptured && bridge);
+    }
+    out.delta = select(live || ruptured, delta, Lane(0.0));
+    out.contact_point = select(live, s.xa - aa * n, Vec3L{});
+    out.f_adhesive = fa;
+    out.f_normal = select(live, fn - fa, Lane(0.0));
+    out.force = select(live, out.f_normal * n + ft, Vec3L{});
+    const Vec3L nxft = cross(n, ft);
+    out.torque_a = select(live, -aa * nxft, Vec3L{});
+    out.torque_b = select(live, -ab * nxft, Vec3L{});
+    out.touching = touch;
+    out.interacting = live && (touch || fa != 0.0);
   }
 };
 

@@ -2,6 +2,7 @@
 // docs/physics.md §5.2: linear tangential spring with history (Cundall-Strack) and Coulomb limit.
 #include <cmath>
 
+#include "dem/contact/lanes.hpp"
 #include "dem/vec3.hpp"
 
 namespace ws::dem::law {
@@ -33,6 +34,26 @@ struct TangentialSpring {
     if (ft2 > limit * limit) {
       ft = (ft2 > 0.0 ? limit / std::sqrt(ft2) : 0.0) * ft;
       xi = minus_inv_kt * (ft + gammat * vt);
+    }
+    return ft;
+  }
+
+  /// force() on SIMD lanes (one pair per lane, the same operations; the branches as masks).
+  WS_HOT_INLINE Vec3L force(Vec3L& xi, const Vec3L& n, const Vec3L& vt, double dt, const Lane& f_rep) const {
+    const double minus_inv_kt = -1.0 / kt;
+    const Lane len2 = norm2(xi);
+    const Vec3L p = xi - dot(xi, n) * n;
+    const Lane p2 = norm2(p);
+    const Vec3L projected = select(len2 == 0.0, xi, select(p2 == 0.0, Vec3L{}, sqrt(len2 / p2) * p));
+    xi = projected + Lane(dt) * vt;
+    Vec3L ft = Lane(-kt) * xi - Lane(gammat) * vt;
+    const Lane limit = mu * select(f_rep > 0.0, f_rep, Lane(0.0));
+    const Lane ft2 = norm2(ft);
+    const LaneMask slide = ft2 > limit * limit;
+    if (stdx::any_of(slide)) {
+      const Vec3L ft_s = select(ft2 > 0.0, limit / sqrt(ft2), Lane(0.0)) * ft;
+      xi = select(slide, Lane(minus_inv_kt) * (ft_s + Lane(gammat) * vt), xi);
+      ft = select(slide, ft_s, ft);
     }
     return ft;
   }

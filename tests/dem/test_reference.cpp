@@ -307,3 +307,62 @@ TEST(Reference, ThreadCountDoesNotMatterForAnyPairOrder) {
   expect_bitwise_equal(one, two);
   expect_bitwise_equal(one, three);
 }
+
+namespace {
+/// A contact law of each kind with the test's parameters (dry, liquid, linear).
+const DryContact kDry{{120.0, 0.5e-3}, {120.0, 0.5e-3, 0.3}, {}};
+const LinearContact kLinear{{120.0, 0.5e-3}, {120.0, 0.5e-3, 0.3}, {1.3e-4, 1.0, 2.2e-3}};
+
+/// The vector path (SIMD lanes) against the scalar reference path over `steps` steps:
+/// largest position difference [m]; also checks that the run was not trivial.
+template <class Law>
+double vector_against_scalar(const Law& law, const Particles& start, const Periodicity& per, int steps) {
+  EngineSettings s = settings();
+  Engine<Law> scalar(law, start, per, kFloor, s);
+  s.vector = true;
+  Engine<Law> vector(law, start, per, kFloor, s);
+  std::size_t touching = 0;  // summed over every 100th step
+  for (int k = 1; k <= steps; ++k) {
+    scalar.step(k % 100 == 0);
+    vector.step(k % 100 == 0);
+    if (k % 100 == 0)
+      for (const auto& r : vector.results()) touching += r.touching;
+  }
+  EXPECT_GT(touching, start.size() / 10) << "the particles touch";
+  EXPECT_GT(vector.neighbours().builds, 2u) << "the list was rebuilt during the run";
+  const auto& a = scalar.results();
+  const auto& b = vector.results();
+  EXPECT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+    EXPECT_EQ(a[k].interacting, b[k].interacting) << k;
+    EXPECT_LE(norm(a[k].force - b[k].force), 1e-12 * (1e-3 + norm(a[k].force))) << k;
+  }
+  return max_position_difference(scalar.particles(), vector.particles());
+}
+}  // namespace
+
+TEST(Reference, VectorPathMatchesTheScalarPathOver1000Steps) {
+  const Particles block = dense_block(600, 6);
+  EXPECT_LT(vector_against_scalar(kLaw, block, Periodicity(), 1000), 1e-12) << "liquid, m";
+  EXPECT_LT(vector_against_scalar(kDry, block, Periodicity(), 1000), 1e-12) << "dry, m";
+  EXPECT_LT(vector_against_scalar(kLinear, block, Periodicity(), 1000), 1e-12) << "linear, m";
+  const Particles col = column(250, 4);  // bridges form and rupture as the column falls
+  EXPECT_LT(vector_against_scalar(kLaw, col, Periodicity(), 1000), 1e-12) << "liquid column, m";
+}
+
+TEST(Reference, VectorPathThreadCountDoesNotMatterBitwise) {
+  const Particles start = dense_block(3000, 8);
+  EngineSettings s = settings();
+  s.vector = true;
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Engine<LiquidContact> e(kLaw, start, Periodicity(), kFloor, s);
+    e.run(200);
+    EXPECT_GT(e.neighbours().pairs.size(), Engine<LiquidContact>::kParallelMin) << "two threads really ran";
+    return e.particles();
+  };
+  const Particles one = run(1), two = run(2), three = run(3);
+  omp_set_num_threads(1);
+  expect_bitwise_equal(one, two);
+  expect_bitwise_equal(one, three);
+}
