@@ -158,12 +158,13 @@ int main(int argc, char** argv) {
                          : ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
                                                                          : std::optional<std::filesystem::path>(bench_packing),
                                               bench_steps, bench_warmup, bench_threads, bench_replicate, bench_vector);
-      std::cout << fmt::format("scene={} replicate={} mode={} kernel={} ", bed ? "bed" : "cell", bench_replicate,
-                               bench_fast ? "fast" : "deterministic", bench_vector ? "vector" : "scalar");
+      std::cout << fmt::format("scene={} replicate={} mode={} ", bed ? "bed" : "cell", bench_replicate,
+                               bench_fast ? "fast" : "deterministic");
       std::cout << fmt::format("model={} threads={} particles={} free={} steps={} seconds={:.4g} rebuilds={} "
-                               "contacts_per_particle={:.3f} seam_pair_fraction={:.4f}\n",
+                               "contacts_per_particle={:.3f} seam_pair_fraction={:.4f} kernel={}\n",
                                bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,
-                               r.rebuilds, r.contacts / r.particles, r.pairs > 0 ? r.seam_pairs / r.pairs : 0.0);
+                               r.rebuilds, r.contacts / r.particles, r.pairs > 0 ? r.seam_pairs / r.pairs : 0.0,
+                               bench_vector ? "vector" : "scalar");
       std::cout << fmt::format("ke_start={:.10e} mean_overlap_start={:.10e} contacts_start={:g} ke_end={:.10e} "
                                "mean_overlap_end={:.10e} contacts_end={:g}\n",
                                r.start.kinetic_energy, r.start.mean_overlap, r.start.contacts, r.end.kinetic_energy,
