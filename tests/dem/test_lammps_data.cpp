@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -13,6 +14,7 @@
 #include "common/error.hpp"
 #include "dem/bench.hpp"
 #include "dem/io/lammps_data.hpp"
+#include "dem/scene_schema.hpp"
 
 using namespace ws::dem;
 
@@ -142,3 +144,33 @@ TEST(LammpsData, ABoxOffTheAxisHasNoContainer) {
 }
 
 }  // namespace
+
+namespace {
+/// Two equal grains (d = 2.2 mm, 2000 kg/m^3) stacked at rest on the floor z = zlo = 1 mm, each
+/// contact pressed by the weight above it: overlaps m g / k (pair) and 2 m g / k (floor).
+std::string stacked_bed() {
+  const double r = 1.1e-3, m = 2000.0 * 4.0 / 3.0 * std::numbers::pi * r * r * r, k = 120.0, g = 9.81;
+  const double zlo = 1e-3, z1 = zlo + r - 2 * m * g / k, z2 = z1 + 2 * r - m * g / k;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "bed\n\n2 atoms\n\n-0.01 0.01 xlo xhi\n-0.01 0.01 ylo yhi\n%.17g 0.1 zlo zhi\n\nAtoms # sphere\n\n"
+                "1 1 0.0022 2000 0 0 %.17g 0 0 0\n2 1 0.0022 2000 0 0 %.17g 0 0 0\n",
+                zlo, z1, z2);
+  return buf;
+}
+}  // namespace
+
+TEST(LammpsData, ABedAtRestStaysAtRestWithTheWeightOnItsContact) {
+  const auto f = write_file("stacked.data", stacked_bed());
+  const auto cfg = scene_schema().load(std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes/paper.toml",
+                                       {"contact.model=dry"});
+  const BenchResult r = run_bed_bench(cfg, f, 1000, 1);
+  const double m = 2000.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(1.1e-3, 3);
+  EXPECT_EQ(r.particles, 2u);
+  EXPECT_EQ(r.start.contacts, 1.0);
+  EXPECT_EQ(r.end.contacts, 1.0);
+  EXPECT_NEAR(r.start.mean_overlap, m * 9.81 / 120.0, 1e-9 * r.start.mean_overlap);
+  EXPECT_NEAR(r.end.mean_overlap, m * 9.81 / 120.0, 1e-3 * r.end.mean_overlap) << "still at rest after 1000 steps";
+  EXPECT_LT(r.end.kinetic_energy, 1e-6 * m * 9.81 * 1e-3) << "no motion beyond round-off";
+  std::filesystem::remove(f);
+}
