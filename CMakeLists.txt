@@ -30,7 +30,10 @@ if(WETSHEAR_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(WETSHEAR_NATIVE)
-  add_compile_options(-march=native)
+  # GCC 12's <experimental/simd> computes an AVX-512 square root with a masked builtin whose
+  # pass-through operand it leaves uninitialised: a false -Wmaybe-uninitialized at every use
+  # of the SIMD pair kernel (dem/contact/lanes.hpp). The baseline build keeps the warning.
+  add_compile_options(-march=native -Wno-maybe-uninitialized)
 endif()
 
 # Version string: project version plus git description when available.
