@@ -10,7 +10,6 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
-#include <tuple>
 
 namespace ws::dem {
 
