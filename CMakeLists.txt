@@ -22,6 +22,12 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # floating-point traps assumed (the code never enables them), so that loop-invariant
 # divisions inside branches of the pair loop are computed once. Neither changes a result.
 add_compile_options(-fno-math-errno -fno-trapping-math)
+# No contraction of a * b + c into fused multiply-adds (GCC contracts by default where the
+# target has FMA, e.g. -march=native): the compiler would contract each inlined copy of a
+# formula its own way, and the deterministic mode's bitwise equality across thread counts,
+# the scalar and vector pair paths and the kept/unkept pair results would then hold on
+# baseline x86-64 (no FMA) only. Without FMA hardware this changes nothing.
+add_compile_options(-ffp-contract=off)
 if(WETSHEAR_WERROR)
   add_compile_options(-Werror)
 endif()
