@@ -8,8 +8,12 @@
 
 namespace ws::physics {
 
-/// E1 (docs/physics.md): effective radius of a pair, r = 2 r_i r_j / (r_i + r_j) [m].
-constexpr double effective_radius(double ri, double rj) { return 2.0 * ri * rj / (ri + rj); }
+/// E1 (docs/physics.md): effective radius of a pair, r = 2 r_i r_j / (r_i + r_j) [m]
+/// (T: double, or the pair kernel's SIMD lanes).
+template <class T>
+constexpr T effective_radius(T ri, T rj) {
+  return 2.0 * ri * rj / (ri + rj);
+}
 
 /// E3: maximum adhesive force f_max = pi d gamma cos(theta) [N] (d: diameter [m],
 /// gamma [N/m], theta [rad]). With d = 2 r it is the contact force f_max (2 r / d_p) of E5.
@@ -23,8 +27,12 @@ inline double rupture_distance(double vb, double theta) { return (1.0 + 0.5 * th
 /// E5 denominator variable: Sbar = S sqrt(r / V_b).
 inline double scaled_separation(double s, double r, double vb) { return s * std::sqrt(r / vb); }
 
-/// E5: the Willett decay 1 / (1 + 1.05 Sbar + 2.5 Sbar^2) of the capillary force.
-inline double willett_decay(double sbar) { return 1.0 / (1.0 + 1.05 * sbar + 2.5 * sbar * sbar); }
+/// E5: the Willett decay 1 / (1 + 1.05 Sbar + 2.5 Sbar^2) of the capillary force (T: double,
+/// or the pair kernel's SIMD lanes).
+template <class T>
+inline T willett_decay(T sbar) {
+  return 1.0 / (1.0 + 1.05 * sbar + 2.5 * sbar * sbar);
+}
 
 /// E5: capillary force at separation s >= 0 [m] while a bridge exists, for a pair of effective
 /// radius r [m]; f0 = f_max (2 r / d_p) = 2 pi r gamma cos(theta) is the force at contact [N].

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "common/physics/contact.hpp"
+#include "dem/contact/lanes.hpp"
 #include "dem/vec3.hpp"
 
 namespace ws::dem::law {
@@ -32,12 +33,18 @@ inline bool update_bridge(double delta, double range, bool& bridge) {
   }
   return bridge;
 }
+/// update_bridge on SIMD lanes.
+WS_HOT_INLINE LaneMask update_bridge(const Lane& delta, double range, LaneMask& bridge) {
+  bridge = (bridge || delta >= 0.0) && !(delta < 0.0 && -delta > range);
+  return bridge;
+}
 
 /// Dry scene: no adhesion code at all.
 struct NoAdhesion {
   static constexpr bool kActive = false;
   double range(double) const { return 0.0; }
   double force(double, double, bool&) const { return 0.0; }
+  Lane force(const Lane&, const Lane&, LaneMask&) const { return Lane(0.0); }
 };
 
 /// §5.3: Willett liquid bridge with hysteresis and rupture. The parameters are fixed
@@ -58,13 +65,23 @@ class LiquidBridge {
   /// E4 (pair independent).
   double range(double) const { return sc_; }
   /// f_max (2 r / d_p) of E5 = 2 pi r gamma cos(theta) (E3 with d = 2 r).
-  double contact_force(double r) const { return two_pi_gamma_cos_ * r; }
+  template <class T>
+  T contact_force(T r) const {
+    return two_pi_gamma_cos_ * r;
+  }
   WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
     if (!update_bridge(delta, sc_, bridge)) return 0.0;
     const double f0 = contact_force(r);
     if (delta >= 0.0) return f0;  // E5 at S = 0: constant while touching
     if (vb_ <= 0.0) return 0.0;
     return f0 * willett_decay(-delta * std::sqrt(r * inv_vb_));  // E5: Sbar = S sqrt(r / V_b)
+  }
+  /// force() on SIMD lanes.
+  WS_HOT_INLINE Lane force(const Lane& delta, const Lane& r, LaneMask& bridge) const {
+    const LaneMask on = update_bridge(delta, sc_, bridge);
+    const Lane f0 = contact_force(r);
+    const Lane apart = vb_ <= 0.0 ? Lane(0.0) : f0 * willett_decay(-delta * sqrt(r * inv_vb_));
+    return select(on, select(delta >= 0.0, f0, apart), Lane(0.0));
   }
 
  private:
@@ -92,6 +109,12 @@ struct LinearAdhesion {
   WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
     if (!update_bridge(delta, range(r), bridge)) return 0.0;
     return scale(r) * physics::linear_adhesion(delta, fmax, kc);  // E6 (E22 when size scaled)
+  }
+  /// force() on SIMD lanes.
+  WS_HOT_INLINE Lane force(const Lane& delta, const Lane& r, LaneMask& bridge) const {
+    const LaneMask on = update_bridge(delta, range(0.0), bridge);
+    const Lane scale = 2.0 * r / d_p;
+    return select(on, select(delta >= 0.0, scale * fmax, scale * (fmax + kc * delta)), Lane(0.0));
   }
 };
 

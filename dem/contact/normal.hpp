@@ -11,7 +11,10 @@ struct NormalLinear {
   double gamma0 = 0.5e-3;  ///< normal viscous damping [kg/s]
 
   /// E2: f_n = k delta + gamma_0 d(delta)/dt, for delta > 0 (positive = repulsive).
-  constexpr double force(double delta, double delta_dot) const { return k * delta + gamma0 * delta_dot; }
+  template <class T>
+  constexpr T force(T delta, T delta_dot) const {
+    return k * delta + gamma0 * delta_dot;
+  }
 };
 
 }  // namespace ws::dem::law
