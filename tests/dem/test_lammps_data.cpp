@@ -14,7 +14,7 @@
 #include "common/error.hpp"
 #include "dem/bench.hpp"
 #include "dem/io/lammps_data.hpp"
-#include "dem/scene_schema.hpp"
+#include "common/scene_schema.hpp"
 
 using namespace ws::dem;
 
@@ -162,7 +162,7 @@ std::string stacked_bed() {
 
 TEST(LammpsData, ABedAtRestStaysAtRestWithTheWeightOnItsContact) {
   const auto f = write_file("stacked.data", stacked_bed());
-  const auto cfg = scene_schema().load(std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes/paper.toml",
+  const auto cfg = ws::scene_schema().load(std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes/paper.toml",
                                        {"contact.model=dry"});
   const BenchResult r = run_bed_bench(cfg, f, 1000, 1);
   const double m = 2000.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(1.1e-3, 3);
