@@ -89,9 +89,16 @@ json fitted(const std::string& law, const std::string& relation, const FitResult
   return j;
 }
 
-/// Fit, or report the fit's InputError (too few points, degenerate x) as status "error".
+/// Fit, or report the fit's InputError (too few points, degenerate x) as status "error";
+/// a group whose every run the selection left out is "not selected" (no fit was asked for).
 json attempt(const std::string& law, const std::string& relation, const Points& pts,
              const std::function<FitResult(const Points&)>& fit) {
+  if (pts.x.empty() && !pts.left_out.empty()) {
+    json j = {{"law", law}, {"relation", relation}, {"status", "not selected"},
+              {"reason", "the selection leaves out every run of this group"}};
+    pts.annotate(j);
+    return j;
+  }
   try {
     return fitted(law, relation, fit(pts), pts);
   } catch (const InputError& e) {

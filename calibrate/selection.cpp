@@ -36,19 +36,33 @@ std::string LawFilter::refuses(const std::string& family, double gamma, double v
   if (!in(gamma, gamma_min, gamma_max))
     return fmt::format("gamma = {:g} N/m not {}", gamma, range_text(gamma_min, gamma_max, "N/m"));
   if (!in(vb_nl, vb_min, vb_max)) return fmt::format("V_b = {:g} nl not {}", vb_nl, range_text(vb_min, vb_max, "nl"));
+  const auto listed = [&](double v, const std::set<double>& values) {
+    if (values.empty()) return true;
+    for (double w : values)
+      if (in(v, w, w)) return true;
+    return false;
+  };
+  if (!listed(gamma, gamma_values))
+    return fmt::format("gamma = {:g} N/m not among {} N/m", gamma, fmt::join(gamma_values, ", "));
+  if (!listed(vb_nl, vb_values)) return fmt::format("V_b = {:g} nl not among {} nl", vb_nl, fmt::join(vb_values, ", "));
   return "";
 }
 
 nlohmann::json LawFilter::to_json() const {
-  return {{"models", families.empty() ? nlohmann::json("all") : nlohmann::json(families)},
-          {"gamma_N_m", range_json(gamma_min, gamma_max)},
-          {"vb_nl", range_json(vb_min, vb_max)}};
+  nlohmann::json j = {{"models", families.empty() ? nlohmann::json("all") : nlohmann::json(families)},
+                      {"gamma_N_m", range_json(gamma_min, gamma_max)},
+                      {"vb_nl", range_json(vb_min, vb_max)}};
+  if (!gamma_values.empty()) j["gamma_values_N_m"] = gamma_values;
+  if (!vb_values.empty()) j["vb_nl_values"] = vb_values;
+  return j;
 }
 
 Selection Selection::study_defaults() {
   Selection s;
   for (const auto& n : selectable_laws()) s.filters[n] = LawFilter{};
-  s.filters["mu"] = {{"liquid"}, 0.02, 0.04};
+  s.filters["mu"].families = {"liquid"};
+  s.filters["mu"].gamma_min = 0.02;
+  s.filters["mu"].gamma_max = 0.04;
   s.filters["E10"].vb_max = 200.0;
   s.filters["E11"].gamma_max = 0.04;
   for (const char* n : {"E12", "E17", "energy"}) {
@@ -109,6 +123,20 @@ Selection Selection::from_toml(const std::filesystem::path& path) {
           if (!m || m->empty()) errors.push_back(fmt::format("{}: every entry must be a family name", where(full)));
           else f.families.insert(*m);
         }
+      } else if (key == "gamma_values" || key == "vb_nl_values") {
+        const toml::array* a = v.as_array();
+        std::set<double>& values = key == "gamma_values" ? f.gamma_values : f.vb_values;
+        values.clear();
+        bool ok = a && !a->empty();
+        if (a)
+          for (const auto& e : *a) {
+            const auto d = e.value<double>();
+            if (!d || !(*d >= 0.0)) ok = false;
+            else values.insert(*d);
+          }
+        if (!ok)
+          errors.push_back(fmt::format("{}: expected a non-empty list of values >= 0 ({})", where(full),
+                                       key == "gamma_values" ? "N/m" : "nl"));
       } else if (key == "gamma" || key == "vb_nl") {
         const toml::array* a = v.as_array();
         std::vector<double> r;
@@ -124,7 +152,8 @@ Selection Selection::from_toml(const std::filesystem::path& path) {
         (key == "gamma" ? f.gamma_min : f.vb_min) = r[0];
         (key == "gamma" ? f.gamma_max : f.vb_max) = r[1];
       } else {
-        errors.push_back(fmt::format("{}: unknown key; allowed models, gamma, vb_nl", where(full)));
+        errors.push_back(fmt::format("{}: unknown key; allowed models, gamma, vb_nl, gamma_values, vb_nl_values",
+                                     where(full)));
       }
     }
   }

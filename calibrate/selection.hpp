@@ -17,6 +17,7 @@ struct LawFilter {
   std::set<std::string> families;  ///< model families admitted (dry, liquid, linear, linear:<kind>); empty: all
   double gamma_min = 0.0, gamma_max = std::numeric_limits<double>::infinity();  ///< closed range [N/m]
   double vb_min = 0.0, vb_max = std::numeric_limits<double>::infinity();        ///< closed range [nl]
+  std::set<double> gamma_values, vb_values;  ///< when not empty: only these values (within the range) [N/m], [nl]
 
   /// "" if a run of this family, gamma and V_b is admitted; else why not.
   std::string refuses(const std::string& family, double gamma, double vb_nl) const;
@@ -44,7 +45,9 @@ struct Selection {
   static Selection everything();
   /// The defaults overridden by the [laws] table of a TOML file (a sweep file). Tables
   /// `[laws.NAME]` with keys `models` (list of families), `gamma` and `vb_nl` ([min, max]).
-  /// Unknown laws or keys and bad ranges are InputErrors naming the file and key.
+  /// `gamma_values` and `vb_nl_values` (lists) admit only those values, e.g. two surface
+  /// tensions without the one between them. Unknown laws or keys and bad ranges are
+  /// InputErrors naming the file and key.
   static Selection from_toml(const std::filesystem::path& path);
   nlohmann::json to_json() const;
 };

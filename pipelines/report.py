@@ -444,6 +444,8 @@ md += ["## Which laws are resolved", "",
        "| --- | --- | --- | --- | --- | --- | --- |"]
 for b, doc in sorted(laws_by_basis.items()):
     for label, law, name in resolution_rows(doc):
+        if isinstance(law, dict) and law.get("status") == "not selected":
+            continue  # the sweep's selection asked for no fit of this group
         if not fitted(law):
             md.append(f"| {label} | {b} | not fitted | – | – | no | {law.get('reason', '') if isinstance(law, dict) else ''} |")
             continue

@@ -113,7 +113,7 @@ struct LinearAdhesion {
   /// force() on SIMD lanes.
   WS_HOT_INLINE Lane force(const Lane& delta, const Lane& r, LaneMask& bridge) const {
     const LaneMask on = update_bridge(delta, range(0.0), bridge);
-    const Lane scale = 2.0 * r / d_p;
+    const Lane scale = size_scaled ? Lane(2.0) * r / d_p : Lane(1.0);  // as scale(r), bitwise
     return select(on, select(delta >= 0.0, scale * fmax, scale * (fmax + kc * delta)), Lane(0.0));
   }
 };

@@ -294,6 +294,12 @@ TEST(Selection, StudyDefaultsChooseTheRunsOfEachLaw) {
   EXPECT_EQ(doc["cohesion"]["p"]["n_points"].get<int>(), 27);
   EXPECT_NEAR(doc["cohesion"]["p"]["value"].get<double>(), 3.0, 0.05);
   EXPECT_EQ(doc["selection"]["source"], "defaults of the reference study");
+  // E11 at a V_b whose every surface tension is outside the selection: not selected, not an error.
+  auto high = runs;
+  std::erase_if(high, [](const RunSummary& r) { return r.gamma > 0.0 && r.gamma < 0.06 && r.vb_nl == 14.0; });
+  const json h = fit_laws(high, {.allow_partial = true});
+  EXPECT_EQ(h["families"]["liquid"]["E11"][s14]["status"], "not selected");
+  EXPECT_FALSE(h["families"]["liquid"]["E11"][s14]["left_out"].empty());
 }
 
 TEST(Selection, SweepFileOverridesAndBadTablesAreErrors) {
@@ -312,6 +318,10 @@ TEST(Selection, SweepFileOverridesAndBadTablesAreErrors) {
   EXPECT_EQ(s["mu"].gamma_max, 0.04);  // the defaults stay where the table is silent
   EXPECT_EQ(s["E11"].gamma_max, 0.04);
   EXPECT_EQ(Selection::from_toml(write("none.toml", "scene = \"quick\"\n"))["E18"].gamma_min, 0.02);
+  // A list of values admits those and not the ones between them.
+  const Selection v = Selection::from_toml(write("values.toml", "[laws.E10]\ngamma_values = [0.02, 0.04]\n"));
+  EXPECT_EQ(v["E10"].refuses("liquid", 0.04, 14.0), "");
+  EXPECT_EQ(v["E10"].refuses("liquid", 0.03, 14.0), "gamma = 0.03 N/m not among 0.02, 0.04 N/m");
   try {
     Selection::from_toml(write("bad.toml", "[laws.E99]\ngamma = [0, 1]\n[laws.E10]\nvb = [0, 1]\n"
                                            "[laws.E11]\ngamma = [0.04, 0.01]\n"));

@@ -22,7 +22,8 @@ using namespace ws::dem;
 namespace {
 
 const std::string kBin = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem";
-constexpr const char* kEnd = "time.t_end=0.3";
+// Long enough (about 2.7 s on an idle core) that the signal below always lands in the shear loop.
+constexpr const char* kEnd = "time.t_end=1.5";
 
 /// `wetshear-dem run` on the tiny scene in a child; returns its pid.
 pid_t start_run(const fs::path& pack, const fs::path& out) {
@@ -55,7 +56,7 @@ TEST_P(StopSignal, CheckpointsExitsWithTheDocumentedCodeAndResumesBitwise) {
   // Default checkpoint cadence (600 s of wall time): the only checkpoint is the one the signal
   // asks for. Signal once the run is in its shear loop, i.e. some steps are done.
   const pid_t child = start_run(pack, cut);
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   ASSERT_EQ(::kill(child, sig), 0);
   ASSERT_EQ(wait_exit(child), scene::kExitInterrupted) << "the documented exit code (run finished too early?)";
   const fs::path ckpt = scene::checkpoint_path(cut);
