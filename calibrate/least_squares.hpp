@@ -22,7 +22,7 @@
 
 namespace ws::calib {
 
-/// Optional robust loss (STYLE.md point 11: a one-line switch).
+/// Optional robust loss (a one-line switch).
 struct LossSpec {
   enum class Kind { None, Huber, Cauchy };
   Kind kind = Kind::None;

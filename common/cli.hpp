@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers for the stage programs' main(): one place turns exceptions
-// into messages and exit codes (STYLE.md point 8).
+// into messages and exit codes (validate once, throw, exit only in main).
 #include <functional>
 #include <string>
 #include <utility>

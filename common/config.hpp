@@ -1,5 +1,5 @@
 #pragma once
-// One declarative configuration schema (STYLE.md point 6): each key has a type,
+// One declarative configuration schema: each key has a type,
 // unit, default, allowed range and a one-line description. The same table
 // produces --help, the reference page docs/config-reference.md, and validation.
 #include <filesystem>

@@ -1,6 +1,6 @@
 #pragma once
 // Typed exceptions. Library code throws; only main() turns them into exit codes
-// (STYLE.md point 8): InputError -> 2, UnphysicalState -> 3, everything else -> 1.
+// (only main turns them into exit codes): InputError -> 2, UnphysicalState -> 3, everything else -> 1.
 #include <stdexcept>
 #include <string>
 #include <vector>

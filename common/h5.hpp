@@ -1,5 +1,5 @@
 #pragma once
-// A small RAII layer over the HDF5 C library (STYLE.md point 9).
+// A small RAII layer over the HDF5 C library.
 // - Writer writes into "<final>.partial-<pid>" and renames it to <final> only in
 //   commit(), after writing the completion attribute as the very last step:
 //   a run that dies never leaves a file that looks complete.

@@ -275,7 +275,7 @@ double beltrami_integral(G g, double X) {
   }, 0.0, std::sqrt(X - 1.0));
 }
 
-/// The a-posteriori checks of a converged band (STYLE.md point 12).
+/// The a-posteriori checks of a converged band (against exact or independent results).
 void check_solution(BandSolution& sol, const YieldProfile& yield, const CellGeometry& geometry,
                     const BandOptions& options) {
   const auto& p = sol.profile;

@@ -1,5 +1,5 @@
 #pragma once
-// RAII owners of the SUNDIALS 6 objects the band solver uses (STYLE.md point 9).
+// RAII owners of the SUNDIALS 6 objects the band solver uses.
 // Every SUNDIALS call goes through check(), which throws NumericalError on a
 // negative return flag; constructors throw when a create call returns NULL.
 #include <cvode/cvode.h>

@@ -1,5 +1,5 @@
 #pragma once
-// Input checks before a run starts: a clear InputError and no run (STYLE.md point 8).
+// Input checks before a run starts: a clear InputError and no run (validate once, throw, exit only in main).
 #include <string>
 
 #include "dem/particles.hpp"

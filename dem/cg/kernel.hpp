@@ -1,6 +1,6 @@
 #pragma once
 // Coarse-graining kernels in the (r, z) plane (docs/physics.md §6), as pure value types so a
-// unit test can call the formulas directly (STYLE.md point 2).
+// unit test can call the formulas directly.
 //
 // The toroidal average (§6, "averaged over phi") uses an axisymmetric 2-D kernel
 // W(dr, dz) normalised in the plane, ∫∫ W dr dz = 1; a particle of mass m at (r_k, z_k)

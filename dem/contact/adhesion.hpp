@@ -2,7 +2,7 @@
 // docs/physics.md §5.3-5.4: adhesion laws with hysteresis. Each law is a small value type:
 //   range(r)                  interaction distance beyond contact for a pair of effective radius r [m]
 //   force(delta, r, bridge&)  adhesive (attractive, >= 0) force magnitude [N] and bridge-state update
-// The state "bridge exists" lives in the pair's history, not in the law (STYLE.md point 3).
+// The state "bridge exists" lives in the pair's history, not in the law.
 // Net normal force of §5.3: (delta >= 0) f_n - f_a; (-S_c <= delta < 0, bridge) -f_a; else 0.
 #include <cmath>
 #include <numbers>

@@ -2,7 +2,7 @@
 // A contact law composed at compile time: Contact<Adhesion> = normal spring-dashpot (E2)
 // + tangential spring with Coulomb limit (§5.2) + an adhesion law (§5.3/5.4, or none).
 // evaluate() is the one place where a pair's force is computed; the pair loop and the
-// two-particle scene both call it (STYLE.md points 1-3).
+// two-particle scene both call it.
 #include <cmath>
 #include <cstdint>
 

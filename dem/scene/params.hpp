@@ -50,7 +50,7 @@ struct SceneParams {
 SceneParams params_from(const config::Config& cfg);
 
 using AnyContact = std::variant<DryContact, LiquidContact, LinearContact>;
-/// The one place where the model name picks a law (STYLE.md point 4).
+/// The one place where the model name picks a law (names are resolved at set-up, never in the time loop).
 AnyContact make_contact(const SceneParams& sp);
 
 /// Keys that define a settled packing (geometry, particles, the dry contact, fill, seed).

@@ -16,7 +16,7 @@ using namespace ws::calib;
 
 namespace {
 
-/// RAII for the GSL workspace (STYLE.md point 9).
+/// RAII for the GSL workspace.
 struct Workspace {
   std::unique_ptr<gsl_integration_workspace, decltype(&gsl_integration_workspace_free)> w{
       gsl_integration_workspace_alloc(1000), &gsl_integration_workspace_free};
