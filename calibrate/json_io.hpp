@@ -5,6 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+#include <vector>
+
 #include "common/files.hpp"
 
 namespace ws::calib {
@@ -14,5 +17,9 @@ using ws::write_json_atomic;  // common/files.hpp
 
 /// A number, or null when not finite (JSON has no NaN / inf).
 nlohmann::json number(double v);
+
+/// A fit's parameter covariance (p x p row-major, for the first p names) as
+/// {"parameters", "matrix", "correlation"}, null when the sizes do not match.
+nlohmann::json covariance_json(const std::vector<std::string>& names, const std::vector<double>& C);
 
 }  // namespace ws::calib

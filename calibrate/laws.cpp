@@ -83,6 +83,9 @@ json fitted(const std::string& law, const std::string& relation, const FitResult
     j["stderr"] = number(f.params[0].se);
   }
   j["residual"] = {{"rss", f.rss}, {"rms", f.rms}, {"dof", f.dof}};
+  std::vector<std::string> names;
+  for (const auto& p : f.params) names.push_back(p.name);
+  j["covariance"] = covariance_json(names, f.covariance);  // for propagating the law's error
   j["runs"] = pts.runs;
   j["data"] = {{"x", pts.x}, {"y", pts.y}, {"sigma", pts.sigma}};
   pts.annotate(j);

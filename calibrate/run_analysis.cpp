@@ -65,8 +65,12 @@ nlohmann::json yield_covariance(const YieldFit& y) {
   const auto& C = y.fit.covariance;  // 2 x 2, row-major, parameters (mu, c)
   if (C.size() != 4) return nullptr;
   const double corr = C[1] / std::sqrt(C[0] * C[3]);
-  return {{"parameters", {"mu", "c_star"}}, {"mu_mu", number(C[0])}, {"mu_c_star", number(C[1])},
-          {"c_star_c_star", number(C[3])}, {"correlation_mu_c_star", number(corr)}};
+  nlohmann::json j = covariance_json({"mu", "c_star"}, C);
+  j["mu_mu"] = number(C[0]);
+  j["mu_c_star"] = number(C[1]);
+  j["c_star_c_star"] = number(C[3]);
+  j["correlation_mu_c_star"] = number(corr);
+  return j;
 }
 
 /// A block-averaged steady-state mean of one torque series (E9) over the fields' window.

@@ -290,6 +290,15 @@ TEST(Selection, StudyDefaultsChooseTheRunsOfEachLaw) {
   EXPECT_EQ(e13["runs"][0], "dry");
   // E18 at gamma = 0.02 only: 9 wet volumes.
   EXPECT_EQ(L["E18"]["n_points"].get<int>(), 9);
+  // Its parameter covariance: the diagonal is the squared standard errors, the slope and the
+  // intercept anti-correlated (all S_c* > 0).
+  const auto& cov = L["E18"]["covariance"];
+  ASSERT_EQ(cov["parameters"], json({"g", "h"}));
+  const double sg = L["E18"]["parameters"]["g"]["stderr"], sh = L["E18"]["parameters"]["h"]["stderr"];
+  EXPECT_NEAR(cov["matrix"][0][0].get<double>(), sg * sg, 1e-9 * sg * sg);
+  EXPECT_NEAR(cov["matrix"][1][1].get<double>(), sh * sh, 1e-9 * sh * sh);
+  EXPECT_LT(cov["correlation"][0][1].get<double>(), -0.3);
+  EXPECT_NEAR(cov["correlation"][0][1].get<double>(), cov["correlation"][1][0].get<double>(), 1e-12);
   // E12: gamma <= 0.04 and V_b <= 200 (all volumes here): 3 gammas x 9.
   EXPECT_EQ(doc["cohesion"]["p"]["n_points"].get<int>(), 27);
   EXPECT_NEAR(doc["cohesion"]["p"]["value"].get<double>(), 3.0, 0.05);

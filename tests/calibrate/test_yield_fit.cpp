@@ -54,7 +54,7 @@ TEST(YieldFit, RecoversKnownParametersWithinThreeStderr) {
 TEST(YieldFit, StderrMatchesScatterOverSeeds) {
   const double mu = 0.16, c = 0.45;
   for (double noise : {0.005, 0.2}) {
-    std::vector<double> mus, cs, mse, cse;
+    std::vector<double> mus, cs, mse, cse, cov;
     for (unsigned seed = 100; seed < 400; ++seed) {
       const Band b = synthetic(mu, c, noise, seed);
       const YieldFit f = fit_yield(b.P, b.tau);
@@ -62,8 +62,19 @@ TEST(YieldFit, StderrMatchesScatterOverSeeds) {
       cs.push_back(f.c);
       mse.push_back(f.mu_se);
       cse.push_back(f.c_se);
+      ASSERT_EQ(f.fit.covariance.size(), 4u);
+      cov.push_back(f.fit.covariance[1]);  // cov(mu, c)
     }
     const auto smu = test::stats(mus), sc = test::stats(cs);
+    // The stated mu-c covariance against the covariance of the estimates over the seeds:
+    // negative (the intercept falls as the slope rises) and of the same size.
+    double sample_cov = 0.0;
+    for (std::size_t k = 0; k < mus.size(); ++k) sample_cov += (mus[k] - smu.mean) * (cs[k] - sc.mean);
+    sample_cov /= static_cast<double>(mus.size() - 1);
+    const double stated_cov = test::stats(cov).mean;
+    std::printf("yield fit, noise %g: covariance(mu, c) stated %.4g, scatter %.4g\n", noise, stated_cov, sample_cov);
+    EXPECT_LT(stated_cov, 0.0);
+    EXPECT_NEAR(stated_cov / sample_cov, 1.0, 0.3) << "noise " << noise;
     const double rmu = test::stats(mse).mean / smu.sd, rc = test::stats(cse).mean / sc.sd;
     std::printf("yield fit, noise %g: stderr/scatter mu %.3f, c %.3f\n", noise, rmu, rc);
     EXPECT_NEAR(rmu, 1.0, 0.3) << "noise " << noise;
