@@ -101,6 +101,8 @@ def not_fitted(ax, law, what):
 
 def law_plot(ax, law, kind, label, what, color=None):
     """Data (x, y, sigma) of a law object and its fitted line."""
+    if isinstance(law, dict) and law.get("status") == "not selected":
+        return  # the sweep asked for no fit of this group
     if not fitted(law):
         not_fitted(ax, law, what)
         return
