@@ -89,9 +89,9 @@ def expand_group(k, g, runs, bin_dir):
                                   f"linear.kc={kc}", "linear.fmax=auto", f"linear.equivalence={kind}"]})
 
 
-def expand(sweep, bin_dir):
+def expand(sweep, bin_dir, scene_seed):
     runs = []
-    allowed = {"model", "gamma", "vb_nl", "equivalence", "set", "tag"}
+    allowed = {"model", "gamma", "vb_nl", "equivalence", "set", "tag", "seeds"}
     for k, g in enumerate(sweep.get("group", [])):
         unknown = set(g) - allowed
         if unknown:
@@ -105,14 +105,34 @@ def expand(sweep, bin_dir):
             fail(f"group {k + 1}: a group with `set` needs a `tag` (a suffix that keeps its run names apart)")
         if tag and not tag.replace("-", "").isalnum():
             fail(f"group {k + 1}: tag = {tag!r}; letters, digits and '-' only")
+        # `seeds`: replicas, each run of the group once per seed (run.seed), each seed from its own
+        # settled packing (packing_sSEED.h5); the scene's own seed uses the shared packing.h5 and
+        # keeps the plain run name. Replicas measure the packing-to-packing spread.
+        seeds = g.get("seeds", [None])
+        if not isinstance(seeds, list) or not seeds or not all(
+                s is None or (isinstance(s, int) and not isinstance(s, bool) and 0 <= s <= 4294967295) for s in seeds):
+            fail(f"group {k + 1}: seeds = {seeds!r}; expected a non-empty list of integers in [0, 4294967295]")
+        if len(set(seeds)) != len(seeds):
+            fail(f"group {k + 1}: seeds = {seeds!r} lists a seed twice")
         first = len(runs)
         expand_group(k, g, runs, bin_dir)
-        for r in runs[first:]:
-            if tag:
-                r["name"] += f"_{tag}"
-            r["sets"] += extra
-            if extra:
-                r["set"] = extra
+        group_runs = runs[first:]
+        del runs[first:]
+        for seed in seeds:
+            for base in group_runs:
+                r = json.loads(json.dumps(base))
+                if tag:
+                    r["name"] += f"_{tag}"
+                r["sets"] += extra
+                if extra:
+                    r["set"] = extra
+                if seed is not None and seed != scene_seed:
+                    r["name"] += f"_s{seed}"
+                    r["sets"].append(f"run.seed={seed}")
+                    r["seed"], r["packing"] = seed, f"packing_s{seed}"
+                else:
+                    r["seed"], r["packing"] = scene_seed, "packing"
+                runs.append(r)
     names = [r["name"] for r in runs]
     dup = {n for n in names if names.count(n) > 1}
     if dup:
@@ -123,16 +143,48 @@ def expand(sweep, bin_dir):
 
 
 def dem_recipes(launcher, name):
-    """The recipes of the packing and of a run (base: its path stem): local processes, or Slurm jobs
-    through pipelines/slurm/launch.py (docs/cluster.md), with the same files as result."""
+    """The recipes of a packing (its stem: packing or packing_sSEED) and of a run (base: its path
+    stem; pack: its packing's stem): local processes, or Slurm jobs through
+    pipelines/slurm/launch.py (docs/cluster.md), with the same files as result."""
     if launcher == "local":
-        return ("\t$(BIN)/wetshear-dem fill --config $(SCENE) --out $@",
-                lambda base: f"\t$(BIN)/wetshear-dem run --config $(SCENE) --packing $(OUT)/packing.h5 "
-                             f"$$(cat {base}.args) --out $@")
+        return (lambda stem: f"\t$(BIN)/wetshear-dem fill --config $(SCENE) $$(cat $(OUT)/{stem}.args) --out $@",
+                lambda base, pack: f"\t$(BIN)/wetshear-dem run --config $(SCENE) --packing $(OUT)/{pack}.h5 "
+                                   f"$$(cat {base}.args) --out $@")
     launch = "\t$(SLURM_LAUNCH) --scene $(SCENE) --out $@"
-    return (f"{launch} --kind fill --name ws-{name}-packing",
-            lambda base: f"{launch} --kind run --name ws-{name}-$(basename $(notdir $@)) "
-                         f"--packing $(OUT)/packing.h5 --args {base}.args")
+    return (lambda stem: f"{launch} --kind fill --name ws-{name}-{stem} --args $(OUT)/{stem}.args",
+            lambda base, pack: f"{launch} --kind run --name ws-{name}-$(basename $(notdir $@)) "
+                               f"--packing $(OUT)/{pack}.h5 --args {base}.args")
+
+
+def plan(bin_dir, scene, sets):
+    """`wetshear-dem plan`: particles and steps of a run or fill of the scene (counts estimated)."""
+    cmd = [f"{bin_dir}/wetshear-dem", "plan", "--config", scene]
+    for x in sets:
+        cmd += ["--set", x]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"{' '.join(cmd)}: {r.stderr.strip()}")
+    return json.loads(r.stdout)
+
+
+def scene_seed_of(scene):
+    """The scene's run.seed (the schema's default 1 when the scene leaves it out, common/scene_schema.cpp)."""
+    with open(scene, "rb") as f:
+        return int(tomllib.load(f).get("run", {}).get("seed", 1))
+
+
+def estimate(bin_dir, scene, runs, packings):
+    """The sweep's DEM cost before anything runs: particles x steps from `wetshear-dem plan` at the
+    one-thread rate measured in docs/performance.md (pipelines/slurm/launch.py); fills at their cap."""
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "slurm"))
+    from launch import rate  # noqa: E402
+    p = plan(bin_dir, scene, runs[0]["sets"])
+    run_s = (p["free"] + p["wall"]) * p["steps"] / rate(1)
+    fill_s = (p["fill_free"] + p["wall"]) * p["fill_steps_max"] / rate(1)
+    total = len(runs) * run_s
+    return (f"estimate: {len(runs)} runs x {run_s:.0f} CPU s ({p['free'] + p['wall']} particles, {p['steps']} steps"
+            f" at {rate(1):.3g} particle-steps/s) = {total / 3600:.2f} CPU h, plus {len(packings)} fill(s) of at most"
+            f" {fill_s:.0f} CPU s each (settling usually stops at a fraction of fill.t_max)")
 
 
 SLURM_MK = [
@@ -163,7 +215,8 @@ def main():
     scene = f"pipelines/scenes/{sweep.get('scene', 'quick')}.toml"
     if not os.path.exists(scene):
         fail(f"{a.sweep}: scene = {sweep.get('scene')!r}: no file {scene}")
-    runs = expand(sweep, a.bin)
+    scene_seed = scene_seed_of(scene)
+    runs = expand(sweep, a.bin, scene_seed)
     out = a.out
     os.makedirs(f"{out}/runs", exist_ok=True)
     os.makedirs(f"{out}/contact", exist_ok=True)
@@ -187,14 +240,16 @@ def main():
     fill_recipe, run_recipe = dem_recipes(a.launcher, os.path.basename(os.path.normpath(out)))
     if a.launcher == "slurm":
         mk += SLURM_MK
-    write_if_changed(f"{out}/packing.args", "\n")
-    mk += ["$(OUT)/packing.h5: $(SCENE) $(OUT)/packing.args", fill_recipe]
+    packings = sorted({(r["packing"], r["seed"]) for r in runs}, key=lambda p: (p[0] != "packing", p[1]))
+    for stem, seed in packings:
+        write_if_changed(f"{out}/{stem}.args", ("" if stem == "packing" else f"--set run.seed={seed}") + "\n")
+        mk += [f"$(OUT)/{stem}.h5: $(SCENE) $(OUT)/{stem}.args", fill_recipe(stem)]
     runs_h5, calibs, preds = [], [], []
     for r in runs:
         base = f"$(OUT)/runs/{r['name']}"
         write_if_changed(f"{out}/runs/{r['name']}.args", " ".join(f"--set {s}" for s in r["sets"]) + "\n")
-        mk += ["", f"{base}.h5: $(OUT)/packing.h5 $(SCENE) {base}.args",
-               run_recipe(base),
+        mk += ["", f"{base}.h5: $(OUT)/{r['packing']}.h5 $(SCENE) {base}.args",
+               run_recipe(base, r["packing"]),
                f"{base}.calib.json: {base}.h5",
                f"\t$(BIN)/wetshear-calibrate run {base}.h5 --out $@ {cal_args}",
                # E52: the cohesion from the torque through the band model, beside c* and c_eq
@@ -235,7 +290,9 @@ def main():
            "\t$(PY) pipelines/report.py $(OUT)",
            "", "all: $(OUT)/report/report.md", ""]
     write_if_changed(f"{out}/sweep.mk", "\n".join(mk))
-    print(f"sweep: {len(runs)} DEM runs from {a.sweep} on {scene} -> {out}/sweep.mk", file=sys.stderr)
+    print(f"sweep: {len(runs)} DEM runs from {len(packings)} packing(s) of {a.sweep} on {scene} -> {out}/sweep.mk",
+          file=sys.stderr)
+    print(estimate(a.bin, scene, runs, packings), file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -248,7 +248,7 @@ def job(a):
     req = request(plan, a.kind, a.safety, limit_s, a.retries, a.rate)
     req["kind"] = a.kind
     if a.kind == "fill":
-        cmd = [f"{a.bin}/wetshear-dem", "fill", "--config", a.scene, "--out", out]
+        cmd = [f"{a.bin}/wetshear-dem", "fill", "--config", a.scene, *sets, "--out", out]
     else:
         cmd = [f"{a.bin}/wetshear-dem", "run", "--config", a.scene, "--packing", os.path.abspath(a.packing), *sets,
                "--out", out]
@@ -307,7 +307,7 @@ def main():
     j.add_argument("--scene", required=True)
     j.add_argument("--out", required=True, help="run or packing file to make")
     j.add_argument("--packing", help="settled packing (runs)")
-    j.add_argument("--args", help="file with the run's --set options")
+    j.add_argument("--args", help="file with the run's (or the fill's) --set options")
     j.add_argument("--partition", default="")
     j.add_argument("--account", default="")
     j.add_argument("--sbatch-args", default="", help="more sbatch options for every job (SLURM_ARGS)")
