@@ -10,6 +10,7 @@
 #include "calibrate/json_io.hpp"
 #include "calibrate/least_squares.hpp"
 #include "calibrate/macro_torque.hpp"
+#include "calibrate/replicas.hpp"
 #include "common/cli.hpp"
 #include "common/error.hpp"
 #include "common/h5.hpp"
@@ -395,15 +396,19 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
       {"laws", "c0, E10, E11, E12, E18, c0_over_gamma, energy (and the contract's cohesion); E13 uses T_z*, E17 c_eq* "
                "(E16), whatever the basis"}};
 
+  // Replicas (E53, docs/physics.md §7.2): every parameter point once, the mean of its runs from
+  // different packings, with the larger of fit error and measured spread.
+  ReplicaMerge merged = merge_replicas(runs);
+  const std::vector<RunSummary>& points = merged.points;
   std::vector<const RunSummary*> all;
-  for (const auto& r : runs) all.push_back(&r);
+  for (const auto& r : points) all.push_back(&r);
   // Macroscopic friction for the continuum: inverse-variance weighted mean of the per-run fits
   // (E8) over the runs of its selection (the study: 0.02 <= gamma <= 0.04 N/m, where mu is
   // constant); every run's mu is listed for the plots of mu against gamma* and V_b.
   doc["mu"] = mean_json("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
                         [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
   doc["mu_by_run"] = json::array();
-  for (const auto& r : runs)
+  for (const auto& r : points)
     doc["mu_by_run"].push_back({{"run", r.source}, {"family", r.family}, {"gamma_N_m", r.gamma},
                                 {"gamma_star", r.gamma_star}, {"vb_nl", r.vb_nl}, {"mu", r.mu}, {"mu_stderr", r.mu_se}});
 
@@ -426,12 +431,18 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   // take every c_T* at the one macroscopic mu instead, to first order in the difference
   // (c_T*(mu_macro) = c_T* + dc_T*/dmu (mu_macro - mu)), with the torque's error alone; the
   // macroscopic mu's own error is common to all points (it cancels in c - c0).
-  std::vector<RunSummary> moved(runs);
-  if (opt.basis == CohesionBasis::torque && std::isfinite(mu_macro))
-    for (auto& r : moved) {
+  // With replicas each run is moved with its own mu before the points are merged again, so
+  // that the cohesion's spread is measured on the moved values.
+  if (opt.basis == CohesionBasis::torque && std::isfinite(mu_macro)) {
+    std::vector<RunSummary> each(runs);
+    for (auto& r : each) {
       r.c += r.c_dmu * (mu_macro - r.mu);
       r.c_se = r.c_se_torque;
     }
+    remerge_cohesion(merged, each);
+  }
+  doc["replicas"] = replicas_json(merged, runs);
+  const std::vector<RunSummary>& moved = merged.points;
   std::map<std::string, std::vector<const RunSummary*>> fams;
   // §5.3: gamma = 0 is the plain dry model, whatever contact.model says.
   for (const auto& r : moved) fams[r.gamma == 0.0 ? std::string("dry") : r.family].push_back(&r);

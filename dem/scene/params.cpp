@@ -10,6 +10,7 @@
 #include "common/error.hpp"
 #include "common/physics/scaling.hpp"
 #include "dem/periodicity.hpp"
+#include "dem/validate.hpp"
 #include "common/physics/timestep.hpp"
 
 namespace ws::dem::scene {
@@ -19,7 +20,6 @@ constexpr double kMaxSteps = 1e12;       ///< steps of a run or a settling (the 
 constexpr double kMaxRows = 1e7;         ///< time-series rows or output files of one run
 constexpr double kMaxParticles = 5e7;    ///< particles of a cell, nodes of a field grid
 constexpr std::size_t kMaxNameLength = 1024;
-constexpr double kMaxStartOverlap = 0.05;  ///< validate_particles' limit at the start of a run
 
 /// Problems of a periodic wedge (docs/physics.md §4.1), or "": at most 180 deg, the images needed at
 /// the inner wall (no particle centre is nearer the axis than R_i) within m Phi < pi, and

@@ -360,7 +360,7 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
     Particles p = pk.particles;
     for (auto& v : p.vel) v = Vec3{};
     for (auto& w : p.omega) w = Vec3{};
-    validate_particles(p, 0.05);  // radii, finite positions, no start overlaps beyond 5 % of d
+    validate_particles(p);  // radii, finite positions, no start overlaps beyond kMaxStartOverlap of d
     eng.emplace(law, std::move(p), per, walls, es);
     record_row(*eng, sp, ts);
   }
@@ -554,7 +554,7 @@ void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& o
   io::Progress pr("fill (settling, capped at fill.t_max)", progress, "sim s/s");
   const Packing pk = make_packing(sp, [&](const std::string&, double t) { pr.update(t, sp.fill_t_max, t); });
   try {  // never write a packing that a run would refuse
-    validate_particles(pk.particles, 0.05);
+    validate_particles(pk.particles);
   } catch (const InputError& e) {
     throw InputError("the settled bed fails the start checks of a run (too soft a contact.k for its weight?): " +
                      e.messages().front());

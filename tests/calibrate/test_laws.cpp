@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -255,7 +257,9 @@ TEST(Laws, FamiliesAreFittedApart) {
   EXPECT_NEAR(doc["cohesion"]["p"]["value"].get<double>(), 3.0, 0.05);  // the contract is the liquid family
   EXPECT_NEAR(f["dry"]["c_star"]["value"].get<double>(), 0.01, 0.005);
   EXPECT_FALSE(f["dry"].contains("E12"));
-  EXPECT_EQ(doc["mu"]["n_points"].get<int>(), 103);  // mu over all runs of all families
+  // mu over all points of all families: the three dry runs are replicas of one point (E53)
+  EXPECT_EQ(doc["mu"]["n_points"].get<int>(), 101);
+  EXPECT_EQ(doc["replicas"]["points"][0]["n"].get<int>(), 3);
   EXPECT_EQ(f["liquid"]["mu"]["n_points"].get<int>(), 50);
 }
 
@@ -342,4 +346,68 @@ TEST(Selection, SweepFileOverridesAndBadTablesAreErrors) {
     EXPECT_NE(all.find("laws.E10.vb: unknown key"), std::string::npos) << all;
     EXPECT_NE(all.find("laws.E11.gamma = 0.04, 0.01: expected [min, max]"), std::string::npos) << all;
   }
+}
+
+// E53: replicas of one point enter once, as their mean; the pooled spread replaces every
+// point's fit error where it is larger (the replicas' mean: divided by sqrt(n)).
+TEST(Replicas, MeanAndPooledSpreadReplaceTheFitError) {
+  std::vector<RunSummary> runs = sweep(7, 0.02);
+  const auto it = std::find_if(runs.begin(), runs.end(), [](const RunSummary& r) { return r.source == "g0.02_v14"; });
+  ASSERT_NE(it, runs.end());
+  const RunSummary base = *it;
+  const double d = 0.15, dmu = 0.03, dT = 40.0;  // far above the fit errors 0.02, 0.01, sigma_T
+  for (int s : {+1, -1}) {
+    RunSummary r = base;
+    r.source = fmt::format("g0.02_v14_s{}", s > 0 ? 2 : 3);
+    r.c += s * d;
+    r.mu += s * dmu;
+    r.torque += s * dT;
+    runs.push_back(r);
+  }
+  LawsOptions opt;
+  opt.allow_partial = true;
+  const json doc = fit_laws(runs, opt);
+  const json& rep = doc.at("replicas");
+  // Deviations 0, +d, -d from the mean over 3 - 1 degrees of freedom: the spread is d.
+  EXPECT_EQ(rep.at("dof").get<int>(), 2);
+  EXPECT_NEAR(rep.at("spread").at("c_star").get<double>(), d, 1e-12);
+  EXPECT_NEAR(rep.at("spread").at("mu").get<double>(), dmu, 1e-12);
+  EXPECT_NEAR(rep.at("spread").at("torque_star").get<double>(), dT, 1e-9);
+  ASSERT_EQ(rep.at("points").size(), 1u);
+  const json& pt = rep.at("points")[0];
+  EXPECT_EQ(pt.at("n").get<int>(), 3);
+  EXPECT_NEAR(pt.at("mean").at("c_star").get<double>(), base.c, 1e-12);
+  EXPECT_NEAR(pt.at("stderr").at("c_star").get<double>(), d / std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(pt.at("stderr").at("mu").get<double>(), dmu / std::sqrt(3.0), 1e-12);
+
+  // In E10 at 0.02 N/m the merged point is one point (not three) with error d / sqrt(3);
+  // every other point's fit error 0.02 is raised to the spread d.
+  const json& e10 = doc.at("/families/liquid/E10/gamma=0.02"_json_pointer);
+  ASSERT_EQ(e10.at("status"), "fitted");
+  const auto& names = e10.at("runs");
+  const auto& sigma = e10.at("data").at("sigma");
+  int merged = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string n = names[i];
+    if (n.find(" + ") != std::string::npos) {
+      ++merged;
+      EXPECT_EQ(n, "g0.02_v14 + g0.02_v14_s2 + g0.02_v14_s3");
+      EXPECT_NEAR(sigma[i].get<double>(), d / std::sqrt(3.0), 1e-12);
+    } else {
+      EXPECT_NEAR(sigma[i].get<double>(), d, 1e-12) << n;
+    }
+  }
+  EXPECT_EQ(merged, 1);
+  EXPECT_EQ(names.size(), 9u);  // the 9 volumes > 0 of kVolumes, the replicas counted once
+}
+
+TEST(Replicas, WithoutReplicasTheFitErrorsStand) {
+  const std::vector<RunSummary> runs = sweep(7, 0.02);
+  LawsOptions opt;
+  opt.allow_partial = true;
+  const json doc = fit_laws(runs, opt);
+  EXPECT_EQ(doc.at("replicas").at("dof").get<int>(), 0);
+  EXPECT_TRUE(doc.at("replicas").at("points").empty());
+  for (const auto& s : doc.at("/families/liquid/E10/gamma=0.02/data/sigma"_json_pointer))
+    EXPECT_NEAR(s.get<double>(), 0.02, 1e-15);
 }
