@@ -27,6 +27,7 @@ TOL = 0.05  # the study's criterion: within 5 % of the accurate run
 QUANTITIES = [  # key, label, unit of the absolute value
     ("mu", "mu", "1"),
     ("c_star", "c*", "1"),
+    ("c_T", "c_T* (torque, E52)", "1"),  # the cohesion from the torque through the band model
     ("torque", "T_z / M", "Pa"),
     ("mu_T", "torque friction T_z / (M P_avg)", "1"),  # comparable across cell sizes (P_avg ~ H)
     ("centre", "band centre R_c / R_s", "1"),
@@ -67,7 +68,9 @@ def load_point(out, p, long_cost):
     tq = calib["torque"]
     M = calib["geometry"]["M_m3"]
     centre, width = band_shape(calib)
-    vals = {"mu": est(y["mu"]), "c_star": est(y["c_star"]),
+    ct_path = f"{out}/{p['calib']}".replace(".calib.json", ".ct.json")
+    ct = json.load(open(ct_path)).get("torque_cohesion", {}) if os.path.exists(ct_path) else {}
+    vals = {"mu": est(y["mu"]), "c_star": est(y["c_star"]), "c_T": est(ct.get("c_T_star")),
             "torque": (tq["mean_N_m"] / M, tq["stderr_N_m"] / M), "centre": centre, "width": width}
     P_avg = calib["band"]["P_avg_Pa"]  # E14 with c = 0: the friction the torque alone implies
     vals["mu_T"] = (tq["mean_N_m"] / (M * P_avg), tq["stderr_N_m"] / (M * P_avg))
@@ -176,7 +179,10 @@ def main():
     os.replace(f"{out}/table.csv.partial", f"{out}/table.csv")
 
     # Plot: deviation against cost, one curve per knob, one panel per quantity.
-    fig, axes = plt.subplots(2, 3, figsize=(15, 9.5))
+    ncol = math.ceil(len(QUANTITIES) / 2)
+    fig, axes = plt.subplots(2, ncol, figsize=(5 * ncol, 9.5))
+    for ax in list(axes.flat)[len(QUANTITIES):]:
+        ax.axis("off")
     markers = "osD^vP*"
     for ax, (q, name, _) in zip(axes.flat, QUANTITIES):
         ax.axhspan(-100 * TOL, 100 * TOL, color="0.9", zorder=0, label="within 5 %")
@@ -218,9 +224,9 @@ def main():
           "Deviation from each knob's reference run, in % (± one standard error). Verdict per "
           "quantity: ok = within 5 %; off = outside 5 % by more than two standard errors; ? = not "
           "resolved (the noise allows both).", "",
-          "| knob | value | particles | CPU s | cost / ref | I | mu | c* | Δmu % | Δc* % | ΔT/M % | "
-          "ΔT/(M P_avg) % | Δcentre % | Δwidth % | verdict mu, c* |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| knob | value | particles | CPU s | cost / ref | I | mu | c* | c_T* | Δmu % | Δc* % | Δc_T* % | ΔT/M % | "
+          "ΔT/(M P_avg) % | Δcentre % | Δwidth % | verdict mu, c*, c_T* |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def pm(p, q):
         d, s = p["dev"][q]
@@ -228,11 +234,13 @@ def main():
     for p in rows:
         mu, mus = p["values"]["mu"]
         c, cs = p["values"]["c_star"]
+        ct, cts = p["values"]["c_T"]
         star = " (base)" if p["base"] else ""
         md.append(f"| {p['knob']} | {label(p)}{star} | {p['particles']} | {p['cpu_s']:.0f} | {p['cost_ratio']:.2g} | "
-                  f"{p['inertial']:.2g} | {mu:.4f} ± {mus:.4f} | {c:.3f} ± {cs:.3f} | {pm(p, 'mu')} | "
-                  f"{pm(p, 'c_star')} | {pm(p, 'torque')} | {pm(p, 'mu_T')} | {pm(p, 'centre')} | {pm(p, 'width')} | "
-                  f"{verdict(p, 'mu')}, {verdict(p, 'c_star')} |")
+                  f"{p['inertial']:.2g} | {mu:.4f} ± {mus:.4f} | {c:.3f} ± {cs:.3f} | {ct:.3f} ± {cts:.3f} | "
+                  f"{pm(p, 'mu')} | {pm(p, 'c_star')} | {pm(p, 'c_T')} | {pm(p, 'torque')} | {pm(p, 'mu_T')} | "
+                  f"{pm(p, 'centre')} | {pm(p, 'width')} | "
+                  f"{verdict(p, 'mu')}, {verdict(p, 'c_star')}, {verdict(p, 'c_T')} |")
     for k, sp in spreads.items():
         md += ["", f"## Run-to-run noise: {k} ({sp['n']} random packings, cell scale {sp['scale']:g})", "",
                "| quantity | mean | spread (sd) | sd / mean | mean fit stderr |", "|---|---|---|---|---|"]
@@ -269,19 +277,43 @@ def main():
             cpu = sum(p["cpu_s"] for p in reps) / len(reps)
             md.append(f"| {k} | {sp['n']} | {cpu:.0f} | " + " | ".join(cells) + " |")
             summary["against_accurate"][k] = {"n": sp["n"], "cpu_s_per_run": cpu, "deviation": entry}
+    # The cost of the cohesion to 10 % on each basis: a single run's error is the larger of its
+    # fit error and its group's replica spread; n runs bring it down by sqrt(n), so 10 % of |c|
+    # takes n = (error / (0.1 |c|))^2 runs of the group's CPU time.
+    md += ["", "## Cost of the cohesion to 10 %, per basis", "",
+           "A single run's error: the larger of its mean fit error and the replicas' spread; runs needed "
+           "for 10 % of the group's mean cohesion: (error / 0.1 |c|)², at the group's CPU time per run.", "",
+           "| group | n | CPU s per run | basis | mean | single-run error | runs for 10 % | CPU h for 10 % |",
+           "|---|---|---|---|---|---|---|---|"]
+    summary["cohesion_to_10pc"] = {}
+    for k, sp in spreads.items():
+        cpu = sum(p["cpu_s"] for p in groups[k]) / len(groups[k])
+        for q, name in (("c_star", "yield (c*, E8)"), ("c_T", "torque (c_T*, E52)")):
+            if q not in sp:
+                continue
+            err = max(sp[q]["sd"], sp[q]["fit_stderr_mean"])
+            m = sp[q]["mean"]
+            n = (err / (0.1 * abs(m))) ** 2 if m else math.inf
+            summary["cohesion_to_10pc"].setdefault(k, {})[q] = {"mean": m, "single_run_error": err, "runs": n,
+                                                               "cpu_s": n * cpu}
+            md.append(f"| {k} | {sp['n']} | {cpu:.0f} | {name} | {m:.3f} | {err:.3f} | {math.ceil(n)} | "
+                      f"{n * cpu / 3600:.2g} |")
     md += ["", "## Cheapest setting per knob within 5 %", ""]
     for k in knobs:
         pts = sorted((p for p in rows if p["knob"] == k), key=lambda p: p["cpu_s"])
         ok_mu = [p for p in pts if verdict(p, "mu") in ("ok", "ref")]
         ok_both = [p for p in pts if verdict(p, "mu") in ("ok", "ref") and verdict(p, "c_star") in ("ok", "ref")]
+        ok_torque = [p for p in pts if verdict(p, "mu") in ("ok", "ref") and verdict(p, "c_T") in ("ok", "ref")]
         base = next((p for p in pts if p["base"]), None)
         entry = {"cheapest_mu_within_5pc": label(ok_mu[0]) if ok_mu else None,
                  "cheapest_mu_and_c_within_5pc": label(ok_both[0]) if ok_both else None,
+                 "cheapest_mu_and_c_T_within_5pc": label(ok_torque[0]) if ok_torque else None,
                  "base": None if base is None else {q: base["dev"][q] for q, _, _ in QUANTITIES},
                  "base_cost_ratio": None if base is None else base["cost_ratio"]}
         summary["knobs"][k] = entry
         line = f"- **{k}**: mu within 5 % from {entry['cheapest_mu_within_5pc'] or 'no setting'}"
         line += f"; mu and c* within 5 % from {entry['cheapest_mu_and_c_within_5pc'] or 'no setting'}"
+        line += f"; mu and c_T* within 5 % from {entry['cheapest_mu_and_c_T_within_5pc'] or 'no setting'}"
         if base is not None and base["reference"]:
             line += "; the base setting is the reference"
         elif base is not None:

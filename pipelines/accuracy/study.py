@@ -176,13 +176,16 @@ def generate(a):
         mk += [f"{b}.h5: $(OUT)/packings/{r['packing']}.h5 $(SCENE) {b}.args",
                f"\t$(BIN)/wetshear-dem run --config $(SCENE) --packing $(OUT)/packings/{r['packing']}.h5 "
                f"$$(cat {b}.args) --out $@",
-               f"{b}.calib.json: {b}.h5", f"\t$(BIN)/wetshear-calibrate run $< --out $@ {cal_args}".rstrip(), ""]
+               f"{b}.calib.json: {b}.h5", f"\t$(BIN)/wetshear-calibrate run $< --out $@ {cal_args}".rstrip(),
+               # E52: the cohesion from the torque through the band model, beside E8's c*
+               f"{b}.ct.json: {b}.calib.json", "\t$(BIN)/wetshear-continuum invert $< --out $@", ""]
     for pname, p in post.items():
         b = f"$(OUT)/post/{pname}"
         mk += [f"{b}.h5: $(OUT)/runs/{long_name}.h5",
                f"\t$(PY) pipelines/accuracy/study.py timed --cpu {b}.cpu -- $(BIN)/wetshear-dem cg $< "
                f"--width {p['width']!r} --window {p['window'][0]!r},{p['window'][1]!r} --out $@",
-               f"{b}.calib.json: {b}.h5", f"\t$(BIN)/wetshear-calibrate run $< --out $@ {cal_args}".rstrip(), ""]
+               f"{b}.calib.json: {b}.h5", f"\t$(BIN)/wetshear-calibrate run $< --out $@ {cal_args}".rstrip(),
+               f"{b}.ct.json: {b}.calib.json", "\t$(BIN)/wetshear-continuum invert $< --out $@", ""]
     known = {k: (v if math.isfinite(v) else None) for k, v in base.items()}  # None: the scene's default
     manifest = {"study": a.study, "scene": scene_path, "base": {"run": base_name, **known, "window": base_window,
                                                                 "cg_width": base_width},
@@ -191,7 +194,7 @@ def generate(a):
     write_if_changed(f"{out}/manifest.json", json.dumps(manifest, indent=1) + "\n")
     # Longest runs first, so that make -j keeps every core busy to the end.
     order = sorted(runs, key=lambda n: -runs[n]["cost_estimate"])
-    calibs = [f"$(OUT)/runs/{n}.calib.json" for n in order] + [f"$(OUT)/post/{p}.calib.json" for p in post]
+    calibs = [f"$(OUT)/runs/{n}.ct.json" for n in order] + [f"$(OUT)/post/{p}.ct.json" for p in post]
     # `make packings` first: then `make -j all` starts the runs in the order listed here.
     mk += ["packings: " + " ".join(f"$(OUT)/packings/{p}.h5" for p in packings), ""]
     mk += ["$(OUT)/report.md: pipelines/accuracy/analyse.py $(OUT)/manifest.json " + " ".join(calibs),

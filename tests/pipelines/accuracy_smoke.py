@@ -80,6 +80,16 @@ check("Run-to-run noise: replica (seed) (3 random packings" in md, "report.md ha
 with h5py.File(os.path.join(out, point("replica (seed)", 2)["file"])) as f:
     check(int(f.attrs["seed"]) == 2, "the replica knob reaches its run (seed 2)")
 summary = json.load(open(os.path.join(out, "summary.json")))
+# The torque basis (E52) beside c*: each point's c_T* is its RUN.ct.json's, and the cost of the
+# cohesion to 10 % is given per basis.
+ct = json.load(open(os.path.join(out, point("time step", 0.02)["calib"].replace(".calib.json", ".ct.json"))))
+row = next(r for r in rows if r["knob"] == "time step" and r["value"].startswith("0.02"))
+check(close(float(row["c_T[1]"]), ct["torque_cohesion"]["c_T_star"]["value"], 1e-5),
+      "table.csv's c_T* is the point's own torque cohesion")
+check("## Cost of the cohesion to 10 %, per basis" in md and "| torque (c_T*, E52) |" in md,
+      "report.md gives the cost of c to 10 % on the torque basis")
+c10 = summary["cohesion_to_10pc"]["replica (seed)"]
+check(set(c10) == {"c_star", "c_T"} and all(c10[q]["runs"] > 0 for q in c10), "summary.json: both bases' cost")
 check(summary["replica_spread"]["replica (seed)"]["mu"]["sd"] > 0, "the replicas differ (mu spread > 0)")
 check(set(summary["knobs"]) == {p["knob"] for p in man["points"]}, "summary.json covers every knob")
 r = subprocess.run(["make", "--no-print-directory", "-q", "-f", os.path.join(out, "study.mk"), "all"], cwd=src)

@@ -1,0 +1,315 @@
+#!/usr/bin/python3
+"""The page of a finished reference sweep (issue 16): docs/reference-study.md and .json.
+
+    /usr/bin/python3 pipelines/reference_study.py results/reference --quick results/default
+
+reads the sweep's results (laws.json, the per-run calibrations, torque cohesions, predictions
+and run files, the report's PNGs) and the `quick` sweep's laws.json, and writes
+
+- docs/reference-study.json: every fitted constant (value, standard error, points, the runs
+  used), the `quick` value beside it and their difference in combined standard errors,
+  whether it is resolved (error below the value) and, where not, the runs and CPU time that
+  would resolve it; per run the cost and the torque predictions; the replica spreads (E53);
+- docs/reference-study/: the report's 12 plots, the dry band against the model and the
+  Fenistein-van Hecke law, the torque predictions per run, and the sweep's laws.json;
+- docs/reference-study.md: the tables, the plots and what they say, with the numbers.
+
+Nothing here is tuned: every number comes from the files; a missing file is an error.
+"""
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import shutil
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def fail(msg):
+    print(f"reference_study: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        fail(f"{path}: {e}")
+
+
+def num(x):
+    return x if isinstance(x, (int, float)) and x is not None and math.isfinite(x) else None
+
+
+def short(run):
+    """results/NAME/runs/RUN.ct.json (or several joined by ' + ') -> RUN (+ RUN ...)."""
+    return " + ".join(os.path.basename(p).split(".")[0] for p in run.split(" + "))
+
+
+def constants(laws):
+    """Every fitted constant of a laws.json: {path: {law, relation, value, stderr, n_points, runs}}."""
+    out = {}
+
+    def visit(node, path):
+        if not isinstance(node, dict):
+            return
+        if node.get("status") == "fitted":
+            base = {"law": node.get("law"), "relation": node.get("relation", node.get("method", "")),
+                    "n_points": node.get("n_points"), "runs": [short(r) for r in node.get("runs", [])]}
+            if "parameters" in node:
+                for p, pv in node["parameters"].items():
+                    out[f"{path}/{p}"] = dict(base, parameter=p, value=num(pv.get("value")), stderr=num(pv.get("stderr")))
+            elif "value" in node:
+                out[path] = dict(base, parameter=path.rsplit("/", 1)[-1], value=num(node["value"]),
+                                 stderr=num(node.get("stderr")))
+            return
+        for k, v in node.items():
+            visit(v, f"{path}/{k}" if path else k)
+
+    visit({"mu": laws["mu"], "families": laws["families"]}, "")
+    return out
+
+
+LAW_ORDER = ["mu", "c0", "E10", "c0_over_gamma", "E11", "E12", "E13", "E17", "E18", "energy"]
+
+
+def order_key(path):
+    parts = path.split("/")
+    fam = parts[1] if parts[0] == "families" else ""
+    law = parts[2] if parts[0] == "families" and len(parts) > 2 else parts[0]
+    fam_rank = {"": 0, "liquid": 1, "linear:equal-distance": 2, "linear:equal-energy": 3, "dry": 4}.get(fam, 5)
+    return (LAW_ORDER.index(law) if law in LAW_ORDER else 99, fam_rank, path)
+
+
+def label(path):
+    parts = path.split("/")
+    if parts[0] == "mu":
+        return "μ (E8, macroscopic)"
+    fam, rest = parts[1], parts[2:]
+    return f"{fam}: " + " / ".join(rest)
+
+
+def run_table(ref, manifest):
+    rows = []
+    for r in manifest["runs"]:
+        base = f"{ref}/runs/{r['name']}"
+        cal, ct, pred = load(f"{base}.calib.json"), load(f"{base}.ct.json"), load(f"{base}.pred.json")
+        with h5py.File(f"{base}.h5") as f:
+            cpu, wall = float(f.attrs["cpu_time"]), float(f.attrs["wall_time"])
+            rate, steps = float(f.attrs["particle_steps_per_s"]), None
+        p = (pred.get("runs") or [{}])[0]
+        rel, pr, me = p.get("relative_difference", {}), p.get("predicted", {}), p.get("measured", {})
+        band = pr.get("band", {})
+        tc = ct.get("torque_cohesion", {})
+        rows.append({
+            "run": r["name"], "family": cal["model"]["family"], "gamma_N_m": r["gamma"], "vb_nl": r["vb_nl"],
+            "seed": r.get("seed", 1), "cpu_s": cpu, "wall_s": wall, "particle_steps_per_s": rate,
+            "mu": cal["yield"]["mu"]["value"], "mu_stderr": num(cal["yield"]["mu"]["stderr"]),
+            "c_star": cal["yield"]["c_star"]["value"], "c_star_stderr": num(cal["yield"]["c_star"]["stderr"]),
+            "c_T_star": num(tc.get("c_T_star", {}).get("value")), "c_T_star_stderr": num(tc.get("c_T_star", {}).get("stderr")),
+            "torque_net_N_m": me.get("torque_net_N_m"), "torque_net_stderr_N_m": me.get("torque_net_stderr_N_m"),
+            "torque_outer_N_m": me.get("torque_outer_N_m"),
+            "E14_N_m": num(pr.get("torque_E14", {}).get("T", {}).get("value")),
+            "band_net_N_m": num(band.get("torque_net", {}).get("value")) if band.get("status") == "solved" else None,
+            "band_outer_N_m": num(band.get("torque", {}).get("value")) if band.get("status") == "solved" else None,
+            "rel_E14_vs_net": num(rel.get("torque_net_E14")), "rel_band_vs_net": num(rel.get("torque_net_band")),
+            "rel_band_vs_outer": num(rel.get("torque_outer_band")), "rel_band_centre": num(rel.get("band_centre")),
+            "H_bed_m": cal["geometry"]["H_bed_m"],
+        })
+    return rows
+
+
+def mean_sd(xs):
+    xs = [x for x in xs if x is not None]
+    if not xs:
+        return None, None, 0
+    m = sum(xs) / len(xs)
+    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)) if len(xs) > 1 else None
+    return m, sd, len(xs)
+
+
+def fmt(v, s=None, digits=4):
+    if v is None:
+        return "–"
+    if s is None:
+        return f"{v:.{digits}g}"
+    return f"{v:.{digits}g} ± {s:.2g}"
+
+
+def band_plot(ref, manifest, outdir):
+    """DEM band centre (erf fits) of the dry runs against the model's r_c(z) and E51 at the surface."""
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    info = []
+    for k, r in enumerate([r for r in manifest["runs"] if r["model"] == "dry"]):
+        base = f"{ref}/runs/{r['name']}"
+        cal, pred = load(f"{base}.calib.json"), load(f"{base}.pred.json")
+        hs = [h for h in cal["band"]["heights"] if h.get("erf", {}).get("fitted")]
+        ax.errorbar([h["erf"]["centre_m"]["value"] for h in hs], [h["z_m"] for h in hs],
+                    xerr=[num(h["erf"]["centre_m"].get("stderr")) or 0 for h in hs], fmt="o", ms=3, capsize=1,
+                    color=f"C{k}", label=f"DEM {r['name']} (erf centres, E39)")
+        with open(f"{base}.band.csv") as f:
+            rows = list(csv.DictReader(f))
+        ax.plot([float(x["r_c_m"]) for x in rows], [float(x["z_m"]) for x in rows], "-", color=f"C{k}", lw=1,
+                label=f"model r_c(z), {r['name']} (§8)")
+        b = pred["runs"][0]["predicted"]["band"]
+        fvh = b["fenistein_van_hecke_r"]["value"]
+        ax.plot([fvh], [r_h := cal["geometry"]["H_bed_m"]], "*", ms=12, color=f"C{k}", mec="k",
+                label=f"Fenistein–van Hecke E51 at H_bed, {r['name']}")
+        surf = [h for h in hs if h["z_m"] >= 0.75 * r_h]
+        info.append({"run": r["name"], "H_bed_m": r_h, "fvh_r_m": fvh, "model_r_surface_m": b["r_surface"]["value"],
+                     "dem_r_top_m": surf[-1]["erf"]["centre_m"]["value"] if surf else None,
+                     "dem_z_top_m": surf[-1]["z_m"] if surf else None})
+    R_s = load(f"{ref}/laws.json")["geometry"]["R_s_m"]
+    ax.axvline(R_s, color="grey", lw=0.8, ls=":", label="R_s (split)")
+    ax.set(xlabel="r [m]", ylabel="z [m]", title="dry band centre: DEM, model, E51")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(f"{outdir}/13_band_dry.png", dpi=110)
+    plt.close(fig)
+    return info
+
+
+def torque_plot(rows, outdir):
+    fig, ax = plt.subplots(figsize=(9, 4))
+    xs = list(range(len(rows)))
+    for key, lab, mk in (("rel_E14_vs_net", "E14 vs net (E9)", "o"), ("rel_band_vs_net", "2 × band vs net (E50)", "s"),
+                         ("rel_band_vs_outer", "band vs outer (E50)", "^")):
+        ax.plot([x for x, r in zip(xs, rows) if r[key] is not None], [100 * r[key] for r in rows if r[key] is not None],
+                mk, label=lab, ms=4)
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xticks(xs, [r["run"] for r in rows], rotation=90, fontsize=6)
+    ax.set(ylabel="(predicted − measured) / measured [%]", title="torque predictions per run")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(f"{outdir}/14_torque_prediction.png", dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("ref", help="results/reference")
+    ap.add_argument("--quick", default="results/default", help="the quick sweep's results (make pipeline)")
+    ap.add_argument("--out", default="docs/reference-study", help="folder of the PNGs and laws.json")
+    ap.add_argument("--doc", default="docs/reference-study", help="the page: DOC.md (its tables) and DOC.json")
+    ap.add_argument("--fill-cpu-s", type=float, default=None,
+                    help="CPU seconds of one fill (packings do not record it), for the total")
+    a = ap.parse_args()
+    ref = a.ref.rstrip("/")
+    manifest = load(f"{ref}/manifest.json")
+    laws, quick = load(f"{ref}/laws.json"), load(f"{a.quick}/laws.json")
+    laws_other = load(f"{ref}/{manifest.get('laws_other', 'laws-yield.json')}")
+    os.makedirs(a.out, exist_ok=True)
+    for png in sorted(glob.glob(f"{ref}/report/*.png")):
+        shutil.copy(png, a.out)
+    shutil.copy(f"{ref}/laws.json", f"{a.out}/laws.json")
+    shutil.copy(f"{ref}/report/report.md", f"{a.out}/report.md")
+
+    rows = run_table(ref, manifest)
+    cpu_total = sum(r["cpu_s"] for r in rows)
+    cpu_mean = cpu_total / len(rows)
+    n_pack = len({r.get("packing", "packing") for r in manifest["runs"]})
+    fill_total = (a.fill_cpu_s or 0.0) * n_pack
+    started = os.path.join(ref, "started.epoch")
+    wall_total = None
+    if os.path.exists(started) and os.path.exists(f"{ref}/report/report.md"):
+        wall_total = os.path.getmtime(f"{ref}/report/report.md") - float(open(started).read())
+
+    cs, cq, co = constants(laws), constants(quick), constants(laws_other)
+    table = []
+    for path in sorted(cs, key=order_key):
+        c = dict(cs[path], path=path)
+        v, s = c["value"], c["stderr"]
+        c["resolved"] = bool(v is not None and s is not None and abs(v) > s)
+        if not c["resolved"] and v not in (None, 0) and s is not None and c["runs"]:
+            k = (s / abs(v)) ** 2  # errors fall as 1/sqrt(runs): k times the runs to bring s to |v|
+            runs_used = sum(len(r.split(" + ")) for r in c["runs"])
+            c["to_resolve"] = {"factor": k, "runs": math.ceil(runs_used * k),
+                               "cpu_h": math.ceil(runs_used * k) * cpu_mean / 3600.0,
+                               "rule": "runs used x (stderr/|value|)^2 at the sweep's mean CPU time per run; "
+                                       "the point errors include the replica spread (E53)"}
+        q = cq.get(path)
+        if q and q["value"] is not None:
+            c["quick"] = {"value": q["value"], "stderr": q["stderr"], "n_points": q["n_points"]}
+            if v is not None and s is not None and q["stderr"] is not None:
+                comb = math.hypot(s, q["stderr"])
+                c["quick"]["difference"] = q["value"] - v
+                c["quick"]["difference_in_combined_stderr"] = (q["value"] - v) / comb if comb > 0 else None
+                c["quick"]["relative_difference"] = (q["value"] - v) / abs(v) if v else None
+        o = co.get(path)
+        if o:
+            c["other_basis"] = {"basis": manifest.get("laws_other", "").replace("laws-", "").replace(".json", ""),
+                                "value": o["value"], "stderr": o["stderr"]}
+        table.append(c)
+
+    band = band_plot(ref, manifest, a.out)
+    torque_plot(rows, a.out)
+
+    # Run-to-run spreads: the replicas (E53) and the chaotic divergence of runs from one packing.
+    same_pack_dry = [r for r in rows if r["vb_nl"] == 0 and r["seed"] == 1 and r["family"] in ("liquid", "dry")]
+    spreads = {"replicas": laws.get("replicas", {}),
+               "one_packing_vb0": {k: mean_sd([r[k] for r in same_pack_dry])
+                                   for k in ("mu", "c_star", "c_T_star", "torque_net_N_m")},
+               "one_packing_vb0_runs": [r["run"] for r in same_pack_dry]}
+    pred_stats = {k: mean_sd([r[k] for r in rows]) for k in ("rel_E14_vs_net", "rel_band_vs_net", "rel_band_vs_outer",
+                                                            "rel_band_centre")}
+    doc = {"schema": "wetshear/reference-study/1", "sweep": manifest["sweep"], "scene": manifest["scene"],
+           "laws_basis": manifest.get("laws_basis"), "laws_version": laws.get("version"),
+           "units": "* quantities scaled as docs/physics.md §2; torques N m; CPU and wall time s",
+           "scales": laws["scales"], "geometry": laws["geometry"],
+           "cost": {"runs": len(rows), "packings": n_pack, "cpu_s_runs": cpu_total, "cpu_s_per_run_mean": cpu_mean,
+                    "cpu_s_per_run_min": min(r["cpu_s"] for r in rows), "cpu_s_per_run_max": max(r["cpu_s"] for r in rows),
+                    "cpu_s_fills": fill_total, "wall_s_sweep": wall_total},
+           "constants": table, "runs": rows, "spreads": spreads, "torque_prediction": pred_stats,
+           "band_dry": band, "solid_fraction": laws["density"]["solid_fraction"]}
+    with open(f"{a.doc}.json.partial", "w") as f:
+        json.dump(doc, f, indent=1)
+        f.write("\n")
+    os.replace(f"{a.doc}.json.partial", f"{a.doc}.json")
+    tables_md(doc, f"{a.doc}.md")
+    print(f"reference_study: {len(table)} constants, {len(rows)} runs -> {a.doc}.json, {a.doc}.md (tables), {a.out}/",
+          file=sys.stderr)
+
+
+def tables_md(doc, path):
+    """The generated tables of docs/reference-study.md, between its markers (the prose around them is written
+    by hand from these numbers)."""
+    t = ["| constant | law | value ± stderr | points | resolved | `quick` value ± stderr | quick − ref [σ] | "
+         "other basis |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for c in doc["constants"]:
+        q = c.get("quick", {})
+        d = q.get("difference_in_combined_stderr")
+        res = "yes" if c["resolved"] else (f"no: ~{c['to_resolve']['runs']} runs, {c['to_resolve']['cpu_h']:.2g} CPU h"
+                                           if "to_resolve" in c else "no")
+        o = c.get("other_basis", {})
+        t.append(f"| {label(c['path'])} | {c['law']} | {fmt(c['value'], c['stderr'])} | {c['n_points']} | {res} | "
+                 f"{fmt(q.get('value'), q.get('stderr'))} | {'–' if d is None else f'{d:+.1f}'} | "
+                 f"{fmt(o.get('value'), o.get('stderr'))} |")
+    r = ["| run | seed | μ | c* (E8) | c_T* (E52) | T_net [N m] | E14 | 2×band | band vs outer | CPU s |",
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    pct = lambda x: "–" if x is None else f"{100 * x:+.1f} %"  # noqa: E731
+    for x in doc["runs"]:
+        r.append(f"| {x['run']} | {x['seed']} | {fmt(x['mu'], x['mu_stderr'], 3)} | {fmt(x['c_star'], x['c_star_stderr'], 3)} | "
+                 f"{fmt(x['c_T_star'], x['c_T_star_stderr'], 3)} | {fmt(x['torque_net_N_m'], x['torque_net_stderr_N_m'])} | "
+                 f"{pct(x['rel_E14_vs_net'])} | {pct(x['rel_band_vs_net'])} | {pct(x['rel_band_vs_outer'])} | "
+                 f"{x['cpu_s']:.0f} |")
+    text = open(path).read() if os.path.exists(path) else "<!-- constants -->\n<!-- /constants -->\n<!-- runs -->\n<!-- /runs -->\n"
+    for tag, lines in (("constants", t), ("runs", r)):
+        a, b = f"<!-- {tag} -->", f"<!-- /{tag} -->"
+        if a not in text or b not in text:
+            fail(f"{path}: markers {a} ... {b} missing")
+        text = text[:text.index(a) + len(a)] + "\n" + "\n".join(lines) + "\n" + text[text.index(b):]
+    with open(path + ".partial", "w") as f:
+        f.write(text)
+    os.replace(path + ".partial", path)
+
+
+if __name__ == "__main__":
+    main()
