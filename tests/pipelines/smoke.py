@@ -25,12 +25,14 @@ def make(*extra):
     return subprocess.run(cmd, cwd=src, capture_output=True, text=True)
 
 
-subprocess.run(["/usr/bin/python3", "pipelines/sweep.py", "pipelines/sweeps/tiny.toml", "--bin", bindir, "--out", out],
-               cwd=src, check=True)
+gen = subprocess.run(["/usr/bin/python3", "pipelines/sweep.py", "pipelines/sweeps/tiny.toml", "--bin", bindir,
+                      "--out", out], cwd=src, check=True, capture_output=True, text=True)
+check("estimate: 5 runs x" in gen.stderr and "CPU h, plus 2 fill(s)" in gen.stderr,
+      "the sweep states its CPU estimate before anything runs: " + gen.stderr[-300:])
 r = make()
 check(r.returncode == 0, "the tiny pipeline runs: " + r.stderr[-2000:])
 man = json.load(open(os.path.join(out, "manifest.json")))
-check(len(man["runs"]) == 4, "four DEM runs in the tiny sweep")
+check(len(man["runs"]) == 5, "five DEM runs in the tiny sweep (one a replica)")
 for run in man["runs"]:
     base = os.path.join(out, "runs", run["name"])
     with h5py.File(base + ".h5") as f:
@@ -71,6 +73,21 @@ check(len(pngs) == 12, f"12 plots in the report ({len(pngs)})")
 check(all(os.path.getsize(os.path.join(rep, f)) > 5000 for f in pngs), "plots are not empty")
 md = open(os.path.join(rep, "report.md")).read()
 check("| μ (macroscopic friction) |" in md and "particle-steps/s" in md, "report.md has the table and the costs")
+
+# The replica (seeds = [2]): its own packing from run.seed 2, and one merged point in the laws (E53).
+with h5py.File(os.path.join(out, "packing_s2.h5")) as f:
+    keys = f.attrs["packing_keys"]
+    check("run.seed=2" in (keys.decode() if isinstance(keys, bytes) else keys), "packing_s2.h5 is filled with seed 2")
+with h5py.File(os.path.join(out, "packing.h5")) as f, h5py.File(os.path.join(out, "packing_s2.h5")) as g:
+    check(f["particles/pos"].shape != g["particles/pos"].shape or (f["particles/pos"][:] != g["particles/pos"][:]).any(),
+          "the two packings differ")
+with h5py.File(os.path.join(out, "runs", "liquid_g0.02_v14_s2.h5")) as f:
+    check(int(f.attrs["seed"]) == 2, "the replica run has seed 2")
+rep_pts = laws["replicas"]["points"]
+check(len(rep_pts) == 1 and rep_pts[0]["n"] == 2 and laws["replicas"]["dof"] == 1, "laws.json: one point of 2 replicas")
+check(laws["replicas"]["spread"]["mu"] > 0, "the replicas' spread is measured")
+merged = [r for r in laws["families"]["liquid"]["E10"]["gamma=0.02"]["runs"] if " + " in r]
+check(len(merged) == 1 and "liquid_g0.02_v14_s2" in merged[0], "E10 takes the replicas as one point")
 
 r = make("-q")
 check(r.returncode == 0, "a second make has nothing to do")

@@ -50,8 +50,11 @@ check(rc == 0, f"defined equations and sections pass (rc {rc}: {out.strip()})")
 rc, out = run_citations(f"line one\nthe torque E9 and the made-up {E}999 (docs/physics.md)\n")
 check(rc == 1 and f"cited.md:2: {E}999 not defined" in out, f"a made-up equation fails with file:line ({out.strip()})")
 
-rc, out = run_citations(f"laws E17–{E}60\n")
-check(rc == 1 and f"{E}53" in out and f"{E}60" in out and "E17," not in out, f"a range reaching past the last equation fails ({out.strip()})")
+# the first equation past the last one physics.md defines, and a range from E17 to beyond it
+last = max(int(m) for m in __import__("re").findall(r"\*\*\(E(\d+)\)\*\*", (ROOT / "docs/physics.md").read_text()))
+rc, out = run_citations(f"laws E17–{E}{last + 7}\n")
+check(rc == 1 and f"{E}{last + 1}," in out and f"{E}{last + 7}" in out and "E17," not in out and f"E{last}," not in out,
+      f"a range reaching past the last equation fails ({out.strip()})")
 
 rc, out = run_citations(f"E7-{E}3\n")
 check(rc == 1 and "ascending" in out, "a descending range fails")
