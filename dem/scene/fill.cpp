@@ -298,10 +298,13 @@ void read_packing_info(const h5::Group& g, Packing& pk) {
   pk.n_wall = static_cast<std::size_t>(g.attr_int("n_wall"));
 }
 
-void save_packing(const std::filesystem::path& path, const Packing& pk, const config::Config& cfg) {
+void save_packing(const std::filesystem::path& path, const Packing& pk, const config::Config& cfg, double cpu_s,
+                  double wall_s) {
   h5::Writer w(path);
   auto& root = w.root();
   root.attr("kind", "wetshear settled packing");
+  if (cpu_s >= 0.0) root.attr("cpu_time", cpu_s, "s");
+  if (wall_s >= 0.0) root.attr("wall_time", wall_s, "s");
   root.attr("packing_keys", fingerprint(cfg, &defines_packing));
   write_packing_info(root, pk);
   auto g = root.create_group("particles");

@@ -40,7 +40,10 @@ double bulk_solid_fraction(const Particles& p, const SceneParams& sp);
 void write_packing_info(h5::Group& g, const Packing& pk);
 void read_packing_info(const h5::Group& g, Packing& pk);
 
-void save_packing(const std::filesystem::path& path, const Packing& pk, const config::Config& cfg);
+/// cpu_s, wall_s: the fill's cost (process CPU seconds, all threads; wall seconds), stored as
+/// cpu_time and wall_time when given.
+void save_packing(const std::filesystem::path& path, const Packing& pk, const config::Config& cfg,
+                  double cpu_s = -1.0, double wall_s = -1.0);
 /// Load a packing; InputError if it was made with different packing-defining keys.
 Packing load_packing(const std::filesystem::path& path, const config::Config& cfg);
 

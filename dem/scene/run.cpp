@@ -552,6 +552,8 @@ void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& o
   const SceneParams sp = params_from(cfg);
   if (sp.threads > 0) omp_set_num_threads(sp.threads);
   io::Progress pr("fill (settling, capped at fill.t_max)", progress, "sim s/s");
+  const double cpu0 = io::process_cpu_seconds();
+  const auto wall0 = std::chrono::steady_clock::now();
   const Packing pk = make_packing(sp, [&](const std::string&, double t) { pr.update(t, sp.fill_t_max, t); });
   try {  // never write a packing that a run would refuse
     validate_particles(pk.particles);
@@ -559,7 +561,8 @@ void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& o
     throw InputError("the settled bed fails the start checks of a run (too soft a contact.k for its weight?): " +
                      e.messages().front());
   }
-  save_packing(out, pk, cfg);
+  save_packing(out, pk, cfg, io::process_cpu_seconds() - cpu0,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
   pr.finish(fmt::format("{} free + {} wall particles, bed height {:.4g} m (H = {:.4g} m), bulk solid fraction {:.3f}, "
                         "settled in {:.3g} s{}; wrote {}",
                         pk.n_free, pk.n_wall, pk.bed_height, sp.geom.H, pk.solid_fraction, pk.settle_time,

@@ -76,6 +76,8 @@ check("| μ (macroscopic friction) |" in md and "particle-steps/s" in md, "repor
 
 # The replica (seeds = [2]): its own packing from run.seed 2, and one merged point in the laws (E53).
 with h5py.File(os.path.join(out, "packing_s2.h5")) as f:
+    check(f.attrs["cpu_time"] > 0 and f.attrs["wall_time"] > 0 and f.attrs["cpu_time_unit"] in (b"s", "s"),
+          "the packing records the fill's CPU and wall time [s]")
     keys = f.attrs["packing_keys"]
     check("run.seed=2" in (keys.decode() if isinstance(keys, bytes) else keys), "packing_s2.h5 is filled with seed 2")
 with h5py.File(os.path.join(out, "packing.h5")) as f, h5py.File(os.path.join(out, "packing_s2.h5")) as g:
