@@ -228,6 +228,12 @@ def main():
         c = dict(cs[path], path=path)
         v, s = c["value"], c["stderr"]
         c["resolved"] = bool(v is not None and s is not None and abs(v) > s)
+        c["significance"] = abs(v) / s if v is not None and s else None
+        runs_used = sum(len(r.split(" + ")) for r in c["runs"])
+        if c["resolved"] and c["significance"] < 3 and runs_used:
+            k = (3.0 / c["significance"]) ** 2  # errors fall as 1/sqrt(runs)
+            c["to_3_sigma"] = {"factor": k, "runs": math.ceil(runs_used * k),
+                               "cpu_h": math.ceil(runs_used * k) * cpu_mean / 3600.0}
         if not c["resolved"] and v not in (None, 0) and s is not None and c["runs"]:
             k = (s / abs(v)) ** 2  # errors fall as 1/sqrt(runs): k times the runs to bring s to |v|
             runs_used = sum(len(r.split(" + ")) for r in c["runs"])
@@ -237,8 +243,12 @@ def main():
                                        "the point errors include the replica spread (E53)"}
         q = cq.get(path)
         if q and q["value"] is not None:
-            c["quick"] = {"value": q["value"], "stderr": q["stderr"], "n_points": q["n_points"]}
-            if v is not None and s is not None and q["stderr"] is not None:
+            # E13's torques belong to the cell (E14: T = M (mu P_avg + c), P_avg grows with the bed):
+            # the quick cell's l and t are listed, not compared.
+            comparable = c["law"] != "E13"
+            c["quick"] = {"value": q["value"], "stderr": q["stderr"], "n_points": q["n_points"],
+                          "comparable": comparable}
+            if comparable and v is not None and s is not None and q["stderr"] is not None:
                 comb = math.hypot(s, q["stderr"])
                 c["quick"]["difference"] = q["value"] - v
                 c["quick"]["difference_in_combined_stderr"] = (q["value"] - v) / comb if comb > 0 else None
@@ -252,12 +262,13 @@ def main():
     band = band_plot(ref, manifest, a.out)
     torque_plot(rows, a.out)
 
-    # Run-to-run spreads: the replicas (E53) and the chaotic divergence of runs from one packing.
-    same_pack_dry = [r for r in rows if r["vb_nl"] == 0 and r["seed"] == 1 and r["family"] in ("liquid", "dry")]
-    spreads = {"replicas": laws.get("replicas", {}),
-               "one_packing_vb0": {k: mean_sd([r[k] for r in same_pack_dry])
-                                   for k in ("mu", "c_star", "c_T_star", "torque_net_N_m")},
-               "one_packing_vb0_runs": [r["run"] for r in same_pack_dry]}
+    # Run-to-run spread: the replicas (E53), against the runs' own fit errors.
+    rep = laws.get("replicas", {})
+    members = [m for p in rep.get("points", []) for m in p["members"]]
+    fit_mean = {q: sum(m[f"{q}_stderr"] for m in members) / len(members) for q in ("mu", "torque")} if members else {}
+    spreads = {"replicas": rep, "members_mean_fit_stderr": fit_mean,
+               "spread_over_fit_stderr": {q: rep["spread"][{"mu": "mu", "torque": "torque_star"}[q]] / fit_mean[q]
+                                          for q in fit_mean if rep["spread"].get({"mu": "mu", "torque": "torque_star"}[q])}}
     pred_stats = {k: mean_sd([r[k] for r in rows]) for k in ("rel_E14_vs_net", "rel_band_vs_net", "rel_band_vs_outer",
                                                             "rel_band_centre")}
     doc = {"schema": "wetshear/reference-study/1", "sweep": manifest["sweep"], "scene": manifest["scene"],
@@ -286,11 +297,17 @@ def tables_md(doc, path):
     for c in doc["constants"]:
         q = c.get("quick", {})
         d = q.get("difference_in_combined_stderr")
-        res = "yes" if c["resolved"] else (f"no: ~{c['to_resolve']['runs']} runs, {c['to_resolve']['cpu_h']:.2g} CPU h"
+        z = c.get("significance")
+        if "to_3_sigma" in c:
+            res = f"yes, {z:.1f}σ (3σ: ~{c['to_3_sigma']['runs']} runs, {c['to_3_sigma']['cpu_h']:.2g} CPU h)"
+        else:
+            res = f"yes, {z:.1f}σ" if c["resolved"] else None
+        res = res if c["resolved"] else (f"no: ~{c['to_resolve']['runs']} runs, {c['to_resolve']['cpu_h']:.2g} CPU h"
                                            if "to_resolve" in c else "no")
         o = c.get("other_basis", {})
+        diff = "other cell" if q and not q.get("comparable", True) else ("–" if d is None else f"{d:+.1f}")
         t.append(f"| {label(c['path'])} | {c['law']} | {fmt(c['value'], c['stderr'])} | {c['n_points']} | {res} | "
-                 f"{fmt(q.get('value'), q.get('stderr'))} | {'–' if d is None else f'{d:+.1f}'} | "
+                 f"{fmt(q.get('value'), q.get('stderr'))} | {diff} | "
                  f"{fmt(o.get('value'), o.get('stderr'))} |")
     r = ["| run | seed | μ | c* (E8) | c_T* (E52) | T_net [N m] | E14 | 2×band | band vs outer | CPU s |",
          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
