@@ -201,6 +201,9 @@ def main():
     ap.add_argument("--doc", default="docs/reference-study", help="the page: DOC.md (its tables) and DOC.json")
     ap.add_argument("--fill-cpu-s", type=float, default=None,
                     help="CPU seconds of one fill (packings do not record it), for the total")
+    ap.add_argument("--settings-check", action="append", default=[], metavar="LABEL=RUN.ct.json",
+                    help="a run of the default bridge at other settings (same packing), compared with the sweep's "
+                         "liquid_g0.02_v14 (the settings table of the page)")
     a = ap.parse_args()
     ref = a.ref.rstrip("/")
     manifest = load(f"{ref}/manifest.json")
@@ -271,7 +274,11 @@ def main():
                                           for q in fit_mean if rep["spread"].get({"mu": "mu", "torque": "torque_star"}[q])}}
     pred_stats = {k: mean_sd([r[k] for r in rows]) for k in ("rel_E14_vs_net", "rel_band_vs_net", "rel_band_vs_outer",
                                                             "rel_band_centre")}
-    doc = {"schema": "wetshear/reference-study/1", "sweep": manifest["sweep"], "scene": manifest["scene"],
+    settings = settings_checks(ref, a.settings_check, {
+        "mu": pooled_member_sd(laws, "mu"), "c_T": pooled_member_sd(laws, "c_star"),
+        "c_star": pooled_member_sd(laws_other if manifest.get("laws_basis") == "torque" else laws, "c_star"),
+        "torque_relative": pooled_member_sd(laws, "torque_star", relative=True)})
+    doc = {"schema": "wetshear/reference-study/1", "settings_checks": settings, "sweep": manifest["sweep"], "scene": manifest["scene"],
            "laws_basis": manifest.get("laws_basis"), "laws_version": laws.get("version"),
            "units": "* quantities scaled as docs/physics.md §2; torques N m; CPU and wall time s",
            "scales": laws["scales"], "geometry": laws["geometry"],
@@ -287,6 +294,56 @@ def main():
     tables_md(doc, f"{a.doc}.md")
     print(f"reference_study: {len(table)} constants, {len(rows)} runs -> {a.doc}.json, {a.doc}.md (tables), {a.out}/",
           file=sys.stderr)
+
+
+def pooled_member_sd(laws, key, relative=False):
+    """The pooled single-run spread of the replicas' own values (before any move to the macroscopic mu)."""
+    ss, dof = 0.0, 0
+    for p in laws.get("replicas", {}).get("points", []):
+        xs = [m[key] for m in p["members"]]
+        mean = sum(xs) / len(xs)
+        ss += sum(((x - mean) / (abs(mean) if relative else 1.0)) ** 2 for x in xs)
+        dof += len(xs) - 1
+    return math.sqrt(ss / dof) if dof else None
+
+
+def settings_checks(ref, checks, spread):
+    """Each LABEL=RUN.ct.json against the sweep's default bridge (same packing): deviations of mu, c*, c_T*,
+    T_z/M and the band centre, each run's error the larger of its fit error and the replicas' spread (E53)."""
+    out = []
+    base_path = f"{ref}/runs/liquid_g0.02_v14.ct.json"
+    spread_of = {k: spread.get(k) for k in ("mu", "c_star", "c_T")}
+
+    def quantities(path):
+        d = load(path)
+        y, t, g = d["yield"], d["torque"], d["geometry"]
+        tc = d["torque_cohesion"]["c_T_star"]
+        hs = [h for h in d["band"]["heights"] if h.get("erf", {}).get("fitted")
+              and 0.25 * g["H_m"] <= h["z_m"] <= 0.75 * g["H_m"]]
+        centre = sum(h["erf"]["centre_m"]["value"] for h in hs) / len(hs) / g["R_s_m"] if hs else None
+        return {"mu": (y["mu"]["value"], y["mu"]["stderr"]), "c_star": (y["c_star"]["value"], y["c_star"]["stderr"]),
+                "c_T": (tc["value"], tc["stderr"]),
+                "torque_per_M": (t["mean_N_m"] / g["M_m3"], t["stderr_N_m"] / g["M_m3"]),
+                "centre": (centre, None), "inertial": d["band"].get("inertial_number", {}).get("median")}
+    base = quantities(base_path)
+    for item in checks:
+        lab, _, path = item.partition("=")
+        q = quantities(path)
+        row = {"label": lab, "run": path, "inertial": q["inertial"], "reference_inertial": base["inertial"],
+               "deviation": {}}
+        for k in ("mu", "c_star", "c_T", "torque_per_M", "centre"):
+            (x, sx), (x0, s0) = q[k], base[k]
+            if x is None or x0 is None:
+                continue
+            sp = spread_of.get(k)
+            if k == "torque_per_M" and spread.get("torque_relative"):
+                sp = spread["torque_relative"] * abs(x0)
+            ex = max(sx or 0.0, sp or 0.0)
+            e0 = max(s0 or 0.0, sp or 0.0)
+            row["deviation"][k] = {"value": x, "reference": x0, "relative": (x - x0) / abs(x0),
+                                   "stderr": math.hypot(ex, e0) / abs(x0) if (ex or e0) else None}
+        out.append(row)
+    return out
 
 
 def tables_md(doc, path):
@@ -317,8 +374,18 @@ def tables_md(doc, path):
                  f"{fmt(x['c_T_star'], x['c_T_star_stderr'], 3)} | {fmt(x['torque_net_N_m'], x['torque_net_stderr_N_m'])} | "
                  f"{pct(x['rel_E14_vs_net'])} | {pct(x['rel_band_vs_net'])} | {pct(x['rel_band_vs_outer'])} | "
                  f"{x['cpu_s']:.0f} |")
+    st = ["| settings (default bridge, same packing) | I | Δμ % | Δc* % | Δc_T* % | Δ(T_z/M) % | Δ band centre % |",
+          "| --- | --- | --- | --- | --- | --- | --- |"]
+    for c in doc["settings_checks"]:
+        cells = []
+        for k in ("mu", "c_star", "c_T", "torque_per_M", "centre"):
+            d = c["deviation"].get(k)
+            cells.append("–" if d is None else (f"{100 * d['relative']:+.1f}" + (f" ± {100 * d['stderr']:.1f}"
+                                                                                 if d["stderr"] else "")))
+        st.append(f"| {c['label']} | {c['inertial']:.2g} (ref. {c['reference_inertial']:.2g}) | " + " | ".join(cells) + " |")
     text = open(path).read() if os.path.exists(path) else "<!-- constants -->\n<!-- /constants -->\n<!-- runs -->\n<!-- /runs -->\n"
-    for tag, lines in (("constants", t), ("runs", r)):
+    tags = [("constants", t), ("runs", r)] + ([("settings", st)] if "<!-- settings -->" in text else [])
+    for tag, lines in tags:
         a, b = f"<!-- {tag} -->", f"<!-- /{tag} -->"
         if a not in text or b not in text:
             fail(f"{path}: markers {a} ... {b} missing")
