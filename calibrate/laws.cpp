@@ -30,8 +30,6 @@ double get(const json& doc, const std::string& source, const std::string& pointe
 
 std::string key(double v) { return fmt::format("{:.6g}", v); }
 
-bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
-
 /// Points of one law, the runs they came from, and the runs its selection left out.
 struct Points {
   std::vector<double> x, y, sigma;
@@ -292,6 +290,8 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
 
 }  // namespace
 
+bool nearly_equal(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
 CohesionBasis parse_basis(const std::string& text) {
   if (text == "yield") return CohesionBasis::yield;
   if (text == "torque") return CohesionBasis::torque;
@@ -352,12 +352,12 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   for (const auto& r : runs) {
     const auto& a = r0.geometry;
     const auto& b = r.geometry;
-    if (!same(a.R_o, b.R_o) || !same(a.R_i, b.R_i) || !same(a.R_s, b.R_s) || !same(a.H, b.H) || !same(a.Phi, b.Phi))
+    if (!nearly_equal(a.R_o, b.R_o) || !nearly_equal(a.R_i, b.R_i) || !nearly_equal(a.R_s, b.R_s) || !nearly_equal(a.H, b.H) || !nearly_equal(a.Phi, b.Phi))
       errors.push_back(fmt::format(
           "{}: different geometry from {} (R_o, R_i, R_s, H, Phi = {:g}, {:g}, {:g}, {:g}, {:g} vs {:g}, {:g}, {:g}, "
           "{:g}, {:g}); runs with different geometry cannot be fitted together",
           r.source, r0.source, b.R_o, b.R_i, b.R_s, b.H, b.Phi, a.R_o, a.R_i, a.R_s, a.H, a.Phi));
-    if (!same(r.scales.d_p, r0.scales.d_p) || !same(r.scales.rho, r0.scales.rho) || !same(r.scales.g, r0.scales.g))
+    if (!nearly_equal(r.scales.d_p, r0.scales.d_p) || !nearly_equal(r.scales.rho, r0.scales.rho) || !nearly_equal(r.scales.g, r0.scales.g))
       errors.push_back(fmt::format("{}: different d_p, rho or g from {}; their scaled (*) values are not comparable",
                                    r.source, r0.source));
   }

@@ -30,6 +30,9 @@ struct RunSummary {
   Scales scales;
 };
 
+/// a and b equal to 1e-9 relative: runs of one geometry, scales or parameter point.
+bool nearly_equal(double a, double b);
+
 /// The cohesion the laws are fitted on: E8's intercept c* (`yield`) or the cohesion from the
 /// torque through the band model, c_T* (`torque`, E52; the document needs the
 /// torque_cohesion section of `wetshear-continuum invert`).

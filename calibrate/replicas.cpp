@@ -1,7 +1,5 @@
 #include "calibrate/replicas.hpp"
 
-#include <fmt/format.h>
-
 #include <cmath>
 #include <functional>
 
@@ -13,14 +11,11 @@ using nlohmann::json;
 
 namespace {
 
-bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
-
 bool same_point(const RunSummary& a, const RunSummary& b) {
-  return a.family == b.family && same(a.gamma, b.gamma) && same(a.vb_nl, b.vb_nl) && same(a.f_max, b.f_max) &&
-         same(a.sc_star, b.sc_star) && same(a.energy_star, b.energy_star);
+  return a.family == b.family && nearly_equal(a.gamma, b.gamma) && nearly_equal(a.vb_nl, b.vb_nl) &&
+         nearly_equal(a.f_max, b.f_max) && nearly_equal(a.sc_star, b.sc_star) &&
+         nearly_equal(a.energy_star, b.energy_star);
 }
-
-using Field = std::function<double&(RunSummary&)>;
 
 double mean_of(const std::vector<RunSummary>& runs, const std::vector<std::size_t>& idx,
                const std::function<double(const RunSummary&)>& v) {
@@ -31,17 +26,14 @@ double mean_of(const std::vector<RunSummary>& runs, const std::vector<std::size_
 
 /// E53: the pooled standard deviation of one quantity over every point with replicas
 /// (sum of squared deviations from each point's mean over the summed degrees of freedom).
-double pooled_spread(const std::vector<RunSummary>& runs, const std::vector<std::vector<std::size_t>>& members,
-                     const std::function<double(const RunSummary&)>& v, int& dof) {
+double pooled_spread(const std::vector<RunSummary>& runs, const ReplicaMerge& m,
+                     const std::function<double(const RunSummary&)>& v) {
   double ss = 0;
-  dof = 0;
-  for (const auto& idx : members) {
-    if (idx.size() < 2) continue;
-    const double m = mean_of(runs, idx, v);
-    for (auto i : idx) ss += (v(runs[i]) - m) * (v(runs[i]) - m);
-    dof += static_cast<int>(idx.size()) - 1;
+  for (const auto& idx : m.members) {
+    const double mean = mean_of(runs, idx, v);
+    for (auto i : idx) ss += (v(runs[i]) - mean) * (v(runs[i]) - mean);
   }
-  return dof > 0 ? std::sqrt(ss / dof) : NAN;
+  return m.dof > 0 ? std::sqrt(ss / m.dof) : NAN;
 }
 
 /// E53: the error of the mean of n replicas: max(rms fit error, single-run spread) / sqrt(n).
@@ -50,18 +42,6 @@ double point_error(const std::vector<RunSummary>& runs, const std::vector<std::s
   const double n = static_cast<double>(idx.size());
   const double rms = std::sqrt(mean_of(runs, idx, [&](const RunSummary& r) { return se(r) * se(r); }));
   return (std::isfinite(spread) ? std::max(rms, spread) : rms) / std::sqrt(n);
-}
-
-void set_cohesion(ReplicaMerge& m, const std::vector<RunSummary>& runs) {
-  int dof = 0;
-  m.spread_c = pooled_spread(runs, m.members, [](const RunSummary& r) { return r.c; }, dof);
-  for (std::size_t k = 0; k < m.points.size(); ++k) {
-    const auto& idx = m.members[k];
-    m.points[k].c = mean_of(runs, idx, [](const RunSummary& r) { return r.c; });
-    m.points[k].c_se = point_error(runs, idx, [](const RunSummary& r) { return r.c_se; }, m.spread_c);
-    m.points[k].c_se_torque =
-        point_error(runs, idx, [](const RunSummary& r) { return r.c_se_torque; }, m.spread_c);
-  }
 }
 
 }  // namespace
@@ -77,8 +57,9 @@ ReplicaMerge merge_replicas(const std::vector<RunSummary>& runs) {
     }
     m.members[k].push_back(i);
   }
-  m.spread_mu = pooled_spread(runs, m.members, [](const RunSummary& r) { return r.mu; }, m.dof);
-  m.spread_torque = pooled_spread(runs, m.members, [](const RunSummary& r) { return r.torque; }, m.dof);
+  for (const auto& idx : m.members) m.dof += static_cast<int>(idx.size()) - 1;
+  m.spread_mu = pooled_spread(runs, m, [](const RunSummary& r) { return r.mu; });
+  m.spread_torque = pooled_spread(runs, m, [](const RunSummary& r) { return r.torque; });
   for (std::size_t k = 0; k < m.points.size(); ++k) {
     const auto& idx = m.members[k];
     RunSummary& p = m.points[k];
@@ -97,11 +78,19 @@ ReplicaMerge merge_replicas(const std::vector<RunSummary>& runs) {
     p.mu_se = point_error(runs, idx, [](const RunSummary& r) { return r.mu_se; }, m.spread_mu);
     p.torque_se = point_error(runs, idx, [](const RunSummary& r) { return r.torque_se; }, m.spread_torque);
   }
-  set_cohesion(m, runs);
+  remerge_cohesion(m, runs);
   return m;
 }
 
-void remerge_cohesion(ReplicaMerge& m, const std::vector<RunSummary>& runs) { set_cohesion(m, runs); }
+void remerge_cohesion(ReplicaMerge& m, const std::vector<RunSummary>& runs) {
+  m.spread_c = pooled_spread(runs, m, [](const RunSummary& r) { return r.c; });
+  for (std::size_t k = 0; k < m.points.size(); ++k) {
+    const auto& idx = m.members[k];
+    m.points[k].c = mean_of(runs, idx, [](const RunSummary& r) { return r.c; });
+    m.points[k].c_se = point_error(runs, idx, [](const RunSummary& r) { return r.c_se; }, m.spread_c);
+    m.points[k].c_se_torque = point_error(runs, idx, [](const RunSummary& r) { return r.c_se_torque; }, m.spread_c);
+  }
+}
 
 json replicas_json(const ReplicaMerge& m, const std::vector<RunSummary>& runs) {
   json pts = json::array();

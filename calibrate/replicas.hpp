@@ -12,9 +12,6 @@
 
 namespace ws::calib {
 
-/// Which quantities the spread is measured and applied for.
-enum class ReplicaQuantity { mu, c, torque };
-
 /// The runs grouped by parameter point (family, gamma, V_b, f_max): one merged RunSummary per
 /// point (values: the replicas' mean; source: their sources joined with " + "), in the order
 /// of each point's first run, plus the member indices of every point.

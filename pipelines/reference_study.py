@@ -104,7 +104,7 @@ def run_table(ref, manifest):
         cal, ct, pred = load(f"{base}.calib.json"), load(f"{base}.ct.json"), load(f"{base}.pred.json")
         with h5py.File(f"{base}.h5") as f:
             cpu, wall = float(f.attrs["cpu_time"]), float(f.attrs["wall_time"])
-            rate, steps = float(f.attrs["particle_steps_per_s"]), None
+            rate = float(f.attrs["particle_steps_per_s"])
         p = (pred.get("runs") or [{}])[0]
         rel, pr, me = p.get("relative_difference", {}), p.get("predicted", {}), p.get("measured", {})
         band = pr.get("band", {})

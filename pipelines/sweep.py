@@ -7,6 +7,7 @@ force-overlap loops and the report. Every run's parameters live in its own .args
 rewritten only when they change, so make redoes a run exactly when its inputs changed.
 """
 import argparse
+import copy
 import itertools
 import json
 import os
@@ -120,7 +121,7 @@ def expand(sweep, bin_dir, scene_seed):
         del runs[first:]
         for seed in seeds:
             for base in group_runs:
-                r = json.loads(json.dumps(base))
+                r = copy.deepcopy(base)
                 if tag:
                     r["name"] += f"_{tag}"
                 r["sets"] += extra
