@@ -86,10 +86,21 @@ ct = json.load(open(os.path.join(out, point("time step", 0.02)["calib"].replace(
 row = next(r for r in rows if r["knob"] == "time step" and r["value"].startswith("0.02"))
 check(close(float(row["c_T[1]"]), ct["torque_cohesion"]["c_T_star"]["value"], 1e-5),
       "table.csv's c_T* is the point's own torque cohesion")
-check("## Cost of the cohesion to 10 %, per basis" in md and "| torque (c_T*, E52) |" in md,
-      "report.md gives the cost of c to 10 % on the torque basis")
+check("## Cost of the cohesion to 10 %, per basis" in md and "| torque (c_T*, E52, at each run's mu) |" in md
+      and "| torque (c_T*, E52, at the group's mean mu, as the laws) |" in md,
+      "report.md gives the cost of c to 10 % on the torque basis, at each run's mu and at the group's")
 c10 = summary["cohesion_to_10pc"]["replica (seed)"]
-check(set(c10) == {"c_star", "c_T"} and all(c10[q]["runs"] > 0 for q in c10), "summary.json: both bases' cost")
+check(set(c10) == {"c_star", "c_T", "c_T_at_mu"} and all(c10[q]["runs"] > 0 for q in c10),
+      "summary.json: both bases' cost")
+# c_T* moved to the group's mean mu to first order (E52's slope in mu, from each RUN.ct.json)
+reps = [p for p in man["points"] if p["knob"] == "replica (seed)"]
+cts = [json.load(open(os.path.join(out, p["calib"].replace(".calib.json", ".ct.json")))) for p in reps]
+mus = [c["yield"]["mu"]["value"] for c in cts]
+mu_g = sum(mus) / len(mus)
+moved = [c["torque_cohesion"]["c_T_star"]["value"] + c["torque_cohesion"]["sensitivity"]["dc_dmu_Pa"]
+         / c["scales"]["stress_Pa"] * (mu_g - m) for c, m in zip(cts, mus)]
+check(close(c10["c_T_at_mu"]["mean"], sum(moved) / len(moved), 1e-9),
+      "the torque basis at the group's mu: each replica's c_T* moved along its slope in mu")
 check(summary["replica_spread"]["replica (seed)"]["mu"]["sd"] > 0, "the replicas differ (mu spread > 0)")
 check(set(summary["knobs"]) == {p["knob"] for p in man["points"]}, "summary.json covers every knob")
 r = subprocess.run(["make", "--no-print-directory", "-q", "-f", os.path.join(out, "study.mk"), "all"], cwd=src)
