@@ -201,6 +201,9 @@ def main():
     ap.add_argument("--doc", default="docs/reference-study", help="the page: DOC.md (its tables) and DOC.json")
     ap.add_argument("--fill-cpu-s", type=float, default=None,
                     help="CPU seconds of one fill (packings do not record it), for the total")
+    ap.add_argument("--previous", default=None, metavar="LABEL=DIR",
+                    help="another sweep of this cell (e.g. at other settings): its constants beside these, with the "
+                         "difference in combined standard errors")
     ap.add_argument("--settings-check", action="append", default=[], metavar="LABEL=RUN.ct.json",
                     help="a run of the default bridge at other settings (same packing), compared with the sweep's "
                          "liquid_g0.02_v14 (the settings table of the page)")
@@ -226,6 +229,8 @@ def main():
         wall_total = os.path.getmtime(f"{ref}/report/report.md") - float(open(started).read())
 
     cs, cq, co = constants(laws), constants(quick), constants(laws_other)
+    prev_label, _, prev_dir = (a.previous or "").partition("=")
+    cp = constants(load(f"{prev_dir.rstrip('/')}/laws.json")) if a.previous else {}
     table = []
     for path in sorted(cs, key=order_key):
         c = dict(cs[path], path=path)
@@ -244,18 +249,14 @@ def main():
                                "cpu_h": math.ceil(runs_used * k) * cpu_mean / 3600.0,
                                "rule": "runs used x (stderr/|value|)^2 at the sweep's mean CPU time per run; "
                                        "the point errors include the replica spread (E53)"}
-        q = cq.get(path)
-        if q and q["value"] is not None:
-            # E13's torques belong to the cell (E14: T = M (mu P_avg + c), P_avg grows with the bed):
-            # the quick cell's l and t are listed, not compared.
-            comparable = c["law"] != "E13"
-            c["quick"] = {"value": q["value"], "stderr": q["stderr"], "n_points": q["n_points"],
-                          "comparable": comparable}
-            if comparable and v is not None and s is not None and q["stderr"] is not None:
-                comb = math.hypot(s, q["stderr"])
-                c["quick"]["difference"] = q["value"] - v
-                c["quick"]["difference_in_combined_stderr"] = (q["value"] - v) / comb if comb > 0 else None
-                c["quick"]["relative_difference"] = (q["value"] - v) / abs(v) if v else None
+        # E13's torques belong to the cell (E14: T = M (mu P_avg + c), P_avg grows with the bed):
+        # the quick cell's l and t are listed, not compared; the previous sweep has this cell.
+        compared = compare(c, cq.get(path), comparable=c["law"] != "E13")
+        if compared:
+            c["quick"] = compared
+        compared = compare(c, cp.get(path), comparable=True)
+        if compared:
+            c["previous"] = dict(compared, label=prev_label)
         o = co.get(path)
         if o:
             c["other_basis"] = {"basis": manifest.get("laws_other", "").replace("laws-", "").replace(".json", ""),
@@ -294,6 +295,21 @@ def main():
     tables_md(doc, f"{a.doc}.md")
     print(f"reference_study: {len(table)} constants, {len(rows)} runs -> {a.doc}.json, {a.doc}.md (tables), {a.out}/",
           file=sys.stderr)
+
+
+def compare(c, other, comparable):
+    """Another sweep's value of constant c: value, stderr, points, and where comparable the difference
+    (other - c) absolute, relative and in units of the two standard errors combined."""
+    if not other or other["value"] is None:
+        return None
+    v, s = c["value"], c["stderr"]
+    out = {"value": other["value"], "stderr": other["stderr"], "n_points": other["n_points"], "comparable": comparable}
+    if comparable and v is not None and s is not None and other["stderr"] is not None:
+        comb = math.hypot(s, other["stderr"])
+        out["difference"] = other["value"] - v
+        out["difference_in_combined_stderr"] = (other["value"] - v) / comb if comb > 0 else None
+        out["relative_difference"] = (other["value"] - v) / abs(v) if v else None
+    return out
 
 
 def pooled_member_sd(laws, key, relative=False):
@@ -349,8 +365,10 @@ def settings_checks(ref, checks, spread):
 def tables_md(doc, path):
     """The generated tables of docs/reference-study.md, between its markers (the prose around them is written
     by hand from these numbers)."""
+    prev = next((c["previous"]["label"] for c in doc["constants"] if "previous" in c), None)
     t = ["| constant | law | value ± stderr | points | resolved | `quick` value ± stderr | quick − ref [σ] | "
-         "other basis |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+         + (f"{prev} value ± stderr | {prev} − ref [σ] | " if prev else "") + "other basis |",
+         "| --- | --- | --- | --- | --- | --- | --- | " + ("--- | --- | " if prev else "") + "--- |"]
     for c in doc["constants"]:
         q = c.get("quick", {})
         d = q.get("difference_in_combined_stderr")
@@ -363,8 +381,12 @@ def tables_md(doc, path):
                                            if "to_resolve" in c else "no")
         o = c.get("other_basis", {})
         diff = "other cell" if q and not q.get("comparable", True) else ("–" if d is None else f"{d:+.1f}")
+        p = c.get("previous", {})
+        dp = p.get("difference_in_combined_stderr")
+        prev_cells = (f"{fmt(p.get('value'), p.get('stderr'))} | {'–' if dp is None else f'{dp:+.1f}'} | "
+                      if prev else "")
         t.append(f"| {label(c['path'])} | {c['law']} | {fmt(c['value'], c['stderr'])} | {c['n_points']} | {res} | "
-                 f"{fmt(q.get('value'), q.get('stderr'))} | {diff} | "
+                 f"{fmt(q.get('value'), q.get('stderr'))} | {diff} | {prev_cells}"
                  f"{fmt(o.get('value'), o.get('stderr'))} |")
     r = ["| run | seed | μ | c* (E8) | c_T* (E52) | T_net [N m] | E14 | 2×band | band vs outer | CPU s |",
          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]

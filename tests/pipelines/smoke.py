@@ -3,7 +3,8 @@
 
 Runs pipelines/sweep.py and the generated makefile into a scratch results folder, then
 checks that every stage's output exists and parses, that a second make has nothing to do,
-and that deleting one run file redoes only that run and what depends on it.
+and that deleting one run file redoes only that run and what depends on it; then that the
+reference study's page generator (pipelines/reference_study.py) compares constants across sweeps.
 """
 import json
 import os
@@ -102,4 +103,38 @@ others = [x["name"] for x in man["runs"] if x["name"] != victim]
 check(all(f"--out {os.path.join(out, 'runs', o)}.h5" not in planned for o in others), "no other run is redone")
 check("wetshear-calibrate laws" in planned and "report.py" in planned, "the laws and the report follow")
 check("wetshear-dem fill" not in planned, "the packing is not remade")
+
+# The page generator of the reference study (pipelines/reference_study.py) on this sweep: its
+# constants beside `quick`'s (here the same sweep: difference 0) and beside a previous sweep's
+# (here laws.json with E12's p moved by +2 standard errors: difference 2/sqrt(2) combined errors).
+r = make()
+check(r.returncode == 0, "the deleted run is redone: " + r.stderr[-1000:])
+laws = json.load(open(os.path.join(out, "laws.json")))
+p = laws["families"]["liquid"]["E12"]["parameters"]["p"]
+shifted = os.path.join(scratch, "shifted")
+os.makedirs(shifted, exist_ok=True)
+p_value, p_stderr = p["value"], p["stderr"]
+p["value"] = p_value + 2 * p_stderr
+json.dump(laws, open(os.path.join(shifted, "laws.json"), "w"))
+page = os.path.join(scratch, "page")
+with open(page + ".md", "w") as f:
+    f.write("<!-- constants -->\n<!-- /constants -->\n<!-- runs -->\n<!-- /runs -->\n")
+r = subprocess.run(["/usr/bin/python3", "pipelines/reference_study.py", out, "--quick", out, "--out", page,
+                    "--doc", page, "--previous", f"shifted={shifted}"], cwd=src, capture_output=True, text=True)
+check(r.returncode == 0, "reference_study.py writes the page: " + r.stderr[-1500:])
+doc = json.load(open(page + ".json"))
+by_path = {c["path"]: c for c in doc["constants"]}
+e12 = by_path["families/liquid/E12/p"]
+check(abs(e12["previous"]["difference_in_combined_stderr"] - 2 / 2 ** 0.5) < 1e-9
+      and abs(e12["previous"]["difference"] - 2 * p_stderr) < 1e-9 * abs(p_stderr),
+      "a previous sweep's E12 p two errors higher is 1.414 combined errors above")
+check(all(c["quick"]["difference_in_combined_stderr"] == 0 for c in doc["constants"]
+          if c.get("quick", {}).get("difference_in_combined_stderr") is not None)
+      and all(c["previous"]["difference_in_combined_stderr"] == 0 for p_, c in by_path.items()
+              if p_ != "families/liquid/E12/p" and c.get("previous", {}).get("difference_in_combined_stderr") is not None),
+      "the same sweep as quick and the unshifted constants differ by nothing")
+md = open(page + ".md").read()
+check("| shifted value ± stderr | shifted − ref [σ] |" in md and "+1.4 |" in md, "the page's table has the columns")
+check(len(doc["runs"]) == len(man["runs"]) and all(x["cpu_s"] > 0 for x in doc["runs"]),
+      "per-run cost in the page's data")
 finish("pipeline smoke")
