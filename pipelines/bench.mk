@@ -1,5 +1,6 @@
 # make bench: DEM throughput of the sheared `paper` wedge (issue 8), written to results/bench/,
-# at the paper's settings and at those of `quick` (f_rot 0.05, dt 0.05 t_col: rebuilds every ~30 steps).
+# at the paper's settings, at f_rot 0.05 and dt 0.05 t_col ("quick": rebuilds every ~30 steps) and at the
+# `reference` preset's f_rot 0.025 and dt 0.1 t_col (as far per step).
 # One settled packing of the 30 degree wedge; wider wedges (60, 120 degrees) are rotated
 # copies of it (wetshear-dem bench --replicate). A 7.5 degree wedge (its own packing; several
 # periodic images at the inner wall) is the small case, so the set spans ~3.4k to ~54k particles.

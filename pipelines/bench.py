@@ -31,6 +31,10 @@ cases += [(a.packing, k, [], 13500 * k, 30 * k, "paper", MODELS) for k in (1, 2,
 # wedge; particles move ~12 times further per step and the list is rebuilt every ~30 steps.
 QUICK = ["drive.f_rot=0.05", "time.dt_over_tcol=0.05"]
 cases += [(a.packing, 1, QUICK, 13500, 30, "quick", ("dry", "liquid"))]
+# The `reference` preset's own settings (pipelines/scenes/reference.toml: f_rot 0.025, dt 0.1 t_col):
+# as far per step as the case above (x2.5 the rate, x2 the step), half the steps per turn.
+REFERENCE = ["drive.f_rot=0.025", "time.dt_over_tcol=0.1"]
+cases += [(a.packing, 1, REFERENCE, 13500, 30, "reference", ("dry", "liquid"))]
 # (threads, mode): the deterministic mode on 1 and 2 threads, the fast mode on 2
 configs = [(1, "deterministic"), (2, "deterministic"), (2, "fast")]
 jobs = []  # (command, wedge angle, model, threads, mode, settings)
@@ -101,7 +105,7 @@ def rate(model, threads, mode, wedge="30", settings="paper"):
 
 # The targets of issue 19 on the 30 degree paper wedge with liquid bridges (medians): 8e6 on one
 # thread, 1.4e7 on two, at the paper's and the quick settings; liquid/dry <= 1.2.
-for settings in ("paper", "quick"):
+for settings in ("paper", "quick", "reference"):
     one = rate("liquid", 1, "deterministic", settings=settings)
     print(f"{settings} settings, 30 deg, liquid: 1 thread {one:.3g} particle-steps/s (target 8e6); 2 threads "
           f"{rate('liquid', 2, 'deterministic', settings=settings):.3g} deterministic, "
