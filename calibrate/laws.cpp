@@ -101,12 +101,19 @@ json attempt(const std::string& law, const std::string& relation, const Points& 
     pts.annotate(j);
     return j;
   }
+  // A law the data cannot fit (too few points, or a singular covariance: e.g. a power law whose
+  // points have c* - c0* <= 0) is reported with its reason; the other laws are still fitted.
+  auto failed = [&](const char* why) {
+    json j = {{"law", law}, {"relation", relation}, {"status", "error"}, {"reason", why}, {"runs", pts.runs}};
+    pts.annotate(j);
+    return j;
+  };
   try {
     return fitted(law, relation, fit(pts), pts);
   } catch (const InputError& e) {
-    json j = {{"law", law}, {"relation", relation}, {"status", "error"}, {"reason", e.what()}, {"runs", pts.runs}};
-    pts.annotate(j);
-    return j;
+    return failed(e.what());
+  } catch (const NumericalError& e) {
+    return failed(e.what());
   }
 }
 

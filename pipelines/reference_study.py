@@ -223,10 +223,12 @@ def main():
     cpu_mean = cpu_total / len(rows)
     n_pack = len({r.get("packing", "packing") for r in manifest["runs"]})
     fill_total = (a.fill_cpu_s or 0.0) * n_pack
+    # The sweep's wall time: from started.epoch (if written) or the generation of sweep.mk to the report.
     started = os.path.join(ref, "started.epoch")
+    t0 = float(open(started).read()) if os.path.exists(started) else os.path.getmtime(f"{ref}/sweep.mk")
     wall_total = None
-    if os.path.exists(started) and os.path.exists(f"{ref}/report/report.md"):
-        wall_total = os.path.getmtime(f"{ref}/report/report.md") - float(open(started).read())
+    if os.path.exists(f"{ref}/report/report.md"):
+        wall_total = os.path.getmtime(f"{ref}/report/report.md") - t0
 
     cs, cq, co = constants(laws), constants(quick), constants(laws_other)
     prev_label, _, prev_dir = (a.previous or "").partition("=")
