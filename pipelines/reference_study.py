@@ -223,7 +223,8 @@ def main():
     cpu_mean = cpu_total / len(rows)
     n_pack = len({r.get("packing", "packing") for r in manifest["runs"]})
     fill_total = (a.fill_cpu_s or 0.0) * n_pack
-    # The sweep's wall time: from started.epoch (if written) or the generation of sweep.mk to the report.
+    # The sweep's wall time: from started.epoch (if written) or the last generation of sweep.mk (a resumed
+    # `make pipeline` writes it again, so write started.epoch to time a sweep across resumes) to the report.
     started = os.path.join(ref, "started.epoch")
     t0 = float(open(started).read()) if os.path.exists(started) else os.path.getmtime(f"{ref}/sweep.mk")
     wall_total = None
