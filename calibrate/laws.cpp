@@ -101,8 +101,9 @@ json attempt(const std::string& law, const std::string& relation, const Points& 
     pts.annotate(j);
     return j;
   }
-  // A law the data cannot fit (too few points, or a singular covariance: e.g. a power law whose
-  // points have c* - c0* <= 0) is reported with its reason; the other laws are still fitted.
+  // A law the data cannot fit (too few or degenerate points: InputError; a singular covariance, as
+  // the reference sweep's yield-basis energy power law once had: NumericalError) is reported with its
+  // reason; the other laws are still fitted.
   auto failed = [&](const char* why) {
     json j = {{"law", law}, {"relation", relation}, {"status", "error"}, {"reason", why}, {"runs", pts.runs}};
     pts.annotate(j);

@@ -69,7 +69,8 @@ def load_point(out, p, long_cost):
     M = calib["geometry"]["M_m3"]
     centre, width = band_shape(calib)
     ct_path = f"{out}/{p['calib']}".replace(".calib.json", ".ct.json")
-    ct = json.load(open(ct_path)).get("torque_cohesion", {}) if os.path.exists(ct_path) else {}
+    ct_doc = json.load(open(ct_path)) if os.path.exists(ct_path) else {}
+    ct = ct_doc.get("torque_cohesion", {})
     vals = {"mu": est(y["mu"]), "c_star": est(y["c_star"]), "c_T": est(ct.get("c_T_star")),
             "torque": (tq["mean_N_m"] / M, tq["stderr_N_m"] / M), "centre": centre, "width": width}
     P_avg = calib["band"]["P_avg_Pa"]  # E14 with c = 0: the friction the torque alone implies
@@ -87,7 +88,7 @@ def load_point(out, p, long_cost):
     # its slope in mu (star units) and its error from the torque alone.
     sens = ct.get("sensitivity", {})
     c_T = ct.get("c_T_star", {})
-    stress = json.load(open(ct_path))["scales"]["stress_Pa"] if ct else math.nan
+    stress = ct_doc["scales"]["stress_Pa"] if ct else math.nan
     move = {"dc_dmu": float(sens.get("dc_dmu_Pa", math.nan)) / stress,
             "stderr_from_torque": float(c_T.get("stderr_from_torque", math.nan))}
     return {"values": vals, "cpu_s": cpu, "particles": n, "inertial": inertial, "move": move,
@@ -318,6 +319,10 @@ def main():
                                                                "cpu_s": n * cpu}
             md.append(f"| {k} | {sp['n']} | {cpu:.0f} | {name} | {m:.3f} | {err:.3f} | {math.ceil(n)} | "
                       f"{n * cpu / 3600:.2g} |")
+    def cheapest(ok):  # the reference itself is within 5 % by definition: say when nothing cheaper is
+        if not ok:
+            return "no setting"
+        return f"{label(ok[0])} (the reference: no cheaper setting resolved)" if ok[0]["reference"] else label(ok[0])
     md += ["", "## Cheapest setting per knob within 5 %", ""]
     for k in knobs:
         pts = sorted((p for p in rows if p["knob"] == k), key=lambda p: p["cpu_s"])
@@ -331,10 +336,6 @@ def main():
                  "base": None if base is None else {q: base["dev"][q] for q, _, _ in QUANTITIES},
                  "base_cost_ratio": None if base is None else base["cost_ratio"]}
         summary["knobs"][k] = entry
-        def cheapest(ok):  # the reference itself is within 5 % by definition: say when nothing cheaper is
-            if not ok:
-                return "no setting"
-            return f"{label(ok[0])} (the reference: no cheaper setting resolved)" if ok[0]["reference"] else label(ok[0])
         line = f"- **{k}**: mu within 5 % from {cheapest(ok_mu)}"
         line += f"; mu and c* within 5 % from {cheapest(ok_both)}"
         line += f"; mu and c_T* within 5 % from {cheapest(ok_torque)}"
