@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # wetshear — the two commands a newcomer needs: `make pipeline` and `make test`.
 # Each installs missing Debian packages (make deps) and builds (make build) first.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // docs/physics.md §7.1: the shear band is, at each height z, the set of grid points where
 // gammadot >= fraction * (that height's maximum of gammadot); reference 80 %.

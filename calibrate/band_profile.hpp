@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Band centre and width per height from the angular velocity (Fenistein & van
 // Hecke): omega(r) = (A / 2) [1 + erf((r - R_c) / W)], fitted at each height.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Mean of a correlated time series with its standard error by block averaging
 // (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989)): the series is halved

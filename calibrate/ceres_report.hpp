@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Shared Ceres plumbing: solve a problem quietly and turn ceres::Covariance into
 // standard errors (scaled as least_squares.hpp describes).

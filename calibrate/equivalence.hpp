@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // docs/physics.md §5.4: the linear irreversible model equivalent to a liquid bridge of
 // volume V_b (same maximum force f_max, E3), for equal spheres of diameter d

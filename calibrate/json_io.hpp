@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // JSON documents written atomically (temporary file + rename) and read back
 // with errors that name the file.

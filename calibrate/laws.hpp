@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // `wetshear-calibrate laws`: the across-run laws of docs/physics.md §7.2 from per-run
 // results, grouped by model family and surface tension.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Least-squares fits with Ceres and their uncertainties (docs/physics.md §7: every fit
 // reports its parameters with standard errors, the number of points and its

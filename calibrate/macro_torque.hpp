@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // E14-E16 (docs/physics.md): torque from the yield law and the equivalent cohesion of a
 // measured torque, from the physics core (common/physics/torque.hpp). Any consistent units:

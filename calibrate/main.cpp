@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // wetshear-calibrate: fits of the macroscopic laws (docs/physics.md §7).
 //   run RUN.h5...            per-run analysis -> RUN.calib.json (or --out for one run)
 //   laws RUNS.calib.json...  across-run laws -> LAWS.json and LAWS.h5

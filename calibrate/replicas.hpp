@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Replicas: runs of the same parameters from different packings (docs/physics.md §7.2). Their
 // spread is the run-to-run error of a single run, which a fit's own standard error understates;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // `wetshear-calibrate run`: one DEM run file -> shear band, yield law (E8),
 // steady-state torque, band pressure, band centre and width, bulk solid fraction.

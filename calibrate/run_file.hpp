@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Reading a DEM run file (docs/run-file.md) into the quantities the calibration
 // needs. Missing groups, datasets or attributes and NaN values are InputErrors

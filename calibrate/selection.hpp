@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Which runs feed each across-run law (docs/physics.md §7.2): data, not code. A sweep file's
 // [laws] table (or the reference study's defaults) gives, per law, a filter on the model

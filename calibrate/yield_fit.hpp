@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // E8 (docs/physics.md): the yield law tau* = mu P* + c* fitted to the shear band's points
 // with P* > P*_min (§7.1).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Every external dependency is a Debian package listed in packages.txt.
 # A missing one stops configuration with the name of the package to install.
 macro(wetshear_require what package)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Writes the version header (common/version.hpp.in) with the git state of the source tree
 # at build time. Run by the custom target `wetshear_version` on every build (top-level
 # CMakeLists.txt); configure_file rewrites the header only when its content changes, so an

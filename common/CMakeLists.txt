@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The physics core (docs/physics.md): pure formulas more than one stage uses. No HDF5, no
 # OpenMP, no other library: every stage links it, and it links nothing.
 add_library(ws_physics STATIC physics/torque.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Shared helpers for the stage programs' main(): one place turns exceptions
 // into messages and exit codes (validate once, throw, exit only in main).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // One declarative configuration schema: each key has a type,
 // unit, default, allowed range and a one-line description. The same table

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Typed exceptions. Library code throws; only main() turns them into exit codes
 // (only main turns them into exit codes): InputError -> 2, UnphysicalState -> 3, everything else -> 1.

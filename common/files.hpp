@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Whole-file text and JSON I/O: written atomically ("<path>.partial-<pid>", then rename),
 // so a failed or killed writer never leaves a file that looks complete; read back with

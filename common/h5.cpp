@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "common/h5.hpp"
 
 #include <hdf5_hl.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A small RAII layer over the HDF5 C library.
 // - Writer writes into "<final>.partial-<pid>" and renames it to <final> only in

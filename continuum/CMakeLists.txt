@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 file(GLOB_RECURSE ws_continuum_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER ws_continuum_sources EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(ws_continuum STATIC ${ws_continuum_sources})

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Minimum-torque shear-band surface r_c(z) of the split-bottom cell (docs/physics.md §8).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Pressure from a measured density profile (docs/physics.md §8 option): the coarse-grained
 // density of a DEM run file (/fields, docs/run-file.md) averaged over r inside the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Split-bottom cell geometry (docs/physics.md §4.1) and the geometric torque factor M (E15).
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The calibrated macroscopic laws the continuum model consumes (contract with
 // wetshear-calibrate, docs/continuum.md): friction mu (E8), the cohesion law

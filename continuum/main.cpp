@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // wetshear-continuum: the shear-band model that predicts the torque (docs/physics.md §8).
 //   geometry-factor  M of E15 and its boundary parts (JSON on stdout)
 //   predict          pressure, cohesion, E14 torque, minimum-torque band, runs side by side

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // One continuum prediction (docs/physics.md §8): pressure, cohesion (E12), torque by the
 // geometric factor (E14, E15), the minimum-torque band and its torque, c_eq (E16).

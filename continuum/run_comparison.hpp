@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Prediction side by side with a DEM run's measurements (per-run output of
 // `wetshear-calibrate run`). The reader of that document is isolated in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // RAII owners of the SUNDIALS 6 objects the band solver uses.
 // Every SUNDIALS call goes through check(), which throws NumericalError on a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Cohesion from the torque (E52, docs/physics.md §8): the cohesion c_T at which the band
 // model's predicted net torque 2 T_band(mu, c) equals a run's measured net torque (E9), for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Yield stress along the height of the cell, tau_y(z) = mu P(z) + c (E8 (docs/physics.md) / §8).
 // P is stored as a piecewise-linear function of the depth zeta = H - z below the

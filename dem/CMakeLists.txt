@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 file(GLOB_RECURSE ws_dem_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER ws_dem_sources EXCLUDE REGEX ".*/main\\.cpp$")
 list(FILTER ws_dem_sources EXCLUDE REGEX ".*/dem/cg/.*")

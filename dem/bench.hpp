@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // DEM throughput benchmark (issue 8): a settled split-bottom packing sheared for N steps
 // after a warm-up; rates of particle steps and contact (pair) updates.

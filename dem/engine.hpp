@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The time loop: velocity Verlet for translation and rotation (docs/physics.md §5.5), the pair loop
 // instantiated once per contact law (a dry scene runs no adhesion code), neighbour

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // wetshear-dem: the DEM producer (docs/physics.md §4-6).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

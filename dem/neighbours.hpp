@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Neighbour search: linked cells plus a Verlet list with a skin (issue 3). The list is
 // rebuilt when the largest displacement since the last build exceeds half the skin. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Particle storage: structure of arrays (one contiguous array per quantity), so the
 // pair loop and the integrator stream through memory. Indices change when particles

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Angular periodic boundary of the wedge 0 <= phi < Phi (docs/physics.md §4.1). A particle leaving
 // through one face re-enters through the other with position, velocity and angular

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The two-particle scene (docs/physics.md §10): two equal spheres driven along their line of
 // centres through approach, contact (1 % of d overlap) and separation, at constant speed.

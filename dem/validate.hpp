@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Input checks before a run starts: a clear InputError and no run (validate once, throw, exit only in main).
 #include <string>

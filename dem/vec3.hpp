@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Minimal 3-vector for the inner loops (plain struct: trivially copyable, no aliasing surprises).
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Smooth safety walls behind the rough shells (docs/physics.md §4.1): a cylinder inside, a cylinder
 // outside and a floor, acting on free particles only with the normal law (E2). They keep

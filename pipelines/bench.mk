@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # make bench: DEM throughput of the sheared `paper` wedge (issue 8), written to results/bench/,
 # at the paper's settings, at f_rot 0.05 and dt 0.05 t_col ("quick": rebuilds every ~30 steps) and at the
 # `reference` preset's f_rot 0.025 and dt 0.1 t_col (as far per step).

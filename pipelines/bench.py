@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Run the throughput matrix (model x threads x wedge size) and write CSV, table and plot."""
 import argparse
 import csv

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Linear model (E6): the reference study's constant law against the per-pair size-scaled
 variant (linear.size_scaled), each against the liquid bridge it is equivalent to.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The page of a finished reference sweep (issue 16): docs/reference-study.md and .json.
 
     /usr/bin/python3 pipelines/reference_study.py results/reference --quick results/default

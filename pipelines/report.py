@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Report of a sweep: one PNG per relation of docs/physics.md §7 and report.md with every fitted constant.
 
 Usage: report.py results/NAME   (reads manifest.json, laws.json, runs/*.calib.json,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The curves pipelines/report.py draws for the fitted laws (docs/physics.md §7): one function
 per kind of law, with the parameters picked by name, not by position (laws.json sorts its
 keys). tests/pipelines/report_curves.py compares them with the laws numerically."""

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Turn a sweep (pipelines/sweeps/NAME.toml) into a makefile with one target per run.
 
 The generated results/NAME/sweep.mk holds explicit rules: the shared settled packing, each

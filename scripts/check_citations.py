@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Check that every physics citation in the repository resolves in docs/physics.md.
 
 Citations checked, in tracked source and doc files (.cpp .hpp .py .md .toml .mk .sh,

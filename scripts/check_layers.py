@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Check that each stage depends on common/ and on nothing of the other stages.
 
 Rules (ARCHITECTURE.md, "Where things live"):

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Installs the Debian packages listed in packages.txt that are missing (apt-get, as root or via sudo);
 # with arguments, those packages instead (a target that needs an extra package: make bench-peers).
 set -euo pipefail

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 find_package(GTest QUIET)
 if(NOT GTest_FOUND)
   message(FATAL_ERROR "wetshear: GoogleTest not found. Install the Debian package 'libgtest-dev' (or run `make deps`).")

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The contact formulas of docs/physics.md §4.2 and §5 as pure functions (SI units): E1, E3-E7,
 // the linear model's equivalences E23/E24. The engine's law types (dem/contact/) call these in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Reference scales for the dimensionless (*) quantities of docs/physics.md §2.
 #include <cmath>

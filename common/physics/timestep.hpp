@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // docs/physics.md §5.5: the collision time (E25) and the stability limit of velocity Verlet (E26).
 #include <algorithm>

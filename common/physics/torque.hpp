@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // docs/physics.md §7.2: the geometric factor M of the split-bottom cell (E15), the torque from
 // the yield law (E14) and the equivalent cohesion of a measured torque (E16). Any consistent

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // On-the-fly coarse-graining (docs/physics.md §6): the engine hands one snapshot at a time to
 // Accumulator::add() as plain spans, and takes the time-averaged fields from finish().

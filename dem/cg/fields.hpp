@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Time-averaged coarse-grained fields on the regular (r, z) grid (docs/physics.md §6) and their
 // HDF5 form, the run file's /fields group (docs/run-file.md, docs/coarse-graining.md).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Coarse-graining kernels in the (r, z) plane (docs/physics.md §6), as pure value types so a
 // unit test can call the formulas directly.

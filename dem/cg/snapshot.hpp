@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Snapshot storage for recomputing the coarse-grained fields after a run with another
 // kernel, width or window (docs/physics.md §6; docs/coarse-graining.md §7, docs/run-file.md).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // docs/physics.md §5.3-5.4: adhesion laws with hysteresis. Each law is a small value type:
 //   range(r)                  interaction distance beyond contact for a pair of effective radius r [m]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Several pairs at once: the contact law evaluated on SIMD lanes (std::experimental::simd of
 // GCC 12), one pair per lane, branches as masks. The lane type is the machine's native

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // docs/physics.md §5.1: normal linear spring-dashpot.
 #include "common/physics/contact.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A contact law composed at compile time: Contact<Adhesion> = normal spring-dashpot (E2)
 // + tangential spring with Coulomb limit (§5.2) + an adhesion law (§5.3/5.4, or none).

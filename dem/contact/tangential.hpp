@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // docs/physics.md §5.2: linear tangential spring with history (Cundall-Strack) and Coulomb limit.
 #include <cmath>

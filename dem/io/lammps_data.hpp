@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Reader for the text files LAMMPS's write_data produces with atom_style sphere: the
 // header (atom count, box bounds) and the sections "Atoms # sphere" (id type diameter

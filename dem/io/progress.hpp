@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Progress of long runs on stderr: a refreshing line on a terminal (simulated time,
 // steps/s, ETA), one line per minute otherwise (logs, make -j).

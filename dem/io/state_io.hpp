@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // HDF5 form of particles and engine state (packings and checkpoints). Bit-exact: doubles
 // are stored as IEEE doubles, so a restart continues bitwise identically.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Particle snapshots and contact networks for ParaView, VTK XML with binary data
 // (appended raw, UInt64 block headers): particles as an unstructured grid (.vtu, one vertex

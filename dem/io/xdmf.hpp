@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // XDMF sidecars that let ParaView (or VisIt) open the coarse-grained fields of a run file
 // (docs/run-file.md /fields): "RUN.h5.xmf" next to "RUN.h5". The XDMF only describes; the

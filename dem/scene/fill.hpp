@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Filling the split-bottom cell (docs/physics.md §4.1, §4.3 step 1): rough walls of fixed particles,
 // seeded random insertion without overlap, settling under gravity, trimming to H.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Everything a split-bottom scene needs, derived once from the validated configuration
 // (SI units inside; docs/physics.md §3-5). Relations between keys (R_i < R_s < R_o, the periodic

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The shear protocol of the split-bottom cell (docs/physics.md §4.3): start the rotation from a
 // settled packing, run to t_end, write the time series (E9 torques) and the coarse-grained

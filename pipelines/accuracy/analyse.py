@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Table and plot of the speed/accuracy study (make accuracy; docs/speed-accuracy.md).
 
 Usage: analyse.py results/accuracy   (reads manifest.json, the points' *.calib.json and run

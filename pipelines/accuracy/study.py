@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The speed/accuracy study (pipelines/accuracy/study.toml) as a makefile.
 
 `study.py generate STUDY.toml --bin DIR --out results/accuracy` writes OUT/study.mk (one

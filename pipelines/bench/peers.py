@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Peer benchmark: wetshear against LAMMPS on one settled bed (docs/performance.md).
 
 LAMMPS (pair gran/hooke/history) settles a bed of the paper wedge's particle count and size

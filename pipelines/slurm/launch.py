@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Run one DEM target of a sweep as a Slurm job (docs/cluster.md).
 
 The makefile that pipelines/sweep.py writes with `--launcher slurm` calls this for the shared

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Test helper: DEM run files written with ws::h5::Writer exactly as
 // docs/run-file.md describes, from known parameters plus noise.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Band detector (docs/physics.md §7.1) and erf band profile on an analytic velocity field.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Block averaging of a correlated series: AR(1) with a known standard error of the mean.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The wetshear-calibrate program end to end on synthetic run files, and its exit codes.
 #include <gtest/gtest.h>
 #include <hdf5.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // docs/physics.md §5.4 equivalence against an independent GSL quadrature of (E5).
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>

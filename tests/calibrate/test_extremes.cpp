@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Calibration on extreme inputs (issue 9): c* near 0, c* >> mu P*, and a band that reaches
 // the inner wall give a result or a clear error, never a silent NaN.
 #include <gtest/gtest.h>

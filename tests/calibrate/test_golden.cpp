@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Golden regression: committed band data (tests/calibrate/data/band_golden.csv) and
 // reference yield-law results (band_golden_reference.json), compared to 1e-8 relative.
 // Regenerate deliberately with WS_WRITE_GOLDEN=1 (writes the reference only; the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Across-run laws (docs/physics.md §7.2) on synthetic per-run results from known parameters plus noise.
 #include <fmt/format.h>
 #include <gtest/gtest.h>

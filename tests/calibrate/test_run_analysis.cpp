@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The per-run analysis against the reference study's bookkeeping (issue 15): the torque
 // of each wall group and their balance (E9), E15 at the measured bed height, and band
 // points only inside the bulk (docs/physics.md §7.1).

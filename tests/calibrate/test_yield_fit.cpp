@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // E8 (docs/physics.md) yield fit on synthetic band points with known mu and c*.
 #include <gtest/gtest.h>
 

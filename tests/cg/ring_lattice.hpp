@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Test fixture: a rotationally symmetric "ring lattice" of equal spheres in a wedge
 // 0 <= phi <= Phi. Ring i (radius r_i = i * dr) carries n_i = i * per_ring particles at

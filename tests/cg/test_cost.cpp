@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Cost of one Accumulator::add() at the size of the reference wedge (docs/physics.md §11): 10^4 free
 // and 1.5e3 wall particles, 3e4 contacts, a 50 x 20 grid, w = d_p.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Density, solid fraction, kernel normalisation and the toroidal volume element (docs/physics.md §6).
 #include <gtest/gtest.h>
 

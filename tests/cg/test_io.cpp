@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Time averaging, checkpoint/restart of the Accumulator, /fields writing, snapshot storage
 // and recomputation (docs/physics.md §6, §9; docs/run-file.md).
 #include <gtest/gtest.h>

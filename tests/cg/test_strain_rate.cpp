@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Velocity and strain-rate fields from analytic kernel gradients (docs/physics.md §6), and wedge
 // independence of the toroidal average.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Contact and kinetic stress (docs/physics.md §6; Weinhart et al. 2012 for the line integral).
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Faults of writing and reading files (docs/reliability.md): group commits, output checks,
 // checksums. The command-line regressions of issue 22 are in tests/fuzz/regressions.py.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Independent reference for the band solver: direct minimisation of the finely
 // discretised torque functional T[r] = 2 pi int_0^H tau(z) r^2 sqrt(1 + r'^2) dz

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The shooting band solver (CVODE + KINSOL) against an independent method on the same
 // functional: Newton minimisation of the discretised torque (discrete_band.hpp).
 #include <gsl/gsl_sf_ellint.h>

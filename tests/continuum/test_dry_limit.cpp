@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Dry limit (c = 0): the band centre at the surface against the empirical law of
 // Fenistein & van Hecke, R_c = R_s [1 - (H/R_s)^(5/2)] (docs/physics.md §8). Printed, not forced:
 // the test asserts only what the model must satisfy.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Extremes: c* from 0 to 100, mu from 0.01 to 1, H from 2 d_p up to where no band
 // reaches the free surface. The solver converges, or says why not; torque is finite
 // and increases with c and with mu.

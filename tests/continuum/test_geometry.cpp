@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // E15 (docs/physics.md): the geometric torque factor M and its boundary parts.
 #include <gtest/gtest.h>
 

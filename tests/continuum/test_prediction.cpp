@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Laws contract (E12 cohesion), E14 torque, measured density profile, run comparison.
 #include <gtest/gtest.h>
 

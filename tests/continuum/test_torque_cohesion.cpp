@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Cohesion from the torque through the band model (E52, docs/physics.md): the inversion
 // recovers a known cohesion, its sensitivities are the band's moments (envelope theorem),
 // and its standard error matches the scatter of repeated noisy "measurements".

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Shared by the scene tests: the `tiny` preset and a per-process scratch folder.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Two-particle tests of the contact laws against docs/physics.md §5 (E1-E7).
 #include <gtest/gtest.h>
 #include <gsl/gsl_integration.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Engine tests: restitution, energy conservation, friction, spring rotation,
 // neighbour list against brute force, Newton's third law, history, input errors.
 #include <gtest/gtest.h>

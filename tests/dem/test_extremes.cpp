@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Numerical stability at the extremes (issue 9), on small scenes: no NaN or infinity, the
 // kinetic energy bounded by the energy put into the system, no particle escapes, and a time
 // step above the limit refused with a message rather than blowing up.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The LAMMPS write_data reader (peer benchmark): a file of known content read back
 // number for number, the particles it makes, the bed's container, and bad files refused
 // with the line named.

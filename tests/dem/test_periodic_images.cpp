@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Several periodic images (docs/physics.md §4.1): wedges narrower than the interaction reach near the
 // axis. The rotation table and the image count, the Verlet list against brute force with
 // images |s| >= 2 and self images, history carried when a wrap changes a pair's image, and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Optimised paths against simple ones (issue 8): the Verlet-list pair loop against a
 // brute-force reference over 1000 steps; 1 thread against 2 and 3 (bitwise, deterministic
 // mode), and the fast mode within round-off.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The generated configuration reference in docs/ must match the schema table.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Split-bottom scene tests on the tiny preset (issue 4): seam, packing, kinematics near the
 // split, torque balance, wedge-angle invariance, checkpoint restart bitwise.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // SIGTERM and SIGINT during `wetshear-dem run` (issue 18): the run writes its checkpoint at the
 // step it has reached, exits with kExitInterrupted (75), and the same command then ends bitwise
 // identical to an uninterrupted run. This is what a Slurm time limit or preemption sends.

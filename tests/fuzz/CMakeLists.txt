@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Reliability (issue 22, docs/reliability.md): the regression of each reported fault, and a
 # fixed-seed sample of the fuzz suite (the full >= 5000 cases: `make test-fuzz`).
 add_test(NAME reliability_regressions

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Fuzz suite of the three stage programs (docs/reliability.md).
 
 Drives the real binaries with hostile input and faults and classifies every invocation:

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Regression tests of issue 22's items 1-13 (docs/reliability.md), against the real binaries.
 
   regressions.py BIN_DIR SCRATCH_DIR

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The physics core (common/physics/) against independent expressions and hand values:
 // E1, E3-E7, E19, E23-E26, E14-E16 (docs/physics.md). Each value would catch a wrong sign,
 // a factor 2 or a wrong exponent.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Smoke pipeline (issue 10): the tiny sweep end to end; every stage's output exists and parses,
 # a second make does nothing, and deleting one run redoes only it and what depends on it.
 add_test(NAME pipeline_smoke_tiny

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Smoke test of the speed/accuracy study machinery on pipelines/accuracy/tiny.toml (make test).
 
 Generates and runs the miniature study into a scratch folder, then checks the table, the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Shared scaffolding of the pipeline smoke tests: a fresh scratch folder and named checks."""
 import os
 import shutil

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """ParaView (pvpython, under xvfb-run) opens what wetshear writes for it (issue 20): the XDMF
 sidecar of /fields with gammadot on the right axes (each point's value compared with the
 HDF5 array at that point's (r, z)), the .pvd series with particles and the contact network,

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The README's stage-by-stage block runs verbatim (issue 20): extract the first ```sh block
 under "## The stage programs", run each command (continuation lines joined) with the
 programs of BIN_DIR first on PATH, in a scratch folder that sees the repository's pipelines/,

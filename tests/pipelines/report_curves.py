@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The report draws the fitted laws, not something near them (issue 20: the E11 plot used
 k = ln b as the prefactor, so its curve was negative on a log axis).
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Smoke test of the pipeline on the tiny sweep (part of `make test`).
 
 Runs pipelines/sweep.py and the generated makefile into a scratch results folder, then

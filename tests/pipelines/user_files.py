@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """What a user opens, read with clients wetshear did not write (issue 20): h5py on a run
 file and on a `wetshear-dem cg` output (strings compare as str, integers and booleans
 typed, dimension scales attached), their XDMF sidecars against the HDF5 (dataset paths,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Readers for what wetshear writes for ParaView, independent of the C++ writer: VTK XML
 with appended raw data (UInt64 block headers) and XDMF sidecars. Used by the tests."""
 import re

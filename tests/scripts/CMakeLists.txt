@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Repository checks (issue 17): every cited equation and section exists in docs/physics.md and
 # nothing points outside the repository; calibrate/ and continuum/ include nothing of dem/ (nor
 # of each other); the checkers themselves fail on made-up input.

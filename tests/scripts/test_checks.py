@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """Tests of scripts/check_citations.py and scripts/check_layers.py on files made up here:
 a made-up equation or section number fails, look-alikes (1e-5, 0xE5, flake8 codes) do not,
 a reference outside the repository fails, and a stage including another stage fails."""

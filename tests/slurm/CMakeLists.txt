@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The Slurm launcher's arithmetic (issue 18): requests, chained parts, time formats, job scripts.
 # No cluster needed; the real-cluster test is `make test-slurm` (test_slurm.py), kept out of ctest.
 add_test(NAME slurm_launcher_requests

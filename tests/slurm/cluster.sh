@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
 # A private single-node Slurm cluster for `make test-slurm` (docs/cluster.md): Debian's
 # munged, slurmctld and slurmd with their own key, config, spool, state, logs and pid files
 # under DIR, listening on loopback ports picked free at start. Runs as root.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The Slurm launcher's requests without a cluster (part of `make test`): the rate it assumes is
 the one docs/performance.md reports, the time and memory it asks for, the split of a run longer
 than the partition's limit into chained parts, Slurm's time formats, and the job script.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """`make test-slurm` (issue 18): the tiny sweep through a real, private Slurm cluster.
 
 Starts munged, slurmctld and slurmd on loopback with their own key, config and state under
