@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -69,8 +70,22 @@ struct Points {
   }
 };
 
+bool is_fitted(const json& j) { return j.value("status", "") == "fitted"; }
+
 json not_fitted(const std::string& law, const std::string& reason) {
   return {{"law", law}, {"status", "not fitted"}, {"reason", reason}};
+}
+
+/// rss, rms and dof of a fit, with the reduced chi-square chi2/dof of the weighted residuals and the
+/// Birge factor sqrt(max(1, chi2_red)) by which its standard errors are already inflated
+/// (calibrate/least_squares.hpp; docs/calibration-output.md).
+json residual_json(const FitResult& f) {
+  const double chi2_red = f.dof > 0 ? f.rss / static_cast<double>(f.dof) : NAN;
+  return {{"rss", f.rss},
+          {"rms", f.rms},
+          {"dof", f.dof},
+          {"chi2_red", number(chi2_red)},
+          {"birge", number(std::isfinite(chi2_red) ? std::sqrt(std::max(1.0, chi2_red)) : NAN)}};
 }
 
 json fitted(const std::string& law, const std::string& relation, const FitResult& f, const Points& pts) {
@@ -82,7 +97,7 @@ json fitted(const std::string& law, const std::string& relation, const FitResult
     j["value"] = number(f.params[0].value);
     j["stderr"] = number(f.params[0].se);
   }
-  j["residual"] = {{"rss", f.rss}, {"rms", f.rms}, {"dof", f.dof}};
+  j["residual"] = residual_json(f);
   std::vector<std::string> names;
   for (const auto& p : f.params) names.push_back(p.name);
   j["covariance"] = covariance_json(names, f.covariance);  // for propagating the law's error
@@ -119,10 +134,31 @@ json attempt(const std::string& law, const std::string& relation, const Points& 
   }
 }
 
+/// A fit forced through the origin is also fitted with a free intercept (same points, same errors):
+/// the intercept, its error, z = intercept / stderr and `differs` when |z| > 2 (docs/calibration-output.md).
+json free_intercept(const std::string& law, const std::string& param, const Points& p) {
+  try {
+    const FitResult f = fit_line(law + " with a free intercept", param, "intercept", p.x, p.y, p.sigma, {}, p.shared);
+    const Estimate& b = f["intercept"];
+    const double z = std::isfinite(b.se) && b.se > 0.0 ? b.value / b.se : NAN;
+    return {{"slope", {{"value", number(f[param].value)}, {"stderr", number(f[param].se)}}},
+            {"intercept", {{"value", number(b.value)}, {"stderr", number(b.se)}}},
+            {"z", number(z)},
+            {"differs", std::isfinite(z) && std::abs(z) > 2.0},
+            {"residual", residual_json(f)}};
+  } catch (const InputError& e) {
+    return {{"status", "error"}, {"reason", e.what()}};
+  } catch (const NumericalError& e) {
+    return {{"status", "error"}, {"reason", e.what()}};
+  }
+}
+
 json proportional(const std::string& law, const std::string& relation, const std::string& param, const Points& pts) {
-  return attempt(law, relation, pts, [&](const Points& p) {
+  json j = attempt(law, relation, pts, [&](const Points& p) {
     return fit_proportional(law + " " + relation, param, p.x, p.y, p.sigma, p.shared);
   });
+  if (is_fitted(j)) j["free_intercept"] = free_intercept(law, param, pts);
+  return j;
 }
 
 json line(const std::string& law, const std::string& relation, const std::string& slope, const std::string& icpt,
@@ -151,12 +187,87 @@ json mean_json(const std::string& law, const std::string& what, const std::vecto
   return j;
 }
 
-bool is_fitted(const json& j) { return j.value("status", "") == "fitted"; }
+/// The mean band pressure P_avg* over a family's runs, with the standard error of the mean: the
+/// study's one P_avg of E16/E17 (docs/physics.md §7.2).
+struct PressureMean {
+  double value = NAN, se = NAN;
+  std::size_t n = 0;
+  json to_json() const {
+    return {{"value", number(value)}, {"stderr", number(se)}, {"n_points", n},
+            {"definition", "one P_avg* for every run: the mean over the family's runs of the band's mean pressure"}};
+  }
+};
+
+PressureMean mean_band_pressure(const std::vector<const RunSummary*>& runs) {
+  PressureMean m;
+  m.n = runs.size();
+  if (runs.empty()) return m;
+  double s = 0.0, s2 = 0.0;
+  for (const auto* r : runs) s += r->p_avg;
+  m.value = s / static_cast<double>(m.n);
+  for (const auto* r : runs) s2 += (r->p_avg - m.value) * (r->p_avg - m.value);
+  if (m.n > 1) m.se = std::sqrt(s2 / static_cast<double>(m.n - 1) / static_cast<double>(m.n));
+  return m;
+}
+
+/// One variant of E17: its c_eq*, its c_eq0* per surface tension, its points.
+struct E17Variant {
+  P_avg which;
+  std::function<double(const RunSummary&)> c_eq;
+  std::map<std::string, json> ceq0;
+  Points pts;
+};
+
+/// E13 with one t for every bridge volume (the reference study's form: t is the torque at gamma* = 0,
+/// one number): T_z* = l(V_b) gamma* + t, fitted jointly with a column of l per V_b and the dry runs
+/// in t alone. A dry run is admitted when the filter admits it as one of the fitted volumes.
+json e13_shared_t(const std::map<std::string, std::vector<const RunSummary*>>& by_sc,
+                  const std::vector<const RunSummary*>& dry, const LawFilter& f) {
+  constexpr std::size_t kDry = static_cast<std::size_t>(-1);
+  Points pts;
+  std::vector<std::string> names;
+  std::vector<double> vbs;
+  std::vector<std::size_t> group_of;  // column of l of each point (kDry: t alone)
+  for (const auto& [s, rs] : by_sc) {
+    const std::size_t before = pts.x.size();
+    for (const auto* r : rs)
+      if (pts.offer(f, *r, r->gamma_star, r->torque, r->torque_se)) group_of.push_back(names.size());
+    if (pts.x.size() == before) continue;
+    names.push_back(fmt::format("l(V_b={:g} nl)", rs.front()->vb_nl));
+    vbs.push_back(rs.front()->vb_nl);
+  }
+  for (const auto* r : dry) {
+    std::string why = "no volume of E13 is fitted";
+    for (double vb : vbs)
+      if ((why = f.refuses(r->family, r->gamma, vb)).empty()) break;
+    if (!why.empty()) {
+      pts.left_out.push_back({{"run", r->source}, {"reason", why}});
+      continue;
+    }
+    pts.add(0.0, r->torque, r->torque_se, r->source);
+    group_of.push_back(kDry);
+  }
+  names.push_back("t");
+  const std::size_t p = names.size();
+  std::vector<double> X(pts.x.size() * p, 0.0), vb_of;
+  for (std::size_t i = 0; i < pts.x.size(); ++i) {
+    if (group_of[i] != kDry) X[i * p + group_of[i]] = pts.x[i];
+    X[i * p + p - 1] = 1.0;
+    vb_of.push_back(group_of[i] == kDry ? 0.0 : vbs[group_of[i]]);
+  }
+  json j = attempt("E13", "T_z* = l(V_b) gamma* + t, one t for every V_b", pts, [&](const Points& q) {
+    return fit_linear("E13 with one t", names, X, q.y, q.sigma);
+  });
+  j["vb_nl"] = vbs;
+  if (j.contains("data")) j["data"]["vb_nl"] = vb_of;
+  return j;
+}
 
 /// The laws of one adhesive family (liquid, linear, linear:<kind>).
 json family_laws(const std::string& family, const std::vector<const RunSummary*>& runs,
-                 const std::vector<const RunSummary*>& dry, double mu_macro, const Selection& sel,
+                 const std::vector<const RunSummary*>& dry, double mu_macro, const LawsOptions& opt,
                  std::vector<std::string>& missing_c0) {
+  const Selection& sel = opt.selection;
   json fam;
   std::map<std::string, std::vector<const RunSummary*>> by_gamma, by_sc;
   std::map<std::string, double> gamma_star_of;
@@ -171,9 +282,15 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   // c0* per gamma: runs with S_c = 0 (V_b = 0 or k_c = inf): bridge only while touching.
   // c_eq0* likewise from the torque (E16 with the macroscopic mu).
   // E16 with the run's own M (its bed height) and the macroscopic mu.
-  const auto c_eq = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, r.p_avg); };
+  // E17 in two variants: one P_avg* for every run of the family (the study's definition, the mean
+  // of the runs' band pressures) and each run's own P_avg*. With one P_avg, c_eq - c_eq0 is
+  // (T - T0) / M whatever mu; with the run's own, the scatter of P_avg between runs enters times mu.
+  const PressureMean one_p = mean_band_pressure(runs);
+  const auto c_eq_one = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, one_p.value); };
+  const auto c_eq_run = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, r.p_avg); };
   const auto c_eq_se = [&](const RunSummary& r) { return r.torque_se / r.M_star; };
-  std::map<std::string, json> c0, ceq0;
+  std::array<E17Variant, 2> e17{E17Variant{P_avg::one, c_eq_one, {}, {}}, E17Variant{P_avg::per_run, c_eq_run, {}, {}}};
+  std::map<std::string, json> c0;
   json c0_json = json::object(), e10 = json::object(), e11 = json::object(), e13 = json::object(),
        c_vs_e = json::object();
   for (const auto& [g, rs] : by_gamma) {
@@ -182,12 +299,12 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     const std::string gl = "gamma=" + g;
     if (zero.empty()) {
       c0[g] = not_fitted("c0", fmt::format("no V_b = 0 (S_c = 0) run for gamma = {} N/m ({}): c0* needs one", g, family));
-      ceq0[g] = c0[g];
+      for (auto& v : e17) v.ceq0[g] = c0[g];
       missing_c0.push_back(c0[g]["reason"]);
     } else {
       c0[g] = mean_json("c0", "c0*", zero, [](const RunSummary& r) { return r.c; },
                         [](const RunSummary& r) { return r.c_se; }, sel["c0"]);
-      ceq0[g] = mean_json("c_eq0", "c_eq0*", zero, c_eq, c_eq_se, sel["c0"]);
+      for (auto& v : e17) v.ceq0[g] = mean_json("c_eq0", "c_eq0*", zero, v.c_eq, c_eq_se, sel["c0"]);
     }
     c0[g]["gamma_N_m"] = rs.front()->gamma;
     c0[g]["gamma_star"] = rs.front()->gamma_star;
@@ -236,6 +353,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   }
   fam["E11"] = e11;
   fam["E13"] = e13;
+  fam["E13_shared_t"] = e13_shared_t(by_sc, dry, sel["E13"]);
 
   // c0*/gamma*: line through the origin of c0* against gamma*.
   {
@@ -252,7 +370,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   }
 
   // E12 / E18 / E17 and the energy scaling: all surface tensions together.
-  Points p12, p18, p17, pline, ppow;
+  Points p12, p18, pline, ppow;
   std::map<std::string, std::size_t> shared_of;
   for (const auto& [g, rs] : by_gamma) {
     if (!is_fitted(c0[g])) continue;
@@ -260,7 +378,9 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     p12.shared.push_back({std::vector<double>(p12.x.size(), 0.0), c0s});
     p18.shared.push_back({std::vector<double>(p18.x.size(), 0.0), c0s});
     ppow.shared.push_back({std::vector<double>(ppow.x.size(), 0.0), c0s});
-    p17.shared.push_back({std::vector<double>(p17.x.size(), 0.0), ceq0[g]["stderr"].is_number() ? ceq0[g]["stderr"].get<double>() : 0.0});
+    for (auto& v : e17)
+      v.pts.shared.push_back({std::vector<double>(v.pts.x.size(), 0.0),
+                              v.ceq0[g]["stderr"].is_number() ? v.ceq0[g]["stderr"].get<double>() : 0.0});
     for (const auto* r : rs) {
       const double gs = r->gamma_star;
       pline.offer(sel["energy"], *r, r->energy_star / gs, r->c / gs, r->c_se / gs);
@@ -271,9 +391,10 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
       if (p18.offer(sel["E18"], *r, r->sc_star, (r->c - c0v) / gs, r->c_se / gs))
         p18.shared.back().sensitivity.back() = -1.0 / gs;
       // E17: (c_eq* - c_eq0*) / gamma* = e S_c*
-      if (is_fitted(ceq0[g]) &&
-          p17.offer(sel["E17"], *r, r->sc_star, (c_eq(*r) - ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs))
-        p17.shared.back().sensitivity.back() = -1.0 / gs;
+      for (auto& v : e17)
+        if (is_fitted(v.ceq0[g]) && v.pts.offer(sel["E17"], *r, r->sc_star,
+                                                (v.c_eq(*r) - v.ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs))
+          v.pts.shared.back().sensitivity.back() = -1.0 / gs;
       if (r->energy_star > 0.0 && ppow.offer(sel["energy"], *r, r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs))
         ppow.shared.back().sensitivity.back() = -1.0 / gs;
     }
@@ -282,8 +403,13 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   fam["E12"] = p12.x.empty() ? not_fitted("E12", no_c0) : proportional("E12", "(c* - c0*) / gamma* = p S_c*", "p", p12);
   fam["E18"] = p18.x.empty() ? not_fitted("E18", no_c0)
                              : line("E18", "(c* - c0*) / gamma* = g S_c* + h", "g", "h", p18);
-  fam["E17"] = p17.x.empty() ? not_fitted("E17", no_c0)
-                             : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", p17);
+  // The variant the options choose is "E17"; the other is reported beside it.
+  for (const auto& v : e17) {
+    json j = v.pts.x.empty() ? not_fitted("E17", no_c0)
+                             : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", v.pts);
+    j["P_avg"] = v.which == P_avg::one ? one_p.to_json() : json{{"definition", "each run's own P_avg* (E16)"}};
+    fam[v.which == opt.e17_p_avg ? "E17" : (v.which == P_avg::one ? "E17_one_P_avg" : "E17_per_run_P_avg")] = j;
+  }
   json energy;
   energy["c_vs_E"] = c_vs_e;
   energy["scaling_line"] = line("energy", "c*/gamma* = u (E*/gamma*) + v", "u", "v", pline);
@@ -301,10 +427,23 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
 
 bool nearly_equal(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
 
+std::pair<double, double> RunSummary::c_star_at_mu(double mu0) const {
+  if (!(cov_mu_mu > 0.0) || !std::isfinite(cov_mu_c) || !std::isfinite(mu0)) return {NAN, NAN};
+  const double p_w = -cov_mu_c / cov_mu_mu;  // the band points' weighted mean P*
+  const double var = cov_c_c - cov_mu_c * cov_mu_c / cov_mu_mu;
+  return {c + (mu - mu0) * p_w, var > 0.0 ? std::sqrt(var) : NAN};
+}
+
 CohesionBasis parse_basis(const std::string& text) {
   if (text == "yield") return CohesionBasis::yield;
   if (text == "torque") return CohesionBasis::torque;
   throw InputError(fmt::format("--basis {}: expected yield (E8's c*) or torque (c_T*, E52)", text));
+}
+
+P_avg parse_p_avg(const std::string& text) {
+  if (text == "one") return P_avg::one;
+  if (text == "per-run") return P_avg::per_run;
+  throw InputError(fmt::format("--e17-p-avg {}: expected one (one P_avg* for every run) or per-run", text));
 }
 
 const char* basis_name(CohesionBasis b) { return b == CohesionBasis::yield ? "yield" : "torque"; }
@@ -339,6 +478,15 @@ RunSummary summary_from_json(const json& doc, const std::string& source, Cohesio
     r.c_dmu = G("/torque_cohesion/sensitivity/dc_dmu_Pa") / G("/scales/stress_Pa");
     r.c_se_torque = G("/torque_cohesion/c_T_star/stderr_from_torque");
     r.torque_basis = true;
+  }
+  if (doc.contains(json::json_pointer("/yield/covariance/mu_mu"))) {
+    const auto N = [&](const char* p) {
+      const json& v = doc.at(json::json_pointer(p));
+      return v.is_number() ? v.get<double>() : NAN;
+    };
+    r.cov_mu_mu = N("/yield/covariance/mu_mu");
+    r.cov_mu_c = N("/yield/covariance/mu_c_star");
+    r.cov_c_c = N("/yield/covariance/c_star_c_star");
   }
   r.torque = G("/torque/mean_star");
   r.torque_se = G("/torque/stderr_star");
@@ -417,9 +565,20 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   doc["mu"] = mean_json("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
                         [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
   doc["mu_by_run"] = json::array();
-  for (const auto& r : points)
-    doc["mu_by_run"].push_back({{"run", r.source}, {"family", r.family}, {"gamma_N_m", r.gamma},
-                                {"gamma_star", r.gamma_star}, {"vb_nl", r.vb_nl}, {"mu", r.mu}, {"mu_stderr", r.mu_se}});
+  const double mu_fixed = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
+  for (const auto& r : points) {
+    json row = {{"run", r.source}, {"family", r.family}, {"gamma_N_m", r.gamma},  {"gamma_star", r.gamma_star},
+                {"vb_nl", r.vb_nl},  {"mu", r.mu},         {"mu_stderr", r.mu_se}};
+    // The estimator question (docs/calibration-output.md): E8's free (mu, c*) trade mu against c* at
+    // nearly fixed torque; beside each run's free c*, its intercept at the macroscopic mu.
+    if (!r.torque_basis) {
+      const auto [c, se] = r.c_star_at_mu(mu_fixed);
+      row["c_star"] = number(r.c);
+      row["c_star_stderr"] = number(r.c_se);
+      row["c_star_at_mu_macro"] = {{"value", number(c)}, {"stderr", number(se)}};
+    }
+    doc["mu_by_run"].push_back(row);
+  }
 
   // Bulk solid fraction: plain mean over runs, standard error of the mean.
   {
@@ -464,11 +623,19 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
                                       [](const RunSummary& r) { return r.mu_se; })},
                      {"c_star", mean_json("E8", "dry c*", rs, [](const RunSummary& r) { return r.c; },
                                           [](const RunSummary& r) { return r.c_se; })},
+                     // E8's intercept with the slope fixed at the macroscopic mu (yield basis; the
+                     // torque basis's c_T* is already at it).
+                     {"c_star_at_mu_macro",
+                      opt.basis == CohesionBasis::torque
+                          ? json{{"status", "not applicable"}, {"reason", "the torque basis's c_T* is at the macroscopic mu"}}
+                          : mean_json("E8", "dry c* at the macroscopic mu", rs,
+                                      [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).first; },
+                                      [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).second; })},
                      {"note", "dry model: no adhesion, the cohesion laws E10-E18 do not apply"}};
       continue;
     }
     std::vector<std::string> missing;
-    families[f] = family_laws(f, rs, dry, mu_macro, sel, missing);
+    families[f] = family_laws(f, rs, dry, mu_macro, opt, missing);
     if (f == "liquid") missing_liquid_c0 = missing;
   }
   doc["families"] = families;

@@ -2,8 +2,10 @@
 #pragma once
 // `wetshear-calibrate laws`: the across-run laws of docs/physics.md §7.2 from per-run
 // results, grouped by model family and surface tension.
+#include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +28,13 @@ struct RunSummary {
   /// Torque basis only: dc_T*/dmu of the band model (E52) and c_T*'s error from the torque
   /// alone; the laws move every c_T* to the macroscopic mu with them (see fit_laws).
   double c_dmu = 0, c_se_torque = 0;
+  /// E8's covariance (mu, c*) of the run's own fit, for E8's intercept at another fixed mu
+  /// (c_star_at_mu); NaN where the per-run document has none.
+  double cov_mu_mu = NAN, cov_mu_c = NAN, cov_c_c = NAN;
+  /// E8 refitted with its slope fixed at mu0: c*(mu0) = c* + (mu - mu0) P_w*, with P_w* = -cov(mu, c*) /
+  /// var(mu) the weighted mean P* of the band points (exact for the linear fit), and the conditional
+  /// error sqrt(var(c*) - cov(mu, c*)^2 / var(mu)). Yield basis only (the torque basis moves c_T* itself).
+  std::pair<double, double> c_star_at_mu(double mu0) const;
   bool torque_basis = false;
   RunGeometry geometry;
   Scales scales;
@@ -45,10 +54,16 @@ const char* basis_name(CohesionBasis b);
 RunSummary summary_from_json(const nlohmann::json& doc, const std::string& source,
                              CohesionBasis basis = CohesionBasis::yield);
 
+/// The band pressure in E16 for E17: one P_avg* for every run of a family (the reference study's;
+/// the default) or each run's own.
+enum class P_avg { one, per_run };
+P_avg parse_p_avg(const std::string& text);
+
 struct LawsOptions {
   bool allow_partial = false;                       ///< do not fail when a contract law is not fitted
   Selection selection = Selection::study_defaults();  ///< which runs feed each law
   CohesionBasis basis = CohesionBasis::yield;         ///< recorded in LAWS.json (the summaries carry it)
+  P_avg e17_p_avg = P_avg::one;                       ///< which E17 variant is "E17" (the other is beside it)
 };
 
 /// The LAWS.json document (schema "wetshear-calibrate/laws/1"). Throws InputError

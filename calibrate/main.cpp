@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     std::string run_out, loss_text = "none";
     ws::calib::RunOptions ropt;
     double t_steady = -1.0;
+    std::string stress_text = "sqrt-j2";
     run->add_option("RUN.h5", run_files, "DEM run files (docs/run-file.md)")->required()->check(CLI::ExistingFile);
     run->add_option("--out", run_out, "output JSON (one run only; default RUN.calib.json beside each run file)");
     run->add_option("--band-fraction", ropt.band_fraction, "band: gammadot >= this fraction of the height's maximum")
@@ -68,6 +69,10 @@ int main(int argc, char** argv) {
     run->add_option("--loss", loss_text, "yield-fit loss: none, huber[:SCALE], cauchy[:SCALE] (SCALE in units of tau*)")
         ->capture_default_str();
     run->add_option("--t-steady", t_steady, "start of the steady state for the torque [s] (default: fields t_start)");
+    run->add_option("--stress", stress_text,
+                    "tau of the yield fit: sqrt-j2 (sqrt(J2) of the deviatoric stress, docs/physics.md §6) or shear "
+                    "(sqrt(sigma_rphi^2 + sigma_phiz^2), the components the split-bottom flow carries)")
+        ->capture_default_str();
     run->add_option("--wall-margin", ropt.wall_margin, "bulk solid fraction: distance from walls, bottom and H [d_p]")
         ->capture_default_str();
     run->add_option("--bulk-fraction", ropt.bulk_fraction,
@@ -85,10 +90,14 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     laws->add_option("--out", laws_out, "output LAWS.json (arrays also in LAWS.h5 beside it)")->required();
-    std::string select_file, basis_text = "yield";
+    std::string select_file, basis_text = "yield", e17_text = "one";
     laws->add_option("--basis", basis_text,
                      "cohesion the laws are fitted on: yield (E8's c*) or torque (c_T* from `wetshear-continuum "
                      "invert`, E52; the inputs must then be RUN.ct.json)")
+        ->capture_default_str();
+    laws->add_option("--e17-p-avg", e17_text,
+                     "band pressure in E16 for E17: one (the mean over the family's runs, the study's) or per-run "
+                     "(each run's own); the other variant is written beside it")
         ->capture_default_str();
     laws->add_option("--select", select_file,
                      "TOML file whose [laws] table says which runs feed each law (a sweep file; default: the "
@@ -127,6 +136,10 @@ int main(int argc, char** argv) {
       if (!run_out.empty() && run_files.size() != 1)
         errors.push_back(fmt::format("--out names one file but {} run files were given", run_files.size()));
       if (!errors.empty()) throw ws::InputError(errors);
+      if (stress_text == "sqrt-j2") ropt.stress = ws::calib::RunOptions::Stress::sqrt_j2;
+      else if (stress_text == "shear") ropt.stress = ws::calib::RunOptions::Stress::shear;
+      else errors.push_back(fmt::format("--stress {}: allowed sqrt-j2 or shear", stress_text));
+      if (!errors.empty()) throw ws::InputError(errors);
       if (t_steady >= 0.0) ropt.t_steady = t_steady;
       const std::vector<std::filesystem::path> inputs(run_files.begin(), run_files.end());
       std::vector<ws::OutputLock> locks;  // every output checked before the first analysis
@@ -147,6 +160,7 @@ int main(int argc, char** argv) {
       std::vector<std::filesystem::path> files(calib_files.begin(), calib_files.end());
       if (!select_file.empty()) lopt.selection = ws::calib::Selection::from_toml(select_file);
       lopt.basis = ws::calib::parse_basis(basis_text);
+      lopt.e17_p_avg = ws::calib::parse_p_avg(e17_text);
       std::filesystem::path laws_h5 = laws_out;
       laws_h5.replace_extension(".h5");
       const ws::OutputLock lock_json("--out", laws_out, files), lock_h5("--out (its .h5)", laws_h5, files);

@@ -73,7 +73,8 @@ ReplicaMerge merge_replicas(const std::vector<RunSummary>& runs) {
       p.*f = mean_of(runs, idx, [f](const RunSummary& r) { return r.*f; });
     };
     for (auto f : {&RunSummary::mu, &RunSummary::torque, &RunSummary::p_avg, &RunSummary::solid_fraction,
-                   &RunSummary::M_star, &RunSummary::c_dmu})
+                   &RunSummary::M_star, &RunSummary::c_dmu, &RunSummary::cov_mu_mu, &RunSummary::cov_mu_c,
+                   &RunSummary::cov_c_c})
       avg(f);
     p.geometry.H_bed = mean_of(runs, idx, [](const RunSummary& r) { return r.geometry.H_bed; });
     p.mu_se = point_error(runs, idx, [](const RunSummary& r) { return r.mu_se; }, m.spread_mu);

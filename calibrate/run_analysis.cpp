@@ -84,6 +84,16 @@ nlohmann::json torque_estimate(const RunData& run, const std::vector<double>& se
           {"stderr_star", ba.se / sc.torque()}};
 }
 
+/// The tau of E8 on the grid: sqrt(J2) as written by the DEM, or sqrt(sigma_rphi^2 + sigma_phiz^2).
+GridField shear_stress(const RunData& run, RunOptions::Stress which) {
+  if (which == RunOptions::Stress::sqrt_j2) return run.shear_stress;
+  if (run.stress_rphi.v.size() != run.shear_stress.v.size() || run.stress_phiz.v.size() != run.shear_stress.v.size())
+    throw InputError(fmt::format("{}: --stress shear needs fields/stress_rphi and fields/stress_phiz", run.path.string()));
+  GridField t = run.stress_rphi;
+  for (std::size_t i = 0; i < t.v.size(); ++i) t.v[i] = std::hypot(run.stress_rphi.v[i], run.stress_phiz.v[i]);
+  return t;
+}
+
 }  // namespace
 
 nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
@@ -131,7 +141,7 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   // Shear band (§7.1), restricted to the heights inside the bulk, and its (P*, tau*) points.
   Band band = detect_band(run.gammadot, opt.band_fraction);
   const BulkCriterion bulk = restrict_to_bulk(band, run.solid_fraction, phi, opt.bulk_fraction);
-  std::vector<double> P = band.sample(run.pressure), tau = band.sample(run.shear_stress);
+  std::vector<double> P = band.sample(run.pressure), tau = band.sample(shear_stress(run, opt.stress));
   const auto inertial = inertial_number_stats(band.sample(run.gammadot), P, sc);  // P in Pa, before scaling
   for (auto& v : P) v /= sc.stress();  // §2: P* = P / (f_g / d_p^2)
   for (auto& v : tau) v /= sc.stress();
@@ -180,6 +190,8 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   doc["yield"] = {{"law", "E8"},
                   {"relation", "tau* = mu P* + c*"},
                   {"P_min_star", opt.p_min},
+                  {"stress_measure", opt.stress == RunOptions::Stress::shear ? "sqrt(sigma_rphi^2 + sigma_phiz^2)"
+                                                                             : "sqrt(J2)"},
                   {"loss", y.fit.loss},
                   {"n_points", y.fit.n_points},
                   {"mu", estimate(y.mu, y.mu_se)},

@@ -18,6 +18,9 @@ struct RunOptions {
   std::optional<double> t_steady;   ///< start of the steady state [s]; default the fields' t_start
   double wall_margin = 2.0;         ///< bulk region: this many d_p away from walls, bottom and the bed height
   double bulk_fraction = 0.8;       ///< band heights need a solid fraction >= this x the bulk's (§7.1)
+  /// The shear stress of E8: sqrt(J2) of the deviatoric stress (§6, the default) or the shear the
+  /// split-bottom flow carries, sqrt(sigma_rphi^2 + sigma_phiz^2) (`shear`; docs/calibration-output.md).
+  enum class Stress { sqrt_j2, shear } stress = Stress::sqrt_j2;
 };
 
 /// The per-run JSON document (schema "wetshear-calibrate/run/1", docs/calibration-output.md).

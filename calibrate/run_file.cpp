@@ -124,6 +124,10 @@ RunData read_run(const std::filesystem::path& path) {
   run.shear_stress = field(s, f, r, z, "tau");
   run.omega = field(s, f, r, z, "omega");
   run.solid_fraction = field(s, f, r, z, "solid_fraction");
+  if (f.has("stress_rphi") && f.has("stress_phiz")) {
+    run.stress_rphi = field(s, f, r, z, "stress_rphi");
+    run.stress_phiz = field(s, f, r, z, "stress_phiz");
+  }
   return run;
 }
 

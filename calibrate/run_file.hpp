@@ -37,6 +37,9 @@ struct RunData {
   std::filesystem::path path;
   RunParameters par;
   GridField gammadot, pressure, shear_stress, omega, solid_fraction;  ///< SI
+  /// The shear components the split-bottom flow carries (sigma_rphi, sigma_phiz) [Pa]; empty in
+  /// run files that lack them (RunOptions::stress = shear then refuses the file).
+  GridField stress_rphi, stress_phiz;
   std::vector<double> t, torque_net, torque_outer, torque_inner;  ///< [s], [N m] (E9)
   double t_start = 0, t_end = 0;      ///< averaging window of the fields [s]
 };

@@ -44,6 +44,9 @@ struct SyntheticRun {
   /// (tau* = 3 mu P* + 4 c*), as the coarse-grained fields of the bottom row are.
   bool wall_layer = false;
   double torque_balance_star = 0.0;  ///< mean of torque_outer + torque_inner (0 in steady state)
+  /// When finite: write fields/stress_rphi and stress_phiz whose shear sqrt(rphi^2 + phiz^2) follows
+  /// tau* = shear_mu P* + shear_c (split 3:4 between the two components), unlike fields/tau.
+  double shear_mu = std::numeric_limits<double>::quiet_NaN(), shear_c = 0.0;
 
   double band_reach = 0.5;  ///< the band centre moves in by this fraction of R_s - R_i at the top
   double band_centre(double z) const { return R_s - band_reach * (R_s - R_i) * (z / H) * (z / H); }
@@ -124,7 +127,7 @@ inline std::filesystem::path write_run(const std::filesystem::path& path, const 
     auto f = root.create_group("fields");
     const auto r = s.r_grid(), z = s.z_grid();
     const std::size_t n = s.nr * s.nz;
-    std::vector<double> om(n), vphi(n), gd(n), P(n), tau(n), phi(n, s.solid_fraction);
+    std::vector<double> om(n), vphi(n), gd(n), P(n), tau(n), phi(n, s.solid_fraction), s_rphi(n), s_phiz(n);
     for (std::size_t i = 0; i < s.nr; ++i)
       for (std::size_t k = 0; k < s.nz; ++k) {
         const std::size_t q = i * s.nz + k;
@@ -135,6 +138,9 @@ inline std::filesystem::path write_run(const std::filesystem::path& path, const 
         const double pstar = s.constant_p ? 8.0 : s.solid_fraction * s.rho * sc.g * (s.H - z[k]) / sc.stress();
         P[q] = pstar * sc.stress();
         tau[q] = (s.mu * pstar + s.c_star + s.tau_noise_star * N01(rng)) * sc.stress();
+        const double shear = (s.shear_mu * pstar + s.shear_c) * sc.stress();
+        s_rphi[q] = 0.6 * shear;
+        s_phiz[q] = -0.8 * shear;
         if (s.wall_layer && k == 0) {
           phi[q] = 0.3 * s.solid_fraction;
           tau[q] = (3.0 * s.mu * pstar + 4.0 * s.c_star) * sc.stress();
@@ -150,6 +156,10 @@ inline std::filesystem::path write_run(const std::filesystem::path& path, const 
     f.write_nd("P", P, dims, "Pa");
     f.write_nd("tau", tau, dims, "Pa");
     f.write_nd("solid_fraction", phi, dims, "1");
+    if (std::isfinite(s.shear_mu)) {
+      f.write_nd("stress_rphi", s_rphi, dims, "Pa");
+      f.write_nd("stress_phiz", s_phiz, dims, "Pa");
+    }
     f.attr("t_start", s.t_start, "s");
     f.attr("t_end", s.t_start + s.dt_ts * static_cast<double>(s.n_t), "s");
     f.attr("n_snapshots", 100LL);

@@ -412,3 +412,131 @@ TEST(Replicas, WithoutReplicasTheFitErrorsStand) {
   for (const auto& s : doc.at("/families/liquid/E10/gamma=0.02/data/sigma"_json_pointer))
     EXPECT_NEAR(s.get<double>(), 0.02, 1e-15);
 }
+
+// Issue 28: the study's definitions, each with a known answer.
+
+TEST(Laws, E17WithOneBandPressureIsTheStudysAndIndependentOfMu) {
+  // Torques from E14 with one band pressure P0 for every run, but each run's own P_avg* scattered
+  // by +-2 (as the band's mean pressure scatters between runs): one P_avg recovers e = p exactly,
+  // each run's own P_avg carries mu times the scatter into every point.
+  const Truth t;
+  auto runs = sweep(7, 1e-4);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  double mean_p = 0.0;
+  for (auto& r : runs) {
+    r.p_avg = t.p_avg + U(rng);
+    mean_p += r.p_avg / static_cast<double>(runs.size());
+  }
+  const json doc = fit_laws(runs, all_runs());
+  const json& one = doc["families"]["liquid"]["E17"];
+  const json& per = doc["families"]["liquid"]["E17_per_run_P_avg"];
+  ASSERT_EQ(one["status"], "fitted");
+  ASSERT_EQ(per["status"], "fitted");
+  EXPECT_NEAR(one["P_avg"]["value"].get<double>(), mean_p, 1e-12);
+  EXPECT_EQ(one["P_avg"]["n_points"].get<int>(), static_cast<int>(runs.size()));
+  EXPECT_NEAR(one["value"].get<double>(), t.p, 0.01 * t.p);
+  // c_eq - c_eq0 = (T - T0)/M whatever mu: the points carry only the torque noise
+  EXPECT_LT(one["residual"]["chi2_red"].get<double>(), 3.0);
+  EXPECT_GT(per["residual"]["chi2_red"].get<double>(), 100.0 * one["residual"]["chi2_red"].get<double>());
+  EXPECT_DOUBLE_EQ(per["residual"]["birge"].get<double>(), std::sqrt(per["residual"]["chi2_red"].get<double>()));
+  // the option swaps which variant is "E17"
+  LawsOptions o = all_runs();
+  o.e17_p_avg = P_avg::per_run;
+  const json doc2 = fit_laws(runs, o);
+  EXPECT_DOUBLE_EQ(doc2["families"]["liquid"]["E17"]["value"].get<double>(), per["value"].get<double>());
+  EXPECT_DOUBLE_EQ(doc2["families"]["liquid"]["E17_one_P_avg"]["value"].get<double>(), one["value"].get<double>());
+  EXPECT_EQ(parse_p_avg("per-run"), P_avg::per_run);
+  EXPECT_THROW(parse_p_avg("each"), ws::InputError);
+}
+
+TEST(Laws, FitsThroughTheOriginFlagAnInterceptBeyondTwoSigma) {
+  // Every c* offset by 0.3 (as a cohesionless bed's intercept would offset them): c0* = (c0/gamma)
+  // gamma* + 0.3, which the proportional fit absorbs and the free fit finds.
+  const Truth t;
+  auto runs = sweep(5, 0.002);
+  for (auto& r : runs) r.c += 0.3;
+  const json doc = fit_laws(runs, all_runs());
+  const json& fi = doc["families"]["liquid"]["c0_over_gamma"]["free_intercept"];
+  EXPECT_NEAR(fi["intercept"]["value"].get<double>(), 0.3, 0.02);
+  EXPECT_NEAR(fi["slope"]["value"].get<double>(), t.c0g, 0.05);
+  EXPECT_GT(fi["z"].get<double>(), 2.0);
+  EXPECT_TRUE(fi["differs"].get<bool>());
+  // E12 subtracts c0* per surface tension: the offset cancels, its intercept is zero within 2 sigma
+  const json& e12 = doc["families"]["liquid"]["E12"]["free_intercept"];
+  EXPECT_LT(std::abs(e12["z"].get<double>()), 2.0) << e12.dump();
+  EXPECT_FALSE(e12["differs"].get<bool>());
+  // without the offset nothing is flagged
+  const json clean = fit_laws(sweep(5, 0.002), all_runs());
+  EXPECT_FALSE(clean["families"]["liquid"]["c0_over_gamma"]["free_intercept"]["differs"].get<bool>());
+  EXPECT_LT(std::abs(clean["families"]["liquid"]["c0_over_gamma"]["free_intercept"]["intercept"]["value"].get<double>()), 0.01);
+}
+
+TEST(Laws, ReducedChiSquareAndBirgeFactorOfEveryFit) {
+  // Points scattered 5x beyond their quoted errors: chi2_red ~ 25, Birge ~ 5; at the quoted
+  // scatter chi2_red ~ 1 and the Birge factor is 1 (never below).
+  auto runs = sweep(21, 0.01);
+  for (auto& r : runs) r.c_se = 0.002;
+  const json doc = fit_laws(runs, all_runs());
+  const json& res = doc["cohesion"]["p"]["residual"];
+  EXPECT_NEAR(res["chi2_red"].get<double>(), res["rss"].get<double>() / res["dof"].get<double>(), 1e-12);
+  EXPECT_GT(res["chi2_red"].get<double>(), 12.0);
+  EXPECT_LT(res["chi2_red"].get<double>(), 50.0);
+  EXPECT_NEAR(res["birge"].get<double>(), std::sqrt(res["chi2_red"].get<double>()), 1e-12);
+  const json ok = fit_laws(sweep(21, 0.01), all_runs());
+  EXPECT_GE(ok["cohesion"]["p"]["residual"]["birge"].get<double>(), 1.0);
+  EXPECT_LT(ok["cohesion"]["p"]["residual"]["chi2_red"].get<double>(), 2.0);
+}
+
+TEST(Laws, E13WithOneSharedIntercept) {
+  // T* = l(V_b) gamma* + t with one t: recovered from the liquid runs and a dry run at gamma* = 0.
+  const Truth t;
+  auto runs = sweep(9, 0.002);
+  RunSummary dry = runs.front();
+  dry.source = "dry";
+  dry.family = "dry";
+  dry.gamma = dry.gamma_star = dry.vb_nl = dry.sc_star = dry.energy_star = dry.f_max = 0.0;
+  dry.c = 0.0;
+  const double M = m_star();
+  dry.torque = macro_torque(M, t.mu, t.p_avg, 0.0);
+  runs.push_back(dry);
+  const json doc = fit_laws(runs, all_runs());
+  const json& j = doc["families"]["liquid"]["E13_shared_t"];
+  ASSERT_EQ(j["status"], "fitted") << j.dump();
+  EXPECT_EQ(j["vb_nl"].size(), kVolumes.size());
+  const auto [tv, tse] = estimate(doc, "/families/liquid/E13_shared_t/parameters/t");
+  EXPECT_NEAR(tv, M * t.mu * t.p_avg, 3.0 * tse);
+  EXPECT_NEAR(tv, M * t.mu * t.p_avg, 0.02 * M * t.mu * t.p_avg);
+  const ws::Scales sc;
+  for (double vb : {0.0, 14.0, 200.0}) {
+    const double s = ws::dem::law::rupture_distance(vb * ws::kNanolitre, kTheta) / sc.d_p;
+    const auto [l, lse] = estimate(doc, fmt::format("/families/liquid/E13_shared_t/parameters/l(V_b={:g} nl)", vb));
+    EXPECT_NEAR(l, M * (t.c0g + t.p * s), 3.0 * lse) << vb;
+    EXPECT_NEAR(l, M * (t.c0g + t.p * s), 0.03 * M * (t.c0g + t.p * s)) << vb;
+  }
+  // 50 liquid points and the dry one: 10 slopes and one t
+  EXPECT_EQ(j["n_points"].get<int>(), 51);
+  EXPECT_EQ(j["residual"]["dof"].get<int>(), 51 - 11);
+}
+
+TEST(Laws, YieldInterceptAtAFixedMu) {
+  // E8 on points (P_i, tau_i): the intercept with the slope fixed at mu0 is mean(tau) - mu0 mean(P)
+  // (equal weights), which the covariance identity must reproduce exactly.
+  const std::vector<double> P{4.5, 6.0, 8.0, 11.0, 15.0}, tau{1.05, 1.22, 1.55, 1.98, 2.61};
+  double mp = 0, mt = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) mp += P[i] / 5.0, mt += tau[i] / 5.0;
+  for (std::size_t i = 0; i < P.size(); ++i) sxx += (P[i] - mp) * (P[i] - mp), sxy += (P[i] - mp) * (tau[i] - mt);
+  const double mu = sxy / sxx, c = mt - mu * mp, s2 = 0.01 * 0.01;
+  RunSummary r;
+  r.mu = mu;
+  r.c = c;
+  r.cov_mu_mu = s2 / sxx;
+  r.cov_mu_c = -s2 * mp / sxx;
+  r.cov_c_c = s2 * (1.0 / 5.0 + mp * mp / sxx);
+  const auto [c0, se0] = r.c_star_at_mu(0.18);
+  EXPECT_NEAR(c0, mt - 0.18 * mp, 1e-12);
+  EXPECT_NEAR(se0, 0.01 / std::sqrt(5.0), 1e-12);  // the mean's error alone
+  const auto [cs, ss] = r.c_star_at_mu(mu);
+  EXPECT_NEAR(cs, c, 1e-12);
+  EXPECT_TRUE(std::isnan(RunSummary{}.c_star_at_mu(0.2).first));  // no covariance: not a number
+}

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "calibrate/macro_torque.hpp"
 #include "calibrate/run_analysis.hpp"
+#include "common/error.hpp"
 #include "synthetic_run.hpp"
 
 using namespace ws::calib;
@@ -90,4 +92,26 @@ TEST(RunAnalysis, BandPointsInsideTheWallLayerAreLeftOut) {
   const auto old = analyse(s, "wall_all", all);
   EXPECT_TRUE(old["band"]["bulk_criterion"]["z_excluded_m"].empty());
   EXPECT_GT(old["yield"]["mu"]["value"].get<double>() - s.mu, 10.0 * mu_se);
+}
+
+TEST(RunAnalysis, StressMeasureSqrtJ2OrTheShearComponents) {
+  // fields/tau follows mu = 0.15, c* = 0.5; the shear components follow mu = 0.12, c* = 0.2:
+  // each --stress choice recovers its own law, and the document says which it used.
+  test::SyntheticRun s;
+  s.tau_noise_star = 0.0;
+  s.shear_mu = 0.12;
+  s.shear_c = 0.2;
+  const auto j2 = analyse(s, "stress_j2")["yield"];
+  EXPECT_NEAR(j2["mu"]["value"].get<double>(), 0.15, 1e-9);
+  EXPECT_NEAR(j2["c_star"]["value"].get<double>(), 0.5, 1e-8);
+  EXPECT_EQ(j2["stress_measure"], "sqrt(J2)");
+  RunOptions opt;
+  opt.stress = RunOptions::Stress::shear;
+  const auto sh = analyse(s, "stress_shear", opt)["yield"];
+  EXPECT_NEAR(sh["mu"]["value"].get<double>(), 0.12, 1e-9);
+  EXPECT_NEAR(sh["c_star"]["value"].get<double>(), 0.2, 1e-8);
+  EXPECT_EQ(sh["stress_measure"], "sqrt(sigma_rphi^2 + sigma_phiz^2)");
+  // a run file without the components cannot give the shear measure
+  s.shear_mu = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(analyse(s, "stress_missing", opt), ws::InputError);
 }
