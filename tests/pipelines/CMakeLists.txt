@@ -41,3 +41,10 @@ add_test(NAME readme_block_runs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.py ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/readme-block)
 set_tests_properties(readme_block_runs PROPERTIES LABELS unit TIMEOUT 300)
+
+# Issue 28's tools: the analysis knobs on a tiny run's kept snapshots (pipelines/offsets.py) and the
+# table against the study's published values (pipelines/study_compare.py).
+add_test(NAME study_tools
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_tools.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/study-tools)
+set_tests_properties(study_tools PROPERTIES LABELS unit TIMEOUT 300)

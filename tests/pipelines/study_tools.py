@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The issue-28 tools on small inputs: pipelines/offsets.py on a tiny run that kept its snapshots
+(every knob at two kernel widths, E8 at a fixed mu against the run's own), and
+pipelines/study_compare.py on the committed reference sweep's laws.json (known differences).
+
+    study_tools.py SOURCE_DIR BIN_DIR WORK_DIR
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+src, bins, work = sys.argv[1:4]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+scene = os.path.join(src, "pipelines/scenes/tiny.toml")
+fails = []
+checked = []
+
+
+def check(cond, what):
+    checked.append(what)
+    if not cond:
+        fails.append(what)
+        print(f"FAIL {what}")
+
+
+def run(*cmd):
+    return subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=work).stdout
+
+
+run(f"{bins}/wetshear-dem", "fill", "--config", scene, "--out", "pack.h5", "-q")
+run(f"{bins}/wetshear-dem", "run", "--config", scene, "--packing", "pack.h5", "--set", "contact.model=dry",
+    "--set", "liquid.gamma=0", "--set", "output.keep_snapshots=true", "--out", "dry.h5", "-q")
+out = run("/usr/bin/python3", f"{src}/pipelines/offsets.py", "--bin", bins, "--out", "o", "--window", "0.2,0.4",
+          "--widths", "0.5,1", "--calibrate-args", "--p-min 0", "dry=dry.h5")
+with open(os.path.join(work, "o", "offsets.json")) as f:
+    doc = json.load(f)
+res = doc["result"]["dry"]
+check(set(res) == {"default", "P* > 8", "band 60 %", "band 90 %", "tau = shear", "bulk 90 %"}, "every knob")
+d05, d1 = res["default"]["0.5"], res["default"]["1"]
+check(d05["mu"] != d1["mu"], "the width changes the fit (two widths re-coarse-grained)")
+# E8 at mu0 = the w = 1 run's own mu is that run's own intercept
+check(abs(doc["mu_fixed"] - d1["mu"]) < 1e-12, "mu0 defaults to the mean w = 1 mu")
+check(abs(d1["c_star_at_mu_fixed"] - d1["c_star"]) < 1e-9, "c*(mu) at the run's own mu is its c*")
+# at another mu the intercept moves by (mu - mu0) times the band's mean P* (> 0): the sign is fixed
+check((d05["c_star_at_mu_fixed"] - d05["c_star"]) * (d05["mu"] - doc["mu_fixed"]) > 0, "sign of c*(mu0) - c*")
+check("error" in res["P* > 8"]["1"] and "P* > 8" in res["P* > 8"]["1"]["error"], "an impossible cut is reported")
+check("tau = shear" in out and "| dry | default | 0.5 |" in out, "the Markdown table")
+# a second call reuses every output (resumable)
+before = {f: os.path.getmtime(os.path.join(work, "o", f)) for f in os.listdir(os.path.join(work, "o"))
+          if f.endswith(".h5")}
+run("/usr/bin/python3", f"{src}/pipelines/offsets.py", "--bin", bins, "--out", "o", "--window", "0.2,0.4",
+    "--widths", "0.5,1", "--calibrate-args", "--p-min 0", "dry=dry.h5")
+check(all(os.path.getmtime(os.path.join(work, "o", f)) == t for f, t in before.items()), "outputs reused")
+
+# study_compare on the committed reference sweep: E12's p is 2.725 +- 0.187 against 2.1977 (+24 %,
+# +2.8 sigma); E17 there used each run's own P_avg (not the study's definition); mu 0.1447 +- 0.0015 is
+# inside the rounding of the study's 0.15 (0.145-0.155) once the 0.0003 below it is counted.
+rows_file = os.path.join(work, "compare.json")
+run("/usr/bin/python3", f"{src}/pipelines/study_compare.py", f"{src}/docs/reference-study/laws.json",
+    "--json", rows_file, "--out", os.path.join(work, "compare.md"))
+with open(rows_file) as f:
+    rows = {r["name"]: r for r in json.load(f)}
+p = rows["p (E12)"]
+check(abs(p["diff_pct"] - 24.0) < 0.5 and abs(p["diff_sigma"] - 2.82) < 0.05, f"E12 difference {p}")
+check(rows["e (E17)"]["same_definition"] == "no", "E17 per-run P_avg is not the study's definition")
+check(abs(rows["mu (E8)"]["diff_sigma"]) < 0.5, "mu within the study's rounding")
+check(rows["k (E11)"]["ours"] is None, "no 75 nl E11 in the reference sweep: not fitted, no number")
+check(rows["a (E10)"]["same_points"].startswith("no: 5 of the study's 9"), "E10 points counted")
+print(f"{len(checked) - len(fails)} passed, {len(fails)} failed")
+sys.exit(1 if fails else 0)
