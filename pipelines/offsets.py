@@ -21,6 +21,10 @@ import os
 import subprocess
 import sys
 
+import h5py
+
+import run_stats
+
 # One knob at a time against the default analysis (wetshear-calibrate run's defaults).
 VARIANTS = [
     ("default", []),
@@ -159,7 +163,16 @@ def main():
     result = {n: {label: {} for label, _ in VARIANTS} for n in runs}
     for (name, label, w), doc in docs.items():
         result[name][label][f"{w:g}"] = row(doc, mu_fixed)
-    out = {"schema": "wetshear/offsets/1", "window_s": a.window, "widths_d_p": widths, "mu_fixed": mu_fixed,
+    # the runs themselves: contacts and bridges over the window, the bed's height profile
+    t0, t1 = (float(x) for x in a.window.split(","))
+    run_info = {}
+    for name, h5 in runs.items():
+        with h5py.File(h5) as f:
+            run_info[name] = {"contacts": run_stats.window_counts(f, t0, t1),
+                              "height_profile": run_stats.height_profile(f, float(f["parameters"].attrs["d_p"])),
+                              "solid_fraction_settled": float(f["parameters"].attrs["solid_fraction_settled"]),
+                              "cpu_time_s": float(f.attrs["cpu_time"])}
+    out = {"schema": "wetshear/offsets/1", "run_info": run_info, "window_s": a.window, "widths_d_p": widths, "mu_fixed": mu_fixed,
            "runs": runs, "variants": {label: args for label, args in VARIANTS}, "result": result}
     tmp = os.path.join(a.out, f"offsets.json.partial-{os.getpid()}")
     with open(tmp, "w") as f:

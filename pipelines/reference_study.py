@@ -29,6 +29,8 @@ import sys
 import h5py
 import matplotlib
 
+import run_stats
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -106,6 +108,10 @@ def run_table(ref, manifest):
         with h5py.File(f"{base}.h5") as f:
             cpu, wall = float(f.attrs["cpu_time"]), float(f.attrs["wall_time"])
             rate = float(f.attrs["particle_steps_per_s"])
+            # the study's C_L and the contacts over the fields' averaging window; the bed's height profile
+            fa = f["fields"].attrs
+            counts = run_stats.window_counts(f, float(fa["t_start"]), float(fa["t_end"]))
+            profile = run_stats.height_profile(f, float(f["parameters"].attrs["d_p"]))
         p = (pred.get("runs") or [{}])[0]
         rel, pr, me = p.get("relative_difference", {}), p.get("predicted", {}), p.get("measured", {})
         band = pr.get("band", {})
@@ -124,6 +130,7 @@ def run_table(ref, manifest):
             "rel_E14_vs_net": num(rel.get("torque_net_E14")), "rel_band_vs_net": num(rel.get("torque_net_band")),
             "rel_band_vs_outer": num(rel.get("torque_outer_band")), "rel_band_centre": num(rel.get("band_centre")),
             "H_bed_m": cal["geometry"]["H_bed_m"],
+            "contacts": counts, "height_profile": profile,
         })
     return rows
 
