@@ -23,6 +23,7 @@ import sys
 
 import h5py
 
+import page
 import run_stats
 
 # One knob at a time against the default analysis (wetshear-calibrate run's defaults).
@@ -136,6 +137,7 @@ def main():
                          "at w = 1 over the runs)")
     ap.add_argument("--calibrate-args", default="", help="options for every `wetshear-calibrate run` "
                     "(e.g. '--p-min 0' for the shallow tiny cell)")
+    ap.add_argument("--page", help="also put the table between the page's <!-- offsets --> markers")
     ap.add_argument("runs", nargs="+", help="NAME=RUN.h5 (a run file with kept snapshots)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -181,6 +183,8 @@ def main():
     md = table(result, runs, widths, mu_fixed)
     with open(os.path.join(a.out, "offsets.md"), "w") as f:
         f.write(md)
+    if a.page:
+        page.fill_markers(a.page, {"offsets": md.rstrip("\n").split("\n")})
     print(md)
 
 

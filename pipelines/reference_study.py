@@ -29,10 +29,11 @@ import sys
 import h5py
 import matplotlib
 
-import run_stats
-
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+import page  # noqa: E402
+import run_stats  # noqa: E402
 
 
 def fail(msg):
@@ -416,16 +417,13 @@ def tables_md(doc, path):
             cells.append("–" if d is None else (f"{100 * d['relative']:+.1f}" + (f" ± {100 * d['stderr']:.1f}"
                                                                                  if d["stderr"] else "")))
         st.append(f"| {c['label']} | {c['inertial']:.2g} (ref. {c['reference_inertial']:.2g}) | " + " | ".join(cells) + " |")
-    text = open(path).read() if os.path.exists(path) else "<!-- constants -->\n<!-- /constants -->\n<!-- runs -->\n<!-- /runs -->\n"
-    tags = [("constants", t), ("runs", r)] + ([("settings", st)] if "<!-- settings -->" in text else [])
-    for tag, lines in tags:
-        a, b = f"<!-- {tag} -->", f"<!-- /{tag} -->"
-        if a not in text or b not in text:
-            fail(f"{path}: markers {a} ... {b} missing")
-        text = text[:text.index(a) + len(a)] + "\n" + "\n".join(lines) + "\n" + text[text.index(b):]
-    with open(path + ".partial", "w") as f:
-        f.write(text)
-    os.replace(path + ".partial", path)
+    if not os.path.exists(path):
+        with open(path, "w") as f:
+            f.write("<!-- constants -->\n<!-- /constants -->\n<!-- runs -->\n<!-- /runs -->\n")
+    try:
+        page.fill_markers(path, {"constants": t, "runs": r, "settings": st}, optional=("settings",))
+    except ValueError as e:
+        fail(str(e))
 
 
 if __name__ == "__main__":

@@ -18,6 +18,8 @@ import os
 import sys
 import tomllib
 
+import page
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -148,6 +150,7 @@ def main():
     ap.add_argument("--causes", default=os.path.join(HERE, "study", "causes.toml"))
     ap.add_argument("--json", help="also write the rows as JSON")
     ap.add_argument("--out", help="write the table here (default: standard output)")
+    ap.add_argument("--page", help="also put the table between the page's <!-- study --> markers")
     a = ap.parse_args()
     try:
         with open(a.laws) as f:
@@ -165,10 +168,15 @@ def main():
     if a.json:
         with open(a.json, "w") as f:
             json.dump(rs, f, indent=1, default=lambda x: None if isinstance(x, float) and math.isnan(x) else x)
+    if a.page:
+        try:
+            page.fill_markers(a.page, {"study": md.rstrip("\n").split("\n")})
+        except (OSError, ValueError) as e:
+            fail(str(e))
     if a.out:
         with open(a.out, "w") as f:
             f.write(md)
-    else:
+    elif not a.page:
         sys.stdout.write(md)
 
 
