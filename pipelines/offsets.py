@@ -89,9 +89,16 @@ def row(doc, mu_fixed):
         var = cov["c_star_c_star"] - cov["mu_c_star"] ** 2 / cov["mu_mu"]
         c_fix_se = math.sqrt(var) if var > 0 else None
     ct, ct_se = estimate(doc, "/torque_cohesion/c_T_star")
+    tc = doc["torque_cohesion"]
+    # E52's sensitivity dc_T*/dmu (per unit mu, scaled): mu_T = mu - c_T*/s is the friction at which the
+    # band model gives this run's torque with c = 0 (for a dry run: the torque's own mu)
+    s = tc["sensitivity"]["dc_dmu_Pa"] / doc["scales"]["stress_Pa"]
+    se_T = tc["c_T_star"].get("stderr_from_torque")
     return {"mu": mu, "mu_stderr": mu_se, "c_star": c, "c_star_stderr": c_se,
             "c_star_at_mu_fixed": c_fix, "c_star_at_mu_fixed_stderr": c_fix_se,
             "corr_mu_c": cov.get("correlation_mu_c_star"), "c_T_star": ct, "c_T_star_stderr": ct_se,
+            "dc_T_dmu": s, "c_T_star_stderr_from_torque": se_T, "mu_T": mu - ct / s,
+            "mu_T_stderr": abs(se_T / s) if se_T is not None else None,
             "n_points": doc["yield"]["n_points"], "P_avg_star": doc["band"]["P_avg_star"],
             "torque_star": doc["torque"]["mean_star"], "torque_stderr_star": doc["torque"]["stderr_star"],
             "macro_torque_star": doc["torque"].get("macro_star")}
@@ -106,9 +113,11 @@ def pm(v, e, digits=3):
 
 
 def table(result, runs, widths, mu_fixed):
-    lines = [f"Kernel width w in d_p; c*(mu0) is E8's intercept at mu0 = {mu_fixed:g}; c_T* from the band model "
-             "(E52). Errors are each fit's own (1 sigma).", ""]
-    head = "| run | analysis | w | mu | c* | c*(mu0) | corr(mu, c*) | c_T* | points |"
+    lines = [f"Kernel width w in d_p; c*(mu0) is E8's intercept at mu0 = {mu_fixed:.4g}; c_T* from the band model "
+             "(E52) at the run's own mu; mu_T the friction at which the band model gives the run's torque with "
+             "c = 0; c_T*(dry mu_T) the run's c_T* at the dry run's mu_T of the same width and analysis. Errors are "
+             "each fit's own (1 sigma; mu_T's from the torque alone).", ""]
+    head = "| run | analysis | w | mu | c* | c*(mu0) | corr(mu, c*) | c_T* | mu_T | c_T*(dry mu_T) | points |"
     lines += [head, "|" + " --- |" * (head.count("|") - 1)]
     for name in runs:
         for label, _ in VARIANTS:
@@ -117,12 +126,14 @@ def table(result, runs, widths, mu_fixed):
                 if r is None:
                     continue
                 if "error" in r:
-                    lines.append(f"| {name} | {label} | {w:g} | not fitted: {r['error']} | | | | | |")
+                    lines.append(f"| {name} | {label} | {w:g} | not fitted: {r['error']} | | | | | | | |")
                     continue
                 lines.append(f"| {name} | {label} | {w:g} | {pm(r['mu'], r['mu_stderr'])} | "
                              f"{pm(r['c_star'], r['c_star_stderr'])} | "
                              f"{pm(r['c_star_at_mu_fixed'], r['c_star_at_mu_fixed_stderr'])} | "
-                             f"{r['corr_mu_c']:.3f} | {pm(r['c_T_star'], r['c_T_star_stderr'])} | {r['n_points']} |")
+                             f"{r['corr_mu_c']:.3f} | {pm(r['c_T_star'], r['c_T_star_stderr'])} | "
+                             f"{pm(r['mu_T'], r['mu_T_stderr'], 4)} | {pm(r.get('c_T_star_at_dry_mu_T'), None)} | "
+                             f"{r['n_points']} |")
     return "\n".join(lines) + "\n"
 
 
@@ -137,6 +148,7 @@ def main():
                          "at w = 1 over the runs)")
     ap.add_argument("--calibrate-args", default="", help="options for every `wetshear-calibrate run` "
                     "(e.g. '--p-min 0' for the shallow tiny cell)")
+    ap.add_argument("--dry", help="the run (NAME) whose torque calibrates mu_T for the others' c_T*")
     ap.add_argument("--page", help="also put the table between the page's <!-- offsets --> markers")
     ap.add_argument("runs", nargs="+", help="NAME=RUN.h5 (a run file with kept snapshots)")
     a = ap.parse_args()
@@ -165,6 +177,20 @@ def main():
     result = {n: {label: {} for label, _ in VARIANTS} for n in runs}
     for (name, label, w), doc in docs.items():
         result[name][label][f"{w:g}"] = row(doc, mu_fixed)
+    # The torque basis calibrated against the dry run (--dry NAME): mu_T of the dry run at each width
+    # and analysis, and every other run's c_T* moved to it along E52's sensitivity.
+    if a.dry:
+        if a.dry not in runs:
+            sys.exit(f"offsets: --dry {a.dry}: not among the runs ({', '.join(runs)})")
+        for label, by_w in result[a.dry].items():
+            for wk, rd in by_w.items():
+                if "error" in rd:
+                    continue
+                for name in runs:
+                    r = result[name][label].get(wk)
+                    if r is None or "error" in r:
+                        continue
+                    r["c_T_star_at_dry_mu_T"] = r["c_T_star"] + r["dc_T_dmu"] * (rd["mu_T"] - r["mu"])
     # the runs themselves: contacts and bridges over the window, the bed's height profile
     t0, t1 = (float(x) for x in a.window.split(","))
     run_info = {}
