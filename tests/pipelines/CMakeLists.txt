@@ -41,3 +41,12 @@ add_test(NAME readme_block_runs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.py ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/readme-block)
 set_tests_properties(readme_block_runs PROPERTIES LABELS unit TIMEOUT 300)
+
+# The report reads at a glance (issue 33): every figure rendered (PNG at 300 dpi and SVG) from
+# the smoke sweep's results into a scratch folder, and report.md against laws.json (every
+# fitted law with its χ²_red and Birge factor, the resolved table on both bases).
+add_test(NAME report_figures_and_tables
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_figures.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/report-figures)
+set_tests_properties(report_figures_and_tables PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
+

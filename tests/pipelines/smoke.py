@@ -74,7 +74,7 @@ pngs = sorted(f for f in os.listdir(rep) if f.endswith(".png"))
 check(len(pngs) == 12, f"12 plots in the report ({len(pngs)})")
 check(all(os.path.getsize(os.path.join(rep, f)) > 5000 for f in pngs), "plots are not empty")
 md = open(os.path.join(rep, "report.md")).read()
-check("| μ (macroscopic friction) |" in md and "particle-steps/s" in md, "report.md has the table and the costs")
+check("| μ (E8, macroscopic friction) |" in md and "particle-steps/s" in md, "report.md has the table and the costs")
 
 # The replica (seeds = [2]): its own packing from run.seed 2, and one merged point in the laws (E53).
 with h5py.File(os.path.join(out, "packing_s2.h5")) as f:
