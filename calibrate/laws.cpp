@@ -505,26 +505,53 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
 
 namespace {
 
+// laws.h5 (issue 33): the run file's conventions. Every law group holds its estimates as
+// attributes X with X_unit ("1": the * quantities are scaled, docs/physics.md §2) and X_stderr,
+// its counts as integers, and its data x, y, sigma on the dimension scale `point` (the index of
+// the point; attribute `runs` names each point's run(s), one line per point).
 void write_h5_node(h5::Group& g, const json& j) {
+  const auto real = [](const json& x) { return x.is_number() ? x.get<double>() : NAN; };  // "inf" etc.: NaN
   for (const auto& [k, v] : j.items()) {
     if (!v.is_object()) continue;
     if (v.value("status", "") == "fitted" && v.contains("data")) {
       h5::Group law = g.create_group(k);
       law.attr("law", v.value("law", "").c_str());
       if (v.contains("relation")) law.attr("relation", v["relation"].get<std::string>());
-      law.attr("n_points", static_cast<long long>(v.value("n_points", 0)));
+      law.attr("n_points", static_cast<long long>(v.value("n_points", 0)), "1");
       if (v.contains("parameters"))
         for (const auto& [pn, pv] : v["parameters"].items()) {
-          law.attr(pn, pv["value"].is_number() ? pv["value"].get<double>() : NAN);
-          law.attr(pn + "_stderr", pv["stderr"].is_number() ? pv["stderr"].get<double>() : NAN);
+          law.attr(pn, real(pv["value"]), "1");
+          law.attr(pn + "_stderr", real(pv["stderr"]), "1");
         }
-      else
-        law.attr("value", v["value"].get<double>());
+      else {  // a weighted mean (E8's mu, c0*): its value and standard error
+        law.attr("value", real(v["value"]), "1");
+        law.attr("value_stderr", real(v.value("stderr", json())), "1");
+      }
+      if (v.contains("chi2_red") && v["chi2_red"].is_number()) law.attr("chi2_red", v["chi2_red"].get<double>(), "1");
+      if (v.contains("residual"))
+        for (const auto& [rn, rv] : v["residual"].items()) {
+          if (rv.is_number_integer()) law.attr("residual_" + rn, rv.get<long long>(), "1");
+          else if (rv.is_number()) law.attr("residual_" + rn, rv.get<double>(), "1");
+        }
+      std::size_t n = 0;
       for (const auto& [dn, dv] : v["data"].items()) {
         std::vector<double> a;
-        for (const auto& e : dv) a.push_back(e.is_number() ? e.get<double>() : NAN);
-        law.write(dn, a, "1");
+        for (const auto& e : dv) a.push_back(real(e));
+        n = a.size();
+        law.write(dn, a, "1", dn == "x" ? "abscissa of the law (its relation's right-hand variable), scaled"
+                              : dn == "y" ? "ordinate of the law (its relation's left-hand side), scaled"
+                                          : "standard error of y, the fit's weight 1/sigma^2");
       }
+      std::vector<std::int64_t> idx(n);
+      for (std::size_t i = 0; i < n; ++i) idx[i] = static_cast<std::int64_t>(i);
+      law.write_int("point", idx, {n}, "index of the data point; the attribute runs names its run(s)");
+      std::string runs;
+      for (const auto& r : v.value("runs", json::array())) {
+        if (!runs.empty()) runs += '\n';
+        runs += r.get<std::string>();
+      }
+      law.attr("runs", runs);
+      law.attach_scales({"point"});
     } else if (!v.contains("status")) {
       h5::Group sub = g.create_group(k);
       write_h5_node(sub, v);
@@ -535,10 +562,19 @@ void write_h5_node(h5::Group& g, const json& j) {
 }  // namespace
 
 namespace {
+// The units of laws.json's scales, for their X_unit attributes.
+const std::map<std::string, std::string> kScaleUnits = {
+    {"d_p_m", "m"},           {"f_g_N", "N"},     {"g_m_s2", "m/s^2"},
+    {"rho_kg_m3", "kg/m^3"},  {"stress_Pa", "Pa"}, {"surface_tension_N_m", "N/m"},
+    {"torque_N_m", "N m"}};
+
 void fill_laws_h5(const json& laws, h5::Writer& w) {
   w.root().attr("schema", "wetshear-calibrate/laws/1");
   w.root().attr("version", laws.value("version", "").c_str());
-  for (const auto& [k, v] : laws["scales"].items()) w.root().attr(k, v.get<double>());
+  for (const auto& [k, v] : laws["scales"].items()) {
+    const auto u = kScaleUnits.find(k);
+    w.root().attr(k, v.get<double>(), u == kScaleUnits.end() ? "" : u->second);
+  }
   write_h5_node(w.root(), json{{"mu", laws["mu"]}, {"cohesion", laws["cohesion"]}, {"families", laws["families"]}});
 }
 }  // namespace

@@ -290,7 +290,10 @@ def main():
     mk += ["", f"$(OUT)/report/report.md: pipelines/report.py $(OUT)/manifest.json $(OUT)/laws.json $(OUT)/laws-{other}.json " +
            " ".join(preds + loop_files),
            "\t$(PY) pipelines/report.py $(OUT)",
-           "", "all: $(OUT)/report/report.md", ""]
+           # runs.csv beside laws.json: one row per run (pipelines/wetshear_io.py)
+           "", "$(OUT)/runs.csv: pipelines/wetshear_io.py $(OUT)/manifest.json " + " ".join(preds),
+           "\t$(PY) pipelines/wetshear_io.py runs-csv $(OUT)",
+           "", "all: $(OUT)/report/report.md $(OUT)/runs.csv", ""]
     write_if_changed(f"{out}/sweep.mk", "\n".join(mk))
     print(f"sweep: {len(runs)} DEM runs from {len(packings)} packing(s) of {a.sweep} on {scene} -> {out}/sweep.mk",
           file=sys.stderr)

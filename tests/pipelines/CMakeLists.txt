@@ -50,3 +50,9 @@ add_test(NAME report_figures_and_tables
                  ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/report-figures)
 set_tests_properties(report_figures_and_tables PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
 
+# Data that load in one line (issue 33): runs.csv, pipelines/wetshear_io.py and the worked
+# example docs/examples/load_and_plot.py on the smoke sweep's results.
+add_test(NAME wetshear_io_loads_results
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/wetshear_io_check.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/wetshear-io)
+set_tests_properties(wetshear_io_loads_results PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
