@@ -73,3 +73,9 @@ if(WETSHEAR_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# `cmake --install build --prefix PREFIX` (`make install PREFIX=...`): the three programs in
+# PREFIX/bin and the scene presets in PREFIX/share/wetshear/scenes, where an installed
+# wetshear-dem looks for `--preset NAME` (dem/presets.cpp: relative to its own path).
+install(TARGETS wetshear-dem wetshear-calibrate wetshear-continuum RUNTIME DESTINATION bin)
+install(DIRECTORY pipelines/scenes/ DESTINATION share/wetshear/scenes FILES_MATCHING PATTERN "*.toml")

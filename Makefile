@@ -11,7 +11,7 @@ ifneq ($(CI),)
   CMAKE_ARGS += -DWETSHEAR_WERROR=ON
 endif
 
-.PHONY: all deps build test test-fuzz test-sanitize test-slow test-slurm pipeline bench bench-peers accuracy docs clean help
+.PHONY: all deps slurm-deps build install test test-fuzz test-sanitize test-slow test-slurm pipeline bench bench-peers accuracy docs clean help
 
 all: build
 
@@ -20,6 +20,7 @@ help:
 	@echo "make test       build and run the unit and regression tests (what CI runs)"
 	@echo "make deps       install the missing Debian packages listed in packages.txt"
 	@echo "make build      CMake Release build into $(BUILD)/ (programs in $(BUILD)/bin)"
+	@echo "make install PREFIX=DIR  the three programs into DIR/bin, the scene presets into DIR/share/wetshear/scenes"
 	@echo "make test-fuzz  fuzz suite: >= 5000 hostile inputs and faults, outcome table (docs/reliability.md)"
 	@echo "make test-sanitize  ASan+UBSan build of the unit tests in build-sanitize/"
 	@echo "make test-slow  long physics validation (not run by CI)"
@@ -32,11 +33,19 @@ help:
 deps:
 	@scripts/install-deps.sh
 
+# The Slurm packages (packages-slurm.txt): only for LAUNCHER=slurm and make test-slurm.
+slurm-deps:
+	@scripts/install-deps.sh $$(grep -vE '^\s*(#|$$)' packages-slurm.txt)
+
 $(BUILD)/CMakeCache.txt: | deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
 
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
+
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 test: build
 	ctest --test-dir $(BUILD) -LE slow --output-on-failure -j $(JOBS) --timeout 900
@@ -51,7 +60,7 @@ test-slow: build
 
 # A private single-node Slurm cluster under $(BUILD)/slurm-test (tests/slurm/cluster.sh): the tiny
 # sweep through it, bitwise against the local launcher, and a job stopped by SIGTERM.
-test-slurm: build
+test-slurm: build slurm-deps
 	/usr/bin/python3 tests/slurm/test_slurm.py $(CURDIR) $(abspath $(BUILD))
 
 test-sanitize: deps
@@ -70,7 +79,7 @@ ifeq ($(LAUNCHER),slurm)
 else
   PIPELINE_JOBS ?= $(JOBS)
 endif
-pipeline: build
+pipeline: build $(if $(filter slurm,$(LAUNCHER)),slurm-deps)
 	@/usr/bin/python3 pipelines/sweep.py pipelines/sweeps/$(SWEEP).toml --bin $(abspath $(BUILD))/bin --out $(RESULTS)/$(SWEEP) --launcher $(LAUNCHER)
 ifeq ($(LAUNCHER)$(if $(DRY),-dry),slurm-dry)
 	@$(MAKE) --no-print-directory -f $(RESULTS)/$(SWEEP)/sweep.mk -n all | /usr/bin/python3 pipelines/slurm/launch.py dry $(RESULTS)/$(SWEEP)/slurm-dry.jsonl

@@ -13,6 +13,7 @@
 #include "dem/bench.hpp"
 #include "dem/cg/snapshot.hpp"
 #include "dem/io/xdmf.hpp"
+#include "dem/presets.hpp"
 #include "dem/scene/params.hpp"
 #include "dem/scene/fill.hpp"
 #include "dem/scene/run.hpp"
@@ -56,6 +57,9 @@ int main(int argc, char** argv) {
     CLI::App app{"wetshear-dem: discrete element simulations of wet granular materials in a split-bottom ring shear cell"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-dem"));
     app.require_subcommand(1);
+    // --preset NAME: the scenes beside this binary (installed: PREFIX/share/wetshear/scenes), else the source tree's.
+    const std::filesystem::path presets = ws::dem::preset_dir(ws::dem::self_path(argv[0]), WS_SOURCE_DIR);
+    const std::string preset_help = "scene preset: " + ws::dem::preset_list(presets) + " (in " + presets.string() + ")";
     ws::cli::Verbosity verb;
     ws::cli::add_verbosity_flags(app, verb);
 
@@ -69,7 +73,7 @@ int main(int argc, char** argv) {
     std::string run_preset, fill_preset;
     run_cmd->add_option("--config", config_file, "scene file (TOML); this or --preset is required")
         ->check(CLI::ExistingFile);
-    run_cmd->add_option("--preset", run_preset, "scene preset in pipelines/scenes (paper, quick, tiny)")
+    run_cmd->add_option("--preset", run_preset, preset_help)
         ->excludes("--config");
     run_cmd->add_option("--set", sets, "override a key: --set contact.k=150 (repeatable)");
     run_cmd->add_option("--out", out_file, "run file (HDF5) to write")->required();
@@ -88,9 +92,10 @@ int main(int argc, char** argv) {
 
     auto* plan_cmd = app.add_subcommand(
         "plan", "what a run costs, as one JSON line: particles, steps, threads (for a scheduler's request, docs/cluster.md)");
-    std::string plan_config, plan_packing;
+    std::string plan_config, plan_packing, plan_preset;
     std::vector<std::string> plan_sets;
     plan_cmd->add_option("--config", plan_config, "scene file (TOML)")->check(CLI::ExistingFile);
+    plan_cmd->add_option("--preset", plan_preset, preset_help)->excludes("--config");
     plan_cmd->add_option("--set", plan_sets, "override a key (repeatable)");
     plan_cmd->add_option("--packing", plan_packing, "settled packing (else the counts are estimated from the scene)")
         ->check(CLI::ExistingFile);
@@ -100,7 +105,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> fill_sets;
     fill_cmd->add_option("--config", fill_config, "scene file (TOML); this or --preset is required")
         ->check(CLI::ExistingFile);
-    fill_cmd->add_option("--preset", fill_preset, "scene preset in pipelines/scenes (paper, quick, tiny)")
+    fill_cmd->add_option("--preset", fill_preset, preset_help)
         ->excludes("--config");
     fill_cmd->add_option("--set", fill_sets, "override a key (repeatable)");
     fill_cmd->add_option("--out", fill_out, "packing file (HDF5) to write")->required();
@@ -145,7 +150,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> bench_sets;
     std::uint64_t bench_steps = 2000, bench_warmup = 200;
     int bench_threads = 1;
-    bench_cmd->add_option("--preset", bench_preset, "scene preset in pipelines/scenes (paper, quick, tiny)")
+    bench_cmd->add_option("--preset", bench_preset, preset_help)
         ->capture_default_str();
     bench_cmd->add_option("--config", bench_config, "scene file instead of a preset")->check(CLI::ExistingFile);
     bench_cmd->add_option("--set", bench_sets, "override a key (repeatable)");
@@ -180,14 +185,12 @@ int main(int argc, char** argv) {
     }
 
     // run and fill need a scene: without one the paper scene's defaults would run (~10 h).
-    const auto scene_of = [](const std::string& cmd, const std::string& config, const std::string& preset) {
+    const auto scene_of = [&](const std::string& cmd, const std::string& config, const std::string& preset) {
       if (!config.empty()) return std::filesystem::path(config);
       if (preset.empty())
-        throw ws::InputError(cmd + ": give the scene with --config FILE or --preset NAME (paper, quick, tiny); "
-                                   "there is no default scene");
-      const auto p = std::filesystem::path(WS_SOURCE_DIR) / "pipelines/scenes" / (preset + ".toml");
-      if (!std::filesystem::exists(p)) throw ws::InputError("--preset " + preset + ": no scene file " + p.string());
-      return p;
+        throw ws::InputError(cmd + ": give the scene with --config FILE or --preset NAME (" +
+                             ws::dem::preset_list(presets) + "); there is no default scene");
+      return ws::dem::preset_path(preset, presets);
     };
 
     // -v: what a run or fill will do, before it starts.
@@ -330,6 +333,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*plan_cmd) {
+      if (!plan_preset.empty()) plan_config = ws::dem::preset_path(plan_preset, presets).string();
       const auto cfg = ws::scene_schema().load(
           plan_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_config), plan_sets);
       const auto p = ws::dem::scene::plan_run(

@@ -56,3 +56,10 @@ add_test(NAME wetshear_io_loads_results
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/wetshear_io_check.py ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/wetshear-io)
 set_tests_properties(wetshear_io_loads_results PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
+
+# Installed like a program (issue 33): cmake --install to a scratch prefix, then the installed
+# wetshear-dem finds its presets beside itself and runs --preset tiny from another directory.
+add_test(NAME install_runs_preset
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/install_check.py ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install)
+set_tests_properties(install_runs_preset PROPERTIES LABELS unit TIMEOUT 300)
