@@ -108,12 +108,7 @@ int main(int argc, char** argv) {
     eq->add_option("--density", density, "particle density [kg/m^3]")->capture_default_str();
     eq->add_option("--theta-deg", theta_deg, "contact angle [deg]")->capture_default_str();
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      const int rc = app.exit(e);
-      return rc == 0 ? 0 : ws::kExitBadInput;
-    }
+    if (const int rc = ws::cli::parse<CLI::ParseError>("wetshear-calibrate", app, argc, argv); rc >= 0) return rc;
 
     if (run->parsed()) {
       ropt.loss = ws::calib::LossSpec::parse(loss_text);

@@ -63,6 +63,9 @@ RunData read_run(const std::filesystem::path& path) {
   const Source s{path};
   h5::Reader reader(path);  // throws h5::IncompleteFile for an unfinished file
   const auto& root = reader.root();
+  if (root.has_attr("kind") && root.attr_string("kind") == "wetshear settled packing")
+    throw InputError(s.item("this is a settled packing (wetshear-dem fill), not a run file: calibrate the run file that "
+                            "`wetshear-dem run --packing` writes from it"));
   for (const char* g : {"parameters", "timeseries", "fields"})
     if (!root.has(g)) throw InputError(s.item(fmt::format("missing group /{}", g)));
   RunData run;

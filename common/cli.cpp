@@ -3,9 +3,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <exception>
 #include <iostream>
 
+#include "common/config.hpp"
 #include "common/error.hpp"
 #include "common/files.hpp"
 #include "common/h5.hpp"
@@ -41,6 +43,23 @@ int guarded_main(const std::string& program, const std::function<int()>& body) {
     std::cerr << program << ": error: " << e.what() << '\n';
     return kExitFailure;
   }
+}
+
+std::string unknown_subcommand(const std::string& word, const std::vector<std::string>& names) {
+  std::string list, best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;  // as for an unknown scene key
+  for (const auto& n : names) {
+    if (n == word) return "";
+    list += (list.empty() ? "" : ", ") + n;
+    if (const std::size_t d = config::edit_distance(word, n); d < best_d) best = n, best_d = d;
+  }
+  return fmt::format("unknown subcommand '{}'{}; the subcommands are: {}", word,
+                     best.empty() ? "" : fmt::format(" (did you mean '{}'?)", best), list);
+}
+
+int report_parse_error(const std::string& program, const std::string& message) {
+  std::cerr << program << ": " << message << "\nRun with --help for more information.\n";
+  return kExitBadInput;
 }
 
 void note_deprecated(const std::string& program, int argc, char** argv,

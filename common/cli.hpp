@@ -29,6 +29,36 @@ void add_verbosity_flags(App& app, Verbosity& v) {
   app.add_flag("-v,--verbose", v.verbose, "also print inputs, derived parameters and results");
 }
 
+/// What an unknown subcommand WORD gets: "unknown subcommand 'rnu' (did you mean 'run'?); the
+/// subcommands are: a, b, c" ("" when WORD is one of them).
+std::string unknown_subcommand(const std::string& word, const std::vector<std::string>& names);
+
+/// "PROGRAM: MESSAGE" and the pointer to --help on stderr; returns kExitBadInput.
+int report_parse_error(const std::string& program, const std::string& message);
+
+/// app.parse(argc, argv) (App a CLI::App, ParseError CLI::ParseError) with the errors named:
+/// PROGRAM [SUBCOMMAND]: MESSAGE on stderr, and for an unknown subcommand the word, the closest
+/// one and the list. Returns -1 to go on, else the exit code (0 after --help or --version,
+/// kExitBadInput on an error).
+template <class ParseError, class App>
+int parse(const std::string& program, App& app, int argc, char** argv) {
+  std::vector<std::string> names;
+  for (const auto* sub : app.get_subcommands([](const auto*) { return true; })) names.push_back(sub->get_name());
+  if (argc > 1 && argv[1][0] != '-' && !names.empty()) {
+    const std::string msg = unknown_subcommand(argv[1], names);
+    if (!msg.empty()) return report_parse_error(program, msg);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::string where = program;
+    for (const auto* sub : app.get_subcommands()) where += " " + sub->get_name();
+    return report_parse_error(where, e.what());
+  }
+  return -1;
+}
+
 /// Options renamed to kebab-case: {old, new} pairs. Each old spelling found in argv (alone or
 /// as old=VALUE) gets a note on stderr; the old spellings stay accepted for one release.
 void note_deprecated(const std::string& program, int argc, char** argv,

@@ -166,12 +166,7 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     inv->add_option("--out", inv_out, "output JSON (one run only; default RUN.ct.json beside each input)");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      const int rc = app.exit(e);
-      return rc == 0 ? 0 : ws::kExitBadInput;
-    }
+    if (const int rc = ws::cli::parse<CLI::ParseError>("wetshear-continuum", app, argc, argv); rc >= 0) return rc;
     ws::cli::note_deprecated("wetshear-continuum", argc, argv, {{"--R_o", "--R-o"}, {"--R_i", "--R-i"}, {"--R_s", "--R-s"}});
     pa.verbosity = verb;
     if (*gf) {

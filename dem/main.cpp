@@ -177,12 +177,7 @@ int main(int argc, char** argv) {
                           "copy the periodic wedge K times around the axis (K times the particles)")
         ->capture_default_str();
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      const int rc = app.exit(e);
-      return rc == 0 ? 0 : ws::kExitBadInput;
-    }
+    if (const int rc = ws::cli::parse<CLI::ParseError>("wetshear-dem", app, argc, argv); rc >= 0) return rc;
 
     // run and fill need a scene: without one the paper scene's defaults would run (~10 h).
     const auto scene_of = [&](const std::string& cmd, const std::string& config, const std::string& preset) {

@@ -252,6 +252,7 @@ def main():
         write_if_changed(f"{out}/runs/{r['name']}.args", " ".join(f"--set {s}" for s in r["sets"]) + "\n")
         mk += ["", f"{base}.h5: $(OUT)/{r['packing']}.h5 $(SCENE) {base}.args",
                run_recipe(base, r["packing"]),
+               "\t-@$(PY) pipelines/sweep_progress.py $(OUT)",  # runs done of N, CPU time, ETA
                f"{base}.calib.json: {base}.h5",
                f"\t$(BIN)/wetshear-calibrate run {base}.h5 --out $@ {cal_args}",
                # E52: the cohesion from the torque through the band model, beside c* and c_eq

@@ -63,3 +63,11 @@ add_test(NAME install_runs_preset
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/install_check.py ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install)
 set_tests_properties(install_runs_preset PROPERTIES LABELS unit TIMEOUT 300)
+
+# Messages and progress (issue 33): the option parsers' errors, calibrate run on a packing, the
+# sweep's progress line (pipelines/sweep_progress.py) on the smoke sweep's results.
+add_test(NAME messages_and_sweep_progress
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/messages_check.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny
+                 ${CMAKE_CURRENT_BINARY_DIR}/messages)
+set_tests_properties(messages_and_sweep_progress PROPERTIES LABELS unit TIMEOUT 120 FIXTURES_REQUIRED smoke_results)
