@@ -21,9 +21,10 @@ std::vector<T> from_i64(const std::vector<std::int64_t>& v) {
 }
 }  // namespace
 
-void write_vec3(h5::Group& g, const std::string& name, const std::vector<Vec3>& v, const std::string& unit) {
+void write_vec3(h5::Group& g, const std::string& name, const std::vector<Vec3>& v, const std::string& unit,
+                const std::string& description) {
   g.write_nd(name, std::span<const double>(reinterpret_cast<const double*>(v.data()), 3 * v.size()), {v.size(), 3},
-             unit);
+             unit, description);
 }
 
 std::vector<Vec3> read_vec3(const h5::Group& g, const std::string& name) {
@@ -34,15 +35,17 @@ std::vector<Vec3> read_vec3(const h5::Group& g, const std::string& name) {
 }
 
 void write_particles(h5::Group& g, const Particles& p) {
-  write_vec3(g, "pos", p.pos, "m");
-  write_vec3(g, "vel", p.vel, "m/s");
-  write_vec3(g, "omega", p.omega, "rad/s");
-  write_vec3(g, "force", p.force, "N");
-  write_vec3(g, "torque", p.torque, "N m");
-  write_vec3(g, "ref_pos", p.ref_pos, "m");
-  g.write("radius", p.radius, "m");
-  g.write("mass", p.mass, "kg");
-  g.write("inertia", p.inertia, "kg m^2");
+  // Descriptions (issue 33): what each column is, for a reader of /final or of a packing.
+  write_vec3(g, "pos", p.pos, "m", "particle centre (x, y, z), the cell's axis along z");
+  write_vec3(g, "vel", p.vel, "m/s", "translational velocity");
+  write_vec3(g, "omega", p.omega, "rad/s", "angular velocity");
+  write_vec3(g, "force", p.force, "N", "force on the particle at the last step");
+  write_vec3(g, "torque", p.torque, "N m", "torque on the particle about its centre at the last step");
+  write_vec3(g, "ref_pos", p.ref_pos, "m",
+             "rotating wall particles: the position at the reference time of their prescribed motion");
+  g.write("radius", p.radius, "m", "particle radius");
+  g.write("mass", p.mass, "kg", "particle mass");
+  g.write("inertia", p.inertia, "kg m^2", "moment of inertia of the sphere about its centre");
   const auto n = p.size();
   g.write_int("kind", to_i64(std::vector<std::uint8_t>(reinterpret_cast<const std::uint8_t*>(p.kind.data()),
                                                        reinterpret_cast<const std::uint8_t*>(p.kind.data()) + n)),

@@ -14,7 +14,8 @@ Particles read_particles(const h5::Group& g);
 void write_state(h5::Group& g, const EngineState& s);
 EngineState read_state(const h5::Group& g);
 
-void write_vec3(h5::Group& g, const std::string& name, const std::vector<Vec3>& v, const std::string& unit);
+void write_vec3(h5::Group& g, const std::string& name, const std::vector<Vec3>& v, const std::string& unit,
+                const std::string& description = "");
 std::vector<Vec3> read_vec3(const h5::Group& g, const std::string& name);
 
 }  // namespace ws::dem::io

@@ -61,6 +61,10 @@ with h5py.File(os.path.join(res, "runs", name + ".h5")) as f:
     check(ds.torque_net.dims == ("t",) and np.array_equal(ds.torque_net.values, f["timeseries/torque_net"][:]),
           "timeseries/torque_net on t")
     check(ds.attrs["parameters/d_p"] == f["parameters"].attrs["d_p"], "scene parameters as attributes")
+    fin = f["final"]
+    undescribed = [k for k, d in fin.items() if not d.attrs.get("description")]
+    check(len(fin) >= 12 and not undescribed and "unit" in fin["pos"].attrs,
+          f"every /final dataset has a description and a unit (undescribed: {undescribed})")
 check(ds.tau.attrs["units"] == "Pa" and ds.torque_net.attrs["units"] == "N m" and ds.r.attrs["units"] == "m",
       "units: Pa, N m, m")
 check(ds.sel(r=ds.r[3], z=ds.z[2]).tau.item() == ds.tau.values[3, 2], "selection by coordinate")
