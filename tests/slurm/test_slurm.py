@@ -28,6 +28,9 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pipelines"))
 from checks import check, failures, finish, fresh  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipelines"))
+import report  # noqa: E402  (its VARYING fields)
+
 src, build = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 root = os.path.join(build, "slurm-test")
 cluster = os.path.join(root, "cluster")
@@ -82,16 +85,17 @@ def strip_paths(obj, dirs):
 
 
 def report_body(path, results):
-    """report.md without wall times and throughputs, which differ between any two runs: the
-    "Total DEM wall time" line and the columns of a table headed "wall time"."""
+    """report.md without what pipelines/report.py documents as varying between two reports of the
+    same results (its VARYING patterns and VARYING_COLUMNS: date, wall times, throughputs, CPU costs)."""
     keep, drop = [], []
     for line in open(path):
-        if line.startswith("Total DEM wall time"):
-            continue
+        line = line.rstrip("\n")
+        for pattern in report.VARYING:
+            line = re.sub(pattern, "VARYING", line)
         if line.startswith("|"):
             cells = line.strip().strip("|").split("|")
-            if "wall time" in line:
-                drop = [k for k, c in enumerate(cells) if "wall time" in c or "particle-steps/s" in c]
+            if any(c in line for c in report.VARYING_COLUMNS):
+                drop = [k for k, c in enumerate(cells) if any(v in c for v in report.VARYING_COLUMNS)]
             line = "|".join(c for k, c in enumerate(cells) if k not in drop)
         else:
             drop = []
@@ -137,9 +141,11 @@ def dry_run():
     before = squeue_ids()
     r, _ = make_pipeline(dry, "LAUNCHER=slurm", "DRY=1")
     check(r.returncode == 0, "DRY=1 with the Slurm launcher: " + r.stderr[-1500:])
-    check(r.stdout.count("#!/bin/bash") == 5 and r.stdout.count("#SBATCH --time=") == 5,
-          "DRY=1 prints five job scripts (the fill and four runs)")
-    m = re.search(r"slurm: 5 jobs, 5 parts, ([0-9.e+]+) core-hours requested", r.stdout)
+    man = json.load(open(f"{dry}/tiny/manifest.json"))
+    jobs = len(man["runs"]) + len({r["packing"] for r in man["runs"]})  # a job per run and per fill
+    check(jobs == 7 and r.stdout.count("#!/bin/bash") == jobs and r.stdout.count("#SBATCH --time=") == jobs,
+          f"DRY=1 prints {jobs} job scripts (two fills and five runs): {r.stdout.count('#!/bin/bash')}")
+    m = re.search(rf"slurm: {jobs} jobs, {jobs} parts, ([0-9.e+]+) core-hours requested", r.stdout)
     check(m is not None and float(m.group(1)) > 0, "DRY=1 prints the total core-hours: " + r.stdout[-300:])
     check(squeue_ids() == before and not os.path.exists(f"{dry}/tiny/packing.h5"), "DRY=1 submits nothing")
 
