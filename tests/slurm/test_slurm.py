@@ -28,8 +28,8 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pipelines"))
 from checks import check, failures, finish, fresh  # noqa: E402
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipelines"))
-import report  # noqa: E402  (its VARYING fields)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from report_compare import report_body  # noqa: E402
 
 src, build = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 root = os.path.join(build, "slurm-test")
@@ -82,25 +82,6 @@ def strip_paths(obj, dirs):
             obj = obj.replace(d, "RESULTS")
         return obj
     return obj
-
-
-def report_body(path, results):
-    """report.md without what pipelines/report.py documents as varying between two reports of the
-    same results (its VARYING patterns and VARYING_COLUMNS: date, wall times, throughputs, CPU costs)."""
-    keep, drop = [], []
-    for line in open(path):
-        line = line.rstrip("\n")
-        for pattern in report.VARYING:
-            line = re.sub(pattern, "VARYING", line)
-        if line.startswith("|"):
-            cells = line.strip().strip("|").split("|")
-            if any(c in line for c in report.VARYING_COLUMNS):
-                drop = [k for k, c in enumerate(cells) if any(v in c for v in report.VARYING_COLUMNS)]
-            line = "|".join(c for k, c in enumerate(cells) if k not in drop)
-        else:
-            drop = []
-        keep.append(line.replace(results, "RESULTS"))
-    return keep
 
 
 def run_tiny_sweeps():
@@ -175,14 +156,15 @@ def sigterm_requeue(local):
     d = os.path.join(root, "term")
     os.makedirs(d)
     lt = os.path.join(local, "tiny")
-    name = json.load(open(f"{lt}/manifest.json"))["runs"][-1]["name"]
+    run = json.load(open(f"{lt}/manifest.json"))["runs"][-1]
+    name, packing = run["name"], f"{lt}/{run['packing']}.h5"  # a replica's run needs its own packing (run.seed)
     sets = open(f"{lt}/runs/{name}.args").read().split() + ["--set", "time.t_end=2.0"]
     with open(f"{d}/run.args", "w") as f:
         f.write(" ".join(sets) + "\n")
     ref, out, log = f"{d}/uninterrupted.h5", f"{d}/stopped.h5", f"{d}/stopped.h5.slurm.log"
     subprocess.run([f"{bindir}/wetshear-dem", "run", "--config", "pipelines/scenes/tiny.toml", "--packing",
-                    f"{lt}/packing.h5", *sets, "--out", ref, "--quiet"], cwd=src, check=True)
-    first = subprocess.Popen(launcher_cmd(out, f"{lt}/packing.h5", f"{d}/run.args"), cwd=src, env=env,
+                    packing, *sets, "--out", ref, "--quiet"], cwd=src, check=True)
+    first = subprocess.Popen(launcher_cmd(out, packing, f"{d}/run.args"), cwd=src, env=env,
                              stderr=subprocess.PIPE, text=True, start_new_session=True)
     ids = []
 
@@ -205,7 +187,7 @@ def sigterm_requeue(local):
     os.killpg(first.pid, signal.SIGINT)
     _, err1 = first.communicate(timeout=30)
     check(squeue_state(job_id) in ("RUNNING", "COMPLETING"), "the job runs on after the launcher was interrupted")
-    second = subprocess.run(launcher_cmd(out, f"{lt}/packing.h5", f"{d}/run.args"), cwd=src, env=env,
+    second = subprocess.run(launcher_cmd(out, packing, f"{d}/run.args"), cwd=src, env=env,
                             stderr=subprocess.PIPE, text=True, timeout=240)
     check(second.returncode == 0, "the launcher started again ends with the run complete: " + second.stderr[-1500:])
     check(f"re-attaching to job {job_id}" in second.stderr and ": job " not in second.stderr,
