@@ -94,10 +94,18 @@ class Figures:
 
     def __init__(self, rep, prov):
         self.rep, self.prov, self.figs, self.curves, self.pending = rep, prov, [], [], []
+        self.clearance = {}  # per figure: suptitle bottom minus the highest panel title top [px]
 
     def save(self, fig, name, title, bottom=0.0):
         fig.suptitle(title, fontsize=10)
-        fig.tight_layout(rect=(0, bottom, 1, 1))  # tight_layout keeps the suptitle clear of the panels
+        # tight_layout alone lets a tall grid's panel titles run into the suptitle: lay the panels
+        # out below it (and above a figure legend at the bottom), and record the clearance.
+        renderer = fig.canvas.get_renderer()
+        top = fig._suptitle.get_window_extent(renderer).y0 / fig.bbox.height - 0.01
+        fig.tight_layout(rect=(0, bottom, 1, top))
+        fig.canvas.draw()
+        panels = max((a.title.get_window_extent(renderer).y1 for a in fig.axes if a.get_title()), default=0.0)
+        self.clearance[name] = fig._suptitle.get_window_extent(renderer).y0 - panels  # pixels, >= 0
         p = self.prov
         software = f"wetshear {p['wetshear_version']} (git {p['git']}) pipelines/report.py"
         source = f"sweep {p['sweep']}; DEM git {p['git_hash']}; report git {p['report_git']}"
@@ -694,6 +702,7 @@ def main(argv=None):
     write_atomic(f"{rep}/curves.json", json.dumps({"provenance": prov, "curves": F.curves}))
     write_atomic(f"{rep}/report.md", "\n".join(md) + "\n")
     print(f"{rep}/report.md")
+    return F
 
 
 if __name__ == "__main__":

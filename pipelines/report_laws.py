@@ -136,7 +136,7 @@ def law_entries(doc, families=FAMILIES):
                     else:
                         add(lw, f"energy {sub}", "")
             elif isinstance(law, dict) and "status" in law:
-                add(law, key, "")
+                add(law, key, f"the {fam} runs" if key in ("mu", "c_star") else "")  # a weighted mean
             elif isinstance(law, dict):
                 for g, lw in law.items():
                     add(lw, key, group_label(g, lw))

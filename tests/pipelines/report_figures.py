@@ -61,9 +61,21 @@ check("γ* = 0: dry run" in texts and any("V_b = 14 nl: l = 2 ± 0.1, t = 5 ± 0
                                           for t in texts), f"E13: the dry run marked apart, the fit labelled: {texts}")
 report.plt.close(fig)
 
+# A tall grid (figure 02 of a 28-run sweep): its panel titles stay below the figure's title.
+fresh(scratch)
+fig, axs = report.plt.subplots(7, 4, figsize=(13.6, 20.7))
+for ax in axs.flat:
+    ax.set_title("liquid_g0.02_v14\nμ = 0.177 ± 0.019, c* = 0.164 ± 0.038", fontsize=8)
+F = report.Figures(scratch, {"wetshear_version": "0", "git": "g", "git_hash": "h", "report_git": "r", "sweep": "s",
+                             "date": "d", "command": "c"})
+F.save(fig, "grid", "τ* against P* in the shear band with the fit τ* = μ P* + c* (E8)")
+check(F.clearance["grid"] > 0, f"a 7 x 4 grid: the panel titles {F.clearance['grid']:.0f} px below the figure's title")
+
 # 3. Every figure rendered from the fixture (the tiny sweep's results) into the scratch folder.
 fresh(scratch)
-report.main([res, "--report-dir", scratch])
+F = report.main([res, "--report-dir", scratch])
+check(len(F.clearance) == 12 and min(F.clearance.values()) > 0,
+      f"every figure's panel titles clear of its title: {min(F.clearance.values()):.0f} px at least")
 pngs = sorted(os.path.basename(p)[:-4] for p in glob.glob(os.path.join(scratch, "*.png")))
 svgs = sorted(os.path.basename(p)[:-4] for p in glob.glob(os.path.join(scratch, "*.svg")))
 check(len(pngs) == len(report.FIGURES) == 12 and pngs == svgs, f"12 figures, each PNG and SVG ({len(pngs)}, {len(svgs)})")
