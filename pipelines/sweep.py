@@ -252,6 +252,7 @@ def main():
         write_if_changed(f"{out}/runs/{r['name']}.args", " ".join(f"--set {s}" for s in r["sets"]) + "\n")
         mk += ["", f"{base}.h5: $(OUT)/{r['packing']}.h5 $(SCENE) {base}.args",
                run_recipe(base, r["packing"]),
+               "\t-@$(PY) pipelines/sweep_progress.py $(OUT)",  # runs done of N, CPU time, ETA
                f"{base}.calib.json: {base}.h5",
                f"\t$(BIN)/wetshear-calibrate run {base}.h5 --out $@ {cal_args}",
                # E52: the cohesion from the torque through the band model, beside c* and c_eq
@@ -290,7 +291,10 @@ def main():
     mk += ["", f"$(OUT)/report/report.md: pipelines/report.py $(OUT)/manifest.json $(OUT)/laws.json $(OUT)/laws-{other}.json " +
            " ".join(preds + loop_files),
            "\t$(PY) pipelines/report.py $(OUT)",
-           "", "all: $(OUT)/report/report.md", ""]
+           # runs.csv beside laws.json: one row per run (pipelines/wetshear_io.py)
+           "", "$(OUT)/runs.csv: pipelines/wetshear_io.py $(OUT)/manifest.json " + " ".join(preds),
+           "\t$(PY) pipelines/wetshear_io.py runs-csv $(OUT)",
+           "", "all: $(OUT)/report/report.md $(OUT)/runs.csv", ""]
     write_if_changed(f"{out}/sweep.mk", "\n".join(mk))
     print(f"sweep: {len(runs)} DEM runs from {len(packings)} packing(s) of {a.sweep} on {scene} -> {out}/sweep.mk",
           file=sys.stderr)

@@ -48,3 +48,32 @@ add_test(NAME study_tools
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/study_tools.py ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/study-tools)
 set_tests_properties(study_tools PROPERTIES LABELS unit TIMEOUT 300)
+# The report reads at a glance (issue 33): every figure rendered (PNG at 300 dpi and SVG) from
+# the smoke sweep's results into a scratch folder, and report.md against laws.json (every
+# fitted law with its χ²_red and Birge factor, the resolved table on both bases).
+add_test(NAME report_figures_and_tables
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_figures.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/report-figures)
+set_tests_properties(report_figures_and_tables PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
+
+# Data that load in one line (issue 33): runs.csv, pipelines/wetshear_io.py and the worked
+# example docs/examples/load_and_plot.py on the smoke sweep's results.
+add_test(NAME wetshear_io_loads_results
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/wetshear_io_check.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/wetshear-io)
+set_tests_properties(wetshear_io_loads_results PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
+
+# Installed like a program (issue 33): cmake --install to a scratch prefix, then the installed
+# wetshear-dem finds its presets beside itself and runs --preset tiny from another directory.
+add_test(NAME install_runs_preset
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/install_check.py ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install)
+set_tests_properties(install_runs_preset PROPERTIES LABELS unit TIMEOUT 300)
+
+# Messages and progress (issue 33): the option parsers' errors, calibrate run on a packing, the
+# sweep's progress line (pipelines/sweep_progress.py) on the smoke sweep's results.
+add_test(NAME messages_and_sweep_progress
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/messages_check.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny
+                 ${CMAKE_CURRENT_BINARY_DIR}/messages)
+set_tests_properties(messages_and_sweep_progress PROPERTIES LABELS unit TIMEOUT 120 FIXTURES_REQUIRED smoke_results)

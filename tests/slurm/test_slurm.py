@@ -28,6 +28,9 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pipelines"))
 from checks import check, failures, finish, fresh  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from report_compare import report_body  # noqa: E402
+
 src, build = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 root = os.path.join(build, "slurm-test")
 cluster = os.path.join(root, "cluster")
@@ -81,24 +84,6 @@ def strip_paths(obj, dirs):
     return obj
 
 
-def report_body(path, results):
-    """report.md without wall times and throughputs, which differ between any two runs: the
-    "Total DEM wall time" line and the columns of a table headed "wall time"."""
-    keep, drop = [], []
-    for line in open(path):
-        if line.startswith("Total DEM wall time"):
-            continue
-        if line.startswith("|"):
-            cells = line.strip().strip("|").split("|")
-            if "wall time" in line:
-                drop = [k for k, c in enumerate(cells) if "wall time" in c or "particle-steps/s" in c]
-            line = "|".join(c for k, c in enumerate(cells) if k not in drop)
-        else:
-            drop = []
-        keep.append(line.replace(results, "RESULTS"))
-    return keep
-
-
 def run_tiny_sweeps():
     local, slurm = os.path.join(root, "local"), os.path.join(root, "slurm")
     r, timings["local"] = make_pipeline(local)
@@ -137,9 +122,11 @@ def dry_run():
     before = squeue_ids()
     r, _ = make_pipeline(dry, "LAUNCHER=slurm", "DRY=1")
     check(r.returncode == 0, "DRY=1 with the Slurm launcher: " + r.stderr[-1500:])
-    check(r.stdout.count("#!/bin/bash") == 5 and r.stdout.count("#SBATCH --time=") == 5,
-          "DRY=1 prints five job scripts (the fill and four runs)")
-    m = re.search(r"slurm: 5 jobs, 5 parts, ([0-9.e+]+) core-hours requested", r.stdout)
+    man = json.load(open(f"{dry}/tiny/manifest.json"))
+    jobs = len(man["runs"]) + len({r["packing"] for r in man["runs"]})  # a job per run and per fill
+    check(jobs == 7 and r.stdout.count("#!/bin/bash") == jobs and r.stdout.count("#SBATCH --time=") == jobs,
+          f"DRY=1 prints {jobs} job scripts (two fills and five runs): {r.stdout.count('#!/bin/bash')}")
+    m = re.search(rf"slurm: {jobs} jobs, {jobs} parts, ([0-9.e+]+) core-hours requested", r.stdout)
     check(m is not None and float(m.group(1)) > 0, "DRY=1 prints the total core-hours: " + r.stdout[-300:])
     check(squeue_ids() == before and not os.path.exists(f"{dry}/tiny/packing.h5"), "DRY=1 submits nothing")
 
@@ -169,14 +156,15 @@ def sigterm_requeue(local):
     d = os.path.join(root, "term")
     os.makedirs(d)
     lt = os.path.join(local, "tiny")
-    name = json.load(open(f"{lt}/manifest.json"))["runs"][-1]["name"]
+    run = json.load(open(f"{lt}/manifest.json"))["runs"][-1]
+    name, packing = run["name"], f"{lt}/{run['packing']}.h5"  # a replica's run needs its own packing (run.seed)
     sets = open(f"{lt}/runs/{name}.args").read().split() + ["--set", "time.t_end=2.0"]
     with open(f"{d}/run.args", "w") as f:
         f.write(" ".join(sets) + "\n")
     ref, out, log = f"{d}/uninterrupted.h5", f"{d}/stopped.h5", f"{d}/stopped.h5.slurm.log"
     subprocess.run([f"{bindir}/wetshear-dem", "run", "--config", "pipelines/scenes/tiny.toml", "--packing",
-                    f"{lt}/packing.h5", *sets, "--out", ref, "--quiet"], cwd=src, check=True)
-    first = subprocess.Popen(launcher_cmd(out, f"{lt}/packing.h5", f"{d}/run.args"), cwd=src, env=env,
+                    packing, *sets, "--out", ref, "--quiet"], cwd=src, check=True)
+    first = subprocess.Popen(launcher_cmd(out, packing, f"{d}/run.args"), cwd=src, env=env,
                              stderr=subprocess.PIPE, text=True, start_new_session=True)
     ids = []
 
@@ -199,7 +187,7 @@ def sigterm_requeue(local):
     os.killpg(first.pid, signal.SIGINT)
     _, err1 = first.communicate(timeout=30)
     check(squeue_state(job_id) in ("RUNNING", "COMPLETING"), "the job runs on after the launcher was interrupted")
-    second = subprocess.run(launcher_cmd(out, f"{lt}/packing.h5", f"{d}/run.args"), cwd=src, env=env,
+    second = subprocess.run(launcher_cmd(out, packing, f"{d}/run.args"), cwd=src, env=env,
                             stderr=subprocess.PIPE, text=True, timeout=240)
     check(second.returncode == 0, "the launcher started again ends with the run complete: " + second.stderr[-1500:])
     check(f"re-attaching to job {job_id}" in second.stderr and ": job " not in second.stderr,
