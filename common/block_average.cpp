@@ -1,18 +1,18 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "calibrate/block_average.hpp"
+#include "common/block_average.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "calibrate/least_squares.hpp"
 #include "common/error.hpp"
 
-namespace ws::calib {
+namespace ws {
 
 BlockAverage block_average(const std::vector<double>& x, std::size_t min_blocks) {
   if (x.size() < 8) throw InputError(fmt::format("block average: {} samples, need at least 8", x.size()));
-  require_finite("block average", x);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!std::isfinite(x[i])) throw InputError(fmt::format("block average: value {} is not finite ({})", i, x[i]));
   BlockAverage r;
   r.n = x.size();
   double s = 0.0;
@@ -59,4 +59,4 @@ BlockAverage block_average(const std::vector<double>& x, std::size_t min_blocks)
   return r;
 }
 
-}  // namespace ws::calib
+}  // namespace ws
