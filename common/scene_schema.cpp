@@ -8,7 +8,9 @@ const config::Schema& scene_schema() {
   static const config::Schema schema = [] {
     config::Schema s("wetshear-dem scene");
     // --- scene
-    s.choice("scene.type", {"split-bottom"}, "split-bottom", "scene to simulate (docs/physics.md §10)");
+    s.choice("scene.type", {"split-bottom", "shear-box"}, "split-bottom",
+             "scene to simulate (docs/physics.md §10): the split-bottom cell, or the periodic simple-shear box "
+             "(docs/shear-box.md; keys box.*)");
     s.string("scene.name", "custom", "label stored in the run file");
     // --- particles (§3, §4.2)
     s.real("particles.d_mean", "m", "2.2e-3",
@@ -68,6 +70,24 @@ const config::Schema& scene_schema() {
     s.boolean("run.deterministic", "true",
               "with several threads, sum pair forces in a fixed order: bitwise the one-thread result; false: "
               "per-thread sums, faster, differing by round-off between thread counts (docs/performance.md)");
+    // --- shear box (scene.type = "shear-box"; docs/shear-box.md, E54-E57)
+    s.integer("box.n_particles", "1000",
+              Range::closed(50, 5e6).because("fewer particles leave a box side below twice the neighbour cut, where "
+                                             "a pair would see two images (E54)"),
+              "free particles in the shear box");
+    s.real("box.pressure", "f_g/d_p^2", "10", Range::open_closed(0, 1e5),
+           "prescribed mean pressure P* = tr(sigma)/3 (E33) the barostat holds, in the stress unit f_g/d_p^2 (E19)");
+    s.real("box.inertial_number", "1", "0.002", Range::open_closed(0, 1),
+           "inertial number I at the prescribed pressure (E57): sets the imposed shear rate du_x/dz = "
+           "2 I sqrt(P/rho) / d_p");
+    s.real("box.barostat_time", "t_col", "100", Range::closed(1, 1e7),
+           "barostat time constant tau_p (E56): the box height changes at the rate (P - P_set) / (P_set tau_p)");
+    s.real("box.solid_fraction_start", "1", "0.3", Range::closed(0.05, 0.4),
+           "solid fraction of the random start (cubic box); the barostat then compresses it to the prescribed P");
+    s.real("box.strain", "1", "10", Range::open_closed(0, 1e6), "total shear strain du_x/dz * t_end of the run");
+    s.real("box.strain_steady", "1", "3", Range::non_negative(),
+           "start of the steady-state window (strain) over which the means and their block-averaged errors are taken");
+    s.real("box.ts_strain", "1", "0.01", Range::positive(), "shear strain between time-series rows");
     // --- output
     s.real("output.ts_interval", "s", "0.1", Range::positive(), "simulated time between time-series rows");
     s.real("output.snapshot_interval", "s", "0", Range::non_negative(),

@@ -69,7 +69,9 @@ struct PairStats {
   std::array<double, kGroupCount> wall_torque{};
 };
 
-template <class Law>
+/// Boundary: Periodicity (the wedge seam) or LeesEdwards (the shear box, dem/lees_edwards.hpp);
+/// the engine maps pairs across it through its image_point, map_image, to_b, advance, stale.
+template <class Law, class Boundary = Periodicity>
 class Engine {
  public:
   /// Loops shorter than this run on one thread (thread start-up would cost more).
@@ -77,7 +79,7 @@ class Engine {
   /// Pairs sorted at once by the vector path (live ones onto lanes, the rest set aside).
   static constexpr std::size_t kBlock = 64;
 
-  Engine(Law law, Particles particles, Periodicity per, SmoothWalls walls, EngineSettings s)
+  Engine(Law law, Particles particles, Boundary per, SmoothWalls walls, EngineSettings s)
       : law_(law), p_(std::move(particles)), per_(per), walls_(walls), s_(s),
         nl_({s.skin, max_range(), s.sort}) {
     rebuild();
@@ -86,7 +88,7 @@ class Engine {
   }
 
   /// Continue from a saved state (no rebuild, no force evaluation: history is not touched).
-  Engine(Law law, EngineState st, Periodicity per, SmoothWalls walls, EngineSettings s)
+  Engine(Law law, EngineState st, Boundary per, SmoothWalls walls, EngineSettings s)
       : law_(law), p_(std::move(st.particles)), per_(per), walls_(walls), s_(s), nl_({s.skin, max_range(), s.sort}),
         results_(std::move(st.results)), t_(st.t), t_ref_(st.t_ref), steps_(st.steps) {
     nl_.restore(std::move(st.pairs), std::move(st.history), std::move(st.build_pos), p_.id);
@@ -108,7 +110,9 @@ class Engine {
     if (!results_valid_) throw std::logic_error("Engine::results(): the last step did not keep its pair results");
     return results_;
   }
-  const Periodicity& periodicity() const { return per_; }
+  const Boundary& periodicity() const { return per_; }
+  /// The boundary, for a scene that moves it between steps (the shear box's barostat).
+  Boundary& boundary() { return per_; }
   const EngineSettings& settings() const { return s_; }
   double time() const { return t_; }
   std::uint64_t steps() const { return steps_; }
@@ -122,6 +126,7 @@ class Engine {
     const std::size_t n = p_.size();
     t_ += dt;
     ++steps_;
+    per_.advance(dt);  // a sliding boundary moves with the step (none for the wedge)
     const bool turn = s_.omega_rot != 0.0;
     const RotZ R = wall_rotation();
     const bool tracked = nl_.tracks(n);
@@ -139,7 +144,7 @@ class Engine {
       p_.torque[i] = Vec3{};
       if (kind != Kind::Fixed && tracked && nl_.moved_too_far(i, p_.pos[i])) moved = 1;
     }
-    if (!tracked || moved) rebuild();
+    if (!tracked || moved || per_.stale(s_.skin)) rebuild();
     forces(keep_results, true);
   }
 
@@ -220,12 +225,7 @@ class Engine {
     const Pair& q = nl_.pairs[k];
     PairState st{p_.pos[q.a], p_.vel[q.a], p_.omega[q.a], p_.radius[q.a],
                  p_.pos[q.b], p_.vel[q.b], p_.omega[q.b], p_.radius[q.b]};
-    if (q.image != 0) {  // seam pairs: b's image in a's frame
-      const RotZ R = per_.rotation(q.image);
-      st.xb = R(st.xb);
-      st.vb = R(st.vb);
-      st.wb = R(st.wb);
-    }
+    if (q.image != 0) per_.map_image(q.image, st.xb, st.vb, st.wb);  // seam pairs: b's image in a's frame
     return st;
   }
 
@@ -248,7 +248,7 @@ class Engine {
         std::size_t m = 0;
         for (std::size_t j = k; j < end; ++j) {  // the scalar law's first return, apart
           const Pair& q = nl_.pairs[j];
-          const Vec3 xb = q.image == 0 ? p_.pos[q.b] : per_.rotation(q.image)(p_.pos[q.b]);
+          const Vec3 xb = q.image == 0 ? p_.pos[q.b] : per_.image_point(q.image, p_.pos[q.b]);
           const double rsum = p_.radius[q.a] + p_.radius[q.b];
           PairHistory& h = nl_.history[j];
           if (norm2(p_.pos[q.a] - xb) > rsum * rsum && (!Law::AdhesionLaw::kActive || !h.bridge)) {
@@ -350,9 +350,8 @@ class Engine {
       f -= r.force;
       t += r.torque_b;
     } else {
-      const RotZ Rinv = per_.rotation(-image);
-      f -= Rinv(r.force);
-      t += Rinv(r.torque_b);
+      f -= per_.to_b(image, r.force);
+      t += per_.to_b(image, r.torque_b);
     }
   }
 
@@ -596,7 +595,7 @@ class Engine {
 
   Law law_;
   Particles p_;
-  Periodicity per_;
+  Boundary per_;
   SmoothWalls walls_;
   EngineSettings s_;
   NeighbourList nl_;

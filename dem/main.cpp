@@ -16,6 +16,7 @@
 #include "dem/scene/params.hpp"
 #include "dem/scene/fill.hpp"
 #include "dem/scene/run.hpp"
+#include "dem/scene/shear_box.hpp"
 #include "common/scene_schema.hpp"
 #include "dem/two_particle.hpp"
 
@@ -325,8 +326,11 @@ int main(int argc, char** argv) {
       ro.progress = !verb.quiet;
       ro.checkpoint_every_steps = static_cast<std::uint64_t>(ckpt_steps);
       ws::dem::scene::install_stop_handlers();  // SIGTERM/SIGINT: checkpoint, exit kExitInterrupted
-      if (ws::dem::scene::run_split_bottom(cfg, ro) == ws::dem::scene::RunStatus::Interrupted)
-        return ws::dem::scene::kExitInterrupted;
+      const bool box = cfg.str("scene.type") == "shear-box";  // the run's dispatch by scene type
+      if (box && !packing_file.empty())
+        throw ws::InputError("--packing: the shear box (scene.type = \"shear-box\") makes its own start; give no packing");
+      const auto status = box ? ws::dem::scene::run_shear_box(cfg, ro) : ws::dem::scene::run_split_bottom(cfg, ro);
+      if (status == ws::dem::scene::RunStatus::Interrupted) return ws::dem::scene::kExitInterrupted;
       return 0;
     }
     if (*plan_cmd) {

@@ -139,13 +139,7 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   cell_of_.resize(n);
 #pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) cell_of_[i] = grid.index(grid.coords(p.pos[i]));
-  const std::size_t ncell = grid.count();
-  cell_start_.assign(ncell + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
-  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
-  order_.resize(n);
-  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  sort_by_cell(grid.count());
   pre_of_.resize(n);
   if (s_.sort) {
     p.permute(order_);
@@ -303,6 +297,16 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   old_ids_ = p.id;
   ++builds;
   build_seconds += omp_get_wtime() - t_start;
+}
+
+void NeighbourList::sort_by_cell(std::size_t ncell) {
+  const std::size_t n = cell_of_.size();
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  order_.resize(n);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 void NeighbourList::build_gather(std::size_t n) {

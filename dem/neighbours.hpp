@@ -14,6 +14,8 @@
 
 namespace ws::dem {
 
+class LeesEdwards;  // dem/lees_edwards.hpp
+
 /// A pair in canonical orientation: id[a] < id[b], or a == b for a particle and its own
 /// image (then image > 0); b's position, velocity and spin are rotated by image * Phi into
 /// a's frame. |image| <= Periodicity::kMaxImage.
@@ -45,6 +47,12 @@ class NeighbourList {
   /// histories do not depend on the thread count. Throws
   /// std::runtime_error where m exceeds Periodicity::max_images().
   void build(Particles& p, const Periodicity& per);
+  /// The same for the shear box's Lees–Edwards boundary (dem/lees_edwards.cpp): particles
+  /// wrapped into the box with the velocity jump, pairs across the sliding images (Pair::image
+  /// is the image code), history carried by the pair's ids; the reach includes
+  /// LeesEdwards::drift_allowance. One thread; no re-sort. Throws std::runtime_error where a
+  /// box side is below twice the largest centre-to-centre cut (a pair would have two images).
+  void build(Particles& p, LeesEdwards& box);
   /// Take over a saved list (checkpoint restart): pairs, histories, positions at the build,
   /// the ids of the particles the pairs index.
   void restore(std::vector<Pair> p, std::vector<PairHistory> h, std::vector<Vec3> build_pos,
@@ -70,11 +78,16 @@ class NeighbourList {
   /// Brute-force reference search (O(N^2 max_images), for tests): every valid image checked,
   /// the same pairs as build().
   static std::vector<Pair> brute_force(const Particles& p, const Periodicity& per, double skin, double range_max);
+  /// The same for the Lees–Edwards box: every pair and every one of the 26 images, with the
+  /// reach of build(Particles&, LeesEdwards&).
+  static std::vector<Pair> brute_force(const Particles& p, const LeesEdwards& box, double skin, double range_max);
 
  private:
   Settings s_;
   int images_ = 0;
   void build_gather(std::size_t n);
+  /// Counting sort of the particles by cell_of_ (ncell cells) into cell_start_ and order_.
+  void sort_by_cell(std::size_t ncell);
   std::vector<Vec3> build_pos_;
   // scratch, reused between builds (no allocation in steady state)
   std::vector<std::uint32_t> cell_of_, cell_start_, order_, fill_;

@@ -35,6 +35,20 @@ class Periodicity {
   /// Rotation by s * Phi, s in [-kMaxImage, kMaxImage] (a table look-up).
   RotZ rotation(int s) const { return rot_[static_cast<std::size_t>(s + kMaxImage)]; }
 
+  // The engine's boundary interface (LeesEdwards, dem/lees_edwards.hpp, has the same): image
+  // s of a point, b's state as image s in a's frame, a vector of a's frame as it acts on b,
+  // the boundary's motion per step (none) and whether it needs a rebuild (never).
+  Vec3 image_point(int s, const Vec3& x) const { return rotation(s)(x); }
+  void map_image(int s, Vec3& x, Vec3& v, Vec3& w) const {
+    const RotZ R = rotation(s);
+    x = R(x);
+    v = R(v);
+    w = R(w);
+  }
+  Vec3 to_b(int s, const Vec3& v) const { return rotation(-s)(v); }
+  void advance(double /*dt*/) {}
+  bool stale(double /*skin*/) const { return false; }
+
   /// The validity limit: the largest m with m Phi < pi (and m <= kMaxImage); 0 without a seam.
   int max_images() const { return max_images_; }
   /// Images s = 1..m needed for particles at least r_min from the axis and a centre-to-

@@ -188,7 +188,25 @@ void write_vtk_snapshot(const Engine<Law>& e, const SceneParams& sp, const std::
   io::write_pvd(pvd, series);
 }
 
-void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams& sp, const Packing& pk) {
+}  // namespace
+
+void write_run_attributes(h5::Group& root, const config::Config& cfg, const std::string& scene, double wall,
+                          double cpu, double particle_steps_per_s) {
+  root.attr("wetshear_version", kVersion);
+  root.attr("git", kGitDescribe);
+  root.attr("git_hash", kGitHash);
+  root.attr("git_dirty", kGitDirty);
+  root.attr("scene", scene);
+  root.attr("scene_name", cfg.str("scene.name"));
+  root.attr("seed", cfg.integer("run.seed"));
+  root.attr("wall_time", wall, "s");
+  root.attr("cpu_time", cpu, "s");  // all threads
+  root.attr("threads", static_cast<long long>(omp_get_max_threads()));
+  root.attr("deterministic", cfg.boolean("run.deterministic"));
+  root.attr("particle_steps_per_s", particle_steps_per_s, "1/s");
+}
+
+void write_scene_keys(h5::Group& g, const config::Config& cfg) {
   const config::Schema& schema = scene_schema();
   for (const auto& [key, value] : cfg.values()) {
     const config::Key* k = schema.find(key);
@@ -202,6 +220,12 @@ void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams
       g.attr(key, cfg.text(key));
     }
   }
+}
+
+namespace {
+
+void write_parameters(h5::Group& g, const config::Config& cfg, const SceneParams& sp, const Packing& pk) {
+  write_scene_keys(g, cfg);
   g.attr("d_p", sp.d_p, "m");
   g.attr("rho", sp.rho, "kg/m^3");
   g.attr("g", kGravity, "m/s^2");
@@ -459,19 +483,8 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
   // The run file: parameters, time series, fields; completion mark last (h5::Writer).
   h5::Writer w(opts.out);
   auto& root = w.root();
-  root.attr("wetshear_version", kVersion);
-  root.attr("git", kGitDescribe);
-  root.attr("git_hash", kGitHash);
-  root.attr("git_dirty", kGitDirty);
-  root.attr("scene", "split-bottom");
-  root.attr("scene_name", cfg.str("scene.name"));
-  root.attr("seed", cfg.integer("run.seed"));
-  root.attr("wall_time", wall_before + wall, "s");
-  root.attr("cpu_time", cpu_before + cpu, "s");  // all threads, shear loop only (not fill)
-  root.attr("threads", static_cast<long long>(omp_get_max_threads()));
-  root.attr("deterministic", sp.deterministic);  // run.deterministic
-  root.attr("particle_steps_per_s", steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
-            "1/s");
+  write_run_attributes(root, cfg, "split-bottom", wall_before + wall, cpu_before + cpu,  // CPU: shear loop only
+                       steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9));
   auto pg = root.create_group("parameters");
   write_parameters(pg, cfg, sp, pk);
   auto tg = root.create_group("timeseries");

@@ -5,8 +5,13 @@
 // fields into one HDF5 run file. Checkpoints let a killed run resume bitwise identically.
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include "common/config.hpp"
+
+namespace ws::h5 {
+class Group;
+}
 
 namespace ws::dem::scene {
 
@@ -18,6 +23,13 @@ struct RunOptions {
   /// Testing aid: checkpoint every N steps (0: by output.checkpoint_interval wall time).
   std::uint64_t checkpoint_every_steps = 0;
 };
+
+/// The root attributes of every run file (docs/run-file.md): version, git, scene type and name,
+/// seed, wall and CPU time of all attempts, threads, run.deterministic, throughput.
+void write_run_attributes(h5::Group& root, const config::Config& cfg, const std::string& scene, double wall,
+                          double cpu, double particle_steps_per_s);
+/// One attribute per scene key with its value and unit (a run file's /parameters, docs/run-file.md).
+void write_scene_keys(h5::Group& g, const config::Config& cfg);
 
 /// Checkpoint path for a run file.
 std::filesystem::path checkpoint_path(const std::filesystem::path& out);

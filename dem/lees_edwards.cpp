@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Neighbour search across the Lees–Edwards boundary of the shear box (docs/physics.md E54).
+#include "dem/lees_edwards.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "dem/neighbours.hpp"
+
+namespace ws::dem {
+namespace {
+
+/// "b's image c is near a" in canonical orientation (smaller id first; the other way round
+/// the image of a near b is -c).
+Pair oriented(const Particles& p, std::uint32_t a, std::uint32_t b, int c) {
+  if (p.id[a] < p.id[b]) return {a, b, static_cast<std::int8_t>(c)};
+  return {b, a, static_cast<std::int8_t>(-c)};
+}
+
+double max_radius(const Particles& p) {
+  double r = 0;
+  for (double x : p.radius) r = std::max(r, x);
+  return r;
+}
+
+/// The reach beyond contact of the box's list: interaction range, skin, image drift.
+double box_reach(double skin, double range_max) { return range_max + skin + LeesEdwards::drift_allowance(skin); }
+
+std::uint64_t id_key(std::uint32_t a, std::uint32_t b) { return (static_cast<std::uint64_t>(a) << 32) | b; }
+
+}  // namespace
+
+void NeighbourList::build(Particles& p, LeesEdwards& box) {
+  const double t_start = omp_get_wtime();
+  const std::size_t n = p.size();
+  old_pairs_.swap(pairs);
+  old_history_.swap(history);
+  const bool carry = !old_pairs_.empty();  // the last build's indices: no re-sort here, old_ids_ name them
+  // 1. delta into [-Lx/2, Lx/2), particles into the box (E54).
+  box.mark_built();
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.kind[i] != Kind::Fixed) box.wrap(p.pos[i], p.vel[i]);
+  const double reach = box_reach(s_.skin, s_.range_max);
+  const double cut_max = 2.0 * max_radius(p) + reach;
+  const std::array<double, 3> len{box.lx(), box.ly(), box.lz()};
+  for (int d = 0; d < 3; ++d)
+    if (len[static_cast<std::size_t>(d)] <= 2.0 * cut_max)
+      throw std::runtime_error(fmt::format(
+          "neighbour list: the shear box's side {} = {:.4g} m is not above twice the largest centre-to-centre cut "
+          "{:.4g} m (a pair would see two images); use more particles",
+          "xyz"[d], len[static_cast<std::size_t>(d)], cut_max));
+  images_ = 1;
+
+  // 2. Cells at least cut_max wide, periodic in x and y; z is crossed by the images iz.
+  std::array<int, 3> nc{};
+  for (std::size_t d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>(std::floor(len[d] / cut_max)));
+  auto coord = [&](double v, std::size_t d) {
+    return std::clamp(static_cast<int>(std::floor((v / len[d] + 0.5) * nc[d])), 0, nc[d] - 1);
+  };
+  auto cell_index = [&](int cx, int cy, int cz) { return static_cast<std::uint32_t>((cz * nc[1] + cy) * nc[0] + cx); };
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_of_[i] = cell_index(coord(p.pos[i].x, 0), coord(p.pos[i].y, 1), coord(p.pos[i].z, 2));
+  sort_by_cell(static_cast<std::size_t>(nc[0]) * nc[1] * nc[2]);
+
+  // 3. Pairs: for each a and each iz, the point q = x_a - (iz delta, 0, iz Lz) is searched
+  //    among the particles of the box; b near q means b's image (ix, iy, iz) near a. Each
+  //    pair is found from both partners and kept from the one with the smaller index.
+  pairs.clear();
+  auto wrapped_range = [&](int c, int nn, std::array<int, 3>& out) {  // distinct cells c-1..c+1 mod nn
+    int m = 0;
+    for (int dc = -1; dc <= 1; ++dc) {
+      const int cc = ((c + dc) % nn + nn) % nn;
+      if (std::find(out.begin(), out.begin() + m, cc) == out.begin() + m) out[static_cast<std::size_t>(m++)] = cc;
+    }
+    return m;
+  };
+  for (std::uint32_t a = 0; a < n; ++a) {
+    for (int iz = -1; iz <= 1; ++iz) {
+      Vec3 q = p.pos[a];
+      q.x -= iz * box.offset();
+      q.z -= iz * box.lz();
+      if (q.z < -0.5 * len[2] - cut_max || q.z >= 0.5 * len[2] + cut_max) continue;
+      const double qx = q.x - len[0] * std::floor(q.x / len[0] + 0.5);
+      std::array<int, 3> xs{}, ys{};
+      const int mx = wrapped_range(coord(qx, 0), nc[0], xs), my = wrapped_range(coord(q.y, 1), nc[1], ys);
+      const int cz = coord(q.z, 2);
+      for (int z = std::max(0, cz - 1); z <= std::min(nc[2] - 1, cz + 1); ++z)
+        for (int j = 0; j < my; ++j)
+          for (int i = 0; i < mx; ++i) {
+            const std::uint32_t ci = cell_index(xs[static_cast<std::size_t>(i)], ys[static_cast<std::size_t>(j)], z);
+            for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) {
+              const std::uint32_t b = order_[k];
+              if (b <= a || (!p.is_free(a) && !p.is_free(b))) continue;
+              const double kx = std::round((q.x - p.pos[b].x) / len[0]), ky = std::round((q.y - p.pos[b].y) / len[1]);
+              if (std::abs(kx) > 1.0 || std::abs(ky) > 1.0) continue;
+              const int c = LeesEdwards::code(static_cast<int>(kx), static_cast<int>(ky), iz);
+              const double cut = p.radius[a] + p.radius[b] + reach;
+              if (norm2(p.pos[a] - box.image_point(c, p.pos[b])) < cut * cut) pairs.push_back(oriented(p, a, b, c));
+            }
+          }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(),
+            [](const Pair& x, const Pair& y) { return pair_order_key(x) < pair_order_key(y); });
+
+  // 4. History by the pair's ids (a pair has one image: the sides exceed twice the cut), the
+  //    spring unchanged (translations turn nothing).
+  history.assign(pairs.size(), PairHistory{});
+  if (carry) {
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> old;
+    old.reserve(old_pairs_.size());
+    for (std::uint32_t k = 0; k < old_pairs_.size(); ++k)
+      if (!old_history_[k].empty()) old.emplace_back(id_key(old_ids_[old_pairs_[k].a], old_ids_[old_pairs_[k].b]), k);
+    std::sort(old.begin(), old.end());
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const std::uint64_t key = id_key(p.id[pairs[k].a], p.id[pairs[k].b]);
+      const auto it = std::lower_bound(old.begin(), old.end(), std::pair{key, std::uint32_t{0}});
+      if (it != old.end() && it->first == key) history[k] = old_history_[it->second];
+    }
+  }
+  build_gather(n);
+  build_pos_ = p.pos;
+  old_ids_ = p.id;
+  ++builds;
+  build_seconds += omp_get_wtime() - t_start;
+}
+
+std::vector<Pair> NeighbourList::brute_force(const Particles& p, const LeesEdwards& box, double skin,
+                                             double range_max) {
+  std::vector<Pair> out;
+  const auto n = static_cast<std::uint32_t>(p.size());
+  const double reach = box_reach(skin, range_max);
+  for (std::uint32_t a = 0; a < n; ++a)
+    for (std::uint32_t b = a + 1; b < n; ++b) {
+      if (!p.is_free(a) && !p.is_free(b)) continue;
+      const double cut = p.radius[a] + p.radius[b] + reach;
+      for (int c = -LeesEdwards::kMaxCode; c <= LeesEdwards::kMaxCode; ++c)
+        if (norm2(p.pos[a] - box.image_point(c, p.pos[b])) < cut * cut) out.push_back(oriented(p, a, b, c));
+    }
+  return out;
+}
+
+}  // namespace ws::dem

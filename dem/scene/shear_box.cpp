@@ -1,0 +1,411 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "dem/scene/shear_box.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <optional>
+#include <random>
+
+#include "common/block_average.hpp"
+#include "common/error.hpp"
+#include "common/h5.hpp"
+#include "dem/io/progress.hpp"
+#include "dem/io/state_io.hpp"
+#include "dem/validate.hpp"
+
+namespace ws::dem::scene {
+
+double mean_pressure(const Sym3& s) { return (s[0] + s[1] + s[2]) / 3.0; }
+
+double shear_invariant(const Sym3& s) {
+  const double p = mean_pressure(s);
+  const double dx = s[0] - p, dy = s[1] - p, dz = s[2] - p;
+  return std::sqrt(0.5 * (dx * dx + dy * dy + dz * dz) + s[3] * s[3] + s[4] * s[4] + s[5] * s[5]);  // E33
+}
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr double kMaxSteps = 1e12;
+constexpr double kMaxRows = 1e7;
+
+/// <d^3> of the uniform diameter distribution on [a, b].
+double mean_cube(double a, double b) { return b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a; }
+
+/// The largest centre-to-centre cut of the box's neighbour list (build(Particles&, LeesEdwards&)).
+double largest_cut(const SceneParams& sp) {
+  return sp.d_max + sp.max_range() + sp.skin + LeesEdwards::drift_allowance(sp.skin);
+}
+}  // namespace
+
+BoxParams box_params(const config::Config& c, const SceneParams& sp) {
+  BoxParams b;
+  std::vector<std::string> errors;
+  b.n = static_cast<std::size_t>(c.integer("box.n_particles"));
+  b.pressure = c.real("box.pressure") * sp.scales().stress();
+  b.inertial_number = c.real("box.inertial_number");
+  b.rate = 2.0 * b.inertial_number * std::sqrt(b.pressure / sp.rho) / sp.d_p;  // E57 (gammadot = gammadot_s / 2, E33)
+  b.tau_p = c.real("box.barostat_time") * sp.t_col;
+  b.phi_start = c.real("box.solid_fraction_start");
+  b.strain_end = c.real("box.strain");
+  b.strain_steady = c.real("box.strain_steady");
+  b.ts_strain = c.real("box.ts_strain");
+  const double strain_per_step = b.rate * sp.dt;
+  const double steps = b.strain_end / strain_per_step;
+  if (!(steps <= kMaxSteps))
+    errors.push_back(fmt::format("box.strain = {} at box.inertial_number = {} (du_x/dz = {:.4g} 1/s, dt = {:.4g} s): "
+                                 "{:.4g} steps; allowed at most {:.0e}", b.strain_end, b.inertial_number, b.rate, sp.dt,
+                                 steps, kMaxSteps));
+  b.steps = static_cast<std::uint64_t>(std::ceil(std::min(steps, kMaxSteps) - 1e-9));
+  b.every_ts = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(b.ts_strain / strain_per_step)));
+  if (!(b.strain_end / b.ts_strain <= kMaxRows))
+    errors.push_back(fmt::format("box.ts_strain = {}: {:.4g} rows over box.strain = {}; allowed at most {:.0e}",
+                                 b.ts_strain, b.strain_end / b.ts_strain, b.strain_end, kMaxRows));
+  const double window_rows = (b.strain_end - b.strain_steady) / std::max(b.ts_strain, strain_per_step);
+  if (!(window_rows >= 16.0))
+    errors.push_back(fmt::format(
+        "box.strain_steady = {} with box.strain = {} and box.ts_strain = {}: {:.3g} time-series rows in the steady "
+        "window; the block-averaged errors (E41) need at least 16; allowed box.strain_steady <= {:.4g}",
+        b.strain_steady, b.strain_end, b.ts_strain, std::max(window_rows, 0.0),
+        b.strain_end - 16.0 * b.ts_strain));
+  // The densest box (random close packing, 0.64) must keep every side above twice the cut.
+  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double side_min = std::cbrt(static_cast<double>(b.n) * v_mean / 0.64), cut = largest_cut(sp);
+  if (!(side_min > 2.0 * cut))
+    errors.push_back(fmt::format(
+        "box.n_particles = {}: the box side at solid fraction 0.64 would be {:.4g} m, not above twice the neighbour "
+        "cut {:.4g} m (d_max + adhesive range + skin, E54); allowed box.n_particles >= {}",
+        b.n, side_min, cut, static_cast<long long>(std::ceil(0.64 * std::pow(2.0 * cut, 3) / v_mean)) + 1));
+  if (!errors.empty()) throw InputError(errors);
+  return b;
+}
+
+Particles box_start(const SceneParams& sp, const BoxParams& bp, LeesEdwards& box) {
+  std::mt19937_64 rng(sp.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> d(bp.n);
+  double volume = 0;
+  for (double& x : d) {
+    x = sp.d_min + (sp.d_max - sp.d_min) * u(rng);  // the ring's distribution (§4.2)
+    volume += kPi / 6.0 * x * x * x;
+  }
+  const double l = std::cbrt(volume / bp.phi_start);
+  box = LeesEdwards(l, l, l, bp.rate);
+  // Random sequential addition in the periodic cube: cells at least d_max wide.
+  const int nc = std::max(1, static_cast<int>(std::floor(l / sp.d_max)));
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nc) * nc * nc);
+  auto cell = [&](double v) { return std::clamp(static_cast<int>(std::floor((v / l + 0.5) * nc)), 0, nc - 1); };
+  auto wrap = [&](double v) { return v - l * std::round(v / l); };
+  Particles p;
+  p.reserve(bp.n);
+  for (std::size_t i = 0; i < bp.n; ++i) {
+    const double r = 0.5 * d[i];
+    for (long attempt = 0;; ++attempt) {
+      if (attempt > 100000)
+        throw InputError(fmt::format("box.solid_fraction_start = {}: no free place for particle {} of {} after 1e5 "
+                                     "tries; allowed a lower start fraction", bp.phi_start, i, bp.n));
+      const Vec3 x{l * (u(rng) - 0.5), l * (u(rng) - 0.5), l * (u(rng) - 0.5)};
+      const int cx = cell(x.x), cy = cell(x.y), cz = cell(x.z);
+      bool free = true;
+      const int span = nc >= 3 ? 1 : 0;
+      for (int dz = -span; dz <= span && free; ++dz)
+        for (int dy = -span; dy <= span && free; ++dy)
+          for (int dx = -span; dx <= span && free; ++dx) {
+            const auto& list = nc >= 3 ? cells[static_cast<std::size_t>(
+                                             (((cz + dz + nc) % nc) * nc + (cy + dy + nc) % nc) * nc + (cx + dx + nc) % nc)]
+                                       : cells[0];
+            for (const std::uint32_t j : list) {
+              const Vec3 dd{wrap(x.x - p.pos[j].x), wrap(x.y - p.pos[j].y), wrap(x.z - p.pos[j].z)};
+              const double c = r + p.radius[j];
+              if (norm2(dd) < c * c) {
+                free = false;
+                break;
+              }
+            }
+          }
+      if (!free) continue;
+      const std::size_t k = p.add(x, r, sp.rho);
+      p.vel[k] = box.profile(x);  // the linear profile at the start (E54)
+      cells[nc >= 3 ? static_cast<std::size_t>((cz * nc + cy) * nc + cx) : 0].push_back(static_cast<std::uint32_t>(k));
+      break;
+    }
+  }
+  return p;
+}
+
+namespace {
+
+/// The box's time series (docs/run-file.md, shear box), one row every box.ts_strain.
+struct BoxSeries {
+  std::vector<double> t, strain, height, P, tau, shear_stress, sigma_zz, mu_eff, mu_xz, inertial_number,
+      solid_fraction, coordination, n_contacts, n_bridges, kinetic_energy, kinetic_pressure, s_xx, s_yy, s_zz, s_xy,
+      s_xz, s_yz;
+  struct Column {
+    const char* name;
+    std::vector<double> BoxSeries::*member;
+    const char* unit;
+    const char* description;
+    bool steady;  ///< a steady-state mean is reported
+  };
+  static const std::vector<Column>& columns() {
+    static const std::vector<Column> c = {
+        {"t", &BoxSeries::t, "s", "time since the start", false},
+        {"strain", &BoxSeries::strain, "1", "imposed shear strain du_x/dz * t", false},
+        {"height", &BoxSeries::height, "m", "box height L_z (barostat, E56)", true},
+        {"P", &BoxSeries::P, "Pa", "mean pressure tr(sigma)/3 (E33, E55)", true},
+        {"tau", &BoxSeries::tau, "Pa", "sqrt(J2) of the deviatoric stress (E33, E55)", true},
+        {"shear_stress", &BoxSeries::shear_stress, "Pa", "-sigma_xz: the shear stress on the planes z = const (E55)", true},
+        {"sigma_zz", &BoxSeries::sigma_zz, "Pa", "normal stress on the planes z = const (E55)", true},
+        {"mu_eff", &BoxSeries::mu_eff, "1", "tau / P (E57)", true},
+        {"mu_xz", &BoxSeries::mu_xz, "1", "-sigma_xz / sigma_zz (E57)", true},
+        {"inertial_number", &BoxSeries::inertial_number, "1", "I = (du_x/dz / 2) d_p / sqrt(P / rho) (E57)", true},
+        {"solid_fraction", &BoxSeries::solid_fraction, "1", "particle volume over box volume", true},
+        {"coordination", &BoxSeries::coordination, "1", "2 n_contacts / n (touching contacts per particle)", true},
+        {"n_contacts", &BoxSeries::n_contacts, "1", "pairs with overlap >= 0", true},
+        {"n_bridges", &BoxSeries::n_bridges, "1", "pairs with an adhesive bridge", true},
+        {"kinetic_energy", &BoxSeries::kinetic_energy, "J",
+         "of the velocities about the profile, translation and rotation", true},
+        {"kinetic_pressure", &BoxSeries::kinetic_pressure, "Pa", "the kinetic part's tr/3 (E55)", true},
+        {"stress_xx", &BoxSeries::s_xx, "Pa", "total stress, compression positive (E55)", true},
+        {"stress_yy", &BoxSeries::s_yy, "Pa", "total stress (E55)", true},
+        {"stress_zz", &BoxSeries::s_zz, "Pa", "total stress (E55)", true},
+        {"stress_xy", &BoxSeries::s_xy, "Pa", "total stress (E55)", true},
+        {"stress_xz", &BoxSeries::s_xz, "Pa", "total stress (E55); negative under positive shear", true},
+        {"stress_yz", &BoxSeries::s_yz, "Pa", "total stress (E55)", true},
+    };
+    return c;
+  }
+  void write(h5::Group& g) const {
+    for (const auto& c : columns()) g.write(c.name, this->*c.member, c.unit, c.description);
+    g.attach_scales({"t"});
+  }
+  void read(const h5::Group& g) {
+    for (const auto& c : columns()) this->*c.member = g.read(c.name);
+  }
+};
+
+template <class Law>
+void record_box_row(const Engine<Law, LeesEdwards>& e, const BoxStress& st, const SceneParams& sp, BoxSeries& ts) {
+  const auto& p = e.particles();
+  const LeesEdwards& box = e.periodicity();
+  const PairStats ps = e.stats();
+  const Sym3 s = st.total();
+  const double P = mean_pressure(s), tau = shear_invariant(s);
+  double vol = 0, ke = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    vol += 4.0 / 3.0 * kPi * p.radius[i] * p.radius[i] * p.radius[i];
+    ke += 0.5 * p.mass[i] * norm2(p.vel[i] - box.profile(p.pos[i])) + 0.5 * p.inertia[i] * norm2(p.omega[i]);
+  }
+  const double n = static_cast<double>(p.size());
+  ts.t.push_back(e.time());
+  ts.strain.push_back(box.rate() * e.time());
+  ts.height.push_back(box.lz());
+  ts.P.push_back(P);
+  ts.tau.push_back(tau);
+  ts.shear_stress.push_back(-s[4]);
+  ts.sigma_zz.push_back(s[2]);
+  ts.mu_eff.push_back(P > 0 ? tau / P : 0.0);
+  ts.mu_xz.push_back(s[2] > 0 ? -s[4] / s[2] : 0.0);
+  ts.inertial_number.push_back(P > 0 ? 0.5 * box.rate() * sp.d_p / std::sqrt(P / sp.rho) : 0.0);
+  ts.solid_fraction.push_back(vol / box.volume());
+  ts.coordination.push_back(2.0 * static_cast<double>(ps.contacts) / n);
+  ts.n_contacts.push_back(static_cast<double>(ps.contacts));
+  ts.n_bridges.push_back(static_cast<double>(ps.bridges));
+  ts.kinetic_energy.push_back(ke);
+  ts.kinetic_pressure.push_back(mean_pressure(st.kinetic));
+  std::vector<double>* comp[6] = {&ts.s_xx, &ts.s_yy, &ts.s_zz, &ts.s_xy, &ts.s_xz, &ts.s_yz};
+  for (std::size_t i = 0; i < 6; ++i) comp[i]->push_back(s[i]);
+}
+
+void write_box_state(h5::Group& g, const LeesEdwards::State& b) {
+  g.attr("lx", b.lx, "m");
+  g.attr("ly", b.ly, "m");
+  g.attr("lz", b.lz, "m");
+  g.attr("rate", b.rate, "1/s");
+  g.attr("offset", b.offset, "m");
+  g.attr("offset_build", b.offset_build, "m");
+  g.attr("lz_build", b.lz_build, "m");
+}
+LeesEdwards::State read_box_state(const h5::Group& g) {
+  return {g.attr_real("lx"),     g.attr_real("ly"),           g.attr_real("lz"),      g.attr_real("rate"),
+          g.attr_real("offset"), g.attr_real("offset_build"), g.attr_real("lz_build")};
+}
+
+/// Steady-state means with block-averaged errors (E41) over the rows with strain >= strain_steady;
+/// returns the means of mu_eff and P.
+std::pair<double, double> write_steady(h5::Group& g, const BoxSeries& ts, const BoxParams& bp) {
+  std::pair<double, double> mu_p{0.0, 0.0};
+  std::size_t first = 0;
+  while (first < ts.strain.size() && ts.strain[first] < bp.strain_steady - 1e-12) ++first;
+  g.attr("strain_start", bp.strain_steady, "1");
+  g.attr("strain_end", ts.strain.empty() ? 0.0 : ts.strain.back(), "1");
+  g.attr("n_rows", static_cast<long long>(ts.strain.size() - first), "1");
+  g.attr("description", "steady-state means over strain >= strain_start, with block-averaged standard errors (E41): "
+                        "X, X_error, X_plateau (false: the error's plateau was not reached, the series is short)");
+  for (const auto& c : BoxSeries::columns()) {
+    if (!c.steady) continue;
+    const auto& x = ts.*c.member;
+    const std::vector<double> window(x.begin() + static_cast<std::ptrdiff_t>(first), x.end());
+    const BlockAverage ba = block_average(window);
+    g.attr(c.name, ba.mean, c.unit);
+    g.attr(std::string(c.name) + "_error", ba.se, c.unit);
+    g.attr(std::string(c.name) + "_plateau", ba.plateau_found);
+    if (c.member == &BoxSeries::mu_eff) mu_p.first = ba.mean;
+    if (c.member == &BoxSeries::P) mu_p.second = ba.mean;
+  }
+  return mu_p;
+}
+
+template <class Law>
+RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams& sp, const BoxParams& bp,
+                    const RunOptions& opts) {
+  const auto ckpt = checkpoint_path(opts.out);
+  const std::string fp = fingerprint(cfg, [](const std::string& k) { return !is_output_only(k); });
+  EngineSettings es;
+  es.dt = sp.dt;
+  es.gravity = {};
+  es.skin = sp.skin;
+  es.sort = false;
+  es.deterministic = sp.deterministic;
+  using E = Engine<Law, LeesEdwards>;
+  std::optional<E> eng;
+  BoxSeries ts;
+  double wall_before = 0, cpu_before = 0, side = 0;
+  if (opts.resume && std::filesystem::exists(ckpt)) {
+    h5::Reader r(ckpt);
+    const auto& root = r.root();
+    if (root.attr_string("fingerprint") != fp)
+      throw InputError(fmt::format("checkpoint {} belongs to a run with other parameters; delete it to start afresh",
+                                   ckpt.string()));
+    const LeesEdwards box(read_box_state(root.open_group("box")));
+    eng.emplace(law, io::read_state(root.open_group("state")), box, SmoothWalls{}, es);
+    ts.read(root.open_group("timeseries"));
+    wall_before = root.attr_real("wall_time");
+    cpu_before = root.attr_real("cpu_time");
+    side = root.attr_real("side_start");
+    if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), eng->time());
+  } else {
+    LeesEdwards box;
+    Particles p = box_start(sp, bp, box);
+    side = box.lx();
+    validate_particles(p);
+    eng.emplace(law, std::move(p), box, SmoothWalls{}, es);
+    record_box_row(*eng, box_stress(*eng), sp, ts);
+  }
+  E& e = *eng;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = io::process_cpu_seconds();
+  auto last_ckpt = t0;
+  auto write_checkpoint = [&] {
+    h5::Writer w(ckpt);
+    auto& root = w.root();
+    root.attr("fingerprint", fp);
+    root.attr("wall_time", wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), "s");
+    root.attr("cpu_time", cpu_before + io::process_cpu_seconds() - cpu0, "s");
+    root.attr("side_start", side, "m");
+    auto bg = root.create_group("box");
+    write_box_state(bg, e.periodicity().state());
+    auto sg = root.create_group("state");
+    io::write_state(sg, e.state());
+    auto tg = root.create_group("timeseries");
+    ts.write(tg);
+    w.commit();
+  };
+  // The sanity guard (docs/reliability.md): finite state, a box neither collapsed nor blown apart.
+  auto guarded = [&] {
+    const double ke = ts.kinetic_energy.back(), h = e.periodicity().lz();
+    if (!std::isfinite(ke) || !std::isfinite(ts.P.back()) || !(h > 0.1 * side && h < 100.0 * side))
+      throw UnphysicalState(fmt::format(
+          "at t = {:.6g} s the shear box has height {:.4g} m (start {:.4g} m), pressure {:.4g} Pa, kinetic energy {:.4g} "
+          "J: outside [0.1, 100] times the start or not finite; the time step or box.barostat_time is too small for "
+          "these forces", e.time(), h, side, ts.P.back(), ke));
+  };
+  io::Progress progress(opts.out.filename().string(), opts.progress);
+  const std::uint64_t start_steps = e.steps();
+  while (e.steps() < bp.steps) {
+    if (const int sig = stop_requested()) {
+      write_checkpoint();
+      std::cerr << fmt::format("{}: stopped by {} at t = {:.6g} s (step {} of {}); checkpoint {} written; the same "
+                               "command resumes (exit {})\n",
+                               opts.out.filename().string(), sig == SIGINT ? "SIGINT" : "SIGTERM", e.time(), e.steps(),
+                               bp.steps, ckpt.string(), kExitInterrupted);
+      return RunStatus::Interrupted;
+    }
+    e.step(true);  // the barostat reads the stress of every step
+    const BoxStress st = box_stress(e);
+    const std::uint64_t k = e.steps();
+    if (k % bp.every_ts == 0) {
+      record_box_row(e, st, sp, ts);
+      guarded();
+    }
+    barostat_step(e, mean_pressure(st.total()), bp);
+    if (opts.checkpoint_every_steps ? k % opts.checkpoint_every_steps == 0 : (k & 1023) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (opts.checkpoint_every_steps || std::chrono::duration<double>(now - last_ckpt).count() > sp.checkpoint_wall) {
+        write_checkpoint();
+        last_ckpt = now;
+      }
+      progress.update(static_cast<double>(k), static_cast<double>(bp.steps), e.time());
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = io::process_cpu_seconds() - cpu0;
+  const double steps_done = static_cast<double>(e.steps() - start_steps);
+
+  h5::Writer w(opts.out);
+  auto& root = w.root();
+  write_run_attributes(root, cfg, "shear-box", wall_before + wall, cpu_before + cpu,
+                       steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9));
+  auto pg = root.create_group("parameters");
+  write_scene_keys(pg, cfg);
+  pg.attr("d_p", sp.d_p, "m");
+  pg.attr("rho", sp.rho, "kg/m^3");
+  pg.attr("f_g", sp.scales().force(), "N");
+  pg.attr("stress_unit", sp.scales().stress(), "Pa");
+  pg.attr("f_max", sp.f_max(), "N");
+  pg.attr("S_c", sp.rupture(), "m");
+  pg.attr("dt", sp.dt, "s");
+  pg.attr("t_col", sp.t_col, "s");
+  pg.attr("dt_limit", sp.dt_limit, "s");
+  pg.attr("n_free", static_cast<long long>(e.particles().size()), "1");
+  pg.attr("pressure_set", bp.pressure, "Pa");
+  pg.attr("shear_rate", bp.rate, "1/s");
+  pg.attr("barostat_time", bp.tau_p, "s");
+  pg.attr("box_lx", e.periodicity().lx(), "m");
+  pg.attr("box_ly", e.periodicity().ly(), "m");
+  pg.attr("box_side_start", side, "m");
+  auto tg = root.create_group("timeseries");
+  ts.write(tg);
+  auto sg = root.create_group("steady");
+  const auto [mu_mean, p_mean] = write_steady(sg, ts, bp);
+  auto fin = root.create_group("final");
+  fin.attr("description", "particle state at the end of the run (SI; all free)");
+  fin.attr("t", e.time(), "s");
+  fin.attr("height", e.periodicity().lz(), "m");
+  fin.attr("offset", e.periodicity().offset(), "m");
+  io::write_particles(fin, e.particles());
+  w.commit();
+  std::error_code ec;
+  std::filesystem::remove(ckpt, ec);
+  progress.finish(fmt::format("{} steps in {:.1f} s, steady mu_eff = {:.4g} at P = {:.4g} Pa; wrote {}", e.steps(), wall,
+                              mu_mean, p_mean, opts.out.string()));
+  return RunStatus::Complete;
+}
+
+}  // namespace
+
+RunStatus run_shear_box(const config::Config& cfg, const RunOptions& opts) {
+  const SceneParams sp = params_from(cfg);
+  const BoxParams bp = box_params(cfg, sp);
+  if (sp.threads > 0) omp_set_num_threads(sp.threads);
+  return std::visit([&](const auto& law) { return shear_box(law, cfg, sp, bp, opts); }, make_contact(sp));
+}
+
+}  // namespace ws::dem::scene
