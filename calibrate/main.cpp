@@ -10,6 +10,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "calibrate/box_fit.hpp"
 #include "calibrate/equivalence.hpp"
 #include "calibrate/json_io.hpp"
 #include "calibrate/laws.hpp"
@@ -108,6 +109,15 @@ int main(int argc, char** argv) {
     eq->add_option("--density", density, "particle density [kg/m^3]")->capture_default_str();
     eq->add_option("--theta-deg", theta_deg, "contact angle [deg]")->capture_default_str();
 
+    // box
+    auto* box = app.add_subcommand(
+        "box", "fit the yield law (E8) to the steady (P*, tau*) of shear-box runs, one point per run (docs/shear-box.md)");
+    std::vector<std::string> box_files;
+    std::string box_out;
+    box->add_option("RUN.h5", box_files, "shear-box run files, one per prescribed pressure")->required()->check(
+        CLI::ExistingFile);
+    box->add_option("--out", box_out, "output JSON")->required();
+
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -115,6 +125,17 @@ int main(int argc, char** argv) {
       return rc == 0 ? 0 : ws::kExitBadInput;
     }
 
+    if (box->parsed()) {
+      const ws::OutputLock lock("--out", box_out, {box_files.begin(), box_files.end()});
+      std::vector<ws::calib::BoxPoint> points;
+      for (const auto& f : box_files) points.push_back(ws::calib::read_box_point(f));
+      const auto y = ws::calib::fit_box_yield(std::move(points));
+      ws::write_json_atomic(box_out, ws::calib::to_json(y));
+      if (!verb.quiet)
+        std::cerr << fmt::format("box yield law: mu = {:.4g} +- {:.2g}, c* = {:.4g} +- {:.2g} ({} runs); wrote {}\n", y.mu,
+                                 y.mu_se, y.c, y.c_se, y.fit.n_points, box_out);
+      return 0;
+    }
     if (run->parsed()) {
       ropt.loss = ws::calib::LossSpec::parse(loss_text);
       std::vector<std::string> errors;

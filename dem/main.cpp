@@ -336,6 +336,9 @@ int main(int argc, char** argv) {
     if (*plan_cmd) {
       const auto cfg = ws::scene_schema().load(
           plan_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_config), plan_sets);
+      if (cfg.str("scene.type") == "shear-box")
+        throw ws::InputError("scene.type = \"shear-box\": `plan` estimates the split-bottom cell only (the box's steps: "
+                             "box.strain over the shear rate of E57 and time.dt_over_tcol)");
       const auto p = ws::dem::scene::plan_run(
           cfg, plan_packing.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_packing));
       std::cout << fmt::format(
@@ -349,6 +352,9 @@ int main(int argc, char** argv) {
       const std::filesystem::path fill_scene = scene_of("fill", fill_config, fill_preset);
       const auto cfg = ws::scene_schema().load(fill_scene, fill_sets);
       if (verb.verbose) describe(cfg, fill_scene);
+      if (cfg.str("scene.type") == "shear-box")
+        throw ws::InputError("scene.type = \"shear-box\": the shear box makes its own start in `run`; fill is for the "
+                             "split-bottom cell");
       const ws::OutputLock lock("--out", fill_out, {fill_scene});
       ws::dem::scene::fill_split_bottom(cfg, fill_out, !verb.quiet);
     }

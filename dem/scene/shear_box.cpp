@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <numbers>
 #include <optional>
@@ -96,6 +97,7 @@ Particles box_start(const SceneParams& sp, const BoxParams& bp, LeesEdwards& box
     x = sp.d_min + (sp.d_max - sp.d_min) * u(rng);  // the ring's distribution (§4.2)
     volume += kPi / 6.0 * x * x * x;
   }
+  std::sort(d.begin(), d.end(), std::greater<>());  // largest first: the small ones fill the gaps (no jamming)
   const double l = std::cbrt(volume / bp.phi_start);
   box = LeesEdwards(l, l, l, bp.rate);
   // Random sequential addition in the periodic cube: cells at least d_max wide.

@@ -90,7 +90,7 @@ double barostat_step(Engine<Law, LeesEdwards>& e, double p_measured, const BoxPa
 }
 
 /// The random start: n particles of the scene's size distribution placed without overlap
-/// (random sequential addition, periodic) in a cube at box.solid_fraction_start, on the
+/// (random sequential addition, periodic, the largest first) in a cube at box.solid_fraction_start, on the
 /// linear profile; the box with the imposed rate.
 Particles box_start(const SceneParams& sp, const BoxParams& bp, LeesEdwards& box);
 

@@ -9,7 +9,12 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <thread>
 
@@ -150,10 +155,11 @@ TEST(ShearBox, DryMuRegressionAtASmallSize) {
   EXPECT_NEAR(s.attr_real("P"), p_set, 0.05 * p_set) << "the barostat holds the prescribed pressure";
   EXPECT_NEAR(s.attr_real("inertial_number"), 0.05, 0.005);
   EXPECT_GT(mu, 5 * mu_err) << "mu is resolved";
-  // This code's value at this commit: 0.2417 +- 0.0044 (one thread, bitwise reproducible);
+  // This code's value at this commit: 0.2420 +- 0.0053 (one thread, bitwise reproducible;
+  // 0.2417 +- 0.0044 from another random start, placed in drawing order);
   // the tolerance, about 4.5 errors, admits round-off-level changes of the algorithm and
   // catches a wrong sign, a factor of two or a lost image.
-  EXPECT_NEAR(mu, 0.2417, 0.02);
+  EXPECT_NEAR(mu, 0.2420, 0.02);
 }
 
 TEST(ShearBox, StoppedRunResumesBitwise) {
@@ -203,4 +209,27 @@ TEST(ShearBox, BadKeysAreRefusedWithTheirNames) {
     EXPECT_NE(m.find("box.strain_steady = 3.95"), std::string::npos) << m;
     EXPECT_EQ(e.messages().size(), 2u);
   }
+}
+
+TEST(ShearBox, FillPlanAndPackingRefuseTheBoxWithExit2) {
+  // The box makes its own start: `fill`, `plan` and `run --packing` are the cell's.
+  const fs::path dir = ws::dem::test::scratch_dir("box_cli");
+  const std::string bin = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem";
+  const std::string err = (dir / "err.txt").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"fill --config " + kBoxTiny + " --out " + (dir / "p.h5").string() + " --quiet", "fill is for the split-bottom"},
+      {"plan --config " + kBoxTiny, "estimates the split-bottom cell only"},
+      {"run --config " + kBoxTiny + " --packing " + kBoxTiny + " --out " + (dir / "r.h5").string() + " --quiet",
+       "makes its own start; give no packing"},
+  };
+  for (const auto& [args, message] : cases) {
+    const int rc = std::system((bin + " " + args + " 2> " + err).c_str());
+    ASSERT_TRUE(WIFEXITED(rc)) << args;
+    EXPECT_EQ(WEXITSTATUS(rc), 2) << args;
+    std::ifstream in(err);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(message), std::string::npos) << args << ": " << text;
+  }
+  EXPECT_FALSE(fs::exists(dir / "p.h5"));
+  EXPECT_FALSE(fs::exists(dir / "r.h5"));
 }

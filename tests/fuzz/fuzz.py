@@ -265,6 +265,7 @@ def too_costly(name, text):
     """A valid value of a key that scales the compute beyond a fuzz case's budget."""
     if name not in COSTLY:
         return False
+    text = text.strip('"')  # a quoted number is read as the number too
     try:
         x = float(text)
     except ValueError:
