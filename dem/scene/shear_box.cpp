@@ -242,25 +242,55 @@ LeesEdwards::State read_box_state(const h5::Group& g) {
 
 /// Steady-state means with block-averaged errors (E41) over the rows with strain >= strain_steady;
 /// returns the means of mu_eff and P.
-std::pair<double, double> write_steady(h5::Group& g, const BoxSeries& ts, const BoxParams& bp) {
+std::pair<double, double> write_steady(h5::Group& g, const BoxSeries& ts, const BoxParams& bp, const SceneParams& sp) {
   std::pair<double, double> mu_p{0.0, 0.0};
+  // Quantities nonlinear in the stress are those of the window's mean stress tensor (E57; the
+  // mean of an instantaneous sqrt(J2) is biased upward by the fluctuations), their errors by
+  // the delta method: the block average of f(mean) + [f(mean + eps d_k) - f(mean)] / eps,
+  // d_k = sigma_k - mean.
+  const std::vector<std::pair<std::vector<double> BoxSeries::*, double (*)(const Sym3&, double)>> of_mean = {
+      {&BoxSeries::tau, [](const Sym3& x, double) { return shear_invariant(x); }},
+      {&BoxSeries::mu_eff, [](const Sym3& x, double) { return shear_invariant(x) / mean_pressure(x); }},
+      {&BoxSeries::mu_xz, [](const Sym3& x, double) { return -x[4] / x[2]; }},
+      {&BoxSeries::inertial_number, [](const Sym3& x, double k) { return k / std::sqrt(mean_pressure(x)); }},
+  };
+  const double i_factor = 0.5 * bp.rate * sp.d_p * std::sqrt(sp.rho);  // I = i_factor / sqrt(P) (E57)
+  const std::vector<double> BoxSeries::*comp[6] = {&BoxSeries::s_xx, &BoxSeries::s_yy, &BoxSeries::s_zz,
+                                                   &BoxSeries::s_xy, &BoxSeries::s_xz, &BoxSeries::s_yz};
   std::size_t first = 0;
   while (first < ts.strain.size() && ts.strain[first] < bp.strain_steady - 1e-12) ++first;
   g.attr("strain_start", bp.strain_steady, "1");
   g.attr("strain_end", ts.strain.empty() ? 0.0 : ts.strain.back(), "1");
   g.attr("n_rows", static_cast<long long>(ts.strain.size() - first), "1");
   g.attr("description", "steady-state means over strain >= strain_start, with block-averaged standard errors (E41): "
-                        "X, X_error, X_plateau (false: the error's plateau was not reached, the series is short)");
+                        "X, X_error, X_plateau (false: the error's plateau was not reached, the series is short); "
+                        "tau, mu_eff, mu_xz and inertial_number are those of the mean stress tensor (E57)");
   for (const auto& c : BoxSeries::columns()) {
     if (!c.steady) continue;
     const auto& x = ts.*c.member;
-    const std::vector<double> window(x.begin() + static_cast<std::ptrdiff_t>(first), x.end());
+    std::vector<double> window(x.begin() + static_cast<std::ptrdiff_t>(first), x.end());
+    const auto f = std::find_if(of_mean.begin(), of_mean.end(), [&](const auto& q) { return q.first == c.member; });
+    double value = 0.0;
+    if (f != of_mean.end()) {
+      Sym3 mean{};
+      const std::size_t m = x.size() - first;
+      for (std::size_t j = 0; j < 6; ++j)
+        for (std::size_t k = first; k < x.size(); ++k) mean[j] += (ts.*comp[j])[k] / static_cast<double>(m);
+      value = f->second(mean, i_factor);
+      const double eps = 1e-6;
+      for (std::size_t k = first; k < x.size(); ++k) {
+        Sym3 y = mean;
+        for (std::size_t j = 0; j < 6; ++j) y[j] += eps * ((ts.*comp[j])[k] - mean[j]);
+        window[k - first] = value + (f->second(y, i_factor) - value) / eps;
+      }
+    }
     const BlockAverage ba = block_average(window);
-    g.attr(c.name, ba.mean, c.unit);
+    if (f == of_mean.end()) value = ba.mean;
+    g.attr(c.name, value, c.unit);
     g.attr(std::string(c.name) + "_error", ba.se, c.unit);
     g.attr(std::string(c.name) + "_plateau", ba.plateau_found);
-    if (c.member == &BoxSeries::mu_eff) mu_p.first = ba.mean;
-    if (c.member == &BoxSeries::P) mu_p.second = ba.mean;
+    if (c.member == &BoxSeries::mu_eff) mu_p.first = value;
+    if (c.member == &BoxSeries::P) mu_p.second = value;
   }
   return mu_p;
 }
@@ -386,7 +416,7 @@ RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams
   auto tg = root.create_group("timeseries");
   ts.write(tg);
   auto sg = root.create_group("steady");
-  const auto [mu_mean, p_mean] = write_steady(sg, ts, bp);
+  const auto [mu_mean, p_mean] = write_steady(sg, ts, bp, sp);
   auto fin = root.create_group("final");
   fin.attr("description", "particle state at the end of the run (SI; all free)");
   fin.attr("t", e.time(), "s");

@@ -155,11 +155,12 @@ TEST(ShearBox, DryMuRegressionAtASmallSize) {
   EXPECT_NEAR(s.attr_real("P"), p_set, 0.05 * p_set) << "the barostat holds the prescribed pressure";
   EXPECT_NEAR(s.attr_real("inertial_number"), 0.05, 0.005);
   EXPECT_GT(mu, 5 * mu_err) << "mu is resolved";
-  // This code's value at this commit: 0.2420 +- 0.0053 (one thread, bitwise reproducible;
-  // 0.2417 +- 0.0044 from another random start, placed in drawing order);
-  // the tolerance, about 4.5 errors, admits round-off-level changes of the algorithm and
-  // catches a wrong sign, a factor of two or a lost image.
-  EXPECT_NEAR(mu, 0.2420, 0.02);
+  // This code's value at this commit: 0.2152 +- 0.0057 (one thread, bitwise reproducible;
+  // 800 and 1600 particles give 0.2171 +- 0.0024 and 0.2128 +- 0.0019). The tolerance,
+  // about 3.5 errors, admits round-off-level changes of the algorithm and catches a wrong
+  // sign, a factor of two, a lost image or the upward bias of averaging sqrt(J2) per row
+  // (0.242 here).
+  EXPECT_NEAR(mu, 0.2152, 0.02);
 }
 
 TEST(ShearBox, StoppedRunResumesBitwise) {
