@@ -17,6 +17,7 @@
 #include "dem/scene/params.hpp"
 #include "dem/scene/fill.hpp"
 #include "dem/scene/run.hpp"
+#include "dem/scene/shear_box.hpp"
 #include "common/scene_schema.hpp"
 #include "dem/two_particle.hpp"
 
@@ -323,14 +324,20 @@ int main(int argc, char** argv) {
       ro.progress = !verb.quiet;
       ro.checkpoint_every_steps = static_cast<std::uint64_t>(ckpt_steps);
       ws::dem::scene::install_stop_handlers();  // SIGTERM/SIGINT: checkpoint, exit kExitInterrupted
-      if (ws::dem::scene::run_split_bottom(cfg, ro) == ws::dem::scene::RunStatus::Interrupted)
-        return ws::dem::scene::kExitInterrupted;
+      const bool box = cfg.str("scene.type") == "shear-box";  // the run's dispatch by scene type
+      if (box && !packing_file.empty())
+        throw ws::InputError("--packing: the shear box (scene.type = \"shear-box\") makes its own start; give no packing");
+      const auto status = box ? ws::dem::scene::run_shear_box(cfg, ro) : ws::dem::scene::run_split_bottom(cfg, ro);
+      if (status == ws::dem::scene::RunStatus::Interrupted) return ws::dem::scene::kExitInterrupted;
       return 0;
     }
     if (*plan_cmd) {
       if (!plan_preset.empty()) plan_config = ws::dem::preset_path(plan_preset, presets).string();
       const auto cfg = ws::scene_schema().load(
           plan_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_config), plan_sets);
+      if (cfg.str("scene.type") == "shear-box")
+        throw ws::InputError("scene.type = \"shear-box\": `plan` estimates the split-bottom cell only (the box's steps: "
+                             "box.strain over the shear rate of E57 and time.dt_over_tcol)");
       const auto p = ws::dem::scene::plan_run(
           cfg, plan_packing.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_packing));
       std::cout << fmt::format(
@@ -344,6 +351,9 @@ int main(int argc, char** argv) {
       const std::filesystem::path fill_scene = scene_of("fill", fill_config, fill_preset);
       const auto cfg = ws::scene_schema().load(fill_scene, fill_sets);
       if (verb.verbose) describe(cfg, fill_scene);
+      if (cfg.str("scene.type") == "shear-box")
+        throw ws::InputError("scene.type = \"shear-box\": the shear box makes its own start in `run`; fill is for the "
+                             "split-bottom cell");
       const ws::OutputLock lock("--out", fill_out, {fill_scene});
       ws::dem::scene::fill_split_bottom(cfg, fill_out, !verb.quiet);
     }
