@@ -26,8 +26,9 @@ add_compile_options(-fno-math-errno -fno-trapping-math)
 # No contraction of a * b + c into fused multiply-adds (GCC contracts by default where the
 # target has FMA, e.g. -march=native): the compiler would contract each inlined copy of a
 # formula its own way, and the deterministic mode's bitwise equality across thread counts,
-# the scalar and vector pair paths and the kept/unkept pair results would then hold on
-# baseline x86-64 (no FMA) only. Without FMA hardware this changes nothing.
+# the scalar and vector pair loops (dem/contact/dispatch.hpp) and the kept/unkept pair
+# results would then hold on baseline x86-64 (no FMA) only; ctest kernel_objects checks the
+# lane kernels for FMA instructions. Without FMA in the target this changes nothing.
 add_compile_options(-ffp-contract=off)
 if(WETSHEAR_WERROR)
   add_compile_options(-Werror)
@@ -37,10 +38,7 @@ if(WETSHEAR_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(WETSHEAR_NATIVE)
-  # GCC 12's <experimental/simd> computes an AVX-512 square root with a masked builtin whose
-  # pass-through operand it leaves uninitialised: a false -Wmaybe-uninitialized at every use
-  # of the SIMD pair kernel (dem/contact/lanes.hpp). The baseline build keeps the warning.
-  add_compile_options(-march=native -Wno-maybe-uninitialized)
+  add_compile_options(-march=native)
 endif()
 
 # Version header: project version plus the git state, refreshed on every build (not only

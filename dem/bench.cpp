@@ -21,14 +21,14 @@ namespace {
 
 /// The engine of a bench case, built from the scene's contact and time parameters; a
 /// bed (no rotation, omega_rot = 0) or the sheared cell.
-EngineSettings engine_settings(const scene::SceneParams& sp, bool vector) {
+EngineSettings engine_settings(const scene::SceneParams& sp, simd::Level level) {
   EngineSettings es;
   es.dt = sp.dt;
   es.gravity = {0, 0, -kGravity};
   es.omega_rot = sp.omega_rot;
   es.skin = sp.skin;
   es.deterministic = sp.deterministic;
-  es.vector = vector;
+  es.simd = level;
   return es;
 }
 
@@ -44,6 +44,7 @@ template <class Law>
 BenchResult time_engine(Engine<Law>& e, std::uint64_t steps, std::uint64_t warmup) {
   e.run(warmup);
   BenchResult r;
+  r.kernel = e.simd_level();
   r.particles = e.particles().size();
   for (auto k : e.particles().kind) r.free_particles += k == Kind::Free;
   r.start = bed_state(e);
@@ -95,7 +96,7 @@ Particles replicate_wedge(const Particles& p, double phi, int k) {
 }
 
 BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
-                      std::uint64_t steps, std::uint64_t warmup, int threads, int replicate, bool vector) {
+                      std::uint64_t steps, std::uint64_t warmup, int threads, int replicate, simd::Level level) {
   auto sp = scene::params_from(cfg);
   if (replicate < 1 || replicate * sp.geom.Phi > 2.0 * std::numbers::pi + 1e-9)
     throw InputError(fmt::format("--replicate {}: needs 1 <= K and K Phi <= 360 deg (Phi = {:g} deg)", replicate,
@@ -108,14 +109,14 @@ BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesy
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         Engine<Law> e(law, std::move(parts), Periodicity(sp.geom.Phi),
-                      SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal}, engine_settings(sp, vector));
+                      SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal}, engine_settings(sp, level));
         return time_engine(e, steps, warmup);
       },
       scene::make_contact(sp));
 }
 
 BenchResult run_bed_bench(const config::Config& cfg, const std::filesystem::path& data, std::uint64_t steps,
-                          int threads, bool vector) {
+                          int threads, simd::Level level) {
   auto sp = scene::params_from(cfg);
   sp.omega_rot = 0.0;  // a bed at rest: nothing turns
   const io::LammpsData d = io::read_lammps_data(data);
@@ -125,7 +126,7 @@ BenchResult run_bed_bench(const config::Config& cfg, const std::filesystem::path
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         Engine<Law> e(law, io::particles_from(d), Periodicity(),
-                      SmoothWalls{true, 0.0, c.radius, c.z_floor, sp.normal}, engine_settings(sp, vector));
+                      SmoothWalls{true, 0.0, c.radius, c.z_floor, sp.normal}, engine_settings(sp, level));
         return time_engine(e, steps, 0);
       },
       scene::make_contact(sp));

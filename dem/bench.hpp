@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "common/config.hpp"
+#include "dem/contact/dispatch.hpp"
 #include "dem/particles.hpp"
 
 namespace ws::dem {
@@ -27,6 +28,7 @@ struct BenchResult {
   double seconds = 0;              ///< wall time of the timed steps
   double rebuild_seconds = 0;      ///< of which in neighbour rebuilds
   std::uint64_t steps = 0, rebuilds = 0;
+  simd::Level kernel = simd::Level::Scalar;  ///< the pair loop that ran
   BedState start, end;             ///< before and after the timed steps
   double particle_steps_per_s() const { return seconds > 0 ? static_cast<double>(particles) * steps / seconds : 0.0; }
   double contact_updates_per_s() const { return seconds > 0 ? pairs * steps / seconds : 0.0; }
@@ -39,9 +41,10 @@ struct BenchResult {
 /// cfg: the scene; packing: a settled packing of it (made by fill when absent). With
 /// replicate = K > 1 the periodic wedge is copied K times around the axis: a K times wider
 /// wedge (K Phi <= 360 deg) with K times the particles, for scaling studies without refilling.
-/// vector: the SIMD pair kernel (EngineSettings::vector).
+/// simd: the pair loop (EngineSettings::simd; Auto: WETSHEAR_SIMD, else the widest vector level).
 BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
-                      std::uint64_t steps, std::uint64_t warmup, int threads, int replicate = 1, bool vector = false);
+                      std::uint64_t steps, std::uint64_t warmup, int threads, int replicate = 1,
+                      simd::Level simd = simd::Level::Auto);
 
 namespace io {
 struct LammpsData;
@@ -53,7 +56,7 @@ struct LammpsData;
 /// warm-up (both programs integrate the same steps from the same state). steps = 0: the
 /// file's state only (start == end).
 BenchResult run_bed_bench(const config::Config& cfg, const std::filesystem::path& data, std::uint64_t steps, int threads,
-                          bool vector = false);
+                          simd::Level simd = simd::Level::Auto);
 
 /// The container of a bed file: the smooth cylinder inscribed in the box's x-y square
 /// (centred on the z axis, which the box must be) and the floor at zlo. Throws InputError

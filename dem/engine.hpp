@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "dem/contact/dispatch.hpp"
 #include "dem/contact/pair.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/particles.hpp"
@@ -41,11 +42,10 @@ struct EngineSettings {
   /// Several threads: sum pair forces in a fixed order (bitwise the one-thread result);
   /// false: per-thread buffers, faster, round-off differences between thread counts.
   bool deterministic = true;
-  /// Evaluate kLanes pairs at once on SIMD lanes (dem/contact/lanes.hpp); false (default):
-  /// the scalar path, one pair at a time, which measures faster on baseline x86-64's two
-  /// lanes (docs/performance.md). The same numbers there (no fused multiply-adds); either
-  /// way bitwise independent of the thread count.
-  bool vector = false;
+  /// The pair loop (dem/contact/dispatch.hpp): Auto (default) is WETSHEAR_SIMD if set, else
+  /// simd::kDefault (the scalar reference path, one pair at a time); SSE2, AVX2, AVX512 the
+  /// law on 2, 4, 8 lanes. Every level gives bitwise the same result, for any thread count.
+  simd::Level simd = simd::Level::Auto;
 };
 
 /// Everything needed to continue a run bitwise identically (checkpoint restart).
@@ -74,12 +74,13 @@ class Engine {
  public:
   /// Loops shorter than this run on one thread (thread start-up would cost more).
   static constexpr std::size_t kParallelMin = 2048;
-  /// Pairs sorted at once by the vector path (live ones onto lanes, the rest set aside).
-  static constexpr std::size_t kBlock = 64;
+  /// Pairs classified at once by the vector path (live ones onto lanes, the rest set aside).
+  static constexpr std::size_t kBlock = 256;
 
   Engine(Law law, Particles particles, Periodicity per, SmoothWalls walls, EngineSettings s)
       : law_(law), p_(std::move(particles)), per_(per), walls_(walls), s_(s),
         nl_({s.skin, max_range(), s.sort}) {
+    choose_kernel();
     rebuild();
     rotate_walls();
     compute_forces();
@@ -89,6 +90,7 @@ class Engine {
   Engine(Law law, EngineState st, Periodicity per, SmoothWalls walls, EngineSettings s)
       : law_(law), p_(std::move(st.particles)), per_(per), walls_(walls), s_(s), nl_({s.skin, max_range(), s.sort}),
         results_(std::move(st.results)), t_(st.t), t_ref_(st.t_ref), steps_(st.steps) {
+    choose_kernel();
     nl_.restore(std::move(st.pairs), std::move(st.history), std::move(st.build_pos), p_.id);
     results_.resize(nl_.pairs.size());
     results_valid_ = false;  // a saved state's results may be from an earlier step: step first
@@ -110,6 +112,8 @@ class Engine {
   }
   const Periodicity& periodicity() const { return per_; }
   const EngineSettings& settings() const { return s_; }
+  /// The pair loop this engine runs (settings().simd resolved on this CPU).
+  simd::Level simd_level() const { return level_; }
   double time() const { return t_; }
   std::uint64_t steps() const { return steps_; }
   EngineSettings& settings() { return s_; }
@@ -230,42 +234,31 @@ class Engine {
   }
 
   /// Pairs [k0, k1) evaluated in pair order, sink(k, result) called for each. The vector
-  /// path takes blocks of kBlock pairs: the pairs that are apart without a bridge (the
-  /// scalar law's first return) are sorted out first, the others evaluated kLanes at a time
-  /// (a lane would otherwise be wasted on each pair that does not interact), and the sink
-  /// is then called for the block's pairs in order, so the sums the sinks form are the
-  /// scalar path's.
+  /// path takes blocks of kBlock pairs: the lane kernel sorts out the pairs that are apart
+  /// without a bridge (the law's first return), evaluates the others N at a time (a lane
+  /// would otherwise be wasted on each pair that does not interact), and the sink is then
+  /// called for the block's pairs in order, so the sums the sinks form are the scalar path's.
   template <bool Keep, class Sink>
   WS_HOT_INLINE void evaluate_range(std::size_t k0, std::size_t k1, Sink&& sink) {
     const Law law = law_;
     const double dt = s_.dt;
     std::size_t k = k0;
-    if (s_.vector) {
-      std::array<PairResult, kBlock> block;
+    if (kernel_ != nullptr) {
+      const simd::PairArrays arrays{p_.pos.data(),   p_.vel.data(),         p_.omega.data(),
+                                    p_.radius.data(), nl_.pairs.data(),      nl_.history.data(),
+                                    rotations_.data() + Periodicity::kMaxImage};
+      static const PairResult kApart{};  // what the scalar path gives a pair that is apart
+      std::array<PairResult, kBlock> res;
       std::array<std::uint32_t, kBlock> live;
       for (; k < k1; k += kBlock) {
         const std::size_t end = std::min(k + kBlock, k1);
-        std::size_t m = 0;
-        for (std::size_t j = k; j < end; ++j) {  // the scalar law's first return, apart
-          const Pair& q = nl_.pairs[j];
-          const Vec3 xb = q.image == 0 ? p_.pos[q.b] : per_.rotation(q.image)(p_.pos[q.b]);
-          const double rsum = p_.radius[q.a] + p_.radius[q.b];
-          PairHistory& h = nl_.history[j];
-          if (norm2(p_.pos[q.a] - xb) > rsum * rsum && (!Law::AdhesionLaw::kActive || !h.bridge)) {
-            h.xi = Vec3{};
-            if constexpr (Keep) block[j - k] = PairResult{};  // as the scalar path stores it
-            block[j - k].interacting = block[j - k].touching = false;
-          } else {
-            live[m++] = static_cast<std::uint32_t>(j);
-          }
+        const std::size_t m = kernel_(law, arrays, dt, static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(end),
+                                      live.data(), res.data());
+        std::size_t c = 0;
+        for (std::size_t j = k; j < end; ++j) {
+          if (c < m && live[c] == j) sink(j, res[c++]);
+          else sink(j, kApart);
         }
-        std::size_t i = 0;
-        for (; i + kLanes <= m; i += kLanes) evaluate_lanes<Keep>(law, dt, &live[i], k, block.data());
-        for (; i < m; ++i) {
-          if constexpr (Keep) block[live[i] - k] = PairResult{};
-          evaluate_pair(live[i], law, dt, block[live[i] - k]);
-        }
-        for (std::size_t j = k; j < end; ++j) sink(j, block[j - k]);
       }
       return;
     }
@@ -276,67 +269,13 @@ class Engine {
     }
   }
 
-  /// Pairs idx[0..kLanes) on the SIMD lanes, their results into block[idx[l] - base] and
-  /// their histories updated.
-  template <bool Keep>
-  WS_HOT_INLINE void evaluate_lanes(const Law& law, double dt, const std::uint32_t* idx, std::size_t base,
-                                    PairResult* block) {
-    alignas(64) double in[23][kLanes];  // xa va wa xb vb wb ra rb xi
-    alignas(64) bool bridge_in[kLanes];
-    for (int l = 0; l < kLanes; ++l) {
-      const PairState st = pair_state(idx[l]);
-      const PairHistory& h = nl_.history[idx[l]];
-      const Vec3* v[7] = {&st.xa, &st.va, &st.wa, &st.xb, &st.vb, &st.wb, &h.xi};
-      for (int c = 0; c < 7; ++c) {
-        const int row = c < 6 ? 3 * c : 20;
-        in[row][l] = v[c]->x;
-        in[row + 1][l] = v[c]->y;
-        in[row + 2][l] = v[c]->z;
-      }
-      in[18][l] = st.ra;
-      in[19][l] = st.rb;
-      bridge_in[l] = h.bridge != 0;
-    }
-    auto ld = [&](int row) { return Lane(in[row], stdx::vector_aligned); };
-    auto ld3 = [&](int row) { return Vec3L{ld(row), ld(row + 1), ld(row + 2)}; };
-    const PairStateL st{ld3(0), ld3(3), ld3(6), ld(18), ld3(9), ld3(12), ld3(15), ld(19)};
-    Vec3L xi = ld3(20);
-    LaneMask bridge(bridge_in, stdx::vector_aligned);
-    PairResultL out;
-    law.evaluate(st, xi, bridge, dt, out);
-    alignas(64) double res[18][kLanes];
-    const Vec3L* o[5] = {&out.force, &out.torque_a, &out.torque_b, &xi, &out.contact_point};
-    for (int c = 0; c < (Keep ? 5 : 4); ++c) {
-      o[c]->x.copy_to(res[3 * c], stdx::vector_aligned);
-      o[c]->y.copy_to(res[3 * c + 1], stdx::vector_aligned);
-      o[c]->z.copy_to(res[3 * c + 2], stdx::vector_aligned);
-    }
-    if constexpr (Keep) {
-      out.delta.copy_to(res[15], stdx::vector_aligned);
-      out.f_normal.copy_to(res[16], stdx::vector_aligned);
-      out.f_adhesive.copy_to(res[17], stdx::vector_aligned);
-    }
-    alignas(64) bool inter[kLanes], touch[kLanes], br[kLanes];
-    out.interacting.copy_to(inter, stdx::vector_aligned);
-    out.touching.copy_to(touch, stdx::vector_aligned);
-    bridge.copy_to(br, stdx::vector_aligned);
-    for (int l = 0; l < kLanes; ++l) {
-      PairHistory& h = nl_.history[idx[l]];
-      h.xi = {res[9][l], res[10][l], res[11][l]};
-      h.bridge = br[l] ? 1 : 0;
-      PairResult& r = block[idx[l] - base];
-      r.force = {res[0][l], res[1][l], res[2][l]};
-      r.torque_a = {res[3][l], res[4][l], res[5][l]};
-      r.torque_b = {res[6][l], res[7][l], res[8][l]};
-      r.interacting = inter[l];
-      r.touching = touch[l];
-      if constexpr (Keep) {
-        r.contact_point = {res[12][l], res[13][l], res[14][l]};
-        r.delta = res[15][l];
-        r.f_normal = res[16][l];
-        r.f_adhesive = res[17][l];
-      }
-    }
+  /// settings().simd resolved, its lane kernel (none for the scalar path) and the seam
+  /// rotations it reads.
+  void choose_kernel() {
+    level_ = simd::resolve(s_.simd);
+    kernel_ = simd::block_kernel<Law>(level_);
+    for (int s = -Periodicity::kMaxImage; s <= Periodicity::kMaxImage; ++s)
+      rotations_[static_cast<std::size_t>(s + Periodicity::kMaxImage)] = per_.rotation(s);
   }
 
   /// Pair result r's share for a (force on a, torque on a).
@@ -495,7 +434,7 @@ class Engine {
     const std::size_t k0 = cuts_[r], k1 = cuts_[r + 1];
     Vec3* f = p_.force.data();
     Vec3* t = p_.torque.data();
-    evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) {
+    evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
       const Pair& q = nl_.pairs[k];
       const bool own_a = first_pair_[q.a] >= k0, own_b = first_pair_[q.b] >= k0;
       if constexpr (Keep) {
@@ -532,7 +471,7 @@ class Engine {
   /// stored too).
   template <bool Keep>
   void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t) {
-    evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) {
+    evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
       if constexpr (Keep) results_[k] = res;
       if (!res.interacting) return;
       const Pair& q = nl_.pairs[k];
@@ -599,6 +538,9 @@ class Engine {
   Periodicity per_;
   SmoothWalls walls_;
   EngineSettings s_;
+  simd::Level level_ = simd::Level::Scalar;
+  simd::BlockFn<Law> kernel_ = nullptr;
+  std::array<RotZ, 2 * Periodicity::kMaxImage + 1> rotations_{};
   NeighbourList nl_;
   std::vector<PairResult> results_;
   bool results_valid_ = false;

@@ -162,8 +162,10 @@ int main(int argc, char** argv) {
                           "peer benchmark: the grains of a LAMMPS write_data file in a cylinder on a floor (no shear, no "
                           "warm-up; docs/performance.md)")
         ->check(CLI::ExistingFile);
-    bool bench_vector = false;
-    bench_cmd->add_flag("--vector", bench_vector, "the SIMD pair kernel instead of the scalar one");
+    std::string bench_simd = "auto";
+    bench_cmd->add_option("--simd", bench_simd,
+                          "pair loop: auto (WETSHEAR_SIMD, else the widest vector level), scalar, sse2, avx2, avx512")
+        ->capture_default_str();
     bool bench_params = false;
     bench_cmd->add_flag("--params", bench_params,
                         "print the scene's contact and time parameters (and the particle count of --packing) and exit");
@@ -234,17 +236,18 @@ int main(int argc, char** argv) {
       const bool bed = !bench_bed.empty();
       if (bed && (!bench_packing.empty() || bench_replicate != 1))
         throw ws::InputError("--bed: takes neither --packing nor --replicate (the bed file is the packing)");
-      const auto r = bed ? ws::dem::run_bed_bench(cfg, bench_bed, bench_steps, bench_threads, bench_vector)
+      const auto r = bed ? ws::dem::run_bed_bench(cfg, bench_bed, bench_steps, bench_threads, ws::dem::simd::parse(bench_simd, "--simd"))
                          : ws::dem::run_bench(cfg, bench_packing.empty() ? std::nullopt
                                                                          : std::optional<std::filesystem::path>(bench_packing),
-                                              bench_steps, bench_warmup, bench_threads, bench_replicate, bench_vector);
+                                              bench_steps, bench_warmup, bench_threads, bench_replicate,
+                                              ws::dem::simd::parse(bench_simd, "--simd"));
       std::cout << fmt::format("scene={} replicate={} mode={} ", bed ? "bed" : "cell", bench_replicate,
                                bench_fast ? "fast" : "deterministic");
       std::cout << fmt::format("model={} threads={} particles={} free={} steps={} seconds={:.4g} rebuilds={} "
                                "contacts_per_particle={:.3f} seam_pair_fraction={:.4f} kernel={}\n",
                                bench_model, bench_threads, r.particles, r.free_particles, r.steps, r.seconds,
                                r.rebuilds, r.contacts / r.particles, r.pairs > 0 ? r.seam_pairs / r.pairs : 0.0,
-                               bench_vector ? "vector" : "scalar");
+                               ws::dem::simd::name(r.kernel));
       std::cout << fmt::format("ke_start={:.10e} mean_overlap_start={:.10e} contacts_start={:g} ke_end={:.10e} "
                                "mean_overlap_end={:.10e} contacts_end={:g}\n",
                                r.start.kinetic_energy, r.start.mean_overlap, r.start.contacts, r.end.kinetic_energy,

@@ -10,7 +10,6 @@
 
 #include "common/physics/contact.hpp"
 #include "dem/contact/lanes.hpp"
-#include "dem/vec3.hpp"
 
 namespace ws::dem::law {
 
@@ -24,18 +23,11 @@ using physics::rupture_distance;   // E4
 using physics::scaled_separation;  // E5
 using physics::willett_decay;      // E5
 
-/// Shared hysteresis (§5.3): bridge forms on touch, ruptures beyond range.
-/// Returns true if the pair carries adhesion now.
-inline bool update_bridge(double delta, double range, bool& bridge) {
-  if (delta >= 0.0) {
-    bridge = true;  // forms when the particles first touch
-  } else if (-delta > range) {
-    bridge = false;  // ruptured: no force until contact again
-  }
-  return bridge;
-}
-/// update_bridge on SIMD lanes.
-WS_HOT_INLINE LaneMask update_bridge(const Lane& delta, double range, LaneMask& bridge) {
+/// Shared hysteresis (§5.3): bridge forms on touch, ruptures beyond range. Returns true
+/// (per lane: a mask) where the pair carries adhesion now. T: double, or Lanes<N>.
+template <class T, class M = mask_t<T>>
+WS_HOT_INLINE M update_bridge(const T& delta, const T& range, M& bridge) {
+  // forms when the particles first touch; ruptured beyond range: no force until contact again
   bridge = (bridge || delta >= 0.0) && !(delta < 0.0 && -delta > range);
   return bridge;
 }
@@ -43,9 +35,14 @@ WS_HOT_INLINE LaneMask update_bridge(const Lane& delta, double range, LaneMask& 
 /// Dry scene: no adhesion code at all.
 struct NoAdhesion {
   static constexpr bool kActive = false;
-  double range(double) const { return 0.0; }
-  double force(double, double, bool&) const { return 0.0; }
-  Lane force(const Lane&, const Lane&, LaneMask&) const { return Lane(0.0); }
+  template <class T>
+  T range(const T&) const {
+    return T(0.0);
+  }
+  template <class T, class M>
+  T force(const T&, const T&, M&) const {
+    return T(0.0);
+  }
 };
 
 /// §5.3: Willett liquid bridge with hysteresis and rupture. The parameters are fixed
@@ -64,25 +61,26 @@ class LiquidBridge {
   double vb() const { return vb_; }
 
   /// E4 (pair independent).
-  double range(double) const { return sc_; }
+  template <class T>
+  T range(const T&) const {
+    return T(sc_);
+  }
   /// f_max (2 r / d_p) of E5 = 2 pi r gamma cos(theta) (E3 with d = 2 r).
   template <class T>
-  T contact_force(T r) const {
+  T contact_force(const T& r) const {
     return two_pi_gamma_cos_ * r;
   }
-  WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
-    if (!update_bridge(delta, sc_, bridge)) return 0.0;
-    const double f0 = contact_force(r);
-    if (delta >= 0.0) return f0;  // E5 at S = 0: constant while touching
-    if (vb_ <= 0.0) return 0.0;
-    return f0 * willett_decay(-delta * std::sqrt(r * inv_vb_));  // E5: Sbar = S sqrt(r / V_b)
-  }
-  /// force() on SIMD lanes.
-  WS_HOT_INLINE Lane force(const Lane& delta, const Lane& r, LaneMask& bridge) const {
-    const LaneMask on = update_bridge(delta, sc_, bridge);
-    const Lane f0 = contact_force(r);
-    const Lane apart = vb_ <= 0.0 ? Lane(0.0) : f0 * willett_decay(-delta * sqrt(r * inv_vb_));
-    return select(on, select(delta >= 0.0, f0, apart), Lane(0.0));
+  /// E5 with the §5.3 hysteresis: the adhesive force of a pair of effective radius r at
+  /// overlap delta, and its bridge state updated.
+  template <class T, class M>
+  WS_HOT_INLINE T force(const T& delta, const T& r, M& bridge) const {
+    const M on = update_bridge(delta, range(r), bridge);
+    const T f0 = contact_force(r);
+    T f = select(delta >= 0.0, f0, T(0.0));  // E5 at S = 0: constant while touching
+    const M apart = on && delta < 0.0;
+    if (vb_ > 0.0 && any(apart))
+      f = select(apart, f0 * willett_decay(-delta * sqrt(r * inv_vb_)), f);  // E5: Sbar = S sqrt(r / V_b)
+    return select(on, f, T(0.0));
   }
 
  private:
@@ -103,19 +101,23 @@ struct LinearAdhesion {
   bool size_scaled = false;  ///< the per-pair (2 r / d_p) variant
 
   /// The factor on f_max and k_c for a pair of effective radius r: 1, or 2 r / d_p.
-  double scale(double r) const { return size_scaled ? 2.0 * r / d_p : 1.0; }
+  template <class T>
+  T scale(const T& r) const {
+    return size_scaled ? 2.0 * r / d_p : T(1.0);
+  }
   double contact_force(double r) const { return fmax * scale(r); }
   /// E6: S_c^lin = f_max^lin / k_c (pair independent).
-  double range(double) const { return physics::linear_range(fmax, kc); }
-  WS_HOT_INLINE double force(double delta, double r, bool& bridge) const {
-    if (!update_bridge(delta, range(r), bridge)) return 0.0;
-    return scale(r) * physics::linear_adhesion(delta, fmax, kc);  // E6 (E22 when size scaled)
+  template <class T>
+  T range(const T&) const {
+    return T(physics::linear_range(fmax, kc));
   }
-  /// force() on SIMD lanes.
-  WS_HOT_INLINE Lane force(const Lane& delta, const Lane& r, LaneMask& bridge) const {
-    const LaneMask on = update_bridge(delta, range(0.0), bridge);
-    const Lane scale = size_scaled ? Lane(2.0) * r / d_p : Lane(1.0);  // as scale(r), bitwise
-    return select(on, select(delta >= 0.0, scale * fmax, scale * (fmax + kc * delta)), Lane(0.0));
+  /// E6 (E22 when size scaled) with the §5.3 hysteresis.
+  template <class T, class M>
+  WS_HOT_INLINE T force(const T& delta, const T& r, M& bridge) const {
+    const M on = update_bridge(delta, range(r), bridge);
+    // physics::linear_adhesion (E6) on T: f_max touching, f_max + k_c delta apart
+    const T f = select(delta >= 0.0, T(fmax), fmax + kc * delta);
+    return select(on, scale(r) * f, T(0.0));
   }
 };
 

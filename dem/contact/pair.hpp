@@ -22,40 +22,30 @@ struct PairHistory {
 };
 
 /// Kinematics of both particles, with b already mapped into a's frame (seam images).
-struct PairState {
-  Vec3 xa, va, wa;
-  double ra;
-  Vec3 xb, vb, wb;
-  double rb;
+/// T: double (PairState), or Lanes<N> (one pair per lane).
+template <class T, class V = vec_t<T>>
+struct PairStateT {
+  V xa, va, wa;
+  T ra;
+  V xb, vb, wb;
+  T rb;
 };
+using PairState = PairStateT<double>;
 
-/// What a pair does this step.
-struct PairResult {
-  Vec3 force;          ///< total force on a [N] (on b: -force)
-  Vec3 torque_a;       ///< torque on a [N m]
-  Vec3 torque_b;       ///< torque on b [N m] (in a's frame)
-  Vec3 contact_point;  ///< [m]
-  double delta = 0;    ///< overlap [m]
-  double f_normal = 0; ///< net normal force along n, positive repulsive [N]
-  double f_adhesive = 0;  ///< adhesive force magnitude [N]
-  bool touching = false;
-  bool interacting = false;  ///< touching or bridged
+/// What a pair does this step (T: double, PairResult; or Lanes<N>).
+template <class T, class V = vec_t<T>, class M = mask_t<T>>
+struct PairResultT {
+  V force;               ///< total force on a [N] (on b: -force)
+  V torque_a;            ///< torque on a [N m]
+  V torque_b;            ///< torque on b [N m] (in a's frame)
+  V contact_point;       ///< [m]
+  T delta = T(0.0);      ///< overlap [m]
+  T f_normal = T(0.0);   ///< net normal force along n, positive repulsive [N]
+  T f_adhesive = T(0.0); ///< adhesive force magnitude [N]
+  M touching = M(false);
+  M interacting = M(false);  ///< touching or bridged
 };
-
-/// PairState on SIMD lanes, one pair per lane.
-struct PairStateL {
-  Vec3L xa, va, wa;
-  Lane ra;
-  Vec3L xb, vb, wb;
-  Lane rb;
-};
-
-/// PairResult on SIMD lanes.
-struct PairResultL {
-  Vec3L force, torque_a, torque_b, contact_point;
-  Lane delta, f_normal, f_adhesive;
-  LaneMask touching, interacting;
-};
+using PairResult = PairResultT<double>;
 
 template <class Adhesion>
 struct Contact {
@@ -73,111 +63,72 @@ struct Contact {
     return out;
   }
 
-  /// The same into `out`; a pair that does not interact only gets its flags cleared (the
-  /// pair loop's hot path: most pairs in the Verlet list are not in contact).
+  /// The same into `out`, which must hold PairResult{} (zeros) on entry; a pair that does
+  /// not interact only gets its flags cleared (the pair loop's hot path: most pairs in the
+  /// Verlet list are not in contact).
   WS_HOT_INLINE void evaluate(const PairState& s, PairHistory& h, double dt, PairResult& out) const {
-    const Vec3 d = s.xa - s.xb;
-    const double dist2 = norm2(d);
-    const double rsum = s.ra + s.rb;
-    if (dist2 > rsum * rsum) {  // apart: only a bridge can act
-      if (!Adhesion::kActive || !h.bridge) {
-        h.xi = Vec3{};
-        out.interacting = out.touching = false;
-        return;
-      }
-    }
-    if (dist2 == 0.0) {  // coincident centres (a head-on pass-through): no normal, no force
-      out.interacting = out.touching = false;
-      return;
-    }
-    const double dist = std::sqrt(dist2);
-    const double delta = rsum - dist;
-    out.delta = delta;
-    const double r = law::effective_radius(s.ra, s.rb);  // E1 (docs/physics.md)
-    if (delta < 0.0 && (!h.bridge || -delta > range(r))) {
-      h.xi = Vec3{};
-      h.bridge = 0;
-      out.interacting = out.touching = false;
-      return;
-    }
-    const Vec3 n = (1.0 / dist) * d;  // from b to a
-    const double aa = s.ra - 0.5 * delta, ab = s.rb - 0.5 * delta;
-    out.contact_point = s.xa - aa * n;
-    double fn = 0.0;
-    Vec3 ft;
-    out.touching = false;
-    if (delta >= 0.0) {
-      const Vec3 vrel = s.va - s.vb;
-      const double vn = dot(vrel, n);
-      fn = normal.force(delta, -vn);  // E2, d(delta)/dt = -v_n
-      const Vec3 vt = vrel - vn * n - cross(aa * s.wa + ab * s.wb, n);
-      ft = tangential.force(h.xi, n, vt, dt, fn);  // §5.2, Coulomb on the repulsive part
-      out.touching = true;
-    } else {
-      h.xi = Vec3{};  // spring deleted when the contact opens
-    }
-    double fa = 0.0;
-    if constexpr (Adhesion::kActive) {
-      bool bridge = h.bridge != 0;
-      fa = adhesion.force(delta, r, bridge);  // E5 / E6 with hysteresis
-      h.bridge = bridge ? 1 : 0;
-    }
-    out.f_adhesive = fa;
-    out.f_normal = fn - fa;  // §5.3: net normal force
-    out.force = out.f_normal * n + ft;
-    const Vec3 nxft = cross(n, ft);
-    out.torque_a = -aa * nxft;
-    out.torque_b = -ab * nxft;
-    out.interacting = out.touching || fa != 0.0;
+    bool bridge = h.bridge != 0;
+    evaluate(s, h.xi, bridge, dt, out);
+    h.bridge = bridge ? 1 : 0;
   }
 
-  /// evaluate() on SIMD lanes, one pair per lane: every lane computes what evaluate()
-  /// computes for its pair, the early returns as masks (a lane that returns early there
-  /// gets the same spring, bridge, flags and zero results here). xi, bridge: the pairs'
-  /// history, updated.
-  WS_HOT_INLINE void evaluate(const PairStateL& s, Vec3L& xi, LaneMask& bridge, double dt, PairResultL& out) const {
-    const Vec3L d = s.xa - s.xb;
-    const Lane dist2 = norm2(d);
-    const Lane rsum = s.ra + s.rb;
-    // The early returns of the scalar law, in its order.
-    const LaneMask none_left = (dist2 > rsum * rsum) && (Adhesion::kActive ? !bridge : LaneMask(true));
-    const LaneMask coincident = !none_left && dist2 == 0.0;
-    const Lane dist = sqrt(dist2);
-    const Lane delta = rsum - dist;
-    const Lane r = law::effective_radius(s.ra, s.rb);
-    const LaneMask ruptured = !none_left && !coincident && delta < 0.0 && (!bridge || -delta > range(0.0));
-    const LaneMask live = !(none_left || coincident || ruptured);
-    const Vec3L n = (1.0 / dist) * d;
-    const Lane aa = s.ra - 0.5 * delta, ab = s.rb - 0.5 * delta;
-    const LaneMask touch = live && delta >= 0.0;
-    Lane fn(0.0);
-    Vec3L ft{};
-    Vec3L xi_new{};  // the spring is deleted unless the pair touches (or returns at coincidence)
-    if (stdx::any_of(touch)) {
-      const Vec3L vrel = s.va - s.vb;
-      const Lane vn = dot(vrel, n);
-      fn = select(touch, normal.force(delta, Lane(-vn)), Lane(0.0));  // E2
-      const Vec3L vt = vrel - vn * n - cross(aa * s.wa + ab * s.wb, n);
-      Vec3L xt = xi;
-      ft = select(touch, tangential.force(xt, n, vt, dt, fn), Vec3L{});  // §5.2
-      xi_new = select(touch, xt, Vec3L{});
+  /// The pair law, written once: T = double for one pair, Lanes<N> for N pairs at once
+  /// (the early returns of one pair as masks, which return only when no lane is left).
+  /// xi, bridge: the pair's history (§5.2 spring, §5.3 bridge), updated. `out` holds
+  /// zeros on entry; a pair that does not interact keeps them (delta aside: set once
+  /// known, also for a bridge that ruptures now).
+  template <class T, class V = vec_t<T>, class M = mask_t<T>>
+  WS_HOT_INLINE void evaluate(const PairStateT<T>& s, V& xi, M& bridge, double dt, PairResultT<T>& out) const {
+    const V d = s.xa - s.xb;
+    const T dist2 = norm2(d);
+    const T rsum = s.ra + s.rb;
+    M done = dist2 > rsum * rsum;  // apart: only a bridge can act
+    if constexpr (Adhesion::kActive) done = done && !bridge;
+    xi = select(done, V{}, xi);
+    out.interacting = out.touching = M(false);
+    if (all(done)) return;
+    done = done || dist2 == 0.0;  // coincident centres (a head-on pass-through): no normal, no force
+    if (all(done)) return;
+    const T dist = sqrt(dist2);
+    const T delta = rsum - dist;
+    out.delta = select(done, T(0.0), delta);
+    const T r = law::effective_radius(s.ra, s.rb);  // E1 (docs/physics.md)
+    const M ruptured = !done && delta < 0.0 && (!bridge || -delta > adhesion.range(r));
+    xi = select(ruptured, V{}, xi);
+    bridge = bridge && !ruptured;
+    done = done || ruptured;
+    if (all(done)) return;
+    const M live = !done;
+    const V n = (1.0 / dist) * d;  // from b to a
+    const T aa = s.ra - 0.5 * delta, ab = s.rb - 0.5 * delta;
+    out.contact_point = select(live, s.xa - aa * n, V{});
+    const M touch = live && delta >= 0.0;
+    T fn(0.0);
+    V ft{};
+    if (any(touch)) {
+      const V vrel = s.va - s.vb;
+      const T vn = dot(vrel, n);
+      fn = select(touch, normal.force(delta, -vn), T(0.0));  // E2, d(delta)/dt = -v_n
+      const V vt = vrel - vn * n - cross(aa * s.wa + ab * s.wb, n);
+      V xt = xi;
+      const V f = tangential.force(xt, n, vt, dt, fn);  // §5.2, Coulomb on the repulsive part
+      ft = select(touch, f, V{});
+      xi = select(touch, xt, xi);
     }
-    xi = select(coincident, xi, xi_new);
-    Lane fa(0.0);
+    xi = select(live && !touch, V{}, xi);  // spring deleted when the contact opens
+    T fa(0.0);
     if constexpr (Adhesion::kActive) {
-      LaneMask b = bridge;
-      const Lane f = adhesion.force(delta, r, b);  // E5 / E6 with hysteresis
-      fa = select(live, f, Lane(0.0));
-      bridge = (live && b) || (!live && !ruptured && bridge);
+      M b = bridge;
+      const T f = adhesion.force(delta, r, b);  // E5 / E6 with hysteresis
+      fa = select(live, f, T(0.0));
+      bridge = select(live, b, bridge);
     }
-    out.delta = select(live || ruptured, delta, Lane(0.0));
-    out.contact_point = select(live, s.xa - aa * n, Vec3L{});
     out.f_adhesive = fa;
-    out.f_normal = select(live, fn - fa, Lane(0.0));
-    out.force = select(live, out.f_normal * n + ft, Vec3L{});
-    const Vec3L nxft = cross(n, ft);
-    out.torque_a = select(live, -aa * nxft, Vec3L{});
-    out.torque_b = select(live, -ab * nxft, Vec3L{});
+    out.f_normal = select(live, fn - fa, T(0.0));  // §5.3: net normal force
+    out.force = select(live, out.f_normal * n + ft, V{});
+    const V nxft = cross(n, ft);
+    out.torque_a = select(live, -aa * nxft, V{});
+    out.torque_b = select(live, -ab * nxft, V{});
     out.touching = touch;
     out.interacting = live && (touch || fa != 0.0);
   }

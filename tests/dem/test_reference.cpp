@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <map>
 #include <numbers>
@@ -314,47 +315,136 @@ namespace {
 const DryContact kDry{{120.0, 0.5e-3}, {120.0, 0.5e-3, 0.3}, {}};
 const LinearContact kLinear{{120.0, 0.5e-3}, {120.0, 0.5e-3, 0.3}, {1.3e-4, 1.0, 2.2e-3}};
 
-/// The vector path (SIMD lanes) against the scalar reference path over `steps` steps:
-/// largest position difference [m]; also checks that the run was not trivial.
+/// The vector levels this CPU runs (SSE2 always; AVX2, AVX-512 where present).
+std::vector<simd::Level> vector_levels() {
+  std::vector<simd::Level> v;
+  for (simd::Level l : {simd::Level::SSE2, simd::Level::AVX2, simd::Level::AVX512})
+    if (simd::supported(l)) v.push_back(l);
+  return v;
+}
+
+/// The dense block less its particles within 5 mm of the z axis: in a 90 deg wedge its
+/// first row (y ~ 1 mm) meets the images of its first column (x ~ 1 mm) across the seam.
+Particles wedge_block() {
+  const Particles b = dense_block(600, 6);
+  Particles p;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (std::hypot(b.pos[i].x, b.pos[i].y) < 5e-3) continue;
+    const auto j = p.add(b.pos[i], b.radius[i], 2000.0);
+    p.vel[j] = b.vel[i];
+  }
+  return p;
+}
+
+/// Pair results a and b bit for bit (every number; the flags).
+void expect_bitwise_equal(const std::vector<PairResult>& a, const std::vector<PairResult>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&a[k], &b[k], offsetof(PairResult, touching)), 0) << k;
+    ASSERT_EQ(a[k].touching, b[k].touching) << k;
+    ASSERT_EQ(a[k].interacting, b[k].interacting) << k;
+  }
+}
+
+/// Every vector level against the scalar reference path over `steps` steps, bitwise:
+/// positions, velocities, spins, the force and torque sums, the pair histories and (every
+/// 100th step) the pair results. Also checks that the run was not trivial.
 template <class Law>
-double vector_against_scalar(const Law& law, const Particles& start, const Periodicity& per, int steps) {
-  EngineSettings s = settings();
-  Engine<Law> scalar(law, start, per, kFloor, s);
-  s.vector = true;
-  Engine<Law> vector(law, start, per, kFloor, s);
-  std::size_t touching = 0;  // summed over every 100th step
-  for (int k = 1; k <= steps; ++k) {
-    scalar.step(k % 100 == 0);
-    vector.step(k % 100 == 0);
-    if (k % 100 == 0)
-      for (const auto& r : vector.results()) touching += r.touching;
+void expect_levels_bitwise(const Law& law, const Particles& start, const Periodicity& per, int steps,
+                           bool seam = false, const SmoothWalls& walls = kFloor) {
+  EngineSettings s = settings(), reference = settings();
+  reference.simd = simd::Level::Scalar;
+  for (simd::Level level : vector_levels()) {
+    SCOPED_TRACE(simd::name(level));
+    s.simd = level;
+    Engine<Law> vector(law, start, per, walls, s);
+    ASSERT_EQ(vector.simd_level(), level);
+    Engine<Law> ref(law, start, per, walls, reference);
+    ASSERT_EQ(ref.simd_level(), simd::Level::Scalar);
+    std::size_t touching = 0, bridged = 0, seam_pairs = 0;  // summed over every 100th step
+    for (int k = 1; k <= steps; ++k) {
+      const bool keep = k % 100 == 0;
+      ref.step(keep);
+      vector.step(keep);
+      if (!keep) continue;
+      expect_bitwise_equal(ref.results(), vector.results());
+      for (std::size_t q = 0; q < vector.results().size(); ++q) {
+        touching += vector.results()[q].touching;
+        bridged += vector.neighbours().history[q].bridge;
+        seam_pairs += vector.neighbours().pairs[q].image != 0 && vector.results()[q].interacting;
+      }
+    }
+    EXPECT_GT(touching, start.size() / 10) << "the particles touch";
+    if (Law::AdhesionLaw::kActive) {
+      EXPECT_GT(bridged, start.size() / 10) << "bridges formed";
+    }
+    if (seam) {
+      EXPECT_GT(seam_pairs, 10u) << "pairs across the seam interact";
+    }
+    EXPECT_GT(vector.neighbours().builds, 2u) << "the list was rebuilt during the run";
+    expect_bitwise_equal(ref.particles(), vector.particles());
+    const Particles& x = ref.particles();
+    const Particles& y = vector.particles();
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      ASSERT_EQ(std::memcmp(&x.force[i], &y.force[i], sizeof(Vec3)), 0) << i;
+      ASSERT_EQ(std::memcmp(&x.torque[i], &y.torque[i], sizeof(Vec3)), 0) << i;
+    }
+    const auto& hx = ref.neighbours().history;
+    const auto& hy = vector.neighbours().history;
+    ASSERT_EQ(hx.size(), hy.size());
+    for (std::size_t q = 0; q < hx.size(); ++q) {
+      ASSERT_EQ(std::memcmp(&hx[q].xi, &hy[q].xi, sizeof(Vec3)), 0) << q;
+      ASSERT_EQ(hx[q].bridge, hy[q].bridge) << q;
+    }
   }
-  EXPECT_GT(touching, start.size() / 10) << "the particles touch";
-  EXPECT_GT(vector.neighbours().builds, 2u) << "the list was rebuilt during the run";
-  const auto& a = scalar.results();
-  const auto& b = vector.results();
-  EXPECT_EQ(a.size(), b.size());
-  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
-    EXPECT_EQ(a[k].interacting, b[k].interacting) << k;
-    EXPECT_LE(norm(a[k].force - b[k].force), 1e-12 * (1e-3 + norm(a[k].force))) << k;
-  }
-  return max_position_difference(scalar.particles(), vector.particles());
 }
 }  // namespace
 
-TEST(Reference, VectorPathMatchesTheScalarPathOver1000Steps) {
+TEST(Reference, EveryVectorLevelIsBitwiseTheScalarPathOver1000Steps) {
+  // Per law, a dense block (collisions, friction, bridges), the liquid column falling on the
+  // floor (bridges form and rupture) and the block in a 90 deg wedge (seam images,
+  // wedge_block), on each level this CPU has.
   const Particles block = dense_block(600, 6);
-  EXPECT_LT(vector_against_scalar(kLaw, block, Periodicity(), 1000), 1e-12) << "liquid, m";
-  EXPECT_LT(vector_against_scalar(kDry, block, Periodicity(), 1000), 1e-12) << "dry, m";
-  EXPECT_LT(vector_against_scalar(kLinear, block, Periodicity(), 1000), 1e-12) << "linear, m";
-  const Particles col = column(250, 4);  // bridges form and rupture as the column falls
-  EXPECT_LT(vector_against_scalar(kLaw, col, Periodicity(), 1000), 1e-12) << "liquid column, m";
+  const Particles col = column(250, 4);
+  const Periodicity wedge(kPi / 2);
+  const Particles in_wedge = wedge_block();
+  const SmoothWalls around{true, 4e-3, 1.0, 0.0, {120.0, 0.5e-3}};  // keeps them off the axis
+  LinearContact scaled = kLinear;
+  scaled.adhesion.size_scaled = true;
+  {
+    SCOPED_TRACE("liquid block");
+    expect_levels_bitwise(kLaw, block, Periodicity(), 1000);
+  }
+  {
+    SCOPED_TRACE("dry block");
+    expect_levels_bitwise(kDry, block, Periodicity(), 1000);
+  }
+  {
+    SCOPED_TRACE("linear block");
+    expect_levels_bitwise(kLinear, block, Periodicity(), 1000);
+  }
+  {
+    SCOPED_TRACE("linear size-scaled block");
+    expect_levels_bitwise(scaled, block, Periodicity(), 1000);
+  }
+  {
+    SCOPED_TRACE("liquid column");
+    expect_levels_bitwise(kLaw, col, Periodicity(), 1000);
+  }
+  {
+    SCOPED_TRACE("liquid wedge");
+    expect_levels_bitwise(kLaw, in_wedge, wedge, 1000, true, around);
+  }
+  {
+    SCOPED_TRACE("dry wedge");
+    expect_levels_bitwise(kDry, in_wedge, wedge, 1000, true, around);
+  }
 }
 
 TEST(Reference, VectorPathThreadCountDoesNotMatterBitwise) {
   const Particles start = dense_block(3000, 8);
   EngineSettings s = settings();
-  s.vector = true;
+  s.simd = simd::widest();
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     Engine<LiquidContact> e(kLaw, start, Periodicity(), kFloor, s);

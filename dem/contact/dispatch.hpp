@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Which pair loop runs: the scalar reference path, or the pair law on vector lanes
+// (dem/contact/kernel.hpp) for one instruction set, chosen once at run time. The default
+// build is portable x86-64; the lane kernels for SSE2 (2 lanes), AVX2 (4) and AVX-512F (8)
+// are each compiled for their instruction set in their own file (kernel_*.cpp) and only
+// called where the CPU has it. Every level gives the scalar path's result bit for bit.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "dem/contact/pair.hpp"
+#include "dem/vec3.hpp"
+
+namespace ws::dem {
+struct Pair;
+}
+
+namespace ws::dem::simd {
+
+enum class Level : std::uint8_t {
+  Auto,    ///< WETSHEAR_SIMD if set, else kDefault
+  Scalar,  ///< one pair at a time (the reference path)
+  SSE2,    ///< 2 lanes
+  AVX2,    ///< 4 lanes
+  AVX512,  ///< 8 lanes (AVX-512F)
+};
+
+/// What Auto runs without WETSHEAR_SIMD: the scalar path, which measured faster than the
+/// lanes on this project's machines (docs/performance.md, issue 29: AVX2 on Zen 3 1.10x
+/// slower on one thread); the lanes give the same bits, so this is a matter of speed only.
+inline constexpr Level kDefault = Level::Scalar;
+
+/// Name as WETSHEAR_SIMD spells it: scalar, sse2, avx2, avx512, auto.
+const char* name(Level level);
+/// Whether this CPU (and its operating system) runs `level`.
+bool supported(Level level);
+/// The widest level this CPU runs.
+Level widest();
+/// The concrete level a request runs on: Auto becomes WETSHEAR_SIMD when that is set (auto
+/// there: widest()), else kDefault; a level the CPU lacks, or an unknown WETSHEAR_SIMD, is an InputError (exit 2).
+Level resolve(Level requested);
+/// Parse a level name (WETSHEAR_SIMD, --simd); InputError naming `key` on anything else.
+Level parse(const std::string& text, const std::string& key);
+
+/// The particle and pair arrays a lane kernel reads (and the histories it updates).
+struct PairArrays {
+  const Vec3* pos;
+  const Vec3* vel;
+  const Vec3* omega;
+  const double* radius;
+  const Pair* pairs;
+  PairHistory* history;
+  const RotZ* rotation;  ///< rotation[s]: by s Phi, s in [-Periodicity::kMaxImage, kMaxImage]
+};
+
+/// Pairs [j0, j1) in two passes. Pass 1 classifies them N at a time: a pair that is apart
+/// without a bridge (the law's first return) gets its spring cleared, the others' indices
+/// go to live[0..m) in pair order. Pass 2 evaluates the law (Contact::evaluate, the one
+/// body) on the live pairs N at a time, gathering from the arrays, into res[0..m), and
+/// updates their histories. Returns m. Bitwise what the scalar path computes for each pair.
+template <class Law, int N>
+std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::uint32_t j0, std::uint32_t j1,
+                           std::uint32_t* live, PairResult* res);
+
+template <class Law>
+using BlockFn = std::size_t (*)(const Law&, const PairArrays&, double, std::uint32_t, std::uint32_t,
+                                std::uint32_t*, PairResult*);
+
+/// The lane kernel of a resolved vector level (nullptr for Scalar).
+template <class Law>
+BlockFn<Law> block_kernel(Level level) {
+  switch (level) {
+    case Level::SSE2: return &evaluate_block<Law, 2>;
+    case Level::AVX2: return &evaluate_block<Law, 4>;
+    case Level::AVX512: return &evaluate_block<Law, 8>;
+    default: return nullptr;
+  }
+}
+
+}  // namespace ws::dem::simd

@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The lane kernel (simd::evaluate_block, dispatch.hpp): included only by kernel_sse2.cpp,
+// kernel_avx2.cpp and kernel_avx512.cpp, each compiled for its instruction set and
+// instantiating it for its lane count N alone. Everything it instantiates is therefore
+// particular to N (templates on Lanes<N>), and no inline function of the portable code is
+// emitted from here with the wider instructions (the ctest kernel_objects checks both:
+// only ws::dem::simd symbols on Lanes<N>, no fused multiply-adds).
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "dem/contact/dispatch.hpp"
+#include "dem/contact/pair.hpp"
+#include "dem/neighbours.hpp"
+
+namespace ws::dem::simd {
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(RotZ) == 2 * sizeof(double));
+static_assert(sizeof(PairHistory) == 4 * sizeof(double) && offsetof(PairHistory, xi) == 0);
+
+/// Lane l = the 3 doubles at p + S i[l] (S = 3: a Vec3 array; 4: the springs of a
+/// PairHistory array). On 2 and 4 lanes each vector is loaded whole and the lanes
+/// transposed (cheaper than three hardware gathers on the AMD Zen 3 measured); on 8, the
+/// AVX-512 gathers.
+template <int N, int S = 3>
+WS_HOT_INLINE Vec3L<N> gather3(const double* p, const typename Lanes<N>::Index& i) {
+  if constexpr (N == 2) {
+    const __m128d p0 = _mm_loadu_pd(p + S * i[0]), p1 = _mm_loadu_pd(p + S * i[1]);
+    return {Lanes<2>(_mm_unpacklo_pd(p0, p1)), Lanes<2>(_mm_unpackhi_pd(p0, p1)),
+            Lanes<2>(_mm_loadh_pd(_mm_load_sd(p + S * i[0] + 2), p + S * i[1] + 2))};
+  } else if constexpr (N == 4) {
+    const __m256d t02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + S * i[0])),
+                                             _mm_loadu_pd(p + S * i[2]), 1);
+    const __m256d t13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + S * i[1])),
+                                             _mm_loadu_pd(p + S * i[3]), 1);
+    const __m128d z01 = _mm_loadh_pd(_mm_load_sd(p + S * i[0] + 2), p + S * i[1] + 2);
+    const __m128d z23 = _mm_loadh_pd(_mm_load_sd(p + S * i[2] + 2), p + S * i[3] + 2);
+    return {Lanes<4>(_mm256_unpacklo_pd(t02, t13)), Lanes<4>(_mm256_unpackhi_pd(t02, t13)),
+            Lanes<4>(_mm256_insertf128_pd(_mm256_castpd128_pd256(z01), z23, 1))};
+  } else {
+    const typename Lanes<N>::Index i3 = i * S;
+    return {Lanes<N>::gather(p, i3), Lanes<N>::gather(p + 1, i3), Lanes<N>::gather(p + 2, i3)};
+  }
+}
+
+/// The indices of N pairs (the last repeated where fewer than N are left), built in
+/// registers (element by element, no store and reload).
+template <int N>
+struct LaneIndices {
+  using I = typename Lanes<N>::Index;
+  using Wide = typename vector_types<N>::i;
+  I a, b, image, k, bridge;
+  WS_HOT_INLINE LaneIndices(const PairArrays& arr, const std::uint32_t* ks) {
+    for (int l = 0; l < N; ++l) {
+      const Pair& q = arr.pairs[ks[l]];
+      a[l] = static_cast<int>(q.a);
+      b[l] = static_cast<int>(q.b);
+      image[l] = q.image;
+      k[l] = static_cast<int>(ks[l]);
+      bridge[l] = arr.history[ks[l]].bridge;
+    }
+  }
+  WS_HOT_INLINE bool any_seam() const { return any(LaneMask<N>(__builtin_convertvector(image != 0, Wide))); }
+  WS_HOT_INLINE LaneMask<N> bridges() const { return LaneMask<N>(__builtin_convertvector(bridge != 0, Wide)); }
+};
+
+/// The rotation of the lanes whose pair is a seam image (Pair::image != 0), the others
+/// unchanged (bit for bit: not multiplied by the identity).
+template <int N>
+struct LaneRotation {
+  LaneMask<N> seam;
+  Lanes<N> c, s;
+  WS_HOT_INLINE LaneRotation(const RotZ* rot, const LaneIndices<N>& ix)
+      : seam(__builtin_convertvector(ix.image != 0, typename LaneIndices<N>::Wide)) {
+    const double* p = reinterpret_cast<const double*>(rot);
+    const typename Lanes<N>::Index two = ix.image * 2;
+    c = Lanes<N>::gather(p, two);
+    s = Lanes<N>::gather(p + 1, two);
+  }
+  /// RotZ::operator() on the seam lanes.
+  WS_HOT_INLINE Vec3L<N> operator()(const Vec3L<N>& v) const {
+    return select(seam, Vec3L<N>{c * v.x - s * v.y, s * v.x + c * v.y, v.z}, v);
+  }
+};
+
+template <class Law, int N>
+std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::uint32_t j0, std::uint32_t j1,
+                           std::uint32_t* live, PairResult* res) {
+  using L = Lanes<N>;
+  std::size_t m = 0;
+  // Pass 1: the law's first return (apart, no bridge) for N pairs at a time.
+  for (std::uint32_t j = j0; j < j1; j += N) {
+    const int count = j1 - j < static_cast<std::uint32_t>(N) ? static_cast<int>(j1 - j) : N;
+    std::uint32_t ks[N];
+    for (int l = 0; l < N; ++l) ks[l] = j + static_cast<std::uint32_t>(l < count ? l : count - 1);
+    const LaneIndices<N> ix(a, ks);
+    const Vec3L<N> xa = gather3<N>(&a.pos->x, ix.a);
+    Vec3L<N> xb = gather3<N>(&a.pos->x, ix.b);
+    if (ix.any_seam()) xb = LaneRotation<N>(a.rotation, ix)(xb);
+    const L rsum = L::gather(a.radius, ix.a) + L::gather(a.radius, ix.b);
+    LaneMask<N> apart = norm2(xa - xb) > rsum * rsum;
+    if constexpr (Law::AdhesionLaw::kActive) apart = apart && !ix.bridges();
+    const unsigned lanes = (1u << count) - 1u;
+    const unsigned out = bits(apart) & lanes;
+    for (unsigned b = out; b != 0; b &= b - 1) {
+      double* xi = reinterpret_cast<double*>(&a.history[j + static_cast<unsigned>(__builtin_ctz(b))]);
+      xi[0] = xi[1] = xi[2] = 0.0;  // the spring deleted (the law's first return)
+    }
+    for (unsigned b = ~out & lanes; b != 0; b &= b - 1) live[m++] = j + static_cast<unsigned>(__builtin_ctz(b));
+  }
+  // Pass 2: the law on the live pairs, N at a time.
+  double* hist = reinterpret_cast<double*>(a.history);
+  for (std::size_t c = 0; c < m; c += N) {
+    const int count = m - c < static_cast<std::size_t>(N) ? static_cast<int>(m - c) : N;
+    std::uint32_t ks[N];
+    for (int l = 0; l < N; ++l) ks[l] = live[c + static_cast<std::size_t>(l < count ? l : count - 1)];
+    const LaneIndices<N> ix(a, ks);
+    PairStateT<L> st{gather3<N>(&a.pos->x, ix.a),   gather3<N>(&a.vel->x, ix.a), gather3<N>(&a.omega->x, ix.a),
+                     L::gather(a.radius, ix.a), gather3<N>(&a.pos->x, ix.b), gather3<N>(&a.vel->x, ix.b),
+                     gather3<N>(&a.omega->x, ix.b), L::gather(a.radius, ix.b)};
+    if (ix.any_seam()) {  // b's image in a's frame
+      const LaneRotation<N> R(a.rotation, ix);
+      st.xb = R(st.xb);
+      st.vb = R(st.vb);
+      st.wb = R(st.wb);
+    }
+    Vec3L<N> xi = gather3<N, 4>(hist, ix.k);
+    LaneMask<N> bridge = ix.bridges();
+    PairResultT<L> r;
+    law.evaluate(st, xi, bridge, dt, r);
+    const unsigned br = bits(bridge), touching = bits(r.touching), interacting = bits(r.interacting);
+    for (int l = 0; l < count; ++l) {
+      const std::uint32_t k = live[c + static_cast<std::size_t>(l)];
+      double* h = hist + 4 * static_cast<std::size_t>(k);
+      h[0] = xi.x[l];
+      h[1] = xi.y[l];
+      h[2] = xi.z[l];
+      a.history[k].bridge = static_cast<std::uint8_t>((br >> l) & 1u);
+      PairResult& o = res[c + static_cast<std::size_t>(l)];
+      double* f = reinterpret_cast<double*>(&o.force);  // force, torque_a, torque_b, contact_point
+      const Vec3L<N>* v[4] = {&r.force, &r.torque_a, &r.torque_b, &r.contact_point};
+      for (int q = 0; q < 4; ++q) {
+        f[3 * q] = v[q]->x[l];
+        f[3 * q + 1] = v[q]->y[l];
+        f[3 * q + 2] = v[q]->z[l];
+      }
+      o.delta = r.delta[l];
+      o.f_normal = r.f_normal[l];
+      o.f_adhesive = r.f_adhesive[l];
+      o.touching = ((touching >> l) & 1u) != 0;
+      o.interacting = ((interacting >> l) & 1u) != 0;
+    }
+  }
+  return m;
+}
+
+}  // namespace ws::dem::simd
+
+/// Instantiates the kernel for lane count N and the three contact laws.
+#define WS_DEM_LANE_KERNELS(N)                                                                                    \
+  template std::size_t ws::dem::simd::evaluate_block<ws::dem::DryContact, N>(                                    \
+      const ws::dem::DryContact&, const PairArrays&, double, std::uint32_t, std::uint32_t, std::uint32_t*,       \
+      ws::dem::PairResult*);                                                                                      \
+  template std::size_t ws::dem::simd::evaluate_block<ws::dem::LiquidContact, N>(                                 \
+      const ws::dem::LiquidContact&, const PairArrays&, double, std::uint32_t, std::uint32_t, std::uint32_t*,    \
+      ws::dem::PairResult*);                                                                                      \
+  template std::size_t ws::dem::simd::evaluate_block<ws::dem::LinearContact, N>(                                 \
+      const ws::dem::LinearContact&, const PairArrays&, double, std::uint32_t, std::uint32_t, std::uint32_t*,    \
+      ws::dem::PairResult*)
