@@ -43,8 +43,8 @@ struct EngineSettings {
   /// false: per-thread buffers, faster, round-off differences between thread counts.
   bool deterministic = true;
   /// The pair loop (dem/contact/dispatch.hpp): Auto (default) is WETSHEAR_SIMD if set, else
-  /// simd::kDefault (the scalar reference path, one pair at a time); SSE2, AVX2, AVX512 the
-  /// law on 2, 4, 8 lanes. Every level gives bitwise the same result, for any thread count.
+  /// simd::default_level() (AVX2 where the CPU has it, else the scalar reference path);
+  /// Scalar is one pair at a time, SSE2, AVX2, AVX512 the law on 2, 4, 8 lanes. Every level gives bitwise the same result, for any thread count.
   simd::Level simd = simd::Level::Auto;
 };
 

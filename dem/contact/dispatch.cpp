@@ -35,6 +35,8 @@ Level widest() {
   return Level::SSE2;
 }
 
+Level default_level() { return supported(Level::AVX2) ? Level::AVX2 : Level::Scalar; }
+
 Level parse(const std::string& text, const std::string& key) {
   for (Level l : {Level::Auto, Level::Scalar, Level::SSE2, Level::AVX2, Level::AVX512})
     if (text == name(l)) return l;
@@ -50,7 +52,7 @@ Level resolve(Level requested) {
       from = "WETSHEAR_SIMD";
       if (level == Level::Auto) return widest();
     } else {
-      return kDefault;
+      return default_level();
     }
   }
   if (!supported(level))

@@ -19,17 +19,17 @@ struct Pair;
 namespace ws::dem::simd {
 
 enum class Level : std::uint8_t {
-  Auto,    ///< WETSHEAR_SIMD if set, else kDefault
+  Auto,    ///< WETSHEAR_SIMD if set, else default_level()
   Scalar,  ///< one pair at a time (the reference path)
   SSE2,    ///< 2 lanes
   AVX2,    ///< 4 lanes
   AVX512,  ///< 8 lanes (AVX-512F)
 };
 
-/// What Auto runs without WETSHEAR_SIMD: the scalar path, which measured faster than the
-/// lanes on this project's machines (docs/performance.md, issue 29: AVX2 on Zen 3 1.10x
-/// slower on one thread); the lanes give the same bits, so this is a matter of speed only.
-inline constexpr Level kDefault = Level::Scalar;
+/// What Auto runs without WETSHEAR_SIMD: AVX2 where the CPU has it (measured 1.2x faster
+/// than the scalar path on one thread, docs/performance.md, issue 29), else the scalar path
+/// (SSE2's two lanes measured slower). AVX-512 runs on request only: untimed so far.
+Level default_level();
 
 /// Name as WETSHEAR_SIMD spells it: scalar, sse2, avx2, avx512, auto.
 const char* name(Level level);
@@ -38,7 +38,7 @@ bool supported(Level level);
 /// The widest level this CPU runs.
 Level widest();
 /// The concrete level a request runs on: Auto becomes WETSHEAR_SIMD when that is set (auto
-/// there: widest()), else kDefault; a level the CPU lacks, or an unknown WETSHEAR_SIMD, is an InputError (exit 2).
+/// there: widest()), else default_level(); a level the CPU lacks, or an unknown WETSHEAR_SIMD, is an InputError (exit 2).
 Level resolve(Level requested);
 /// Parse a level name (WETSHEAR_SIMD, --simd); InputError naming `key` on anything else.
 Level parse(const std::string& text, const std::string& key);

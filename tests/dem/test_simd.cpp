@@ -92,7 +92,8 @@ TEST(Simd, LevelNamesTheOverrideAndTheRefusals) {
   EXPECT_NE(simd::widest(), simd::Level::Scalar);
 
   ::unsetenv("WETSHEAR_SIMD");
-  EXPECT_EQ(simd::resolve(simd::Level::Auto), simd::kDefault);
+  EXPECT_EQ(simd::resolve(simd::Level::Auto), simd::default_level());
+  EXPECT_EQ(simd::default_level(), simd::supported(simd::Level::AVX2) ? simd::Level::AVX2 : simd::Level::Scalar);
   ::setenv("WETSHEAR_SIMD", "auto", 1);
   EXPECT_EQ(simd::resolve(simd::Level::Auto), simd::widest()) << "auto asked for: the widest level";
   ::setenv("WETSHEAR_SIMD", "scalar", 1);
