@@ -11,15 +11,69 @@ import argparse
 import copy
 import itertools
 import json
+import math
 import os
+import re
+import shlex
 import subprocess
 import sys
 import tomllib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# A sweep file is data from anyone: every value that reaches the generated makefile is checked
+# against a strict pattern and quoted for the shell and for make (docs/reliability.md, "Sweep
+# files"). Paths in targets, prerequisites and make variables: no blank, quote, '$', '#', ':',
+# '%', '\\', glob or control character.
+PATH_RE = re.compile(r"[A-Za-z0-9_./+@-]+")
+NAME_RE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_-]*")          # a scene preset, a tag
+OPTION_RE = re.compile(r"--?[A-Za-z][A-Za-z0-9-]*")          # an option word of wetshear-calibrate run
+WORD_RE = re.compile(r"[A-Za-z0-9_.,+-]+")                   # an option's value: a number or a plain word
+SET_KEY_RE = re.compile(r"[a-z_]+(\.[A-Za-z_0-9]+)+")       # a scene key (--set KEY=VALUE)
 
 
 def fail(msg):
     print(f"sweep: {msg}", file=sys.stderr)
     sys.exit(2)
+
+
+def make_word(word):
+    """One argument for a recipe line: quoted for the shell, make's '$' escaped. Control
+    characters (a newline ends the recipe line) never get here: the patterns refuse them."""
+    if any(ord(c) < 32 or ord(c) == 127 for c in word):
+        raise ValueError(f"control character in {word!r}")
+    return shlex.quote(word).replace("$", "$$")
+
+
+def make_args(words):
+    return " ".join(make_word(w) for w in words)
+
+
+def check_path(what, path):
+    """A path that may appear in a target, a prerequisite or a make variable."""
+    if not isinstance(path, str) or not PATH_RE.fullmatch(path):
+        fail(f"{what} = {path!r}: a path of letters, digits and _ . / + @ - only (no blank, quote, $, #, :, %)")
+    return path
+
+
+def inside_repository(path):
+    real = os.path.realpath(path)
+    return real == ROOT or real.startswith(ROOT + os.sep)
+
+
+def number(where, x, lo=None):
+    """A finite number (TOML integer or float, not a boolean or a string), at least lo."""
+    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x) or abs(x) > 1e300:
+        fail(f"{where} = {x!r}: expected a finite number")
+    if lo is not None and x < lo:
+        fail(f"{where} = {x!r}: must be >= {lo}")
+    return x
+
+
+def numbers(where, xs, lo=None):
+    if not isinstance(xs, list):
+        fail(f"{where} = {xs!r}: expected a list of numbers")
+    return [number(f"{where}[{i}]", x, lo) for i, x in enumerate(xs)]
 
 
 def write_if_changed(path, text):
@@ -42,16 +96,20 @@ def fmt(x):
 
 def equivalence_kc(bin_dir, gamma, vbs):
     """k_c for equal distance and equal energy from wetshear-calibrate (docs/physics.md §5.4)."""
-    out = subprocess.run([f"{bin_dir}/wetshear-calibrate", "equivalence", "--gamma", repr(gamma),
-                          "--vb-nl", ",".join(repr(v) for v in vbs)],
-                         check=True, capture_output=True, text=True).stdout
-    lines = out.strip().splitlines()
+    cmd = [f"{bin_dir}/wetshear-calibrate", "equivalence", "--gamma", repr(gamma), "--vb-nl", ",".join(repr(v) for v in vbs)]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"{' '.join(cmd)}: {r.stderr.strip()}")
+    lines = r.stdout.strip().splitlines()
     head = lines[0].split(",")
     table = {}
     for line in lines[1:]:
         row = dict(zip(head, line.split(",")))
-        table[float(row["vb_nl"])] = {"equal-distance": row["kc_equal_distance"],
-                                      "equal-energy": row["kc_equal_energy"]}
+        kc = {"equal-distance": row["kc_equal_distance"], "equal-energy": row["kc_equal_energy"]}
+        for v in kc.values():  # they go into recipes: numbers only
+            if not re.fullmatch(r"[0-9.eE+-]+|inf", v):
+                fail(f"{' '.join(cmd)}: k_c = {v!r} is not a number")
+        table[float(row["vb_nl"])] = kc
     return table
 
 
@@ -64,12 +122,10 @@ def expand_group(k, g, runs, bin_dir):
         runs.append({"name": "dry", "model": "dry", "gamma": 0.0, "vb_nl": 0.0,
                      "sets": ["contact.model=dry", "liquid.gamma=0"]})
         return
-    gammas, vbs = g.get("gamma", []), g.get("vb_nl", [])
+    gammas = numbers(f"group {k + 1}: gamma", g.get("gamma", []), 0)
+    vbs = numbers(f"group {k + 1}: vb_nl", g.get("vb_nl", []), 0)
     if not gammas or not vbs:
         fail(f"group {k + 1}: {model} needs non-empty gamma and vb_nl lists")
-    for gamma, vb in itertools.product(gammas, vbs):
-        if gamma < 0 or vb < 0:
-            fail(f"group {k + 1}: gamma = {gamma}, vb_nl = {vb}: must be >= 0")
     if model == "liquid":
         for gamma, vb in itertools.product(gammas, vbs):
             runs.append({"name": f"liquid_g{fmt(gamma)}_v{fmt(vb)}", "model": "liquid", "gamma": gamma,
@@ -77,6 +133,8 @@ def expand_group(k, g, runs, bin_dir):
                          "sets": ["contact.model=liquid", f"liquid.gamma={gamma!r}", f"liquid.vb_nl={vb!r}"]})
         return
     kinds = g.get("equivalence", ["equal-distance", "equal-energy"])
+    if not isinstance(kinds, list):
+        fail(f"group {k + 1}: equivalence = {kinds!r}; expected a list of equal-distance, equal-energy")
     for kind in kinds:
         if kind not in ("equal-distance", "equal-energy"):
             fail(f"group {k + 1}: equivalence {kind!r}; allowed equal-distance, equal-energy")
@@ -94,7 +152,10 @@ def expand_group(k, g, runs, bin_dir):
 def expand(sweep, bin_dir, scene_seed):
     runs = []
     allowed = {"model", "gamma", "vb_nl", "equivalence", "set", "tag", "seeds"}
-    for k, g in enumerate(sweep.get("group", [])):
+    groups = sweep.get("group", [])
+    if not isinstance(groups, list) or not all(isinstance(g, dict) for g in groups):
+        fail(f"group = {groups!r}: expected [[group]] tables")
+    for k, g in enumerate(groups):
         unknown = set(g) - allowed
         if unknown:
             fail(f"group {k + 1}: unknown key(s) {sorted(unknown)}; allowed {sorted(allowed)}")
@@ -103,10 +164,15 @@ def expand(sweep, bin_dir, scene_seed):
         extra, tag = g.get("set", []), g.get("tag", "")
         if not isinstance(extra, list) or not all(isinstance(e, str) and "=" in e for e in extra):
             fail(f"group {k + 1}: set = {extra!r}; expected a list of \"key=value\" strings")
+        for e in extra:
+            key, value = e.split("=", 1)
+            if not SET_KEY_RE.fullmatch(key) or any(ord(c) < 32 or ord(c) == 127 for c in value) or len(e) > 4096:
+                fail(f"group {k + 1}: set entry {e!r}: expected KEY=VALUE with KEY a scene key (section.key) and "
+                     f"VALUE without control characters, at most 4096 characters in all")
         if extra and not tag:
             fail(f"group {k + 1}: a group with `set` needs a `tag` (a suffix that keeps its run names apart)")
-        if tag and not tag.replace("-", "").isalnum():
-            fail(f"group {k + 1}: tag = {tag!r}; letters, digits and '-' only")
+        if not isinstance(tag, str) or (tag and not re.fullmatch(r"[A-Za-z0-9-]{1,64}", tag)):
+            fail(f"group {k + 1}: tag = {tag!r}; ASCII letters, digits and '-' only (at most 64)")
         # `seeds`: replicas, each run of the group once per seed (run.seed), each seed from its own
         # settled packing (packing_sSEED.h5); the scene's own seed uses the shared packing.h5 and
         # keeps the plain run name. Replicas measure the packing-to-packing spread.
@@ -146,15 +212,17 @@ def expand(sweep, bin_dir, scene_seed):
 
 def dem_recipes(launcher, name):
     """The recipes of a packing (its stem: packing or packing_sSEED) and of a run (base: its path
-    stem; pack: its packing's stem): local processes, or Slurm jobs through
-    pipelines/slurm/launch.py (docs/cluster.md), with the same files as result."""
+    stem; pack: its packing's stem; args: its --set options): local processes, or Slurm jobs
+    through pipelines/slurm/launch.py (docs/cluster.md), with the same files as result. The
+    local recipe carries the options quoted (a value with a blank stays one argument); the
+    .args file, a prerequisite, holds the same words shell-quoted for the launcher."""
     if launcher == "local":
-        return (lambda stem: f"\t$(BIN)/wetshear-dem fill --config $(SCENE) $$(cat $(OUT)/{stem}.args) --out $@",
-                lambda base, pack: f"\t$(BIN)/wetshear-dem run --config $(SCENE) --packing $(OUT)/{pack}.h5 "
-                                   f"$$(cat {base}.args) --out $@")
+        return (lambda stem, args: f"\t$(BIN)/wetshear-dem fill --config $(SCENE) {make_args(args + ['--out'])} $@",
+                lambda base, pack, args: f"\t$(BIN)/wetshear-dem run --config $(SCENE) --packing $(OUT)/{pack}.h5 "
+                                         f"{make_args(args + ['--out'])} $@")
     launch = "\t$(SLURM_LAUNCH) --scene $(SCENE) --out $@"
-    return (lambda stem: f"{launch} --kind fill --name ws-{name}-{stem} --args $(OUT)/{stem}.args",
-            lambda base, pack: f"{launch} --kind run --name ws-{name}-$(basename $(notdir $@)) "
+    return (lambda stem, args: f"{launch} --kind fill --name ws-{name}-{stem} --args $(OUT)/{stem}.args",
+            lambda base, pack, args: f"{launch} --kind run --name ws-{name}-$(basename $(notdir $@)) "
                                f"--packing $(OUT)/{pack}.h5 --args {base}.args")
 
 
@@ -171,8 +239,14 @@ def plan(bin_dir, scene, sets):
 
 def scene_seed_of(scene):
     """The scene's run.seed (the schema's default 1 when the scene leaves it out, common/scene_schema.cpp)."""
-    with open(scene, "rb") as f:
-        return int(tomllib.load(f).get("run", {}).get("seed", 1))
+    try:
+        with open(scene, "rb") as f:
+            seed = tomllib.load(f).get("run", {}).get("seed", 1)
+    except (OSError, tomllib.TOMLDecodeError, AttributeError) as e:
+        fail(f"{scene}: {e}")
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        fail(f"{scene}: run.seed = {seed!r}: expected an integer")
+    return seed
 
 
 def estimate(bin_dir, scene, runs, packings):
@@ -200,12 +274,21 @@ SLURM_MK = [
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("sweep", help="pipelines/sweeps/NAME.toml")
+    ap.add_argument("sweep", help="pipelines/sweeps/NAME.toml (a relative path must lie inside the repository)")
     ap.add_argument("--bin", required=True, help="directory of the wetshear programs")
     ap.add_argument("--out", required=True, help="results/NAME")
+    ap.add_argument("--scene", help="the scene file, instead of the sweep's `scene` preset (any path)")
     ap.add_argument("--launcher", choices=("local", "slurm"), default="local",
                     help="how DEM runs and the fill start: local processes or Slurm jobs (docs/cluster.md)")
     a = ap.parse_args()
+    check_path("the sweep file", a.sweep)
+    check_path("--bin", a.bin)
+    check_path("--out", a.out)
+    # A path written on the command line as absolute is the user's explicit choice; a relative
+    # one (as `make pipeline SWEEP=NAME` gives) must not lead out of the repository.
+    if not os.path.isabs(a.sweep) and not inside_repository(a.sweep):
+        fail(f"{a.sweep}: resolves to {os.path.realpath(a.sweep)}, outside the repository {ROOT}; "
+             f"give an absolute path to use a sweep file from elsewhere")
     try:
         with open(a.sweep, "rb") as f:
             sweep = tomllib.load(f)
@@ -214,27 +297,52 @@ def main():
     unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops", "laws"}
     if unknown:
         fail(f"{a.sweep}: unknown key(s) {sorted(unknown)}")
-    scene = f"pipelines/scenes/{sweep.get('scene', 'quick')}.toml"
-    if not os.path.exists(scene):
-        fail(f"{a.sweep}: scene = {sweep.get('scene')!r}: no file {scene}")
+    if a.scene:
+        scene = check_path("--scene", a.scene)
+    else:
+        # The sweep names a preset of pipelines/scenes/; the name cannot climb out of it, nor a
+        # symbolic link there lead out of the repository.
+        preset = sweep.get("scene", "quick")
+        if not isinstance(preset, str) or not NAME_RE.fullmatch(preset):
+            fail(f"{a.sweep}: scene = {preset!r}: the name of a preset in pipelines/scenes/ (letters, digits, _ "
+                 f"and -); a scene file elsewhere is given with --scene on the command line")
+        scene = f"pipelines/scenes/{preset}.toml"
+        if not os.path.exists(scene):
+            fail(f"{a.sweep}: scene = {preset!r}: no file {scene}")
+        if not inside_repository(scene):
+            fail(f"{a.sweep}: scene = {preset!r}: {scene} resolves to {os.path.realpath(scene)}, outside the "
+                 f"repository; a scene file elsewhere is given with --scene on the command line")
+    if not os.path.isfile(scene):
+        fail(f"{a.sweep}: scene {scene}: no such file")
     scene_seed = scene_seed_of(scene)
     runs = expand(sweep, a.bin, scene_seed)
     out = a.out
-    os.makedirs(f"{out}/runs", exist_ok=True)
-    os.makedirs(f"{out}/contact", exist_ok=True)
-    os.makedirs(f"{out}/report", exist_ok=True)
     cal = sweep.get("calibrate", {})
+    if not isinstance(cal, dict):
+        fail(f"{a.sweep}: calibrate = {cal!r}: expected a table [calibrate]")
     unknown = set(cal) - {"args", "laws_basis"}
     if unknown:
         fail(f"{a.sweep}: [calibrate]: unknown key(s) {sorted(unknown)}; allowed args, laws_basis")
-    cal_args = " ".join(cal.get("args", []))
+    cal_words = cal.get("args", [])
+    if not isinstance(cal_words, list) or not all(
+            isinstance(w, str) and (OPTION_RE.fullmatch(w) or WORD_RE.fullmatch(w)) for w in cal_words):
+        fail(f"{a.sweep}: [calibrate] args = {cal_words!r}: expected a list of option words (--name) and their "
+             f"values (numbers or words of letters, digits and _ . , + -)")
+    cal_args = make_args(cal_words)
     # The cohesion the laws are fitted on (wetshear-calibrate laws --basis): laws.json on this
     # basis, laws-OTHER.json on the other one, for the report's side-by-side plots.
     basis = cal.get("laws_basis", "torque")
     if basis not in ("yield", "torque"):
         fail(f"{a.sweep}: [calibrate] laws_basis = {basis!r}; allowed yield, torque")
-    other = "yield" if basis == "torque" else "torque"
     loops = sweep.get("contact_loops", {"gamma": 0.02, "vb_nl": [14]})
+    if not isinstance(loops, dict) or set(loops) - {"gamma", "vb_nl"}:
+        fail(f"{a.sweep}: contact_loops = {loops!r}: expected a table with gamma and vb_nl")
+    number("contact_loops.gamma", loops.get("gamma", 0.02), 0)
+    numbers("contact_loops.vb_nl", loops.get("vb_nl", [14]), 0)
+    os.makedirs(f"{out}/runs", exist_ok=True)
+    os.makedirs(f"{out}/contact", exist_ok=True)
+    os.makedirs(f"{out}/report", exist_ok=True)
+    other = "yield" if basis == "torque" else "torque"
 
     mk = [f"# Generated by pipelines/sweep.py from {a.sweep}: do not edit.",
           f"BIN := {a.bin}", f"OUT := {out}", f"SCENE := {scene}", "PY := /usr/bin/python3",
@@ -244,14 +352,16 @@ def main():
         mk += SLURM_MK
     packings = sorted({(r["packing"], r["seed"]) for r in runs}, key=lambda p: (p[0] != "packing", p[1]))
     for stem, seed in packings:
-        write_if_changed(f"{out}/{stem}.args", ("" if stem == "packing" else f"--set run.seed={seed}") + "\n")
-        mk += [f"$(OUT)/{stem}.h5: $(SCENE) $(OUT)/{stem}.args", fill_recipe(stem)]
+        args = [] if stem == "packing" else ["--set", f"run.seed={seed}"]
+        write_if_changed(f"{out}/{stem}.args", shlex.join(args) + "\n")
+        mk += [f"$(OUT)/{stem}.h5: $(SCENE) $(OUT)/{stem}.args", fill_recipe(stem, args)]
     runs_h5, calibs, preds = [], [], []
     for r in runs:
         base = f"$(OUT)/runs/{r['name']}"
-        write_if_changed(f"{out}/runs/{r['name']}.args", " ".join(f"--set {s}" for s in r["sets"]) + "\n")
+        args = [w for s in r["sets"] for w in ("--set", s)]
+        write_if_changed(f"{out}/runs/{r['name']}.args", shlex.join(args) + "\n")
         mk += ["", f"{base}.h5: $(OUT)/{r['packing']}.h5 $(SCENE) {base}.args",
-               run_recipe(base, r["packing"]),
+               run_recipe(base, r["packing"], args),
                f"{base}.calib.json: {base}.h5",
                f"\t$(BIN)/wetshear-calibrate run {base}.h5 --out $@ {cal_args}",
                # E52: the cohesion from the torque through the band model, beside c* and c_eq

@@ -41,3 +41,11 @@ add_test(NAME readme_block_runs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.py ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/readme-block)
 set_tests_properties(readme_block_runs PROPERTIES LABELS unit TIMEOUT 300)
+
+# A sweep file cannot run commands (issue 32 item 1): a corpus of hostile sweep files, each
+# refused by pipelines/sweep.py (exit 2) or run under make -n and make with stand-in programs
+# without its canary appearing.
+add_test(NAME sweep_hostile_files
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_hostile.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/sweep-hostile)
+set_tests_properties(sweep_hostile_files PROPERTIES LABELS unit TIMEOUT 600)
