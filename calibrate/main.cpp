@@ -132,10 +132,13 @@ int main(int argc, char** argv) {
       std::vector<ws::OutputLock> locks;  // every output checked before the first analysis
       for (const auto& f : run_files)
         locks.emplace_back("--out", run_out.empty() ? default_calib_path(f) : std::filesystem::path(run_out), inputs);
+      // All runs analysed and their documents staged first, then committed together: a damaged
+      // run file or a full standard output leaves no new file.
+      ws::FileGroup outputs;
       for (const auto& f : run_files) {
         const auto doc = ws::calib::analyse_run(ws::calib::read_run(f), ropt);
         const std::filesystem::path out = run_out.empty() ? default_calib_path(f) : std::filesystem::path(run_out);
-        ws::calib::write_json_atomic(out, doc);
+        outputs.add_text(out, ws::json_text(doc));
         if (!verb.quiet) std::cout << out.string() << '\n';
         if (verb.verbose)
           std::cerr << fmt::format("{}: mu = {:.4g} +- {:.2g}, c* = {:.4g} +- {:.2g}\n", f,
@@ -143,13 +146,18 @@ int main(int argc, char** argv) {
                                    doc["yield"]["c_star"].value("value", NAN),
                                    doc["yield"]["c_star"].value("stderr", NAN));
       }
+      ws::check_stdout();
+      outputs.commit();
     } else if (laws->parsed()) {
       std::vector<std::filesystem::path> files(calib_files.begin(), calib_files.end());
       if (!select_file.empty()) lopt.selection = ws::calib::Selection::from_toml(select_file);
       lopt.basis = ws::calib::parse_basis(basis_text);
       std::filesystem::path laws_h5 = laws_out;
       laws_h5.replace_extension(".h5");
-      const ws::OutputLock lock_json("--out", laws_out, files), lock_h5("--out (its .h5)", laws_h5, files);
+      std::vector<std::filesystem::path> inputs = files;
+      if (!select_file.empty()) inputs.emplace_back(select_file);
+      ws::check_distinct_outputs({{"--out", laws_out}, {"--out (its .h5)", laws_h5}});
+      const ws::OutputLock lock_json("--out", laws_out, inputs), lock_h5("--out (its .h5)", laws_h5, inputs);
       ws::calib::run_laws(files, laws_out, lopt);
       if (verb.verbose) std::cerr << fmt::format("wrote {} from {} runs\n", laws_out, files.size());
     } else if (eq->parsed()) {

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <exception>
+#include <new>
 #include <iostream>
 
 #include "common/error.hpp"
@@ -37,6 +38,10 @@ int guarded_main(const std::string& program, const std::function<int()>& body) {
     std::cerr << program << ": the run became unphysical and was stopped (exit " << kExitUnphysical << "): " << e.what()
               << '\n';
     return kExitUnphysical;
+  } catch (const std::bad_alloc&) {  // never a bare exception: say what ran out (docs/reliability.md)
+    std::cerr << program << ": error: out of memory: an allocation failed; the problem needs more memory than this "
+                            "machine gives the process\n";
+    return kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << program << ": error: " << e.what() << '\n';
     return kExitFailure;

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <cerrno>
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -77,9 +79,9 @@ void write_text_atomic(const fs::path& path, const std::string& text) {
   g.commit();
 }
 
-void write_json_atomic(const fs::path& path, const nlohmann::json& doc) {
-  write_text_atomic(path, doc.dump(2) + "\n");
-}
+std::string json_text(const nlohmann::json& doc) { return doc.dump(2) + "\n"; }
+
+void write_json_atomic(const fs::path& path, const nlohmann::json& doc) { write_text_atomic(path, json_text(doc)); }
 
 nlohmann::json read_json(const fs::path& path) {
   std::ifstream in(path);
@@ -161,7 +163,60 @@ void FileGroup::commit() {
   committed_ = true;
 }
 
-OutputLock::OutputLock(const std::string& option, const fs::path& path, const std::vector<fs::path>& inputs) {
+namespace {
+
+/// `out` (a file or a directory the command writes) is `in` under any name, or `in` lies inside it.
+bool harms(const fs::path& out, const fs::path& in) {
+  std::error_code ec;
+  const fs::path co = fs::weakly_canonical(out, ec);
+  std::error_code e2;
+  const fs::path ci = fs::weakly_canonical(in, e2);
+  if (!ec && !e2) {
+    if (co == ci) return true;
+    const std::string o = co.string(), i = ci.string();
+    if (i.size() > o.size() && i.starts_with(o) && i[o.size()] == '/') return true;  // inside a sidecar directory
+  }
+  std::error_code e3;
+  if (fs::exists(out, e3) && fs::exists(in, e3) && fs::equivalent(in, out, e3)) return true;  // a hard link
+  std::error_code e4;
+  if (fs::is_directory(out, e4))
+    for (const auto& entry : fs::directory_iterator(out, e4)) {
+      std::error_code e5;
+      if (fs::equivalent(entry.path(), in, e5)) return true;  // a hard link inside it
+    }
+  return false;
+}
+
+bool is_input(const fs::path& p, const std::vector<fs::path>& inputs) {
+  for (const auto& in : inputs) {
+    std::error_code ec;
+    if (fs::equivalent(p, in, ec)) return true;
+  }
+  return false;
+}
+
+/// "NAME.partial-PID" of a process no longer alive (not this one).
+bool dead_temporary(const std::string& n, const std::string& prefix) {
+  if (!n.starts_with(prefix)) return false;
+  const std::string pid = n.substr(prefix.size());
+  if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) return false;
+  const long p = std::stol(pid);
+  return !(p == static_cast<long>(::getpid()) || ::kill(static_cast<pid_t>(p), 0) == 0 || errno == EPERM);
+}
+
+}  // namespace
+
+void check_distinct_outputs(const std::vector<std::pair<std::string, fs::path>>& outputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+    for (std::size_t j = i + 1; j < outputs.size(); ++j)
+      if (harms(outputs[i].second, outputs[j].second))
+        throw InputError(fmt::format("{} {} and {} {}: the same file; the outputs of one command must differ",
+                                     outputs[i].first, outputs[i].second.string(), outputs[j].first,
+                                     outputs[j].second.string()));
+}
+
+OutputLock::OutputLock(const std::string& option, const fs::path& path, const std::vector<fs::path>& inputs,
+                       const std::vector<fs::path>& sidecars) {
   if (path.empty()) throw InputError(option + " \"\": an output file name is needed");
   std::error_code ec;
   if (fs::is_directory(path, ec))
@@ -181,37 +236,64 @@ OutputLock::OutputLock(const std::string& option, const fs::path& path, const st
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
     throw InputError(fmt::format("{} {}: cannot write in the directory {}: {}", option, path.string(), dir.string(),
                                  std::strerror(errno)));
-  const fs::path canonical_out = fs::weakly_canonical(path, ec);
-  for (const auto& in : inputs) {
-    std::error_code e2;
-    const bool same = fs::weakly_canonical(in, e2) == canonical_out || (fs::exists(path, e2) && fs::equivalent(in, path, e2));
-    if (same)
-      throw InputError(fmt::format("{} {}: is also an input of this command; writing it would destroy the input "
-                                   "(choose another output name)", option, path.string()));
-  }
   lock_ = path.string() + ".lock";
-  fd_ = ::open(lock_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw InputError(fmt::format("{} {}: cannot create {}: {}", option, path.string(), lock_.string(), std::strerror(errno)));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  std::vector<fs::path> written{path, lock_};
+  written.insert(written.end(), sidecars.begin(), sidecars.end());
+  for (const auto& in : inputs)
+    for (const auto& w : written)
+      if (harms(w, in))
+        throw InputError(fmt::format(
+            "{} {}: {} is also an input of this command ({}); writing it would destroy the input (choose another "
+            "output name)", option, path.string(), w == path ? "the output" : "the file written beside it, " + w.string(),
+            in.string()));
+  const char* delay = std::getenv("WETSHEAR_TEST_LOCK_DELAY_MS");
+  for (int attempt = 0;; ++attempt) {
+    fd_ = ::open(lock_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw InputError(fmt::format("{} {}: cannot create {}: {}", option, path.string(), lock_.string(),
+                                   std::strerror(errno)));
+    if (delay && attempt == 0) ::usleep(static_cast<useconds_t>(std::strtoul(delay, nullptr, 10) * 1000));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(fmt::format("{} {}: another process is writing this output now (it holds {}); wait for it or "
+                                   "choose another output name", option, path.string(), lock_.string()));
+    }
+    // The lock counts only on the file that is at lock_ now: its holder may have removed it
+    // (and another process created a new one) between our open and our flock.
+    struct stat held {}, now {};
+    if (::fstat(fd_, &held) == 0 && ::stat(lock_.c_str(), &now) == 0 && held.st_dev == now.st_dev &&
+        held.st_ino == now.st_ino)
+      break;
     ::close(fd_);
     fd_ = -1;
-    throw InputError(fmt::format("{} {}: another process is writing this output now (it holds {}); wait for it or "
-                                 "choose another output name", option, path.string(), lock_.string()));
+    if (attempt == 100)
+      throw InputError(fmt::format("{} {}: cannot take the lock {}: other processes keep replacing it", option,
+                                   path.string(), lock_.string()));
   }
-  // Under the lock, temporaries of this output are those of writers that died.
-  for (const std::string& prefix : {name + ".partial-", name + ".ckpt.partial-"})
-    for (const auto& entry : fs::directory_iterator(dir, ec)) {
-      const std::string n = entry.path().filename().string();
-      if (!n.starts_with(prefix)) continue;
-      const std::string pid = n.substr(prefix.size());
-      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) continue;
-      const long p = std::stol(pid);
-      if (p == static_cast<long>(::getpid()) || ::kill(static_cast<pid_t>(p), 0) == 0 || errno == EPERM)
-        continue;  // its writer is alive
+  // Under the lock, temporaries of this output and its sidecars are those of writers that died.
+  std::vector<fs::path> mine{path};
+  mine.insert(mine.end(), sidecars.begin(), sidecars.end());
+  for (const auto& m : mine) {
+    const fs::path mdir = directory_of(m);
+    const std::string prefix = m.filename().string() + ".partial-";
+    for (const auto& entry : fs::directory_iterator(mdir, ec)) {
+      if (!dead_temporary(entry.path().filename().string(), prefix) || is_input(entry.path(), inputs)) continue;
       std::error_code e2;
       fs::remove(entry.path(), e2);
     }
+    std::error_code e3;
+    if (m != path && fs::is_directory(m, e3))
+      for (const auto& entry : fs::directory_iterator(m, e3)) {
+        const std::string n = entry.path().filename().string();
+        const auto at = n.rfind(".partial-");
+        if (at == std::string::npos || !dead_temporary(n, n.substr(0, at) + ".partial-") ||
+            is_input(entry.path(), inputs))
+          continue;
+        std::error_code e2;
+        fs::remove(entry.path(), e2);
+      }
+  }
 }
 
 OutputLock::~OutputLock() {

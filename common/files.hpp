@@ -21,6 +21,9 @@ void write_text_atomic(const std::filesystem::path& path, const std::string& tex
 /// (for FileGroup); throws naming the file and the reason (e.g. a full disk).
 std::filesystem::path stage_text(const std::filesystem::path& path, const std::string& text);
 
+/// The text of a JSON document as the programs write it: indented, with a final newline.
+std::string json_text(const nlohmann::json& doc);
+
 /// `doc` indented, atomically.
 void write_json_atomic(const std::filesystem::path& path, const nlohmann::json& doc);
 
@@ -62,14 +65,23 @@ class FileGroup {
 /// program writes. The constructor refuses (InputError, exit 2, naming `option`) an empty
 /// path, an existing directory, a directory that cannot be created or written, a name too
 /// long for the file system, and a path that is one of `inputs` (the same file under any
-/// name). It then takes an exclusive lock on "<path>.lock", so that a second command
-/// writing the same output fails at once instead of both reporting success, and removes
-/// the temporary files "<path>.partial-PID" and "<path>.ckpt.partial-PID" that writers
-/// killed earlier left. The destructor releases the lock and removes the lock file.
+/// name: path, `./`, symbolic or hard link). The same holds for every file written beside
+/// the output (`sidecars`: OUT.xmf, OUT.ckpt, OUT_vtu/, ...; and the lock file itself): none
+/// may be an input, nor may an input lie inside a sidecar directory. It then takes an
+/// exclusive lock on "<path>.lock", so that a second command writing the same output fails
+/// at once instead of both reporting success, and removes the temporaries that writers
+/// killed earlier left: "<path>.partial-PID", "<sidecar>.partial-PID" and, inside a sidecar
+/// directory, "*.partial-PID", of processes no longer alive (never an input). The lock
+/// cannot race: the holder removes the lock file before it closes it, and a process whose
+/// flock succeeded on a lock file that is no longer the one at "<path>.lock" (removed or
+/// replaced between its open and its flock) starts again. The destructor releases the
+/// lock and removes the lock file. For the test of that race, the environment variable
+/// WETSHEAR_TEST_LOCK_DELAY_MS puts a delay between the open and the flock.
 class OutputLock {
  public:
   OutputLock(const std::string& option, const std::filesystem::path& path,
-             const std::vector<std::filesystem::path>& inputs = {});
+             const std::vector<std::filesystem::path>& inputs = {},
+             const std::vector<std::filesystem::path>& sidecars = {});
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
   OutputLock(OutputLock&& o) noexcept : lock_(std::move(o.lock_)), fd_(o.fd_) { o.fd_ = -1; }
@@ -79,6 +91,10 @@ class OutputLock {
   std::filesystem::path lock_;
   int fd_ = -1;
 };
+
+/// Refuse (InputError, exit 2) two outputs of one command that are the same file under any
+/// name (e.g. `predict --out X.band.csv --csv X`).
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs);
 
 /// Flush standard output and throw (exit 1) if any write to it failed (/dev/full, a full
 /// disk): a program must not exit 0 having lost its output.

@@ -68,6 +68,7 @@ int run_predict(const PredictArgs& a) {
   if (!a.density_from.empty()) inputs.emplace_back(a.density_from);
   inputs.insert(inputs.end(), a.runs.begin(), a.runs.end());
   std::optional<ws::OutputLock> lock_out, lock_csv;
+  if (!a.out.empty() && !a.csv.empty()) ws::check_distinct_outputs({{"--out", a.out}, {"--csv", a.csv + ".band.csv"}});
   if (!a.out.empty()) lock_out.emplace("--out", a.out, inputs);
   if (!a.csv.empty()) lock_csv.emplace("--csv", a.csv + ".band.csv", inputs);
   const wc::Laws laws = read_document(a.laws, [&] { return wc::read_laws(a.laws); });
@@ -118,6 +119,7 @@ int run_predict(const PredictArgs& a) {
     files.add_text(a.out, text);
   }
   if (!a.csv.empty()) files.add_text(a.csv + ".band.csv", wc::band_csv(p));
+  ws::check_stdout();  // the JSON on a full standard output: no CSV either
   files.commit();
   if (!a.verbosity.quiet)  // the warnings are in the JSON too
     for (const auto& w : warnings) std::cerr << "wetshear-continuum: warning: " << w << '\n';
@@ -184,6 +186,11 @@ int main(int argc, char** argv) {
     if (*inv) {
       if (!inv_out.empty() && inv_files.size() != 1)
         throw ws::InputError("--out names one file but " + std::to_string(inv_files.size()) + " inputs were given");
+      // Every output checked and claimed first (none may be any of the inputs), all documents
+      // staged, then committed together: a failure anywhere leaves no new file.
+      const std::vector<std::filesystem::path> inputs(inv_files.begin(), inv_files.end());
+      std::vector<std::filesystem::path> outs;
+      std::vector<ws::OutputLock> locks;
       for (const auto& f : inv_files) {
         std::filesystem::path out = inv_out;
         if (out.empty()) {
@@ -193,9 +200,15 @@ int main(int argc, char** argv) {
                                                                                      : out.stem().string();
           out.replace_filename(stem + ".ct.json");
         }
-        const ws::OutputLock lock("--out", out, {std::filesystem::path(f)});
+        locks.emplace_back("--out", out, inputs);
+        outs.push_back(out);
+      }
+      ws::FileGroup files;
+      for (std::size_t i = 0; i < inv_files.size(); ++i) {
+        const std::string& f = inv_files[i];
+        const std::filesystem::path& out = outs[i];
         const auto doc = read_document(f, [&] { return wc::add_torque_cohesion(wc::read_json_file(f), f); });
-        wc::write_file_atomic(out, doc.dump(2) + "\n");
+        files.add_text(out, ws::json_text(doc));
         if (!doc["torque_cohesion"]["compare"]["agree"].get<bool>())
           std::cerr << "wetshear-continuum: note: " << f << ": "
                     << doc["torque_cohesion"]["compare"]["note"].get<std::string>() << '\n';
@@ -204,6 +217,8 @@ int main(int argc, char** argv) {
                     << doc["torque_cohesion"]["warning"].get<std::string>() << '\n';
         std::cout << out.string() << '\n';
       }
+      ws::check_stdout();
+      files.commit();
       return 0;
     }
     if (pa.vb_nl && !(*pa.vb_nl >= 0.0 && std::isfinite(*pa.vb_nl)))

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
+#include <string_view>
 
 #include "common/cli.hpp"
 #include "common/error.hpp"
@@ -52,6 +54,13 @@ std::pair<double, double> parse_window(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // SIGTERM/SIGINT to a run are handled from the start (a signal while it parses, loads or
+  // locks makes it stop at step 0 with exit 75, like one later); other commands keep the default.
+  for (int i = 1; i < argc; ++i)
+    if (argv[i][0] != '-') {
+      if (std::string_view(argv[i]) == "run") ws::dem::scene::install_stop_handlers();
+      break;
+    }
   return ws::cli::guarded_main("wetshear-dem", [&]() -> int {
     CLI::App app{"wetshear-dem: discrete element simulations of wet granular materials in a split-bottom ring shear cell"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-dem"));
@@ -276,13 +285,19 @@ int main(int argc, char** argv) {
         if (stem.ends_with(".h5")) stem.resize(stem.size() - 3);
         cg_out = fmt::format("{}.cg-w{:g}.h5", stem, cg_width);
       }
-      const ws::OutputLock lock("--out", cg_out, {cg_run});
+      const ws::OutputLock lock("--out", cg_out, {cg_run}, {ws::dem::io::xdmf_path(cg_out)});
       ws::dem::cg::recompute(cg_run, o, t0, t1, cg_out);
       const auto xmf = ws::dem::io::write_fields_xdmf(cg_out);
       if (!verb.quiet) std::cerr << "wrote " << cg_out << " and " << xmf.string() << "\n";
       return 0;
     }
     if (*xdmf_cmd) {
+      // Every check before the first file is written: the node count, the wedge angle, the paths.
+      if (xdmf_revolve) ws::dem::io::check_revolved_vts(xdmf_run, xdmf_revolve);
+      const ws::OutputLock lock("RUN.xmf", ws::dem::io::xdmf_path(xdmf_run), {xdmf_run});
+      std::optional<ws::OutputLock> lock_vts;
+      if (xdmf_revolve) lock_vts.emplace("RUN.revolved.vts", ws::dem::io::revolved_vts_path(xdmf_run),
+                                         std::vector<std::filesystem::path>{xdmf_run});
       std::string wrote = ws::dem::io::write_fields_xdmf(xdmf_run).string();
       if (xdmf_revolve) wrote += " and " + ws::dem::io::write_revolved_vts(xdmf_run, xdmf_revolve).string();
       if (!verb.quiet) std::cerr << "wrote " << wrote << "\n";
@@ -317,14 +332,13 @@ int main(int argc, char** argv) {
       if (ckpt_steps < 0) throw ws::InputError(fmt::format("--checkpoint-steps {}: allowed >= 0 (0: by wall time)", ckpt_steps));
       std::vector<std::filesystem::path> inputs{run_scene};
       if (!packing_file.empty()) inputs.emplace_back(packing_file);
-      const ws::OutputLock lock("--out", out_file, inputs);
+      const ws::OutputLock lock("--out", out_file, inputs, ws::dem::scene::run_sidecars(out_file));
       ws::dem::scene::RunOptions ro;
       ro.out = out_file;
       if (!packing_file.empty()) ro.packing = packing_file;
       ro.resume = !no_resume;
       ro.progress = !verb.quiet;
       ro.checkpoint_every_steps = static_cast<std::uint64_t>(ckpt_steps);
-      ws::dem::scene::install_stop_handlers();  // SIGTERM/SIGINT: checkpoint, exit kExitInterrupted
       if (ws::dem::scene::run_split_bottom(cfg, ro) == ws::dem::scene::RunStatus::Interrupted)
         return ws::dem::scene::kExitInterrupted;
       return 0;

@@ -96,11 +96,15 @@ std::filesystem::path write_fields_xdmf(const std::filesystem::path& h5_file) {
   return out;
 }
 
-std::filesystem::path write_revolved_vts(const std::filesystem::path& h5_file, int n_phi) {
+void check_revolved_vts(const std::filesystem::path& h5_file, int n_phi) {
   if (n_phi < 2 || n_phi > 720) throw InputError(fmt::format("--revolve {}: expected 2 .. 720 angular nodes", n_phi));
-  const FieldsLayout L = read_fields_layout(h5_file);
-  if (!(L.wedge_angle > 0))
+  if (!(read_fields_layout(h5_file).wedge_angle > 0))
     throw InputError(fmt::format("{}: no wedge angle (/fields wedge_angle or /parameters Phi)", h5_file.string()));
+}
+
+std::filesystem::path write_revolved_vts(const std::filesystem::path& h5_file, int n_phi) {
+  check_revolved_vts(h5_file, n_phi);
+  const FieldsLayout L = read_fields_layout(h5_file);
   const std::size_t nr = L.r.size(), nz = L.z.size(), np = static_cast<std::size_t>(n_phi);
   // VTK order: the first index (here z) fastest, then r, then phi.
   std::vector<Vec3> pts;

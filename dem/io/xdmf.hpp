@@ -34,6 +34,9 @@ std::filesystem::path revolved_vts_path(const std::filesystem::path& h5_file);
 
 /// Write the (r, z) sidecar of `h5_file` (atomically); returns its path.
 std::filesystem::path write_fields_xdmf(const std::filesystem::path& h5_file);
+/// The checks write_revolved_vts makes before it writes (InputError, exit 2): 2 <= n_phi <=
+/// 720, and a wedge angle in the file.
+void check_revolved_vts(const std::filesystem::path& h5_file, int n_phi);
 /// Write the revolved view with n_phi >= 2 angular nodes over the wedge; returns its path.
 std::filesystem::path write_revolved_vts(const std::filesystem::path& h5_file, int n_phi);
 

@@ -523,6 +523,11 @@ void install_stop_handlers() {
 
 std::filesystem::path checkpoint_path(const std::filesystem::path& out) { return out.string() + ".ckpt"; }
 
+std::vector<std::filesystem::path> run_sidecars(const std::filesystem::path& out) {
+  const std::string o = out.string();
+  return {checkpoint_path(out), io::xdmf_path(out), o + ".pvd", o + "_vtu", o + "_snapshots"};
+}
+
 RunStatus run_split_bottom(const config::Config& cfg, const RunOptions& opts) {
   const SceneParams sp = params_from(cfg);
   if (sp.threads > 0) omp_set_num_threads(sp.threads);

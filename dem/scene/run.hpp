@@ -21,6 +21,9 @@ struct RunOptions {
 
 /// Checkpoint path for a run file.
 std::filesystem::path checkpoint_path(const std::filesystem::path& out);
+/// Every file and folder a run writes beside its run file OUT: OUT.ckpt, OUT.xmf, OUT.pvd,
+/// OUT_vtu/, OUT_snapshots/ (checked against the inputs before the run starts, ws::OutputLock).
+std::vector<std::filesystem::path> run_sidecars(const std::filesystem::path& out);
 
 /// Exit status of `wetshear-dem run` stopped by SIGTERM or SIGINT: the checkpoint is written,
 /// the run file is not; the same command resumes (EX_TEMPFAIL of sysexits.h; docs/cluster.md).

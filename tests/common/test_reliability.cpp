@@ -110,8 +110,34 @@ TEST(OutputLock, RemovesTemporariesOfDeadWritersOnly) {
   const std::string alive = "run.h5.partial-" + std::to_string(::getppid());
   spit(d / alive, "");
   spit(d / "other.h5.partial-999999999", "");  // another output's
-  const ws::OutputLock lock("--out", d / "run.h5");
-  EXPECT_EQ(names(d), (std::vector<std::string>{"other.h5.partial-999999999", "run.h5.lock", alive}));
+  fs::create_directories(d / "run.h5_vtu");
+  spit(d / "run.h5_vtu" / "snap_0000001.vtu.partial-999999999", "");  // in a sidecar folder
+  spit(d / "run.h5_vtu" / "snap_0000000.vtu", "");
+  spit(d / "run.h5.xmf.partial-999999997", "");
+  spit(d / "run.h5.pvd.partial-999999996", "");  // not a sidecar named here: stays
+  const ws::OutputLock lock("--out", d / "run.h5", {}, {d / "run.h5.ckpt", d / "run.h5.xmf", d / "run.h5_vtu"});
+  EXPECT_EQ(names(d), (std::vector<std::string>{"other.h5.partial-999999999", "run.h5.lock", alive,
+                                                "run.h5.pvd.partial-999999996", "run.h5_vtu"}));
+  EXPECT_EQ(names(d / "run.h5_vtu"), (std::vector<std::string>{"snap_0000000.vtu"}));
+}
+
+TEST(OutputLock, NoFileWrittenBesideTheOutputMayBeAnInput) {
+  const fs::path d = scratch("lock_sidecar");
+  spit(d / "R.h5.ckpt", "input");
+  fs::create_directories(d / "R.h5_vtu");
+  spit(d / "R.h5_vtu" / "p.h5", "input");
+  fs::create_hard_link(d / "R.h5.ckpt", d / "hard");
+  const std::vector<fs::path> sidecars{d / "R.h5.ckpt", d / "R.h5_vtu"};
+  EXPECT_THROW(ws::OutputLock("--out", d / "R.h5", {d / "R.h5.ckpt"}, sidecars), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "R.h5", {d / "." / "hard"}, sidecars), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "R.h5", {d / "R.h5_vtu" / "p.h5"}, sidecars), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "R.h5", {d / "R.h5.lock"}), ws::InputError);
+  EXPECT_NO_THROW(ws::OutputLock("--out", d / "S.h5", {d / "R.h5.ckpt", d / "R.h5_vtu" / "p.h5"},
+                                 {d / "S.h5.ckpt", d / "S.h5_vtu"}));
+  EXPECT_EQ(slurp(d / "R.h5.ckpt"), "input");
+  EXPECT_THROW(ws::check_distinct_outputs({{"--out", d / "X.band.csv"}, {"--csv", d / "." / "X.band.csv"}}),
+               ws::InputError);
+  EXPECT_NO_THROW(ws::check_distinct_outputs({{"--out", d / "X.json"}, {"--csv", d / "X.band.csv"}}));
 }
 
 TEST(Checksum, EveryDatasetIsCheckedAndAFlippedBitIsRefused) {

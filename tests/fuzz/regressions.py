@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Regression tests of issue 22's items 1-13 (docs/reliability.md), against the real binaries.
+"""Regression tests of issue 22's items 1-13 and issue 32's items 2-10 (docs/reliability.md), against
+the real binaries (issue 32's item 1, sweep files: tests/pipelines/sweep_hostile.py).
 
   regressions.py BIN_DIR SCRATCH_DIR
 
@@ -264,6 +265,136 @@ for rho in ("1e5", "3e4"):
     else:
         check(rc == 2 and "contact.k" in err or "start checks" in err,
               f"13 density {rho}: fill refuses (exit 2, naming why) instead of writing a packing run refuses")
+
+# ---------------------------------------------------------------- issue 32
+def fresh(name):
+    d = f"{S}/{name}"
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    return d
+
+
+def new_files(d, before):
+    return sorted(set(os.listdir(d)) - set(before))
+
+
+# 32.2 No command writes over one of its inputs, sidecars included, under any alias.
+d = fresh("i32-2")
+shutil.copy(P, f"{d}/R.h5.ckpt")
+shutil.copy(P, f"{d}/Q.xmf")
+shutil.copy(TINY, f"{d}/R.h5.xmf")
+shutil.copy(R, f"{d}/W.xmf")
+os.makedirs(f"{d}/O.h5_vtu")
+shutil.copy(P, f"{d}/O.h5_vtu/p.h5")
+shutil.copy(os.path.join(ROOT, "pipelines", "sweeps", "tiny.toml"), f"{d}/S.toml")
+shutil.copy(P, f"{d}/T.h5.partial-999999")  # named like a dead writer's temporary of T.h5
+os.symlink(f"{d}/R.h5.ckpt", f"{d}/link.ckpt")
+for what, argv, victim in [
+        ("run --packing R.h5.ckpt --out R.h5 --no-resume",
+         [DEM, "run", "--config", TINY, "--packing", f"{d}/R.h5.ckpt", "--out", f"{d}/R.h5", "--no-resume", "--quiet"],
+         "R.h5.ckpt"),
+        ("run --packing Q.xmf --out Q", [DEM, "run", "--config", TINY, "--packing", f"{d}/Q.xmf", "--out", f"{d}/Q",
+                                         "--quiet"], "Q.xmf"),
+        ("run --config R.h5.xmf --out R.h5", [DEM, "run", "--config", f"{d}/R.h5.xmf", "--packing", P, "--out",
+                                              f"{d}/./R.h5", "--quiet"], "R.h5.xmf"),
+        ("run --packing O.h5_vtu/p.h5 --out O.h5", [DEM, "run", "--config", TINY, "--packing", f"{d}/O.h5_vtu/p.h5",
+                                                    "--out", f"{d}/O.h5", "--quiet"], "O.h5_vtu/p.h5"),
+        ("cg W.xmf --out W", [DEM, "cg", f"{d}/W.xmf", "--window", "0.1,0.3", "--out", f"{d}/W"], "W.xmf"),
+        ("laws --select S.toml --out S.toml", [CAL, "laws", C, "--select", f"{d}/S.toml", "--out", f"{d}/S.toml",
+                                               "--allow-partial"], "S.toml"),
+        ("run --packing T.h5.partial-999999 --out T.h5",
+         [DEM, "run", "--config", TINY, "--packing", f"{d}/T.h5.partial-999999", "--out", f"{d}/T.h5", "--quiet"] + SHORT,
+         "T.h5.partial-999999"),
+]:
+    h = sha(f"{d}/{victim}")
+    rc, err, dt = run(argv)
+    # an input named like a dead writer's temporary of the output is read, not cleaned up
+    temporary = ".partial-" in victim
+    check((rc == 0 if temporary else rc == 2 and "input" in err) and os.path.exists(f"{d}/{victim}")
+          and sha(f"{d}/{victim}") == h, f"32.2 {what}: exit {0 if temporary else 2}, the input unchanged "
+                                         f"(rc {rc}, {dt:.2f} s) {err[-200:]}")
+rc, err, _ = run([CON, "predict", "--laws", f"{DATA}/laws.json", "--config", TINY, "--out", f"{d}/X.band.csv",
+                  "--csv", f"{d}/X"])
+check(rc == 2 and not os.path.exists(f"{d}/X.band.csv"), f"32.2 predict --out X.band.csv --csv X: exit 2 (rc {rc})")
+
+# 32.3 Every check before the first write; a failed command leaves nothing new.
+d = fresh("i32-3")
+shutil.copy(R, f"{d}/R.h5")
+for n in ("1", "-1", "721", "2147483648"):
+    before = os.listdir(d)
+    rc, err, _ = run([DEM, "xdmf", f"{d}/R.h5", "--revolve", n])
+    check(rc == 2 and new_files(d, before) == [], f"32.3 xdmf --revolve {n}: exit 2, nothing written "
+                                                  f"({new_files(d, before)}, rc {rc})")
+shutil.copy(C, f"{d}/a.calib.json")
+shutil.copy(C, f"{d}/b.calib.json")
+os.makedirs(f"{d}/b.ct.json")
+before = os.listdir(d)
+rc, err, _ = run([CON, "invert", f"{d}/a.calib.json", f"{d}/b.calib.json"])
+check(rc == 2 and new_files(d, before) == [], f"32.3 invert a b with b.ct.json a directory: exit 2, no a.ct.json "
+                                              f"({new_files(d, before)}, rc {rc})")
+shutil.copy(R, f"{d}/a.h5")
+with open(R, "rb") as f:
+    data = f.read()
+with open(f"{d}/b.h5", "wb") as f:
+    f.write(data[: len(data) // 2])
+before = os.listdir(d)
+rc, err, _ = run([CAL, "run", f"{d}/a.h5", f"{d}/b.h5", "--p-min", "0"])
+check(rc == 2 and new_files(d, before) == [], f"32.3 calibrate run a.h5 b.h5, b damaged: exit 2, no a.calib.json "
+                                              f"({new_files(d, before)}, rc {rc})")
+os.remove(f"{d}/b.h5")
+shutil.rmtree(f"{d}/b.ct.json")
+for what, argv in [("calibrate run", [CAL, "run", f"{d}/a.h5", "--p-min", "0"]),
+                   ("invert", [CON, "invert", f"{d}/a.calib.json"]),
+                   ("predict --csv (JSON on stdout)", [CON, "predict", "--laws", f"{DATA}/laws.json", "--config", TINY,
+                                                       "--csv", f"{d}/P"])]:
+    before = os.listdir(d)
+    with open("/dev/full", "w") as full:
+        rc, err, _ = run(argv, stdout=full)
+    check(rc == 1 and new_files(d, before) == [], f"32.3 {what} > /dev/full: exit 1, nothing new "
+                                                  f"({new_files(d, before)}, rc {rc})")
+
+# 32.5 The output lock cannot race: a process delayed between its open and its flock (while
+# the first holder finished and removed the lock file, and a third took a new one) must not
+# write the output beside the third.
+d = fresh("i32-5")
+out = f"{d}/race.h5"
+base = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--no-resume"]
+late = subprocess.Popen(base + SHORT, stderr=subprocess.PIPE, env=dict(os.environ, WETSHEAR_TEST_LOCK_DELAY_MS="2500"))
+time.sleep(0.3)  # `late` has opened race.h5.lock and sleeps before its flock
+rc1, err1, _ = run(base + SHORT)  # takes the lock, runs, removes race.h5.lock
+third = subprocess.Popen(base + ["--set", "time.t_end=0.4"], stderr=subprocess.PIPE)  # holds a new lock file
+rc_late, rc_third = late.wait(60), third.wait(120)
+check(rc1 == 0 and sorted([rc_late, rc_third]) == [0, 2],
+      f"32.5 lock race (injected delay): the delayed writer and the third are not both successful "
+      f"(first {rc1}, delayed {rc_late}, third {rc_third})")
+
+# 32.6 A signal during start-up (before the handlers used to be installed) stops the run with
+# exit 75 and a checkpoint; the same command then completes. Temporaries of dead writers of
+# the XDMF sidecar, the PVD series and the VTU folder are removed.
+d = fresh("i32-6")
+for delay in (0.03, 0.06, 0.1, 0.15):
+    out = f"{d}/sig.h5"
+    argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet"] + SHORT
+    p = subprocess.Popen(argv, stderr=subprocess.PIPE)
+    time.sleep(delay)
+    p.send_signal(signal.SIGTERM)
+    rc = p.wait(60)
+    rc2, err2, _ = run(argv)
+    check(rc == 75 and rc2 == 0 and h5py.is_hdf5(out), f"32.6 SIGTERM {delay} s after the start: exit 75, then the "
+                                                       f"resume completes (rc {rc}, {rc2})")
+    os.remove(out)
+out = f"{d}/lit.h5"
+os.makedirs(f"{out}_vtu")
+stale = [f"{out}.xmf.partial-999999", f"{out}.pvd.partial-999999", f"{out}_vtu/snap_0000000.vtu.partial-999999"]
+alive = f"{out}.xmf.partial-{os.getpid()}"
+for n in stale + [alive]:
+    open(n, "w").close()
+rc, err, _ = run([DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet",
+                  "--set", "output.snapshot_interval=0.01"] + SHORT)
+check(rc == 0 and not any(os.path.exists(n) for n in stale) and os.path.exists(alive),
+      f"32.6 stale .xmf/.pvd/_vtu temporaries of dead writers removed, a live writer's kept (rc {rc}, "
+      f"{[n for n in stale if os.path.exists(n)]})")
+os.remove(alive)
 
 print(f"{len(failures)} failed" if failures else "reliability regressions: all checks passed")
 sys.exit(1 if failures else 0)
