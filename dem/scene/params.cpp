@@ -228,8 +228,8 @@ bool defines_packing(const std::string& key) {
          key == "neighbours.skin";  // the settling step is fill.dt_over_tcol, not the shear's
 }
 
-bool is_output_only(const std::string& key) {
-  return key.starts_with("output.") || key == "run.threads" || key == "run.deterministic" || key == "scene.name";
+bool may_change_on_resume(const std::string& key) {
+  return key == "run.threads" || key == "output.checkpoint_interval";
 }
 
 std::string fingerprint(const config::Config& cfg, bool (*pick)(const std::string&)) {

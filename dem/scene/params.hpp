@@ -56,8 +56,10 @@ AnyContact make_contact(const SceneParams& sp);
 
 /// Keys that define a settled packing (geometry, particles, the dry contact, fill, seed).
 bool defines_packing(const std::string& key);
-/// Keys that do not change the physics of a run (output, threads).
-bool is_output_only(const std::string& key);
+/// Keys a resumed run may change: they change neither the physics nor any output (the number
+/// of threads: run.deterministic gives the same bits for any; the wall time between
+/// checkpoints). Every other key is in the checkpoint's fingerprint (docs/reliability.md).
+bool may_change_on_resume(const std::string& key);
 /// "key=value" lines of the keys selected by `pick`: fingerprints for packings and checkpoints.
 std::string fingerprint(const config::Config& cfg, bool (*pick)(const std::string&));
 

@@ -10,8 +10,11 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <numbers>
+#include <vector>
 
+#include "common/checksum.hpp"
 #include "common/error.hpp"
 #include "common/h5.hpp"
 #include "dem/cg/accumulator.hpp"
@@ -294,6 +297,40 @@ struct FailedRunCleanup {
   }
 };
 
+/// The keys whose values differ between two fingerprints ("key=value" lines), with both
+/// values: "output.ts_interval (0.1 in the checkpoint, 0.05 now), ..."; empty if equal.
+std::string fingerprint_difference(const std::string& then, const std::string& now) {
+  const auto parse = [](const std::string& fp) {
+    std::map<std::string, std::string> m;
+    std::size_t start = 0;
+    while (start < fp.size()) {
+      auto end = fp.find('\n', start);
+      if (end == std::string::npos) end = fp.size();
+      const std::string line = fp.substr(start, end - start);
+      const auto eq = line.find('=');
+      if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 1);
+      start = end + 1;
+    }
+    return m;
+  };
+  const auto a = parse(then), b = parse(now);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : a)
+    if (!b.contains(k) || b.at(k) != v) keys.push_back(k);
+  for (const auto& [k, v] : b)
+    if (!a.contains(k)) keys.push_back(k);
+  std::string s;
+  for (const auto& k : keys) {
+    const auto shown = [](const std::map<std::string, std::string>& m, const std::string& key) {
+      const auto it = m.find(key);
+      if (it == m.end()) return std::string("not recorded");
+      return it->second.size() > 80 ? it->second.substr(0, 77) + "..." : it->second;
+    };
+    s += fmt::format("{}{} ({} in the checkpoint, {} now)", s.empty() ? "" : ", ", k, shown(a, k), shown(b, k));
+  }
+  return s;
+}
+
 cg::Grid cg_grid(const SceneParams& sp) {
   return {sp.geom.R_i + 0.5 * sp.cg_spacing, sp.geom.R_o, 0.0, sp.geom.H + sp.d_p, sp.cg_spacing};
 }
@@ -314,7 +351,12 @@ std::uint64_t shear_steps(const SceneParams& sp) {
 template <class Law>
 RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp, const RunOptions& opts) {
   const auto ckpt = checkpoint_path(opts.out);
-  const std::string fp = fingerprint(cfg, [](const std::string& k) { return !is_output_only(k); });
+  // The packing: its path for the record, its checksum in the fingerprint (another file, or
+  // the same name with other content, is another run).
+  const std::string packing_path = opts.packing ? opts.packing->string() : "none (filled by the run from the scene)";
+  const std::string packing_sha = opts.packing ? sha256_file(*opts.packing) : "none (filled by the run from the scene)";
+  const std::string fp =
+      fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); }) + "packing_sha256=" + packing_sha + "\n";
   const Periodicity per(sp.geom.Phi);
   const SmoothWalls walls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal};
   EngineSettings es;
@@ -340,9 +382,12 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
   if (opts.resume && std::filesystem::exists(ckpt)) {
     h5::Reader r(ckpt);
     const auto& root = r.root();
-    if (root.attr_string("fingerprint") != fp)
-      throw InputError(fmt::format("checkpoint {} belongs to a run with other parameters; delete it to start afresh",
-                                   ckpt.string()));
+    const std::string differ = fingerprint_difference(root.attr_string("fingerprint"), fp);
+    if (!differ.empty())
+      throw InputError(fmt::format("checkpoint {} was written with other settings: {}; resume with the settings it "
+                                   "was written with, or start afresh with --no-resume (keys a resume may change: "
+                                   "run.threads, output.checkpoint_interval)",
+                                   ckpt.string(), differ));
     eng.emplace(law, io::read_state(root.open_group("state")), per, walls, es);
     ts.read(root.open_group("timeseries"));
     acc = cg::Accumulator::load(root.open_group("cg"));
@@ -470,6 +515,8 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
   root.attr("cpu_time", cpu_before + cpu, "s");  // all threads, shear loop only (not fill)
   root.attr("threads", static_cast<long long>(omp_get_max_threads()));
   root.attr("deterministic", sp.deterministic);  // run.deterministic
+  root.attr("packing", packing_path);            // the --packing file as given
+  root.attr("packing_sha256", packing_sha);
   root.attr("particle_steps_per_s", steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
             "1/s");
   auto pg = root.create_group("parameters");

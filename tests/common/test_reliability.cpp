@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "common/checksum.hpp"
 #include "common/error.hpp"
 #include "common/files.hpp"
 #include "common/h5.hpp"
@@ -188,4 +189,17 @@ TEST(Writer, TheRenamedFileIsClosedEvenWhileTheCallerHoldsAGroup) {
   w.commit();  // g is still alive here
   const std::string cmd = "/usr/bin/python3 -c \"import h5py, sys; h5py.File(sys.argv[1], 'r')\" " + p.string();
   EXPECT_EQ(std::system(cmd.c_str()), 0) << "another process can open the committed file";
+}
+
+TEST(Checksum, Sha256OfTheStandardVectors) {  // FIPS 180-4 examples
+  EXPECT_EQ(ws::sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(ws::sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(ws::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(ws::sha256_hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  const fs::path d = scratch("sha_file");
+  spit(d / "f", std::string(100000, 'a'));
+  EXPECT_EQ(ws::sha256_file(d / "f"), ws::sha256_hex(std::string(100000, 'a')));
+  EXPECT_THROW(ws::sha256_file(d / "missing"), ws::InputError);
 }

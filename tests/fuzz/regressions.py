@@ -353,6 +353,38 @@ for what, argv in [("calibrate run", [CAL, "run", f"{d}/a.h5", "--p-min", "0"]),
     check(rc == 1 and new_files(d, before) == [], f"32.3 {what} > /dev/full: exit 1, nothing new "
                                                   f"({new_files(d, before)}, rc {rc})")
 
+# 32.4 A resume never mixes settings: a key that changes the output, or another packing, is
+# refused with exit 2 naming it; run.threads may change; the run file records the packing.
+d = fresh("i32-4")
+P2 = f"{d}/packing2.h5"
+subprocess.run([DEM, "fill", "--config", TINY, "--out", P2, "--quiet", "--set", "run.seed=2"], check=True)
+out = f"{d}/res.h5"
+argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--set", "time.t_end=1.0"]
+p = subprocess.Popen(argv, stderr=subprocess.PIPE)
+time.sleep(0.6)
+p.send_signal(signal.SIGTERM)
+rc = p.wait(60)
+check(rc == 75 and os.path.exists(out + ".ckpt"), f"32.4 setup: SIGTERM leaves a checkpoint (rc {rc})")
+ck = sha(out + ".ckpt")
+for what, extra, word in [("output.ts_interval", ["--set", "output.ts_interval=0.05"], "output.ts_interval"),
+                          ("output.keep_snapshots", ["--set", "output.keep_snapshots=true"], "output.keep_snapshots"),
+                          ("scene.name", ["--set", "scene.name=other"], "scene.name")]:
+    rc, err, dt = run(argv + extra)
+    check(rc == 2 and word in err and dt < 5 and sha(out + ".ckpt") == ck and not os.path.exists(out),
+          f"32.4 resume with another {what}: exit 2 naming it, the checkpoint kept (rc {rc}) {err[-200:]}")
+rc, err, _ = run([a if a != P else P2 for a in argv])
+check(rc == 2 and "packing_sha256" in err and sha(out + ".ckpt") == ck,
+      f"32.4 resume with another --packing: exit 2 naming the packing (rc {rc}) {err[-200:]}")
+shutil.copy(P, f"{d}/same-bytes.h5")
+rc, err, _ = run([a if a != P else f"{d}/same-bytes.h5" for a in argv] + ["--set", "run.threads=2"])
+import hashlib  # noqa: E402
+with h5py.File(out) as f:
+    rec = (f.attrs.get("packing"), f.attrs.get("packing_sha256"))
+want = hashlib.sha256(open(P, "rb").read()).hexdigest()
+check(rc == 0 and rec[1] == want and rec[0] == f"{d}/same-bytes.h5",
+      f"32.4 resume with the same packing under another name and run.threads=2 completes; the run file records "
+      f"the packing's path and SHA-256 (rc {rc}, {rec}) {err[-200:]}")
+
 # 32.5 The output lock cannot race: a process delayed between its open and its flock (while
 # the first holder finished and removed the lock file, and a third took a new one) must not
 # write the output beside the third.
@@ -374,7 +406,7 @@ check(rc1 == 0 and sorted([rc_late, rc_third]) == [0, 2],
 d = fresh("i32-6")
 for delay in (0.03, 0.06, 0.1, 0.15):
     out = f"{d}/sig.h5"
-    argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet"] + SHORT
+    argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--set", "time.t_end=0.3"]
     p = subprocess.Popen(argv, stderr=subprocess.PIPE)
     time.sleep(delay)
     p.send_signal(signal.SIGTERM)
