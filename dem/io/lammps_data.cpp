@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -25,7 +27,17 @@ std::string trim_comment(const std::string& line) {
   return s.substr(b, e - b + 1);
 }
 
-/// The numbers of a section line; throws unless there are at least `min` of them.
+/// Limits of what the reader accepts (every value is also finite). The diameter and density
+/// are those of particles.d_mean and particles.density; the atom count that of the particles
+/// a run allows (dem/scene/params.cpp); speeds far beyond any granular flow.
+constexpr double kMinDiameter = 1e-6, kMaxDiameter = 1.0;   // m
+constexpr double kMaxDensity = 1e5;                         // kg/m^3
+constexpr double kMaxBoxSize = 1e3;                         // m
+constexpr double kMaxSpeed = 1e3;                           // m/s
+constexpr double kMaxSpin = 1e7;                            // rad/s
+constexpr std::uint64_t kMaxAtoms = 50'000'000;
+
+/// The numbers of a section line, each finite; throws unless there are at least `min` of them.
 std::vector<double> numbers(const std::string& s, std::size_t min, const std::string& where) {
   std::istringstream in(s);
   std::vector<double> v;
@@ -39,14 +51,32 @@ std::vector<double> numbers(const std::string& s, std::size_t min, const std::st
       used = 0;
     }
     if (used != tok.size()) throw InputError(fmt::format("{}: '{}' is not a number", where, tok));
+    if (!std::isfinite(x)) throw InputError(fmt::format("{}: '{}' is not a finite number", where, tok));
     v.push_back(x);
   }
   if (v.size() < min) throw InputError(fmt::format("{}: expected at least {} numbers, found {}", where, min, v.size()));
   return v;
 }
 
+/// "N" of "N atoms": a plain decimal integer in [0, kMaxAtoms], parsed without overflow.
+std::uint64_t atom_count(const std::string& tok, const std::string& where) {
+  std::uint64_t n = 0;
+  const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), n);
+  if (ec == std::errc::result_out_of_range || (ec == std::errc() && end == tok.data() + tok.size() && n > kMaxAtoms))
+    throw InputError(fmt::format("{}: atom count {}: allowed at most {} (the particles a run allows)", where, tok,
+                                 kMaxAtoms));
+  if (ec != std::errc() || end != tok.data() + tok.size())
+    throw InputError(fmt::format("{}: atom count '{}' is not a whole number >= 0", where, tok));
+  return n;
+}
+
+void check_range(const std::string& where, const char* what, double x, double lo, double hi, const char* unit) {
+  if (!(x >= lo && x <= hi))
+    throw InputError(fmt::format("{}: {} {}: allowed [{}, {}] {}", where, what, x, lo, hi, unit));
+}
+
 std::uint64_t atom_id(double x, const std::string& where) {
-  if (!(x >= 1.0) || x != static_cast<double>(static_cast<std::uint64_t>(x)))
+  if (!(x >= 1.0 && x <= 9007199254740992.0) || x != static_cast<double>(static_cast<std::uint64_t>(x)))
     throw InputError(fmt::format("{}: atom id {} must be a positive integer", where, x));
   return static_cast<std::uint64_t>(x);
 }
@@ -59,7 +89,7 @@ LammpsData read_lammps_data(const std::filesystem::path& file) {
   LammpsData d;
   std::string line;
   std::size_t lineno = 0;
-  long long natoms = -1;
+  long long natoms = -1;  // -1: no "N atoms" line yet
   bool box[3] = {false, false, false};
   std::getline(in, line);  // the first line is a title
   ++lineno;
@@ -88,13 +118,14 @@ LammpsData read_lammps_data(const std::filesystem::path& file) {
       std::vector<std::string> w;
       for (std::string t; hs >> t;) w.push_back(t);
       if (w.size() == 2 && w[1] == "atoms") {
-        natoms = static_cast<long long>(numbers(w[0], 1, where)[0]);
-        if (natoms < 0) throw InputError(fmt::format("{}: atom count {} must be >= 0", where, natoms));
+        natoms = static_cast<long long>(atom_count(w[0], where));
       } else if (w.size() == 4 && w[2].size() == 3 && w[2][1] == 'l' && w[2][2] == 'o' && w[3] == std::string(1, w[2][0]) + "hi") {
         const int axis = w[2][0] - 'x';
         if (axis < 0 || axis > 2) throw InputError(fmt::format("{}: unknown box bound '{}'", where, w[2]));
         const double lo = numbers(w[0], 1, where)[0], hi = numbers(w[1], 1, where)[0];
         if (!(hi > lo)) throw InputError(fmt::format("{}: box bound {} {} needs hi > lo", where, lo, hi));
+        check_range(where, "box bound", lo, -kMaxBoxSize, kMaxBoxSize, "m");
+        check_range(where, "box bound", hi, -kMaxBoxSize, kMaxBoxSize, "m");
         (axis == 0 ? d.lo.x : axis == 1 ? d.lo.y : d.lo.z) = lo;
         (axis == 0 ? d.hi.x : axis == 1 ? d.hi.y : d.hi.z) = hi;
         box[axis] = true;
@@ -103,16 +134,33 @@ LammpsData read_lammps_data(const std::filesystem::path& file) {
     }
     if (section == "Atoms") {
       const auto v = numbers(s, 7, where);  // id type diameter density x y z [ix iy iz]
+      if (v.size() != 7 && v.size() != 10)
+        throw InputError(fmt::format("{}: {} numbers; an Atoms line of style sphere has 7 (id type diameter density x "
+                                     "y z) or 10 (with the image flags ix iy iz)", where, v.size()));
+      for (std::size_t k = 7; k < v.size(); ++k)
+        if (v[k] != std::floor(v[k]) || std::abs(v[k]) > 1e9)
+          throw InputError(fmt::format("{}: image flag {} is not a whole number (a column missing?)", where, v[k]));
       LammpsData::Atom a;
       a.id = atom_id(v[0], where);
       a.diameter = v[2];
       a.density = v[3];
       if (!(a.diameter > 0.0)) throw InputError(fmt::format("{}: diameter {} must be > 0", where, a.diameter));
       if (!(a.density > 0.0)) throw InputError(fmt::format("{}: density {} must be > 0", where, a.density));
+      check_range(where, "diameter", a.diameter, kMinDiameter, kMaxDiameter, "m (as particles.d_mean)");
+      check_range(where, "density", a.density, 0.0, kMaxDensity, "kg/m^3 (as particles.density)");
       a.x = {v[4], v[5], v[6]};
+      const double lo[3] = {d.lo.x, d.lo.y, d.lo.z}, hi[3] = {d.hi.x, d.hi.y, d.hi.z};
+      for (int k = 0; k < 3; ++k)  // the header (before the sections) gave the box; write_data wraps into it
+        if (box[k] && !(v[4 + k] >= lo[k] - a.diameter && v[4 + k] <= hi[k] + a.diameter))
+          throw InputError(fmt::format("{}: atom {} at {} = {} m lies outside the box [{}, {}] m", where, a.id, "xyz"[k],
+                                       v[4 + k], lo[k], hi[k]));
       if (!atoms.emplace(a.id, a).second) throw InputError(fmt::format("{}: atom id {} listed twice", where, a.id));
     } else if (section == "Velocities") {
       const auto v = numbers(s, 7, where);  // id vx vy vz wx wy wz
+      if (v.size() != 7)
+        throw InputError(fmt::format("{}: {} numbers; a Velocities line has 7 (id vx vy vz wx wy wz)", where, v.size()));
+      for (int k = 1; k <= 3; ++k) check_range(where, "velocity", v[k], -kMaxSpeed, kMaxSpeed, "m/s");
+      for (int k = 4; k <= 6; ++k) check_range(where, "angular velocity", v[k], -kMaxSpin, kMaxSpin, "rad/s");
       const std::uint64_t id = atom_id(v[0], where);
       const auto it = atoms.find(id);
       if (it == atoms.end())

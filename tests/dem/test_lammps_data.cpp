@@ -135,9 +135,46 @@ TEST(LammpsData, BadFilesAreRefusedWithTheLineNamed) {
   EXPECT_THROW(io::read_lammps_data("/nonexistent/bed.data"), ws::InputError);
 }
 
+TEST(LammpsData, NonFiniteAndAbsurdValuesAreRefusedWithTheLineNamed) {  // issue 32 item 7
+  const auto has = [](const std::string& msg, const std::string& part) {
+    return msg.find(part) != std::string::npos;
+  };
+  EXPECT_TRUE(has(error_for("0.0015 2500", "inf 2500"), ":17: 'inf' is not a finite number"));
+  EXPECT_TRUE(has(error_for("0.0015 2500", "nan 2500"), ":17: 'nan' is not a finite number"));
+  EXPECT_TRUE(has(error_for("0.0015 2500", "0.0015 -inf"), ":17: '-inf' is not a finite number"));
+  EXPECT_TRUE(has(error_for("0.0015 2500", "1e300 2500"), ":17: diameter 1e+300: allowed [1e-06, 1] m"));
+  EXPECT_TRUE(has(error_for("0.0015 2500", "0.0015 1e300"), ":17: density 1e+300: allowed [0, 100000] kg/m^3"));
+  EXPECT_TRUE(has(error_for("-0.01 0.0 0.0008", "1e300 0.0 0.0008"), ":17: atom 2 at x = 1e+300 m lies outside the box"));
+  EXPECT_TRUE(has(error_for("-0.01 0.0 0.0008", "-0.01 0.0 NaN"), ":17: 'NaN' is not a finite number"));
+  EXPECT_TRUE(has(error_for("2 0.1 -0.2 0.3", "2 1e300 -0.2 0.3"), ":22: velocity 1e+300: allowed [-1000, 1000] m/s"));
+  EXPECT_TRUE(has(error_for("2 0.1 -0.2 0.3", "2 0.1 inf 0.3"), ":22: 'inf' is not a finite number"));
+  EXPECT_TRUE(has(error_for("1.0 2.0 -3.0", "1.0 2.0 -1e300"), ":22: angular velocity -1e+300: allowed"));
+  EXPECT_TRUE(has(error_for("-0.02 0.02 xlo xhi", "-inf 0.02 xlo xhi"), ":6: '-inf' is not a finite number"));
+  EXPECT_TRUE(has(error_for("0 0.1 zlo zhi", "0 1e300 zlo zhi"), ":8: box bound 1e+300: allowed [-1000, 1000] m"));
+  // Counts parsed as whole numbers, without wrapping: no -2^63 in the message.
+  const std::string big = error_for("3 atoms", "100000000000000000000 atoms");
+  EXPECT_TRUE(has(big, ":3: atom count 100000000000000000000: allowed at most 50000000")) << big;
+  EXPECT_FALSE(has(big, "-9223372036854775808"));
+  EXPECT_TRUE(has(error_for("3 atoms", "1e20 atoms"), ":3: atom count '1e20' is not a whole number"));
+  EXPECT_TRUE(has(error_for("3 atoms", "60000000 atoms"), "allowed at most 50000000"));
+  // Columns counted: a line short of one column no longer takes an image flag as z.
+  EXPECT_TRUE(has(error_for("2 1 0.0015 2500 -0.01 0.0 0.0008 0 0 0", "2 1 0.0015 2500 -0.01 0.0 0 0 0"),
+                  ":17: 9 numbers; an Atoms line of style sphere has 7"));
+  EXPECT_TRUE(has(error_for("2 1 0.0015 2500 -0.01 0.0 0.0008 0 0 0", "2 1 0.0015 2500 -0.01 0.0 0.0008 0 0 0.5"),
+                  ":17: image flag 0.5 is not a whole number"));
+  EXPECT_TRUE(has(error_for("2 0.1 -0.2 0.3 1.0 2.0 -3.0", "2 0.1 -0.2 0.3 1.0 2.0 -3.0 4"),
+                  ":22: 8 numbers; a Velocities line has 7"));
+  // Without the image flags (7 columns) the line is read.
+  std::string s = kGood;
+  s.replace(s.find("2 1 0.0015 2500 -0.01 0.0 0.0008 0 0 0"), 38, "2 1 0.0015 2500 -0.01 0.0 0.0008");
+  const auto f = write_file("noimage.data", s);
+  EXPECT_DOUBLE_EQ(io::read_lammps_data(f).atoms[0].x.z, 0.0008);
+  std::filesystem::remove(f);
+}
+
 TEST(LammpsData, ABoxOffTheAxisHasNoContainer) {
   std::string s = kGood;
-  s.replace(s.find("-0.02 0.02 xlo xhi"), 18, "0.00 0.04 xlo xhi");
+  s.replace(s.find("-0.02 0.02 xlo xhi"), 18, "-0.015 0.04 xlo xhi");  // the atoms inside, the axis off centre
   const auto f = write_file("offaxis.data", s);
   const auto d = io::read_lammps_data(f);
   EXPECT_THROW(bed_container(d, f), ws::InputError);
