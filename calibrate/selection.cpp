@@ -20,6 +20,20 @@ std::string range_text(double lo, double hi, const char* unit) {
   return fmt::format("in [{:g}, {:g}] {}", lo, hi, unit);
 }
 
+/// The families a run can have (calibrate/run_file.cpp: the model, "linear:" + a stated equivalence).
+const std::set<std::string>& model_families() {
+  static const std::set<std::string> f{"dry", "liquid", "linear", "linear:equal-distance", "linear:equal-energy"};
+  return f;
+}
+
+std::string toml_type_name(const toml::node& n) {
+  if (n.is_integer() || n.is_floating_point()) return "number";
+  if (n.is_string()) return "string";
+  if (n.is_boolean()) return "boolean";
+  if (n.is_array()) return "list";
+  return "value of another type";
+}
+
 nlohmann::json range_json(double lo, double hi) {
   return nlohmann::json::array({lo, std::isinf(hi) ? nlohmann::json("inf") : nlohmann::json(hi)});
 }
@@ -92,6 +106,9 @@ Selection Selection::from_toml(const std::filesystem::path& path) {
     throw InputError(fmt::format("{}: {}", path.string(), e.description()));
   }
   const toml::table* laws = root["laws"].as_table();
+  if (!laws && root.contains("laws"))
+    throw InputError(fmt::format("{}: laws: expected a table ([laws] with [laws.NAME] tables), found a {}",
+                                 path.string(), toml_type_name(*root.get("laws"))));
   if (!laws) {
     s.source += " (no [laws] table: the reference study's defaults)";
     return s;
@@ -119,9 +136,15 @@ Selection Selection::from_toml(const std::filesystem::path& path) {
           errors.push_back(fmt::format("{}: expected a list of model families (e.g. [\"liquid\"])", where(full)));
           continue;
         }
+        if (a->empty())  // an empty list would read as every model: say so rather than guess
+          errors.push_back(fmt::format("{}: an empty list; name at least one of {} (leave the key out for every model)",
+                                       where(full), fmt::join(model_families(), ", ")));
         for (const auto& e : *a) {
           const auto m = e.value<std::string>();
-          if (!m || m->empty()) errors.push_back(fmt::format("{}: every entry must be a family name", where(full)));
+          if (!m || !model_families().count(*m))
+            errors.push_back(fmt::format("{}: {}: not a model family; allowed {}", where(full),
+                                         m ? "\"" + *m + "\"" : std::string("a value that is not a string"),
+                                         fmt::join(model_families(), ", ")));
           else f.families.insert(*m);
         }
       } else if (key == "gamma_values" || key == "vb_nl_values") {

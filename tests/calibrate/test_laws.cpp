@@ -349,6 +349,30 @@ TEST(Selection, SweepFileOverridesAndBadTablesAreErrors) {
   }
 }
 
+TEST(Selection, LawsNotATableEmptyModelsAndUnknownModelsAreErrors) {  // issue 32 item 10
+  const auto dir = std::filesystem::temp_directory_path() / ("ws_sel10_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto message = [&](const std::string& text) {
+    std::ofstream(dir / "s.toml") << text;
+    try {
+      Selection::from_toml(dir / "s.toml");
+    } catch (const ws::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message("laws = 3\n").find("laws: expected a table"), std::string::npos);
+  EXPECT_NE(message("laws = \"all\"\n").find("found a string"), std::string::npos);
+  EXPECT_NE(message("[laws.mu]\nmodels = []\n").find("laws.mu.models: an empty list"), std::string::npos);
+  const std::string unknown = message("[laws.E10]\nmodels = [\"liquid\", \"wet\"]\n");
+  EXPECT_NE(unknown.find("laws.E10.models: \"wet\": not a model family; allowed dry, linear, linear:equal-distance, "
+                         "linear:equal-energy, liquid"), std::string::npos)
+      << unknown;
+  EXPECT_NE(message("[laws.E10]\nmodels = [3]\n").find("laws.E10.models: a value that is not a string"),
+            std::string::npos);
+  EXPECT_EQ(message("[laws.E10]\nmodels = [\"linear:equal-energy\", \"dry\"]\n"), "accepted");
+}
+
 // E53: replicas of one point enter once, as their mean; the pooled spread replaces every
 // point's fit error where it is larger (the replicas' mean: divided by sqrt(n)).
 TEST(Replicas, MeanAndPooledSpreadReplaceTheFitError) {
