@@ -87,6 +87,13 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--packing", packing_file, "settled packing from `wetshear-dem fill` (else fill first)")
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--no-resume", no_resume, "ignore an existing checkpoint OUT.ckpt and start afresh");
+    std::optional<double> memory_gib, disk_gib;  // run and fill: what to plan for instead of this machine's
+    const auto add_resource_options = [&](CLI::App* cmd) {
+      cmd->add_option("--memory", memory_gib, "memory to plan for, GiB (default: this machine's, or its cgroup limit); "
+                                              "refused beforehand when the estimate exceeds it");
+      cmd->add_option("--disk", disk_gib, "free disk space to plan for at the output, GiB (default: what is free)");
+    };
+    add_resource_options(run_cmd);
     std::int64_t ckpt_steps = 0;
     run_cmd->add_option("--checkpoint-steps", ckpt_steps,
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
@@ -113,6 +120,7 @@ int main(int argc, char** argv) {
         ->excludes("--config");
     fill_cmd->add_option("--set", fill_sets, "override a key (repeatable)");
     fill_cmd->add_option("--out", fill_out, "packing file (HDF5) to write")->required();
+    add_resource_options(fill_cmd);
 
     auto* contact_cmd = app.add_subcommand(
         "contact", "two-particle scene: force-overlap loop of a contact law as CSV (delta,force,phase) on stdout");
@@ -333,6 +341,8 @@ int main(int argc, char** argv) {
       std::vector<std::filesystem::path> inputs{run_scene};
       if (!packing_file.empty()) inputs.emplace_back(packing_file);
       const ws::OutputLock lock("--out", out_file, inputs, ws::dem::scene::run_sidecars(out_file));
+      ws::dem::scene::check_resources(cfg, packing_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(packing_file),
+                                      out_file, false, memory_gib, disk_gib);
       ws::dem::scene::RunOptions ro;
       ro.out = out_file;
       if (!packing_file.empty()) ro.packing = packing_file;
@@ -360,6 +370,7 @@ int main(int argc, char** argv) {
       const auto cfg = ws::scene_schema().load(fill_scene, fill_sets);
       if (verb.verbose) describe(cfg, fill_scene);
       const ws::OutputLock lock("--out", fill_out, {fill_scene});
+      ws::dem::scene::check_resources(cfg, std::nullopt, fill_out, true, memory_gib, disk_gib);
       ws::dem::scene::fill_split_bottom(cfg, fill_out, !verb.quiet);
     }
     return 0;

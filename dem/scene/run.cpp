@@ -3,12 +3,15 @@
 
 #include <omp.h>
 #include <signal.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -599,6 +602,73 @@ Plan plan_run(const config::Config& cfg, const std::optional<std::filesystem::pa
     p.wall = build_walls(sp, sp.seed).size();  // random sequential addition: quick, and exact
   }
   return p;
+}
+
+// Per-item sizes of the estimate. Measured: the resident memory of a fill grows by 0.4-0.5 KiB
+// per particle (tiny 541, quick 6173, paper 14273 particles); a run adds the pair history and
+// the per-pair results, so 1 KiB per particle is the estimate. The field grid: the accumulators
+// of every field (about 30 doubles per node, sums and squares). Snapshots: a kept one holds
+// positions, velocities and contacts (about 300 B per particle); a VTU pair about 200 B.
+constexpr double kBytesPerParticle = 1024, kBytesPerNode = 30 * 8 * 2, kBytesPerKeptSnapshotParticle = 300,
+                 kBytesPerVtuParticle = 200, kBaseMemory = 64.0 * 1024 * 1024;
+
+Resources estimate_resources(const config::Config& cfg, const Plan& plan, bool fill) {
+  const SceneParams sp = params_from(cfg);
+  const double n = static_cast<double>((fill ? plan.fill_free : plan.free) + plan.wall);
+  const cg::Grid g = cg_grid(sp);
+  const double nodes = fill ? 0.0 : static_cast<double>(g.nr()) * static_cast<double>(g.nz());
+  const double rows = fill ? 0.0 : std::floor(sp.t_end / sp.ts_interval) + 1;
+  const double cg_snaps = fill ? 0.0 : std::max(0.0, std::floor((sp.t_end - sp.cg_t_start) / sp.cg_interval) + 1);
+  const double vtu_snaps = fill || sp.snapshot_interval <= 0 ? 0.0 : std::floor(sp.t_end / sp.snapshot_interval) + 1;
+  Resources r;
+  r.memory = kBaseMemory + n * kBytesPerParticle + nodes * kBytesPerNode + rows * 64 * 8;
+  r.disk = n * 100 + nodes * kBytesPerNode + rows * 64 * 8 + vtu_snaps * n * kBytesPerVtuParticle +
+           (sp.keep_snapshots ? 2 * cg_snaps * n * kBytesPerKeptSnapshotParticle : 0.0);  // the folder, then the run file
+  r.detail = fmt::format("{:.3g} particles{}", n,
+                         fill ? std::string()
+                              : fmt::format(", {:.3g} field-grid nodes, {:.3g} time-series rows, {:.3g} kept snapshots, "
+                                            "{:.3g} VTU snapshots", nodes, rows, sp.keep_snapshots ? cg_snaps : 0.0,
+                                            vtu_snaps));
+  return r;
+}
+
+namespace {
+/// Physical memory, or the cgroup's limit (v2 memory.max, v1 limit_in_bytes) when lower [bytes].
+double machine_memory() {
+  double m = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  for (const char* f : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream in(f);
+    double limit = 0;
+    if (in >> limit && limit > 0) m = std::min(m, limit);  // "max" (no limit) does not parse
+  }
+  return m;
+}
+}  // namespace
+
+void check_resources(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
+                     const std::filesystem::path& out, bool fill, std::optional<double> memory_gib,
+                     std::optional<double> disk_gib) {
+  constexpr double GiB = 1024.0 * 1024 * 1024;
+  for (const auto& [name, v] : {std::pair{"--memory", memory_gib}, std::pair{"--disk", disk_gib}})
+    if (v && !(std::isfinite(*v) && *v > 0))
+      throw InputError(fmt::format("{} {}: allowed a number of GiB > 0", name, *v));
+  const Resources r = estimate_resources(cfg, plan_run(cfg, fill ? std::nullopt : packing), fill);
+  const double mem = memory_gib ? *memory_gib * GiB : machine_memory();
+  std::vector<std::string> errors;
+  if (r.memory > mem)
+    errors.push_back(fmt::format("the {} needs about {:.3g} GiB of memory ({}), more than {} ({:.3g} GiB); choose a "
+                                 "smaller cell, larger particles or a coarser cg.spacing, or give --memory GIB for a "
+                                 "bigger machine", fill ? "fill" : "run", r.memory / GiB, r.detail,
+                                 memory_gib ? "--memory gives" : "this machine has", mem / GiB));
+  struct statvfs st {};
+  const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+  const double disk = disk_gib ? *disk_gib * GiB
+                               : (::statvfs(dir.c_str(), &st) == 0 ? static_cast<double>(st.f_bavail) * st.f_frsize : HUGE_VAL);
+  if (r.disk > disk)
+    errors.push_back(fmt::format("the {} writes about {:.3g} GiB ({}), more than {} ({:.3g} GiB free at {}); free "
+                                 "space, write fewer snapshots, or give --disk GIB", fill ? "fill" : "run", r.disk / GiB,
+                                 r.detail, disk_gib ? "--disk gives" : "the file system has", disk / GiB, dir.string()));
+  if (!errors.empty()) throw InputError(errors);
 }
 
 void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress) {

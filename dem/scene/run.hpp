@@ -57,6 +57,23 @@ struct Plan {
 };
 Plan plan_run(const config::Config& cfg, const std::optional<std::filesystem::path>& packing);
 
+/// What a run or a fill needs, estimated before it starts (docs/reliability.md "Resources"):
+/// memory for the particles with their neighbour list and pair history, the field grid's
+/// accumulators and the time series; disk for the output, the kept snapshots and the VTU
+/// series.
+struct Resources {
+  double memory = 0, disk = 0;  ///< [bytes]
+  std::string detail;           ///< what the estimate counts, for messages
+};
+Resources estimate_resources(const config::Config& cfg, const Plan& plan, bool fill);
+
+/// Refuse (InputError, exit 2) a run or fill whose estimate exceeds the memory of this machine
+/// (physical memory, or the cgroup's limit when lower) or the free space at `out`, giving the
+/// estimate. `memory_gib` / `disk_gib` replace what this machine has (e.g. for a bigger one).
+void check_resources(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
+                     const std::filesystem::path& out, bool fill, std::optional<double> memory_gib,
+                     std::optional<double> disk_gib);
+
 /// Fill and settle, write the packing (wetshear-dem fill).
 void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress);
 

@@ -552,8 +552,10 @@ class Suite:
         with open(f"{mount}/pad", "wb") as f:
             f.write(b"\0" * pad)
         argv = {
-            "fill": [dem, "fill", "--config", TINY, "--out", out, "--quiet"] + sum((["--set", s] for s in SHORT_FILL), []),
-            "run": [dem, "run", "--config", TINY, "--packing", self.packing, "--out", out, "--quiet"]
+            # --disk: past the estimate (which refuses with exit 2 what cannot fit), to the write itself
+            "fill": [dem, "fill", "--config", TINY, "--out", out, "--quiet", "--disk", "1000"]
+            + sum((["--set", s] for s in SHORT_FILL), []),
+            "run": [dem, "run", "--config", TINY, "--packing", self.packing, "--out", out, "--quiet", "--disk", "1000"]
             + sum((["--set", s] for s in SHORT_RUN), []),
             "cg": [dem, "cg", self.runfile, "--window", "0.1,0.3", "--out", out],
             "calib": [cal, "run", self.runfile, "--p-min", "0", "--out", out],

@@ -71,8 +71,10 @@ mounted = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "s
                                                stderr=subprocess.DEVNULL).returncode == 0
 if mounted:
     try:
-        for name, argv in [("fill", [DEM, "fill", "--config", TINY, "--out", f"{m}/out.h5", "--quiet"]),
-                           ("run", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{m}/out.h5", "--quiet"] + SHORT),
+        # --disk: past the estimate of issue 32 item 8 (it would refuse with exit 2), to the write itself
+        for name, argv in [("fill", [DEM, "fill", "--config", TINY, "--out", f"{m}/out.h5", "--quiet", "--disk", "1000"]),
+                           ("run", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{m}/out.h5", "--quiet",
+                                    "--disk", "1000"] + SHORT),
                            ("cg", [DEM, "cg", R, "--window", "0.1,0.3", "--out", f"{m}/out.h5"])]:
             for f in os.listdir(m):
                 os.remove(f"{m}/{f}")
@@ -356,8 +358,10 @@ for what, argv in [("calibrate run", [CAL, "run", f"{d}/a.h5", "--p-min", "0"]),
 # 32.4 A resume never mixes settings: a key that changes the output, or another packing, is
 # refused with exit 2 naming it; run.threads may change; the run file records the packing.
 d = fresh("i32-4")
-P2 = f"{d}/packing2.h5"
-subprocess.run([DEM, "fill", "--config", TINY, "--out", P2, "--quiet", "--set", "run.seed=2"], check=True)
+P2 = f"{d}/packing2.h5"  # a valid packing for the same scene with other bytes
+shutil.copy(P, P2)
+with h5py.File(P2, "a") as f:
+    f.attrs["note"] = "another packing"
 out = f"{d}/res.h5"
 argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--set", "time.t_end=1.0"]
 p = subprocess.Popen(argv, stderr=subprocess.PIPE)
@@ -384,6 +388,30 @@ want = hashlib.sha256(open(P, "rb").read()).hexdigest()
 check(rc == 0 and rec[1] == want and rec[0] == f"{d}/same-bytes.h5",
       f"32.4 resume with the same packing under another name and run.threads=2 completes; the run file records "
       f"the packing's path and SHA-256 (rc {rc}, {rec}) {err[-200:]}")
+
+# 32.8 Limits above the machine: the estimate before any compute, exit 2 giving it; --memory
+# and --disk stand for another machine; an allocation that fails anyway is a clear exit 1.
+d = fresh("i32-8")
+PAPER = os.path.join(ROOT, "pipelines", "scenes", "paper.toml")
+for what, argv, words in [
+        ("a 2.2 M-particle fill with --memory 1", [DEM, "fill", "--config", PAPER, "--out", f"{d}/big.h5", "--quiet",
+                                                   "--set", "particles.d_mean=0.4e-3", "--memory", "1"],
+         ["2.19 GiB of memory", "2.23e+06 particles", "--memory"]),
+        ("a fine field grid with --memory 0.05", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{d}/g.h5",
+                                                  "--quiet", "--set", "cg.spacing=0.05", "--memory", "0.05"],
+         ["field-grid nodes", "GiB of memory"]),
+        ("kept snapshots with --disk 1e-6", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{d}/s.h5", "--quiet",
+                                             "--set", "output.keep_snapshots=true", "--disk", "1e-6"],
+         ["kept snapshots", "--disk"]),
+        ("--memory -1", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{d}/s.h5", "--memory", "-1"],
+         ["--memory -1"])]:
+    rc, err, dt = run(argv, timeout=30)
+    check(rc == 2 and all(w in err for w in words) and dt < 10 and os.listdir(d) == [],
+          f"32.8 {what}: exit 2 with the estimate before any compute ({dt:.1f} s, rc {rc}) {err[-250:]}")
+rc, err, dt = run(["bash", "-c", f"ulimit -v 150000; exec {DEM} fill --config {PAPER} --out {d}/big.h5 --quiet "
+                   "--set particles.d_mean=0.4e-3 --memory 100"], timeout=90)
+check(rc == 1 and "out of memory" in err and "std::bad_alloc" not in err and os.listdir(d) == [],
+      f"32.8 an allocation that fails (ulimit -v): exit 1 saying out of memory (rc {rc}, {dt:.1f} s) {err[-200:]}")
 
 # 32.5 The output lock cannot race: a process delayed between its open and its flock (while
 # the first holder finished and removed the lock file, and a third took a new one) must not
