@@ -12,7 +12,15 @@ Drives the real binaries with hostile input and faults and classifies every invo
   stdout    standard output on /dev/full
   disk-full outputs on a small tmpfs holding an earlier result (root only, else skipped)
   writers   two commands on one --out at the same time
-  kill      SIGKILL at a random moment, then resume: bitwise the uninterrupted run
+  kill      SIGKILL at a random moment or SIGTERM in the first 0.2 s, then resume: bitwise the uninterrupted run
+  sweep     a sweep file with a shell/make payload in one value: refused, or make -n leaves the canary absent
+  sidecar   an input named as a file written beside the output (OUT.ckpt, .xmf, _vtu/, --select, LAWS.h5)
+  partial   a later argument fails or stdout is full (xdmf --revolve, invert, calibrate run): nothing new
+  lammps    bench --bed with a LAMMPS data file holding non-finite, absurd or missing values
+  select    calibrate laws --select with a hostile [laws] table
+  resources run or fill past --memory or --disk: refused before any compute
+  lock-race three writers, one delayed between its open and its flock: never two successes at once
+  resume    SIGTERM, then a resume with a changed output key or another packing: refused, checkpoint kept
 
 Outcomes: exit 0 / 2 / 1 / 3, signal, timeout, NaN in an output, a complete-marked output
 after a failure, and "unexpected" (an exit code the class does not allow, an input changed,
@@ -62,7 +70,11 @@ COSTLY = {
 PACKING_PREFIXES = ("geometry.", "particles.", "fill.", "scene.type")
 PACKING_KEYS = {"contact.k", "contact.gamma0", "contact.kt_over_k", "contact.gammat_over_gamma0", "contact.mu_p",
                 "run.seed", "neighbours.skin"}
-RAW_MESSAGES = ("[json.exception", "HDF5-DIAG", "terminate called", "std::bad_", "Segmentation", "Assertion")
+RAW_MESSAGES = ("[json.exception", "HDF5-DIAG", "terminate called", "std::bad_", "Segmentation", "Assertion",
+                "Traceback (most recent call last)")
+SWEEP_PAYLOADS = ["$(shell touch {c})", "; touch {c}", "`touch {c}`", "$$(touch {c})", "$(touch {c})",
+                  "'; touch {c}; '", "\"; touch {c}; \"", "x\n\ttouch {c}", "x \\\n\ttouch {c}", "a b && touch {c}",
+                  "|touch {c}", "${{shell touch {c}}}", "../../../../tmp/x", "0.02", "", "-1", "inf"]
 
 OUTCOMES = ["exit 0", "exit 2", "exit 1", "exit 3", "signal", "timeout", "NaN in output",
             "complete after failure", "unexpected"]
@@ -149,9 +161,10 @@ def same_result(path, reference):
 
 class Case:
     def __init__(self, cls, argv, outputs=(), allowed=(0, 2), inputs=(), reference=None, stdout=None,
-                 keep=(), note=""):
+                 keep=(), note="", absent=(), env=None):
         self.cls, self.argv, self.outputs, self.allowed = cls, argv, list(outputs), set(allowed)
         self.inputs, self.reference, self.stdout, self.keep, self.note = list(inputs), reference, stdout, keep, note
+        self.absent, self.env = list(absent), env  # files that must not appear (canaries); extra environment
 
 
 def run_case(case, workdir):
@@ -161,7 +174,8 @@ def run_case(case, workdir):
     stdout = open(case.stdout, "w") if case.stdout else subprocess.DEVNULL
     try:
         t0 = time.time()
-        p = subprocess.run(case.argv, cwd=workdir, stdout=stdout, stderr=subprocess.PIPE, timeout=TIMEOUT)
+        p = subprocess.run(case.argv, cwd=workdir, stdout=stdout, stderr=subprocess.PIPE, timeout=TIMEOUT,
+                           env=dict(os.environ, **case.env) if case.env else None)
         rc, err = p.returncode, p.stderr.decode(errors="replace")
         elapsed = time.time() - t0
     except subprocess.TimeoutExpired as e:
@@ -176,6 +190,14 @@ def run_case(case, workdir):
     detail = f"rc {rc} ({elapsed:.2f} s): {' '.join(case.argv)[:400]}\n{err[-600:]}"
     if rc not in case.allowed:
         flags.append("unexpected")
+    for pth in case.absent:
+        if os.path.exists(pth):
+            flags.append("unexpected")
+            detail += f"\nappeared: {pth}"
+    if case.stdout and case.stdout != "/dev/full" and rc == 0 and os.path.exists(case.stdout):
+        with open(case.stdout, errors="replace") as f:
+            if re.search(r"\b-?(nan|inf)\b", f.read()):
+                flags.append("NaN in output")
     if any(m in err for m in RAW_MESSAGES):
         flags.append("unexpected")
     for pth, h in before.items():
@@ -266,7 +288,7 @@ def too_costly(name, text):
     if name not in COSTLY:
         return False
     try:
-        x = float(text)
+        x = float(text.strip('"'))  # a quoted number is read as the number
     except ValueError:
         try:
             x = float(int(text.replace("_", ""), 0))  # TOML integers: 0x10, 1_000
@@ -531,6 +553,222 @@ class Suite:
         ])
         return Case("stdout", argv, [], (1,), stdout="/dev/full")
 
+    # ------------------------------------------------------------------ issue 32's classes
+    def case_sweep(self, d):
+        """A sweep file with a shell/make payload in one value: refused (2), or its makefile under
+        make -n (what DRY=1 runs) leaves the canary absent."""
+        canary = f"{d}/CANARY"
+        p = self.rng.choice(SWEEP_PAYLOADS).format(c=canary)
+        q = json.dumps(p)
+        group = 'model = "liquid"\ngamma = [0.02]\nvb_nl = [14]'
+        where = self.rng.choice(["scene", "args", "value", "basis", "set", "setkey", "tag", "gamma", "vb", "seeds",
+                                 "model", "equivalence", "loops"])
+        scene, args, basis, loops = '"tiny"', '["--p-min", "0"]', '"torque"', ""
+        if where == "scene":
+            scene = q
+        elif where == "args":
+            args = f"[{q}]"
+        elif where == "value":
+            args = f'["--p-min", {q}]'
+        elif where == "basis":
+            basis = q
+        elif where == "set":
+            group += f'\nset = [{json.dumps("scene.name=" + p)}]\ntag = "t"'
+        elif where == "setkey":
+            group += f'\nset = [{json.dumps(p + "=1")}]\ntag = "t"'
+        elif where == "tag":
+            group += f"\ntag = {q}"
+        elif where == "gamma":
+            group = f'model = "liquid"\ngamma = [{q}]\nvb_nl = [14]'
+        elif where == "vb":
+            group = f'model = "liquid"\ngamma = [0.02]\nvb_nl = [{q}]'
+        elif where == "seeds":
+            group += f"\nseeds = [{q}]"
+        elif where == "model":
+            group = f'model = {q}\ngamma = [0.02]\nvb_nl = [14]'
+        elif where == "equivalence":
+            group = f'model = "linear"\ngamma = [0.02]\nvb_nl = [14]\nequivalence = [{q}]'
+        else:
+            loops = f"[contact_loops]\ngamma = {q}\nvb_nl = [14]\n"
+        sweep = f"{d}/sweep.toml"
+        with open(sweep, "w") as f:
+            f.write(f"scene = {scene}\n[calibrate]\nargs = {args}\nlaws_basis = {basis}\n[[group]]\n{group}\n{loops}")
+        out = f"{d}/results"
+        script = (f"cd {ROOT} && /usr/bin/python3 pipelines/sweep.py {sweep} --bin {self.bin} --out {out} "
+                  f"2>{d}/sweep.err || {{ rc=$?; cat {d}/sweep.err >&2; exit $rc; }}; "
+                  f"make --no-print-directory -n -f {out}/sweep.mk all >/dev/null")
+        return Case("sweep", ["bash", "-c", script], [], (0, 2), inputs=[sweep], absent=[canary], note=where)
+
+    def case_sidecar(self, d):
+        """An input named as a file the command writes beside its output (under an alias)."""
+        dem, cal, con = self.exe("dem"), self.exe("calibrate"), self.exe("continuum")
+        kind = self.rng.choice(["ckpt", "xmf", "pvd", "vtu", "snapshots", "config-xmf", "cg-xmf", "select", "laws-h5"])
+        src = {"config-xmf": TINY, "cg-xmf": self.runfile, "select": os.path.join(ROOT, "pipelines", "sweeps",
+                                                                                   "tiny.toml"),
+               "laws-h5": self.calib}.get(kind, self.packing)
+        name = {"ckpt": "R.h5.ckpt", "xmf": "R.h5.xmf", "pvd": "R.h5.pvd", "vtu": "R.h5_vtu/p.h5",
+                "snapshots": "R.h5_snapshots/p.h5", "config-xmf": "R.h5.xmf", "cg-xmf": "R.h5.xmf",
+                "select": "S.toml", "laws-h5": "L.h5"}[kind]
+        local = f"{d}/{name}"
+        os.makedirs(os.path.dirname(local), exist_ok=True)
+        shutil.copy(src, local)
+        given = local
+        alias = self.rng.choice(["same", "dot", "symlink", "hardlink"])
+        if alias == "dot":
+            given = os.path.join(os.path.dirname(local), ".", os.path.basename(local))
+        elif alias in ("symlink", "hardlink"):
+            given = f"{d}/alias"
+            (os.symlink if alias == "symlink" else os.link)(local, given)
+        out = f"{d}/R.h5"
+        argv = {"config-xmf": [dem, "run", "--config", given, "--packing", self.packing, "--out", out, "--quiet"],
+                "cg-xmf": [dem, "cg", given, "--window", "0.1,0.3", "--out", out],
+                "select": [cal, "laws", self.calib, "--select", given, "--out", local, "--allow-partial"],
+                "laws-h5": [cal, "laws", given, "--out", f"{d}/L.json", "--allow-partial"]}.get(
+            kind, [dem, "run", "--config", TINY, "--packing", given, "--out", out, "--quiet", "--no-resume"])
+        if kind == "laws-h5":  # the input is LAWS.h5 of the output L.json
+            return Case("sidecar", argv, [f"{d}/L.json"], (2,), inputs=[local], note=f"{kind} {alias}")
+        return Case("sidecar", argv, [out], (2,), inputs=[local], note=f"{kind} {alias}")
+
+    def case_partial(self, d):
+        """A later argument fails (or standard output is full): nothing new may be left."""
+        dem, cal, con = self.exe("dem"), self.exe("calibrate"), self.exe("continuum")
+        kind = self.rng.choice(["revolve", "invert-dir", "calib-damaged", "stdout-calib", "stdout-invert",
+                                "stdout-predict"])
+        if kind == "revolve":
+            run = f"{d}/R.h5"
+            shutil.copy(self.runfile, run)
+            n = self.rng.choice(["1", "0", "-1", "721", "2147483648", "-2147483649", "x", "1e3"])
+            return Case("partial", [dem, "xdmf", run, "--revolve", n], [run + ".xmf", run + ".revolved.vts"],
+                        (0, 2) if n == "0" else (2,), inputs=[run], note=kind + " " + n)
+        a, b = f"{d}/a.calib.json", f"{d}/b.calib.json"
+        shutil.copy(self.calib, a)
+        if kind == "invert-dir":
+            shutil.copy(self.calib, b)
+            os.makedirs(f"{d}/b.ct.json")
+            return Case("partial", [con, "invert", a, b], [f"{d}/a.ct.json"], (2,), inputs=[a, b], note=kind)
+        if kind == "calib-damaged":
+            ra, rb = f"{d}/a.h5", f"{d}/b.h5"
+            shutil.copy(self.runfile, ra)
+            data = open(self.runfile, "rb").read()
+            with open(rb, "wb") as f:
+                f.write(data[: self.rng.randrange(len(data) // 4, len(data) - 1)])
+            return Case("partial", [cal, "run", ra, rb, "--p-min", "0"], [f"{d}/a.calib.json", f"{d}/b.calib.json"],
+                        (2,), inputs=[ra, rb], note=kind)
+        if kind == "stdout-calib":
+            ra = f"{d}/a.h5"
+            shutil.copy(self.runfile, ra)
+            return Case("partial", [cal, "run", ra, "--p-min", "0"], [f"{d}/a.calib.json"], (1,), inputs=[ra],
+                        stdout="/dev/full", note=kind)
+        if kind == "stdout-invert":
+            return Case("partial", [con, "invert", a], [f"{d}/a.ct.json"], (1,), inputs=[a], stdout="/dev/full",
+                        note=kind)
+        return Case("partial", [con, "predict", "--laws", f"{DATA}/laws.json", "--config", TINY, "--csv", f"{d}/P"],
+                    [f"{d}/P.band.csv"], (1,), stdout="/dev/full", note=kind)
+
+    def case_lammps(self, d):
+        """bench --bed with a mutated LAMMPS data file: exit 2, or 0 with finite numbers."""
+        lines = ["bed", "", "12 atoms", "1 atom types", "", "-0.01 0.01 xlo xhi", "-0.01 0.01 ylo yhi",
+                 "0 0.05 zlo zhi", "", "Atoms # sphere", ""]
+        for i in range(12):
+            x, y, z = -0.004 + 0.004 * (i % 3), -0.004 + 0.004 * ((i // 3) % 3), 0.0015 + 0.0025 * (i // 9)
+            lines.append(f"{i + 1} 1 0.002 2000 {x:.4f} {y:.4f} {z:.4f} 0 0 0")
+        lines += ["", "Velocities", ""] + [f"{i + 1} 0 0 0 0 0 0" for i in range(12)]
+        hostile = ["inf", "-inf", "nan", "NaN", "1e300", "-1e300", "1e309", "0", "-1", "5e-324", "1e20",
+                   "100000000000000000000", "18446744073709551617", "x", ""]
+        for _ in range(self.rng.choice([1, 1, 2])):
+            k = self.rng.randrange(len(lines))
+            words = lines[k].split()
+            if not words:
+                continue
+            if self.rng.random() < 0.2 and len(words) > 1:
+                del words[self.rng.randrange(1, len(words))]  # a column short
+            else:
+                words[self.rng.randrange(len(words))] = self.rng.choice(hostile)
+            lines[k] = " ".join(words)
+        bed = f"{d}/bed.data"
+        with open(bed, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        argv = [self.exe("dem"), "bench", "--preset", "tiny", "--model", "dry", "--bed", bed, "--steps", "50"]
+        return Case("lammps", argv, [], (0, 2), inputs=[bed], stdout=f"{d}/bench.out")
+
+    def case_select(self, d):
+        """calibrate laws --select with a hostile [laws] table."""
+        laws = self.rng.choice(["laws = 3", "laws = []", 'laws = "all"', "[laws]\nmu = 3", "[laws.mu]\nmodels = []",
+                                '[laws.mu]\nmodels = ["wet"]', "[laws.mu]\nmodels = [3]", '[laws.E10]\nmodels = "liquid"',
+                                "[laws.E10]\ngamma = [1, 0]", "[laws.E10]\ngamma = [\"a\", 1]", "[laws.E99]\nvb_nl = [0, 1]",
+                                "[laws.E10]\nvb_nl_values = []", "[laws.E10]\ngamma = [nan, 1]", "[laws.c0]\nvb = 1",
+                                '[laws.mu]\nmodels = ["liquid", "linear:equal-energy"]', "[laws.E10]\nvb_nl = [0, inf]"])
+        sel = f"{d}/select.toml"
+        with open(sel, "w") as f:
+            f.write(laws + "\n")
+        out = f"{d}/laws.json"
+        return Case("select", [self.exe("calibrate"), "laws", self.calib, "--select", sel, "--out", out,
+                               "--allow-partial"], [out, f"{d}/laws.h5"], (0, 2), inputs=[sel], note=laws)
+
+    def case_resources(self, d):
+        """A run or fill whose estimate exceeds --memory or --disk: exit 2 before any compute."""
+        dem = self.exe("dem")
+        which = self.rng.choice(["memory", "disk", "bad"])
+        out = f"{d}/o.h5"
+        if which == "memory":
+            extra = ["--memory", repr(self.rng.choice([1e-6, 1e-3, 0.01, 0.05]))]
+        elif which == "disk":
+            extra = ["--disk", repr(self.rng.choice([1e-12, 1e-6, 1e-4])), "--set", "output.keep_snapshots=true"]
+        else:
+            extra = [self.rng.choice(["--memory", "--disk"]), self.rng.choice(["0", "-1", "nan", "inf", "x", "1e400"])]
+        big = self.rng.random() < 0.5
+        argv = ([dem, "fill", "--config", os.path.join(ROOT, "pipelines", "scenes", "paper.toml"), "--out", out,
+                 "--quiet", "--set", "particles.d_mean=0.5e-3"] if big and which == "memory" else
+                [dem, "run", "--config", TINY, "--packing", self.packing, "--out", out, "--quiet"]) + extra
+        return Case("resources", argv, [out], (2,), note=which)
+
+    def case_lock_race(self, d):
+        """Three runs on one --out, the first delayed between its open and its flock while the second
+        completes and the third starts: the delayed one and the third are not both successful."""
+        dem = self.exe("dem")
+        out = f"{d}/race.h5"
+        base = [dem, "run", "--config", TINY, "--packing", self.packing, "--out", out, "--quiet", "--no-resume"]
+        short = sum((["--set", x] for x in SHORT_RUN), [])
+        late = subprocess.Popen(base + short, stderr=subprocess.PIPE,
+                                env=dict(os.environ, WETSHEAR_TEST_LOCK_DELAY_MS=str(self.rng.choice([1500, 2500]))))
+        time.sleep(0.3)
+        first = subprocess.run(base + short, stderr=subprocess.PIPE, timeout=TIMEOUT)
+        third = subprocess.Popen(base + ["--set", "time.t_end=0.4"], stderr=subprocess.PIPE)
+        rl, rt = late.wait(TIMEOUT), third.wait(TIMEOUT)
+        ok = first.returncode == 0 and sorted([rl, rt]) == [0, 2] and h5_complete(out)
+        outcome = "exit 2" if ok else ("signal" if min(rl, rt) < 0 else "unexpected")
+        return outcome, [] if ok else ["unexpected"], f"lock race: rc {first.returncode} {rl} {rt}"
+
+    def case_resume(self, d):
+        """SIGTERM, then a resume with a changed output key or another packing: exit 2, checkpoint kept."""
+        dem = self.exe("dem")
+        out = f"{d}/r.h5"
+        argv = [dem, "run", "--config", TINY, "--packing", self.packing, "--out", out, "--quiet",
+                "--set", "time.t_end=1.0"]
+        p = subprocess.Popen(argv, stderr=subprocess.DEVNULL)
+        time.sleep(self.rng.uniform(0.3, 0.8))
+        p.send_signal(signal.SIGTERM)
+        rc0 = p.wait(TIMEOUT)
+        if rc0 != 75 or not os.path.exists(out + ".ckpt"):
+            return "unexpected", ["unexpected"], f"resume: SIGTERM gave rc {rc0} without a checkpoint"
+        ck = sha(out + ".ckpt")
+        change = self.rng.choice(["output.ts_interval=0.05", "output.keep_snapshots=true", "output.snapshot_interval=0.1",
+                                  "output.snapshot_contacts=true", "scene.name=x", "run.deterministic=false",
+                                  "contact.mu_p=0.3", "packing"])
+        if change == "packing":
+            other = f"{d}/other.h5"
+            shutil.copy(self.packing, other)
+            with h5py.File(other, "a") as f:
+                f.attrs["note"] = "other bytes"
+            q = subprocess.run([other if a == self.packing else a for a in argv], stderr=subprocess.PIPE, timeout=TIMEOUT)
+            word = "packing_sha256"
+        else:
+            q = subprocess.run(argv + ["--set", change], stderr=subprocess.PIPE, timeout=TIMEOUT)
+            word = change.split("=")[0]
+        err = q.stderr.decode(errors="replace")
+        ok = q.returncode == 2 and word in err and sha(out + ".ckpt") == ck and not os.path.exists(out)
+        return ("exit 2" if ok else "unexpected"), [] if ok else ["unexpected"], f"resume with {change}: rc {q.returncode} {err[-300:]}"
+
     # ------------------------------------------------------------------ special classes (serial)
     def case_disk_full(self, d, mount):
         """An earlier result on a tmpfs with little room; the command must fail cleanly and keep it."""
@@ -587,13 +825,18 @@ class Suite:
         ref = f"{self.base}/kill-ref.h5"
         if not os.path.exists(ref):
             subprocess.run(argv[:argv.index("--out") + 1] + [ref] + argv[argv.index("--out") + 2:], check=True)
+        # SIGKILL at any moment, or SIGTERM (the handlers are installed first thing: from the
+        # start of main on, a SIGTERM gives exit 75 with a checkpoint, issue 32 item 6)
+        sig = self.rng.choice([signal.SIGKILL, signal.SIGTERM])
         p = subprocess.Popen(argv, stderr=subprocess.DEVNULL)
-        time.sleep(self.rng.uniform(0.02, 0.6))
-        p.send_signal(signal.SIGKILL)
-        p.wait()
+        time.sleep(self.rng.uniform(0.02, 0.6) if sig == signal.SIGKILL else self.rng.uniform(0.02, 0.2))
+        p.send_signal(sig)
+        rc0 = p.wait()
         q = subprocess.run(argv, stderr=subprocess.PIPE, timeout=TIMEOUT)
         flags = []
-        detail = f"kill/resume rc {q.returncode}: {q.stderr.decode()[-300:]}"
+        detail = f"{signal.Signals(sig).name} (rc {rc0}) then resume rc {q.returncode}: {q.stderr.decode()[-300:]}"
+        if sig == signal.SIGTERM and rc0 not in (75, 0):
+            flags.append("unexpected")
         if q.returncode != 0 or not same_result(out, ref):
             flags.append("unexpected")
         left = [n for n in os.listdir(d) if n not in ("k.h5", "k.h5.xmf")]  # the run file and its ParaView sidecar
@@ -614,14 +857,16 @@ def main():
     t_start = time.time()
     s = Suite(args)
     s.setup()
-    weights = [("config", 0.45), ("garbage", 0.12), ("h5", 0.17), ("json", 0.16), ("same-out", 0.04),
-               ("stdout", 0.04)]
+    weights = [("config", 0.36), ("garbage", 0.10), ("h5", 0.14), ("json", 0.13), ("same-out", 0.04),
+               ("stdout", 0.03), ("sweep", 0.04), ("sidecar", 0.04), ("partial", 0.04), ("lammps", 0.04),
+               ("select", 0.02), ("resources", 0.02)]
     mount = f"{s.work}/tmpfs"
     os.makedirs(mount)
     root = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", mount],
                                                 stderr=subprocess.DEVNULL).returncode == 0
     n_serial = {"disk-full": max(3, args.cases // 50) if root else 0, "writers": max(1, args.cases // 500),
-                "kill": max(1, args.cases // 500)}
+                "kill": max(1, args.cases // 500), "lock-race": max(1, args.cases // 1000),
+                "resume": max(1, args.cases // 500)}
     n_parallel = args.cases - sum(n_serial.values())
     table = {}
     failures = []
@@ -663,6 +908,14 @@ def main():
         os.makedirs(d)
         record("writers", *s.case_writers(d))
         shutil.rmtree(d, ignore_errors=True)
+    for cls in ("lock-race", "resume"):
+        for i in range(n_serial[cls]):
+            d = f"{s.work}/{cls}{i:04d}"
+            os.makedirs(d)
+            outcome, flags, detail = getattr(s, "case_" + cls.replace("-", "_"))(d)
+            record(cls, outcome, flags, detail)
+            if not flags:
+                shutil.rmtree(d, ignore_errors=True)
     for i in range(n_serial["kill"]):
         d = f"{s.work}/k{i:04d}"
         os.makedirs(d)
