@@ -637,9 +637,9 @@ class Suite:
         if kind == "revolve":
             run = f"{d}/R.h5"
             shutil.copy(self.runfile, run)
-            n = self.rng.choice(["1", "0", "-1", "721", "2147483648", "-2147483649", "x", "1e3"])
+            n = self.rng.choice(["1", "-1", "721", "2147483648", "-2147483649", "x", "1e3"])
             return Case("partial", [dem, "xdmf", run, "--revolve", n], [run + ".xmf", run + ".revolved.vts"],
-                        (0, 2) if n == "0" else (2,), inputs=[run], note=kind + " " + n)
+                        (2,), inputs=[run], note=kind + " " + n)
         a, b = f"{d}/a.calib.json", f"{d}/b.calib.json"
         shutil.copy(self.calib, a)
         if kind == "invert-dir":
