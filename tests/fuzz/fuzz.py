@@ -733,9 +733,12 @@ class Suite:
                                 env=dict(os.environ, WETSHEAR_TEST_LOCK_DELAY_MS=str(self.rng.choice([1500, 2500]))))
         time.sleep(0.3)
         first = subprocess.run(base + short, stderr=subprocess.PIPE, timeout=TIMEOUT)
-        third = subprocess.Popen(base + ["--set", "time.t_end=0.4"], stderr=subprocess.PIPE)
-        rl, rt = late.wait(TIMEOUT), third.wait(TIMEOUT)
-        ok = first.returncode == 0 and sorted([rl, rt]) == [0, 2] and h5_complete(out)
+        # the third holds the lock until the delayed one has finished (then SIGTERM: exit 75)
+        third = subprocess.Popen(base + ["--set", "time.t_end=5"], stderr=subprocess.PIPE)
+        rl = late.wait(TIMEOUT)
+        third.send_signal(signal.SIGTERM)
+        rt = third.wait(TIMEOUT)
+        ok = first.returncode == 0 and rl == 2 and rt == 75
         outcome = "exit 2" if ok else ("signal" if min(rl, rt) < 0 else "unexpected")
         return outcome, [] if ok else ["unexpected"], f"lock race: rc {first.returncode} {rl} {rt}"
 

@@ -422,10 +422,12 @@ base = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "
 late = subprocess.Popen(base + SHORT, stderr=subprocess.PIPE, env=dict(os.environ, WETSHEAR_TEST_LOCK_DELAY_MS="2500"))
 time.sleep(0.3)  # `late` has opened race.h5.lock and sleeps before its flock
 rc1, err1, _ = run(base + SHORT)  # takes the lock, runs, removes race.h5.lock
-third = subprocess.Popen(base + ["--set", "time.t_end=0.4"], stderr=subprocess.PIPE)  # holds a new lock file
-rc_late, rc_third = late.wait(60), third.wait(120)
-check(rc1 == 0 and sorted([rc_late, rc_third]) == [0, 2],
-      f"32.5 lock race (injected delay): the delayed writer and the third are not both successful "
+third = subprocess.Popen(base + ["--set", "time.t_end=5"], stderr=subprocess.PIPE)  # holds a new lock file
+rc_late = late.wait(60)
+third.send_signal(signal.SIGTERM)  # it held the lock all the while the delayed one tried
+rc_third = third.wait(120)
+check(rc1 == 0 and rc_late == 2 and rc_third == 75,
+      f"32.5 lock race (injected delay): the delayed writer exits 2 while the third holds the lock "
       f"(first {rc1}, delayed {rc_late}, third {rc_third})")
 
 # 32.6 A signal during start-up (before the handlers used to be installed) stops the run with
