@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
+#include <string_view>
 
 #include "common/cli.hpp"
 #include "common/error.hpp"
@@ -54,6 +56,13 @@ std::pair<double, double> parse_window(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // SIGTERM/SIGINT to a run are handled from the start (a signal while it parses, loads or
+  // locks makes it stop at step 0 with exit 75, like one later); other commands keep the default.
+  for (int i = 1; i < argc; ++i)
+    if (argv[i][0] != '-') {
+      if (std::string_view(argv[i]) == "run") ws::dem::scene::install_stop_handlers();
+      break;
+    }
   return ws::cli::guarded_main("wetshear-dem", [&]() -> int {
     CLI::App app{"wetshear-dem: discrete element simulations of wet granular materials in a split-bottom ring shear cell"};
     app.set_version_flag("--version", ws::cli::version_string("wetshear-dem"));
@@ -83,6 +92,13 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--packing", packing_file, "settled packing from `wetshear-dem fill` (else fill first)")
         ->check(CLI::ExistingFile);
     run_cmd->add_flag("--no-resume", no_resume, "ignore an existing checkpoint OUT.ckpt and start afresh");
+    std::optional<double> memory_gib, disk_gib;  // run and fill: what to plan for instead of this machine's
+    const auto add_resource_options = [&](CLI::App* cmd) {
+      cmd->add_option("--memory", memory_gib, "memory to plan for, GiB (default: this machine's, or its cgroup limit); "
+                                              "refused beforehand when the estimate exceeds it");
+      cmd->add_option("--disk", disk_gib, "free disk space to plan for at the output, GiB (default: what is free)");
+    };
+    add_resource_options(run_cmd);
     std::int64_t ckpt_steps = 0;
     run_cmd->add_option("--checkpoint-steps", ckpt_steps,
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
@@ -110,6 +126,7 @@ int main(int argc, char** argv) {
         ->excludes("--config");
     fill_cmd->add_option("--set", fill_sets, "override a key (repeatable)");
     fill_cmd->add_option("--out", fill_out, "packing file (HDF5) to write")->required();
+    add_resource_options(fill_cmd);
 
     auto* contact_cmd = app.add_subcommand(
         "contact", "two-particle scene: force-overlap loop of a contact law as CSV (delta,force,phase) on stdout");
@@ -278,13 +295,19 @@ int main(int argc, char** argv) {
         if (stem.ends_with(".h5")) stem.resize(stem.size() - 3);
         cg_out = fmt::format("{}.cg-w{:g}.h5", stem, cg_width);
       }
-      const ws::OutputLock lock("--out", cg_out, {cg_run});
+      const ws::OutputLock lock("--out", cg_out, {cg_run}, {ws::dem::io::xdmf_path(cg_out)});
       ws::dem::cg::recompute(cg_run, o, t0, t1, cg_out);
       const auto xmf = ws::dem::io::write_fields_xdmf(cg_out);
       if (!verb.quiet) std::cerr << "wrote " << cg_out << " and " << xmf.string() << "\n";
       return 0;
     }
     if (*xdmf_cmd) {
+      // Every check before the first file is written: the node count, the wedge angle, the paths.
+      if (xdmf_revolve) ws::dem::io::check_revolved_vts(xdmf_run, xdmf_revolve);
+      const ws::OutputLock lock("RUN.xmf", ws::dem::io::xdmf_path(xdmf_run), {xdmf_run});
+      std::optional<ws::OutputLock> lock_vts;
+      if (xdmf_revolve) lock_vts.emplace("RUN.revolved.vts", ws::dem::io::revolved_vts_path(xdmf_run),
+                                         std::vector<std::filesystem::path>{xdmf_run});
       std::string wrote = ws::dem::io::write_fields_xdmf(xdmf_run).string();
       if (xdmf_revolve) wrote += " and " + ws::dem::io::write_revolved_vts(xdmf_run, xdmf_revolve).string();
       if (!verb.quiet) std::cerr << "wrote " << wrote << "\n";
@@ -319,14 +342,15 @@ int main(int argc, char** argv) {
       if (ckpt_steps < 0) throw ws::InputError(fmt::format("--checkpoint-steps {}: allowed >= 0 (0: by wall time)", ckpt_steps));
       std::vector<std::filesystem::path> inputs{run_scene};
       if (!packing_file.empty()) inputs.emplace_back(packing_file);
-      const ws::OutputLock lock("--out", out_file, inputs);
+      const ws::OutputLock lock("--out", out_file, inputs, ws::dem::scene::run_sidecars(out_file));
+      ws::dem::scene::check_resources(cfg, packing_file.empty() ? std::nullopt : std::optional<std::filesystem::path>(packing_file),
+                                      out_file, false, memory_gib, disk_gib);
       ws::dem::scene::RunOptions ro;
       ro.out = out_file;
       if (!packing_file.empty()) ro.packing = packing_file;
       ro.resume = !no_resume;
       ro.progress = !verb.quiet;
       ro.checkpoint_every_steps = static_cast<std::uint64_t>(ckpt_steps);
-      ws::dem::scene::install_stop_handlers();  // SIGTERM/SIGINT: checkpoint, exit kExitInterrupted
       const bool box = cfg.str("scene.type") == "shear-box";  // the run's dispatch by scene type
       if (box && !packing_file.empty())
         throw ws::InputError("--packing: the shear box (scene.type = \"shear-box\") makes its own start; give no packing");
@@ -358,6 +382,7 @@ int main(int argc, char** argv) {
         throw ws::InputError("scene.type = \"shear-box\": the shear box makes its own start in `run`; fill is for the "
                              "split-bottom cell");
       const ws::OutputLock lock("--out", fill_out, {fill_scene});
+      ws::dem::scene::check_resources(cfg, std::nullopt, fill_out, true, memory_gib, disk_gib);
       ws::dem::scene::fill_split_bottom(cfg, fill_out, !verb.quiet);
     }
     return 0;

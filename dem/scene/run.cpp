@@ -3,15 +3,21 @@
 
 #include <omp.h>
 #include <signal.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <numbers>
+#include <vector>
 
+#include "common/checksum.hpp"
 #include "common/error.hpp"
 #include "common/h5.hpp"
 #include "dem/cg/accumulator.hpp"
@@ -318,6 +324,40 @@ struct FailedRunCleanup {
   }
 };
 
+/// The keys whose values differ between two fingerprints ("key=value" lines), with both
+/// values: "output.ts_interval (0.1 in the checkpoint, 0.05 now), ..."; empty if equal.
+std::string fingerprint_difference(const std::string& then, const std::string& now) {
+  const auto parse = [](const std::string& fp) {
+    std::map<std::string, std::string> m;
+    std::size_t start = 0;
+    while (start < fp.size()) {
+      auto end = fp.find('\n', start);
+      if (end == std::string::npos) end = fp.size();
+      const std::string line = fp.substr(start, end - start);
+      const auto eq = line.find('=');
+      if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 1);
+      start = end + 1;
+    }
+    return m;
+  };
+  const auto a = parse(then), b = parse(now);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : a)
+    if (!b.contains(k) || b.at(k) != v) keys.push_back(k);
+  for (const auto& [k, v] : b)
+    if (!a.contains(k)) keys.push_back(k);
+  std::string s;
+  for (const auto& k : keys) {
+    const auto shown = [](const std::map<std::string, std::string>& m, const std::string& key) {
+      const auto it = m.find(key);
+      if (it == m.end()) return std::string("not recorded");
+      return it->second.size() > 80 ? it->second.substr(0, 77) + "..." : it->second;
+    };
+    s += fmt::format("{}{} ({} in the checkpoint, {} now)", s.empty() ? "" : ", ", k, shown(a, k), shown(b, k));
+  }
+  return s;
+}
+
 cg::Grid cg_grid(const SceneParams& sp) {
   return {sp.geom.R_i + 0.5 * sp.cg_spacing, sp.geom.R_o, 0.0, sp.geom.H + sp.d_p, sp.cg_spacing};
 }
@@ -338,7 +378,12 @@ std::uint64_t shear_steps(const SceneParams& sp) {
 template <class Law>
 RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp, const RunOptions& opts) {
   const auto ckpt = checkpoint_path(opts.out);
-  const std::string fp = fingerprint(cfg, [](const std::string& k) { return !is_output_only(k); });
+  // The packing: its path for the record, its checksum in the fingerprint (another file, or
+  // the same name with other content, is another run).
+  const std::string packing_path = opts.packing ? opts.packing->string() : "none (filled by the run from the scene)";
+  const std::string packing_sha = opts.packing ? sha256_file(*opts.packing) : "none (filled by the run from the scene)";
+  const std::string fp =
+      fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); }) + "packing_sha256=" + packing_sha + "\n";
   const Periodicity per(sp.geom.Phi);
   const SmoothWalls walls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal};
   EngineSettings es;
@@ -364,9 +409,12 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
   if (opts.resume && std::filesystem::exists(ckpt)) {
     h5::Reader r(ckpt);
     const auto& root = r.root();
-    if (root.attr_string("fingerprint") != fp)
-      throw InputError(fmt::format("checkpoint {} belongs to a run with other parameters; delete it to start afresh",
-                                   ckpt.string()));
+    const std::string differ = fingerprint_difference(root.attr_string("fingerprint"), fp);
+    if (!differ.empty())
+      throw InputError(fmt::format("checkpoint {} was written with other settings: {}; resume with the settings it "
+                                   "was written with, or start afresh with --no-resume (keys a resume may change: "
+                                   "run.threads, output.checkpoint_interval)",
+                                   ckpt.string(), differ));
     eng.emplace(law, io::read_state(root.open_group("state")), per, walls, es);
     ts.read(root.open_group("timeseries"));
     acc = cg::Accumulator::load(root.open_group("cg"));
@@ -485,6 +533,8 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
   auto& root = w.root();
   write_run_attributes(root, cfg, "split-bottom", wall_before + wall, cpu_before + cpu,  // CPU: shear loop only
                        steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9));
+  root.attr("packing", packing_path);  // the --packing file as given
+  root.attr("packing_sha256", packing_sha);
   auto pg = root.create_group("parameters");
   write_parameters(pg, cfg, sp, pk);
   auto tg = root.create_group("timeseries");
@@ -536,6 +586,11 @@ void install_stop_handlers() {
 
 std::filesystem::path checkpoint_path(const std::filesystem::path& out) { return out.string() + ".ckpt"; }
 
+std::vector<std::filesystem::path> run_sidecars(const std::filesystem::path& out) {
+  const std::string o = out.string();
+  return {checkpoint_path(out), io::xdmf_path(out), o + ".pvd", o + "_vtu", o + "_snapshots"};
+}
+
 RunStatus run_split_bottom(const config::Config& cfg, const RunOptions& opts) {
   const SceneParams sp = params_from(cfg);
   if (sp.threads > 0) omp_set_num_threads(sp.threads);
@@ -560,6 +615,73 @@ Plan plan_run(const config::Config& cfg, const std::optional<std::filesystem::pa
     p.wall = build_walls(sp, sp.seed).size();  // random sequential addition: quick, and exact
   }
   return p;
+}
+
+// Per-item sizes of the estimate. Measured: the resident memory of a fill grows by 0.4-0.5 KiB
+// per particle (tiny 541, quick 6173, paper 14273 particles); a run adds the pair history and
+// the per-pair results, so 1 KiB per particle is the estimate. The field grid: the accumulators
+// of every field (about 30 doubles per node, sums and squares). Snapshots: a kept one holds
+// positions, velocities and contacts (about 300 B per particle); a VTU pair about 200 B.
+constexpr double kBytesPerParticle = 1024, kBytesPerNode = 30 * 8 * 2, kBytesPerKeptSnapshotParticle = 300,
+                 kBytesPerVtuParticle = 200, kBaseMemory = 64.0 * 1024 * 1024;
+
+Resources estimate_resources(const config::Config& cfg, const Plan& plan, bool fill) {
+  const SceneParams sp = params_from(cfg);
+  const double n = static_cast<double>((fill ? plan.fill_free : plan.free) + plan.wall);
+  const cg::Grid g = cg_grid(sp);
+  const double nodes = fill ? 0.0 : static_cast<double>(g.nr()) * static_cast<double>(g.nz());
+  const double rows = fill ? 0.0 : std::floor(sp.t_end / sp.ts_interval) + 1;
+  const double cg_snaps = fill ? 0.0 : std::max(0.0, std::floor((sp.t_end - sp.cg_t_start) / sp.cg_interval) + 1);
+  const double vtu_snaps = fill || sp.snapshot_interval <= 0 ? 0.0 : std::floor(sp.t_end / sp.snapshot_interval) + 1;
+  Resources r;
+  r.memory = kBaseMemory + n * kBytesPerParticle + nodes * kBytesPerNode + rows * 64 * 8;
+  r.disk = n * 100 + nodes * kBytesPerNode + rows * 64 * 8 + vtu_snaps * n * kBytesPerVtuParticle +
+           (sp.keep_snapshots ? 2 * cg_snaps * n * kBytesPerKeptSnapshotParticle : 0.0);  // the folder, then the run file
+  r.detail = fmt::format("{:.3g} particles{}", n,
+                         fill ? std::string()
+                              : fmt::format(", {:.3g} field-grid nodes, {:.3g} time-series rows, {:.3g} kept snapshots, "
+                                            "{:.3g} VTU snapshots", nodes, rows, sp.keep_snapshots ? cg_snaps : 0.0,
+                                            vtu_snaps));
+  return r;
+}
+
+namespace {
+/// Physical memory, or the cgroup's limit (v2 memory.max, v1 limit_in_bytes) when lower [bytes].
+double machine_memory() {
+  double m = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  for (const char* f : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream in(f);
+    double limit = 0;
+    if (in >> limit && limit > 0) m = std::min(m, limit);  // "max" (no limit) does not parse
+  }
+  return m;
+}
+}  // namespace
+
+void check_resources(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
+                     const std::filesystem::path& out, bool fill, std::optional<double> memory_gib,
+                     std::optional<double> disk_gib) {
+  constexpr double GiB = 1024.0 * 1024 * 1024;
+  for (const auto& [name, v] : {std::pair{"--memory", memory_gib}, std::pair{"--disk", disk_gib}})
+    if (v && !(std::isfinite(*v) && *v > 0))
+      throw InputError(fmt::format("{} {}: allowed a number of GiB > 0", name, *v));
+  const Resources r = estimate_resources(cfg, plan_run(cfg, fill ? std::nullopt : packing), fill);
+  const double mem = memory_gib ? *memory_gib * GiB : machine_memory();
+  std::vector<std::string> errors;
+  if (r.memory > mem)
+    errors.push_back(fmt::format("the {} needs about {:.3g} GiB of memory ({}), more than {} ({:.3g} GiB); choose a "
+                                 "smaller cell, larger particles or a coarser cg.spacing, or give --memory GIB for a "
+                                 "bigger machine", fill ? "fill" : "run", r.memory / GiB, r.detail,
+                                 memory_gib ? "--memory gives" : "this machine has", mem / GiB));
+  struct statvfs st {};
+  const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+  const double disk = disk_gib ? *disk_gib * GiB
+                               : (::statvfs(dir.c_str(), &st) == 0 ? static_cast<double>(st.f_bavail) * st.f_frsize : HUGE_VAL);
+  if (r.disk > disk)
+    errors.push_back(fmt::format("the {} writes about {:.3g} GiB ({}), more than {} ({:.3g} GiB free at {}); free "
+                                 "space, write fewer snapshots, or give --disk GIB", fill ? "fill" : "run", r.disk / GiB,
+                                 r.detail, disk_gib ? "--disk gives" : "the file system has", disk / GiB, dir.string()));
+  if (!errors.empty()) throw InputError(errors);
 }
 
 void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress) {

@@ -33,6 +33,9 @@ void write_scene_keys(h5::Group& g, const config::Config& cfg);
 
 /// Checkpoint path for a run file.
 std::filesystem::path checkpoint_path(const std::filesystem::path& out);
+/// Every file and folder a run writes beside its run file OUT: OUT.ckpt, OUT.xmf, OUT.pvd,
+/// OUT_vtu/, OUT_snapshots/ (checked against the inputs before the run starts, ws::OutputLock).
+std::vector<std::filesystem::path> run_sidecars(const std::filesystem::path& out);
 
 /// Exit status of `wetshear-dem run` stopped by SIGTERM or SIGINT: the checkpoint is written,
 /// the run file is not; the same command resumes (EX_TEMPFAIL of sysexits.h; docs/cluster.md).
@@ -65,6 +68,23 @@ struct Plan {
   double checkpoint_interval = 0;  ///< output.checkpoint_interval [s]
 };
 Plan plan_run(const config::Config& cfg, const std::optional<std::filesystem::path>& packing);
+
+/// What a run or a fill needs, estimated before it starts (docs/reliability.md "Resources"):
+/// memory for the particles with their neighbour list and pair history, the field grid's
+/// accumulators and the time series; disk for the output, the kept snapshots and the VTU
+/// series.
+struct Resources {
+  double memory = 0, disk = 0;  ///< [bytes]
+  std::string detail;           ///< what the estimate counts, for messages
+};
+Resources estimate_resources(const config::Config& cfg, const Plan& plan, bool fill);
+
+/// Refuse (InputError, exit 2) a run or fill whose estimate exceeds the memory of this machine
+/// (physical memory, or the cgroup's limit when lower) or the free space at `out`, giving the
+/// estimate. `memory_gib` / `disk_gib` replace what this machine has (e.g. for a bigger one).
+void check_resources(const config::Config& cfg, const std::optional<std::filesystem::path>& packing,
+                     const std::filesystem::path& out, bool fill, std::optional<double> memory_gib,
+                     std::optional<double> disk_gib);
 
 /// Fill and settle, write the packing (wetshear-dem fill).
 void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress);

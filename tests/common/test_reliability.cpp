@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "common/checksum.hpp"
 #include "common/error.hpp"
 #include "common/files.hpp"
 #include "common/h5.hpp"
@@ -110,8 +111,34 @@ TEST(OutputLock, RemovesTemporariesOfDeadWritersOnly) {
   const std::string alive = "run.h5.partial-" + std::to_string(::getppid());
   spit(d / alive, "");
   spit(d / "other.h5.partial-999999999", "");  // another output's
-  const ws::OutputLock lock("--out", d / "run.h5");
-  EXPECT_EQ(names(d), (std::vector<std::string>{"other.h5.partial-999999999", "run.h5.lock", alive}));
+  fs::create_directories(d / "run.h5_vtu");
+  spit(d / "run.h5_vtu" / "snap_0000001.vtu.partial-999999999", "");  // in a sidecar folder
+  spit(d / "run.h5_vtu" / "snap_0000000.vtu", "");
+  spit(d / "run.h5.xmf.partial-999999997", "");
+  spit(d / "run.h5.pvd.partial-999999996", "");  // not a sidecar named here: stays
+  const ws::OutputLock lock("--out", d / "run.h5", {}, {d / "run.h5.ckpt", d / "run.h5.xmf", d / "run.h5_vtu"});
+  EXPECT_EQ(names(d), (std::vector<std::string>{"other.h5.partial-999999999", "run.h5.lock", alive,
+                                                "run.h5.pvd.partial-999999996", "run.h5_vtu"}));
+  EXPECT_EQ(names(d / "run.h5_vtu"), (std::vector<std::string>{"snap_0000000.vtu"}));
+}
+
+TEST(OutputLock, NoFileWrittenBesideTheOutputMayBeAnInput) {
+  const fs::path d = scratch("lock_sidecar");
+  spit(d / "R.h5.ckpt", "input");
+  fs::create_directories(d / "R.h5_vtu");
+  spit(d / "R.h5_vtu" / "p.h5", "input");
+  fs::create_hard_link(d / "R.h5.ckpt", d / "hard");
+  const std::vector<fs::path> sidecars{d / "R.h5.ckpt", d / "R.h5_vtu"};
+  EXPECT_THROW(ws::OutputLock("--out", d / "R.h5", {d / "R.h5.ckpt"}, sidecars), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "R.h5", {d / "." / "hard"}, sidecars), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "R.h5", {d / "R.h5_vtu" / "p.h5"}, sidecars), ws::InputError);
+  EXPECT_THROW(ws::OutputLock("--out", d / "R.h5", {d / "R.h5.lock"}), ws::InputError);
+  EXPECT_NO_THROW(ws::OutputLock("--out", d / "S.h5", {d / "R.h5.ckpt", d / "R.h5_vtu" / "p.h5"},
+                                 {d / "S.h5.ckpt", d / "S.h5_vtu"}));
+  EXPECT_EQ(slurp(d / "R.h5.ckpt"), "input");
+  EXPECT_THROW(ws::check_distinct_outputs({{"--out", d / "X.band.csv"}, {"--csv", d / "." / "X.band.csv"}}),
+               ws::InputError);
+  EXPECT_NO_THROW(ws::check_distinct_outputs({{"--out", d / "X.json"}, {"--csv", d / "X.band.csv"}}));
 }
 
 TEST(Checksum, EveryDatasetIsCheckedAndAFlippedBitIsRefused) {
@@ -162,4 +189,17 @@ TEST(Writer, TheRenamedFileIsClosedEvenWhileTheCallerHoldsAGroup) {
   w.commit();  // g is still alive here
   const std::string cmd = "/usr/bin/python3 -c \"import h5py, sys; h5py.File(sys.argv[1], 'r')\" " + p.string();
   EXPECT_EQ(std::system(cmd.c_str()), 0) << "another process can open the committed file";
+}
+
+TEST(Checksum, Sha256OfTheStandardVectors) {  // FIPS 180-4 examples
+  EXPECT_EQ(ws::sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(ws::sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(ws::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(ws::sha256_hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  const fs::path d = scratch("sha_file");
+  spit(d / "f", std::string(100000, 'a'));
+  EXPECT_EQ(ws::sha256_file(d / "f"), ws::sha256_hex(std::string(100000, 'a')));
+  EXPECT_THROW(ws::sha256_file(d / "missing"), ws::InputError);
 }

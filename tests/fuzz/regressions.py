@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Regression tests of issue 22's items 1-13 (docs/reliability.md), against the real binaries.
+"""Regression tests of issue 22's items 1-13 and issue 32's items 2-10 (docs/reliability.md), against
+the real binaries (issue 32's item 1, sweep files: tests/pipelines/sweep_hostile.py).
 
   regressions.py BIN_DIR SCRATCH_DIR
 
@@ -70,8 +71,10 @@ mounted = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "s
                                                stderr=subprocess.DEVNULL).returncode == 0
 if mounted:
     try:
-        for name, argv in [("fill", [DEM, "fill", "--config", TINY, "--out", f"{m}/out.h5", "--quiet"]),
-                           ("run", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{m}/out.h5", "--quiet"] + SHORT),
+        # --disk: past the estimate of issue 32 item 8 (it would refuse with exit 2), to the write itself
+        for name, argv in [("fill", [DEM, "fill", "--config", TINY, "--out", f"{m}/out.h5", "--quiet", "--disk", "1000"]),
+                           ("run", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{m}/out.h5", "--quiet",
+                                    "--disk", "1000"] + SHORT),
                            ("cg", [DEM, "cg", R, "--window", "0.1,0.3", "--out", f"{m}/out.h5"])]:
             for f in os.listdir(m):
                 os.remove(f"{m}/{f}")
@@ -264,6 +267,196 @@ for rho in ("1e5", "3e4"):
     else:
         check(rc == 2 and "contact.k" in err or "start checks" in err,
               f"13 density {rho}: fill refuses (exit 2, naming why) instead of writing a packing run refuses")
+
+# ---------------------------------------------------------------- issue 32
+def fresh(name):
+    d = f"{S}/{name}"
+    shutil.rmtree(d, ignore_errors=True)
+    os.makedirs(d)
+    return d
+
+
+def new_files(d, before):
+    return sorted(set(os.listdir(d)) - set(before))
+
+
+# 32.2 No command writes over one of its inputs, sidecars included, under any alias.
+d = fresh("i32-2")
+shutil.copy(P, f"{d}/R.h5.ckpt")
+shutil.copy(P, f"{d}/Q.xmf")
+shutil.copy(TINY, f"{d}/R.h5.xmf")
+shutil.copy(R, f"{d}/W.xmf")
+os.makedirs(f"{d}/O.h5_vtu")
+shutil.copy(P, f"{d}/O.h5_vtu/p.h5")
+shutil.copy(os.path.join(ROOT, "pipelines", "sweeps", "tiny.toml"), f"{d}/S.toml")
+shutil.copy(P, f"{d}/T.h5.partial-999999")  # named like a dead writer's temporary of T.h5
+os.symlink(f"{d}/R.h5.ckpt", f"{d}/link.ckpt")
+for what, argv, victim in [
+        ("run --packing R.h5.ckpt --out R.h5 --no-resume",
+         [DEM, "run", "--config", TINY, "--packing", f"{d}/R.h5.ckpt", "--out", f"{d}/R.h5", "--no-resume", "--quiet"],
+         "R.h5.ckpt"),
+        ("run --packing Q.xmf --out Q", [DEM, "run", "--config", TINY, "--packing", f"{d}/Q.xmf", "--out", f"{d}/Q",
+                                         "--quiet"], "Q.xmf"),
+        ("run --config R.h5.xmf --out R.h5", [DEM, "run", "--config", f"{d}/R.h5.xmf", "--packing", P, "--out",
+                                              f"{d}/./R.h5", "--quiet"], "R.h5.xmf"),
+        ("run --packing O.h5_vtu/p.h5 --out O.h5", [DEM, "run", "--config", TINY, "--packing", f"{d}/O.h5_vtu/p.h5",
+                                                    "--out", f"{d}/O.h5", "--quiet"], "O.h5_vtu/p.h5"),
+        ("cg W.xmf --out W", [DEM, "cg", f"{d}/W.xmf", "--window", "0.1,0.3", "--out", f"{d}/W"], "W.xmf"),
+        ("laws --select S.toml --out S.toml", [CAL, "laws", C, "--select", f"{d}/S.toml", "--out", f"{d}/S.toml",
+                                               "--allow-partial"], "S.toml"),
+        ("run --packing T.h5.partial-999999 --out T.h5",
+         [DEM, "run", "--config", TINY, "--packing", f"{d}/T.h5.partial-999999", "--out", f"{d}/T.h5", "--quiet"] + SHORT,
+         "T.h5.partial-999999"),
+]:
+    h = sha(f"{d}/{victim}")
+    rc, err, dt = run(argv)
+    # an input named like a dead writer's temporary of the output is read, not cleaned up
+    temporary = ".partial-" in victim
+    check((rc == 0 if temporary else rc == 2 and "input" in err) and os.path.exists(f"{d}/{victim}")
+          and sha(f"{d}/{victim}") == h, f"32.2 {what}: exit {0 if temporary else 2}, the input unchanged "
+                                         f"(rc {rc}, {dt:.2f} s) {err[-200:]}")
+rc, err, _ = run([CON, "predict", "--laws", f"{DATA}/laws.json", "--config", TINY, "--out", f"{d}/X.band.csv",
+                  "--csv", f"{d}/X"])
+check(rc == 2 and not os.path.exists(f"{d}/X.band.csv"), f"32.2 predict --out X.band.csv --csv X: exit 2 (rc {rc})")
+
+# 32.3 Every check before the first write; a failed command leaves nothing new.
+d = fresh("i32-3")
+shutil.copy(R, f"{d}/R.h5")
+for n in ("1", "-1", "721", "2147483648"):
+    before = os.listdir(d)
+    rc, err, _ = run([DEM, "xdmf", f"{d}/R.h5", "--revolve", n])
+    check(rc == 2 and new_files(d, before) == [], f"32.3 xdmf --revolve {n}: exit 2, nothing written "
+                                                  f"({new_files(d, before)}, rc {rc})")
+shutil.copy(C, f"{d}/a.calib.json")
+shutil.copy(C, f"{d}/b.calib.json")
+os.makedirs(f"{d}/b.ct.json")
+before = os.listdir(d)
+rc, err, _ = run([CON, "invert", f"{d}/a.calib.json", f"{d}/b.calib.json"])
+check(rc == 2 and new_files(d, before) == [], f"32.3 invert a b with b.ct.json a directory: exit 2, no a.ct.json "
+                                              f"({new_files(d, before)}, rc {rc})")
+shutil.copy(R, f"{d}/a.h5")
+with open(R, "rb") as f:
+    data = f.read()
+with open(f"{d}/b.h5", "wb") as f:
+    f.write(data[: len(data) // 2])
+before = os.listdir(d)
+rc, err, _ = run([CAL, "run", f"{d}/a.h5", f"{d}/b.h5", "--p-min", "0"])
+check(rc == 2 and new_files(d, before) == [], f"32.3 calibrate run a.h5 b.h5, b damaged: exit 2, no a.calib.json "
+                                              f"({new_files(d, before)}, rc {rc})")
+os.remove(f"{d}/b.h5")
+shutil.rmtree(f"{d}/b.ct.json")
+for what, argv in [("calibrate run", [CAL, "run", f"{d}/a.h5", "--p-min", "0"]),
+                   ("invert", [CON, "invert", f"{d}/a.calib.json"]),
+                   ("predict --csv (JSON on stdout)", [CON, "predict", "--laws", f"{DATA}/laws.json", "--config", TINY,
+                                                       "--csv", f"{d}/P"])]:
+    before = os.listdir(d)
+    with open("/dev/full", "w") as full:
+        rc, err, _ = run(argv, stdout=full)
+    check(rc == 1 and new_files(d, before) == [], f"32.3 {what} > /dev/full: exit 1, nothing new "
+                                                  f"({new_files(d, before)}, rc {rc})")
+
+# 32.4 A resume never mixes settings: a key that changes the output, or another packing, is
+# refused with exit 2 naming it; run.threads may change; the run file records the packing.
+d = fresh("i32-4")
+P2 = f"{d}/packing2.h5"  # a valid packing for the same scene with other bytes
+shutil.copy(P, P2)
+with h5py.File(P2, "a") as f:
+    f.attrs["note"] = "another packing"
+out = f"{d}/res.h5"
+argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--set", "time.t_end=1.0"]
+p = subprocess.Popen(argv, stderr=subprocess.PIPE)
+time.sleep(0.6)
+p.send_signal(signal.SIGTERM)
+rc = p.wait(60)
+check(rc == 75 and os.path.exists(out + ".ckpt"), f"32.4 setup: SIGTERM leaves a checkpoint (rc {rc})")
+ck = sha(out + ".ckpt")
+for what, extra, word in [("output.ts_interval", ["--set", "output.ts_interval=0.05"], "output.ts_interval"),
+                          ("output.keep_snapshots", ["--set", "output.keep_snapshots=true"], "output.keep_snapshots"),
+                          ("scene.name", ["--set", "scene.name=other"], "scene.name")]:
+    rc, err, dt = run(argv + extra)
+    check(rc == 2 and word in err and dt < 5 and sha(out + ".ckpt") == ck and not os.path.exists(out),
+          f"32.4 resume with another {what}: exit 2 naming it, the checkpoint kept (rc {rc}) {err[-200:]}")
+rc, err, _ = run([a if a != P else P2 for a in argv])
+check(rc == 2 and "packing_sha256" in err and sha(out + ".ckpt") == ck,
+      f"32.4 resume with another --packing: exit 2 naming the packing (rc {rc}) {err[-200:]}")
+shutil.copy(P, f"{d}/same-bytes.h5")
+rc, err, _ = run([a if a != P else f"{d}/same-bytes.h5" for a in argv] + ["--set", "run.threads=2"])
+import hashlib  # noqa: E402
+with h5py.File(out) as f:
+    rec = (f.attrs.get("packing"), f.attrs.get("packing_sha256"))
+want = hashlib.sha256(open(P, "rb").read()).hexdigest()
+check(rc == 0 and rec[1] == want and rec[0] == f"{d}/same-bytes.h5",
+      f"32.4 resume with the same packing under another name and run.threads=2 completes; the run file records "
+      f"the packing's path and SHA-256 (rc {rc}, {rec}) {err[-200:]}")
+
+# 32.8 Limits above the machine: the estimate before any compute, exit 2 giving it; --memory
+# and --disk stand for another machine; an allocation that fails anyway is a clear exit 1.
+d = fresh("i32-8")
+PAPER = os.path.join(ROOT, "pipelines", "scenes", "paper.toml")
+for what, argv, words in [
+        ("a 2.2 M-particle fill with --memory 1", [DEM, "fill", "--config", PAPER, "--out", f"{d}/big.h5", "--quiet",
+                                                   "--set", "particles.d_mean=0.4e-3", "--memory", "1"],
+         ["2.19 GiB of memory", "2.23e+06 particles", "--memory"]),
+        ("a fine field grid with --memory 0.05", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{d}/g.h5",
+                                                  "--quiet", "--set", "cg.spacing=0.05", "--memory", "0.05"],
+         ["field-grid nodes", "GiB of memory"]),
+        ("kept snapshots with --disk 1e-6", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{d}/s.h5", "--quiet",
+                                             "--set", "output.keep_snapshots=true", "--disk", "1e-6"],
+         ["kept snapshots", "--disk"]),
+        ("--memory -1", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{d}/s.h5", "--memory", "-1"],
+         ["--memory -1"])]:
+    rc, err, dt = run(argv, timeout=30)
+    check(rc == 2 and all(w in err for w in words) and dt < 10 and os.listdir(d) == [],
+          f"32.8 {what}: exit 2 with the estimate before any compute ({dt:.1f} s, rc {rc}) {err[-250:]}")
+rc, err, dt = run(["bash", "-c", f"ulimit -v 150000; exec {DEM} fill --config {PAPER} --out {d}/big.h5 --quiet "
+                   "--set particles.d_mean=0.4e-3 --memory 100"], timeout=90)
+check(rc == 1 and "out of memory" in err and "std::bad_alloc" not in err and os.listdir(d) == [],
+      f"32.8 an allocation that fails (ulimit -v): exit 1 saying out of memory (rc {rc}, {dt:.1f} s) {err[-200:]}")
+
+# 32.5 The output lock cannot race: a process delayed between its open and its flock (while
+# the first holder finished and removed the lock file, and a third took a new one) must not
+# write the output beside the third.
+d = fresh("i32-5")
+out = f"{d}/race.h5"
+base = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--no-resume"]
+late = subprocess.Popen(base + SHORT, stderr=subprocess.PIPE, env=dict(os.environ, WETSHEAR_TEST_LOCK_DELAY_MS="2500"))
+time.sleep(0.3)  # `late` has opened race.h5.lock and sleeps before its flock
+rc1, err1, _ = run(base + SHORT)  # takes the lock, runs, removes race.h5.lock
+third = subprocess.Popen(base + ["--set", "time.t_end=5"], stderr=subprocess.PIPE)  # holds a new lock file
+rc_late = late.wait(60)
+third.send_signal(signal.SIGTERM)  # it held the lock all the while the delayed one tried
+rc_third = third.wait(120)
+check(rc1 == 0 and rc_late == 2 and rc_third == 75,
+      f"32.5 lock race (injected delay): the delayed writer exits 2 while the third holds the lock "
+      f"(first {rc1}, delayed {rc_late}, third {rc_third})")
+
+# 32.6 A signal during start-up (before the handlers used to be installed) stops the run with
+# exit 75 and a checkpoint; the same command then completes. Temporaries of dead writers of
+# the XDMF sidecar, the PVD series and the VTU folder are removed.
+d = fresh("i32-6")
+for delay in (0.03, 0.06, 0.1, 0.15):
+    out = f"{d}/sig.h5"
+    argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--set", "time.t_end=0.3"]
+    p = subprocess.Popen(argv, stderr=subprocess.PIPE)
+    time.sleep(delay)
+    p.send_signal(signal.SIGTERM)
+    rc = p.wait(60)
+    rc2, err2, _ = run(argv)
+    check(rc == 75 and rc2 == 0 and h5py.is_hdf5(out), f"32.6 SIGTERM {delay} s after the start: exit 75, then the "
+                                                       f"resume completes (rc {rc}, {rc2})")
+    os.remove(out)
+out = f"{d}/lit.h5"
+os.makedirs(f"{out}_vtu")
+stale = [f"{out}.xmf.partial-999999", f"{out}.pvd.partial-999999", f"{out}_vtu/snap_0000000.vtu.partial-999999"]
+alive = f"{out}.xmf.partial-{os.getpid()}"
+for n in stale + [alive]:
+    open(n, "w").close()
+rc, err, _ = run([DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet",
+                  "--set", "output.snapshot_interval=0.01"] + SHORT)
+check(rc == 0 and not any(os.path.exists(n) for n in stale) and os.path.exists(alive),
+      f"32.6 stale .xmf/.pvd/_vtu temporaries of dead writers removed, a live writer's kept (rc {rc}, "
+      f"{[n for n in stale if os.path.exists(n)]})")
+os.remove(alive)
 
 print(f"{len(failures)} failed" if failures else "reliability regressions: all checks passed")
 sys.exit(1 if failures else 0)

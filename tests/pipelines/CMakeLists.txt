@@ -77,3 +77,11 @@ add_test(NAME messages_and_sweep_progress
                  ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny
                  ${CMAKE_CURRENT_BINARY_DIR}/messages)
 set_tests_properties(messages_and_sweep_progress PROPERTIES LABELS unit TIMEOUT 120 FIXTURES_REQUIRED smoke_results)
+
+# A sweep file cannot run commands (issue 32 item 1): a corpus of hostile sweep files, each
+# refused by pipelines/sweep.py (exit 2) or run under make -n and make with stand-in programs
+# without its canary appearing.
+add_test(NAME sweep_hostile_files
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_hostile.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/sweep-hostile)
+set_tests_properties(sweep_hostile_files PROPERTIES LABELS unit TIMEOUT 600)
