@@ -299,7 +299,7 @@ template <class Law>
 RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams& sp, const BoxParams& bp,
                     const RunOptions& opts) {
   const auto ckpt = checkpoint_path(opts.out);
-  const std::string fp = fingerprint(cfg, [](const std::string& k) { return !is_output_only(k); });
+  const std::string fp = fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); });
   EngineSettings es;
   es.dt = sp.dt;
   es.gravity = {};
