@@ -340,6 +340,9 @@ int main(int argc, char** argv) {
       const auto cfg = ws::scene_schema().load(run_scene, sets);
       if (verb.verbose) describe(cfg, run_scene);
       if (ckpt_steps < 0) throw ws::InputError(fmt::format("--checkpoint-steps {}: allowed >= 0 (0: by wall time)", ckpt_steps));
+      const bool box = cfg.str("scene.type") == "shear-box";  // the run's dispatch by scene type
+      if (box && !packing_file.empty())
+        throw ws::InputError("--packing: the shear box (scene.type = \"shear-box\") makes its own start; give no packing");
       std::vector<std::filesystem::path> inputs{run_scene};
       if (!packing_file.empty()) inputs.emplace_back(packing_file);
       const ws::OutputLock lock("--out", out_file, inputs, ws::dem::scene::run_sidecars(out_file));
@@ -351,9 +354,6 @@ int main(int argc, char** argv) {
       ro.resume = !no_resume;
       ro.progress = !verb.quiet;
       ro.checkpoint_every_steps = static_cast<std::uint64_t>(ckpt_steps);
-      const bool box = cfg.str("scene.type") == "shear-box";  // the run's dispatch by scene type
-      if (box && !packing_file.empty())
-        throw ws::InputError("--packing: the shear box (scene.type = \"shear-box\") makes its own start; give no packing");
       const auto status = box ? ws::dem::scene::run_shear_box(cfg, ro) : ws::dem::scene::run_split_bottom(cfg, ro);
       if (status == ws::dem::scene::RunStatus::Interrupted) return ws::dem::scene::kExitInterrupted;
       return 0;
