@@ -187,25 +187,22 @@ json mean_json(const std::string& law, const std::string& what, const std::vecto
   return j;
 }
 
-/// The mean band pressure P_avg* over a family's runs, with the standard error of the mean: the
-/// study's one P_avg of E16/E17 (docs/physics.md §7.2).
-struct PressureMean {
+/// Plain mean over runs with the standard error of the mean (NaN for one run): the bulk solid
+/// fraction, and the study's one P_avg* of E16/E17 (the mean of a family's band pressures).
+struct SampleMean {
   double value = NAN, se = NAN;
   std::size_t n = 0;
-  json to_json() const {
-    return {{"value", number(value)}, {"stderr", number(se)}, {"n_points", n},
-            {"definition", "one P_avg* for every run: the mean over the family's runs of the band's mean pressure"}};
-  }
 };
 
-PressureMean mean_band_pressure(const std::vector<const RunSummary*>& runs) {
-  PressureMean m;
+template <class Runs, class Value>
+SampleMean sample_mean(const Runs& runs, Value value) {
+  SampleMean m;
   m.n = runs.size();
   if (runs.empty()) return m;
   double s = 0.0, s2 = 0.0;
-  for (const auto* r : runs) s += r->p_avg;
+  for (const auto& r : runs) s += value(r);
   m.value = s / static_cast<double>(m.n);
-  for (const auto* r : runs) s2 += (r->p_avg - m.value) * (r->p_avg - m.value);
+  for (const auto& r : runs) s2 += (value(r) - m.value) * (value(r) - m.value);
   if (m.n > 1) m.se = std::sqrt(s2 / static_cast<double>(m.n - 1) / static_cast<double>(m.n));
   return m;
 }
@@ -285,7 +282,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   // E17 in two variants: one P_avg* for every run of the family (the study's definition, the mean
   // of the runs' band pressures) and each run's own P_avg*. With one P_avg, c_eq - c_eq0 is
   // (T - T0) / M whatever mu; with the run's own, the scatter of P_avg between runs enters times mu.
-  const PressureMean one_p = mean_band_pressure(runs);
+  const SampleMean one_p = sample_mean(runs, [](const RunSummary* r) { return r->p_avg; });
   const auto c_eq_one = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, one_p.value); };
   const auto c_eq_run = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, r.p_avg); };
   const auto c_eq_se = [&](const RunSummary& r) { return r.torque_se / r.M_star; };
@@ -407,7 +404,11 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   for (const auto& v : e17) {
     json j = v.pts.x.empty() ? not_fitted("E17", no_c0)
                              : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", v.pts);
-    j["P_avg"] = v.which == P_avg::one ? one_p.to_json() : json{{"definition", "each run's own P_avg* (E16)"}};
+    j["P_avg"] = v.which == P_avg::one
+                     ? json{{"value", number(one_p.value)}, {"stderr", number(one_p.se)}, {"n_points", one_p.n},
+                            {"definition", "one P_avg* for every run: the mean over the family's runs of the band's "
+                                           "mean pressure"}}
+                     : json{{"definition", "each run's own P_avg* (E16)"}};
     fam[v.which == opt.e17_p_avg ? "E17" : (v.which == P_avg::one ? "E17_one_P_avg" : "E17_per_run_P_avg")] = j;
   }
   json energy;
@@ -565,14 +566,14 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   doc["mu"] = mean_json("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
                         [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
   doc["mu_by_run"] = json::array();
-  const double mu_fixed = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
+  const double mu_macro = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
   for (const auto& r : points) {
     json row = {{"run", r.source}, {"family", r.family}, {"gamma_N_m", r.gamma},  {"gamma_star", r.gamma_star},
                 {"vb_nl", r.vb_nl},  {"mu", r.mu},         {"mu_stderr", r.mu_se}};
     // The estimator question (docs/calibration-output.md): E8's free (mu, c*) trade mu against c* at
     // nearly fixed torque; beside each run's free c*, its intercept at the macroscopic mu.
     if (!r.torque_basis) {
-      const auto [c, se] = r.c_star_at_mu(mu_fixed);
+      const auto [c, se] = r.c_star_at_mu(mu_macro);
       row["c_star"] = number(r.c);
       row["c_star_stderr"] = number(r.c_se);
       row["c_star_at_mu_macro"] = {{"value", number(c)}, {"stderr", number(se)}};
@@ -582,18 +583,14 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
 
   // Bulk solid fraction: plain mean over runs, standard error of the mean.
   {
-    double s = 0, s2 = 0;
-    for (const auto& r : runs) s += r.solid_fraction;
-    const double n = static_cast<double>(runs.size()), m = s / n;
-    for (const auto& r : runs) s2 += (r.solid_fraction - m) * (r.solid_fraction - m);
-    const double se = runs.size() > 1 ? std::sqrt(s2 / (n - 1) / n) : NAN;
+    const SampleMean phi = sample_mean(runs, [](const RunSummary& r) { return r.solid_fraction; });
+    const double m = phi.value, se = phi.se;
     doc["density"] = {
         {"solid_fraction", {{"value", m}, {"stderr", number(se)}, {"n_points", runs.size()}, {"runs", sources},
                             {"method", "mean over runs of the bulk solid fraction"}}},
         {"density_kg_m3", {{"value", m * sc.rho}, {"stderr", number(se * sc.rho)}}}};
   }
 
-  const double mu_macro = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
   // Torque basis (E52): each run's c_T* was found with its own mu, whose scatter between runs
   // (far above the yield fit's stated error) would swamp the torque's information. The laws
   // take every c_T* at the one macroscopic mu instead, to first order in the difference

@@ -12,8 +12,10 @@
 #include "dem/engine.hpp"
 #include "common/physics/timestep.hpp"
 #include "dem/validate.hpp"
+#include "pair_keys.hpp"
 
 using namespace ws::dem;
+using ws::dem::test::sorted_pair_keys;
 using ws::physics::collision_time;
 using ws::physics::stability_limit;
 
@@ -49,12 +51,6 @@ Particles random_packing(std::size_t n, double box, double rmin, double rmax, un
   return p;
 }
 
-std::vector<std::uint64_t> keys(const Particles& p, const std::vector<Pair>& pairs) {
-  std::vector<std::uint64_t> k;
-  for (const auto& q : pairs) k.push_back(pair_key(p.id[q.a], p.id[q.b], q.image));
-  std::sort(k.begin(), k.end());
-  return k;
-}
 }  // namespace
 
 TEST(Collision, RestitutionOfTheDampedOscillator) {
@@ -161,8 +157,8 @@ TEST(Neighbours, MatchBruteForceOnRandomPolydispersePackings) {
       const double skin = 2e-4, range = 3e-4;
       NeighbourList nl({skin, range, true});
       nl.build(p, Periodicity());
-      const auto expect = keys(p, NeighbourList::brute_force(p, Periodicity(), skin, range));
-      EXPECT_EQ(keys(p, nl.pairs), expect) << "seed " << seed;
+      const auto expect = sorted_pair_keys(p, NeighbourList::brute_force(p, Periodicity(), skin, range));
+      EXPECT_EQ(sorted_pair_keys(p, nl.pairs), expect) << "seed " << seed;
       EXPECT_GT(expect.size(), 200u);
     }
   }
@@ -174,8 +170,8 @@ TEST(Neighbours, MatchBruteForceInPeriodicWedgeIncludingSeamImages) {
   const Periodicity per(phi);
   NeighbourList nl({2e-4, 3e-4, true});
   nl.build(p, per);
-  const auto expect = keys(p, NeighbourList::brute_force(p, per, 2e-4, 3e-4));
-  EXPECT_EQ(keys(p, nl.pairs), expect);
+  const auto expect = sorted_pair_keys(p, NeighbourList::brute_force(p, per, 2e-4, 3e-4));
+  EXPECT_EQ(sorted_pair_keys(p, nl.pairs), expect);
   const auto seam = std::count_if(nl.pairs.begin(), nl.pairs.end(), [](const Pair& q) { return q.image != 0; });
   EXPECT_GT(seam, 20);
 }

@@ -13,8 +13,10 @@
 
 #include "dem/engine.hpp"
 #include "dem/lees_edwards.hpp"
+#include "pair_keys.hpp"
 
 using namespace ws::dem;
+using ws::dem::test::sorted_pair_keys;
 
 namespace {
 constexpr double kRho = 2000.0;
@@ -32,12 +34,6 @@ LeesEdwards box_at(double lx, double ly, double lz, double rate, double offset) 
   return LeesEdwards(LeesEdwards::State{lx, ly, lz, rate, offset, offset, lz});
 }
 
-std::vector<std::uint64_t> keys(const Particles& p, const std::vector<Pair>& pairs) {
-  std::vector<std::uint64_t> k;
-  for (const auto& q : pairs) k.push_back(pair_key(p.id[q.a], p.id[q.b], q.image));
-  std::sort(k.begin(), k.end());
-  return k;
-}
 }  // namespace
 
 TEST(LeesEdwards, ImageCodesAndShifts) {
@@ -164,8 +160,8 @@ TEST(LeesEdwards, VerletListMatchesBruteForceAtManyPhases) {
       LeesEdwards box = box_at(side, 1.1 * side, 0.9 * side, 1.0, (k / 20.0 - 1.0) * side + 1e-7 * k);
       NeighbourList nl({skin, range, false});
       nl.build(p, box);
-      const auto got = keys(p, nl.pairs);
-      const auto want = keys(p, NeighbourList::brute_force(p, box, skin, range));
+      const auto got = sorted_pair_keys(p, nl.pairs);
+      const auto want = sorted_pair_keys(p, NeighbourList::brute_force(p, box, skin, range));
       EXPECT_EQ(std::adjacent_find(got.begin(), got.end()), got.end()) << "a pair listed twice";
       EXPECT_EQ(got, want) << "side " << side << " phase " << k;
       EXPECT_GT(want.size(), n / 4);
