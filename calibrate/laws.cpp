@@ -447,6 +447,13 @@ P_avg parse_p_avg(const std::string& text) {
   throw InputError(fmt::format("--e17-p-avg {}: expected one (one P_avg* for every run) or per-run", text));
 }
 
+TorqueMu parse_torque_mu(const std::string& text) {
+  if (text == "dry") return TorqueMu::dry;
+  if (text == "macro") return TorqueMu::macro;
+  throw InputError(fmt::format("--torque-mu {}: expected dry (mu_T of the dry runs' torque, E58) or macro (E8's "
+                               "macroscopic mu)", text));
+}
+
 const char* basis_name(CohesionBasis b) { return b == CohesionBasis::yield ? "yield" : "torque"; }
 
 RunSummary summary_from_json(const json& doc, const std::string& source, CohesionBasis basis) {
@@ -550,7 +557,7 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
       {"definition", opt.basis == CohesionBasis::yield
                          ? "c*: the intercept of E8 fitted to the band's (P*, tau*) points"
                          : "c_T*: the cohesion at which the band model's net torque equals the measured one (E52), "
-                           "moved to the macroscopic mu to first order, with the torque's error"},
+                           "moved to the reference mu (reference_mu) to first order, with the torque's error"},
       {"laws", "c0, E10, E11, E12, E18, c0_over_gamma, energy (and the contract's cohesion); E13 uses T_z*, E17 c_eq* "
                "(E16), whatever the basis"}};
 
@@ -563,10 +570,43 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   // Macroscopic friction for the continuum: inverse-variance weighted mean of the per-run fits
   // (E8) over the runs of its selection (the study: 0.02 <= gamma <= 0.04 N/m, where mu is
   // constant); every run's mu is listed for the plots of mu against gamma* and V_b.
-  doc["mu"] = mean_json("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
-                        [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
+  doc["mu_E8"] = mean_json("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
+                           [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
   doc["mu_by_run"] = json::array();
-  const double mu_macro = is_fitted(doc["mu"]) ? doc["mu"]["value"].get<double>() : NAN;
+  const double mu_macro = is_fitted(doc["mu_E8"]) ? doc["mu_E8"]["value"].get<double>() : NAN;
+  // The contract's mu is the friction the basis's cohesions belong to: E8's on the yield basis;
+  // on the torque basis the reference mu every c_T* is moved to (E58): mu_T of the dry runs by
+  // default (the band model then gives the dry torque with c = 0, where E8's mu depends on the
+  // coarse-graining width and misses it), E8's with --torque-mu macro or without a dry run.
+  doc["mu"] = doc["mu_E8"];
+  double mu_ref = mu_macro;
+  std::string ref_reason = opt.basis == CohesionBasis::yield ? "yield basis: E8's macroscopic mu"
+                           : opt.torque_mu == TorqueMu::macro ? "--torque-mu macro: E8's macroscopic mu"
+                                                              : "no dry run (gamma = 0) among the runs: E8's macroscopic mu";
+  if (opt.basis == CohesionBasis::torque && opt.torque_mu == TorqueMu::dry) {
+    std::vector<const RunSummary*> dry_runs;
+    for (const auto& r : runs)
+      if (r.gamma == 0.0) dry_runs.push_back(&r);
+    if (!dry_runs.empty()) {
+      // E58: each dry run's c_T*(mu) = c_T* + dc_T*/dmu (mu - mu_run) vanishes at mu_T; its error
+      // is the torque's alone (sigma_c_T from the torque / |dc_T*/dmu|). Replicas (different
+      // packings) enter as runs of the weighted mean, whose Birge factor covers their scatter.
+      json mt = mean_json("E58", "mu_T", dry_runs, [](const RunSummary& r) { return r.mu - r.c / r.c_dmu; },
+                          [](const RunSummary& r) { return std::abs(r.c_se_torque / r.c_dmu); });
+      mt["definition"] = "mu_T: the friction at which the band model's net torque with c = 0 equals the dry runs' "
+                         "measured one (E58; weighted mean over the dry runs)";
+      if (is_fitted(mt)) {
+        mu_ref = mt["value"].get<double>();
+        ref_reason = "the default (--torque-mu dry): mu_T of the dry runs (E58)";
+        doc["mu"] = mt;
+      } else {
+        ref_reason = "mu_T of the dry runs could not be formed (" + mt.value("reason", "") + "): E8's macroscopic mu";
+      }
+    }
+  }
+  doc["cohesion_basis"]["reference_mu"] = {
+      {"law", doc["mu"].value("law", "E8")}, {"value", number(mu_ref)}, {"why", ref_reason},
+      {"mu_E8", number(mu_macro)}};
   for (const auto& r : points) {
     json row = {{"run", r.source}, {"family", r.family}, {"gamma_N_m", r.gamma},  {"gamma_star", r.gamma_star},
                 {"vb_nl", r.vb_nl},  {"mu", r.mu},         {"mu_stderr", r.mu_se}};
@@ -593,15 +633,15 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
 
   // Torque basis (E52): each run's c_T* was found with its own mu, whose scatter between runs
   // (far above the yield fit's stated error) would swamp the torque's information. The laws
-  // take every c_T* at the one macroscopic mu instead, to first order in the difference
-  // (c_T*(mu_macro) = c_T* + dc_T*/dmu (mu_macro - mu)), with the torque's error alone; the
-  // macroscopic mu's own error is common to all points (it cancels in c - c0).
+  // take every c_T* at the one reference mu instead (E58), to first order in the difference
+  // (c_T*(mu_ref) = c_T* + dc_T*/dmu (mu_ref - mu)), with the torque's error alone; the
+  // reference mu's own error is common to all points (it cancels in c - c0).
   // With replicas each run is moved with its own mu before the points are merged again, so
   // that the cohesion's spread is measured on the moved values.
-  if (opt.basis == CohesionBasis::torque && std::isfinite(mu_macro)) {
+  if (opt.basis == CohesionBasis::torque && std::isfinite(mu_ref)) {
     std::vector<RunSummary> each(runs);
     for (auto& r : each) {
-      r.c += r.c_dmu * (mu_macro - r.mu);
+      r.c += r.c_dmu * (mu_ref - r.mu);
       r.c_se = r.c_se_torque;
     }
     remerge_cohesion(merged, each);
@@ -621,10 +661,11 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
                      {"c_star", mean_json("E8", "dry c*", rs, [](const RunSummary& r) { return r.c; },
                                           [](const RunSummary& r) { return r.c_se; })},
                      // E8's intercept with the slope fixed at the macroscopic mu (yield basis; the
-                     // torque basis's c_T* is already at it).
+                     // torque basis's c_T* is already at its reference mu).
                      {"c_star_at_mu_macro",
                       opt.basis == CohesionBasis::torque
-                          ? json{{"status", "not applicable"}, {"reason", "the torque basis's c_T* is at the macroscopic mu"}}
+                          ? json{{"status", "not applicable"},
+                                 {"reason", "the torque basis's c_T* is at its reference mu (cohesion_basis.reference_mu)"}}
                           : mean_json("E8", "dry c* at the macroscopic mu", rs,
                                       [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).first; },
                                       [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).second; })},
@@ -739,7 +780,9 @@ void fill_laws_h5(const json& laws, h5::Writer& w) {
     const auto u = kScaleUnits.find(k);
     w.root().attr(k, v.get<double>(), u == kScaleUnits.end() ? "" : u->second);
   }
-  write_h5_node(w.root(), json{{"mu", laws["mu"]}, {"cohesion", laws["cohesion"]}, {"families", laws["families"]}});
+  json nodes{{"mu", laws["mu"]}, {"cohesion", laws["cohesion"]}, {"families", laws["families"]}};
+  if (laws.contains("mu_E8")) nodes["mu_E8"] = laws["mu_E8"];
+  write_h5_node(w.root(), nodes);
 }
 }  // namespace
 

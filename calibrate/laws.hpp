@@ -57,6 +57,12 @@ RunSummary summary_from_json(const nlohmann::json& doc, const std::string& sourc
 /// The band pressure in E16 for E17: one P_avg* for every run of a family (the reference study's;
 /// the default) or each run's own.
 enum class P_avg { one, per_run };
+
+/// The reference friction of the torque basis (E58): every c_T* is moved to it and it is the
+/// contract's mu. `dry`: mu_T, the friction at which the band model gives the dry runs' torque
+/// with c = 0 (the default; E8's mu where the runs hold no dry run); `macro`: E8's macroscopic mu.
+enum class TorqueMu { dry, macro };
+TorqueMu parse_torque_mu(const std::string& text);
 P_avg parse_p_avg(const std::string& text);
 
 struct LawsOptions {
@@ -64,6 +70,7 @@ struct LawsOptions {
   Selection selection = Selection::study_defaults();  ///< which runs feed each law
   CohesionBasis basis = CohesionBasis::yield;         ///< recorded in LAWS.json (the summaries carry it)
   P_avg e17_p_avg = P_avg::one;                       ///< which E17 variant is "E17" (the other is beside it)
+  TorqueMu torque_mu = TorqueMu::dry;                 ///< the torque basis's reference friction (E58)
 };
 
 /// The LAWS.json document (schema "wetshear-calibrate/laws/1"). Throws InputError

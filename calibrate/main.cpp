@@ -91,10 +91,15 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     laws->add_option("--out", laws_out, "output LAWS.json (arrays also in LAWS.h5 beside it)")->required();
-    std::string select_file, basis_text = "yield", e17_text = "one";
+    std::string select_file, basis_text = "yield", e17_text = "one", torque_mu_text = "dry";
     laws->add_option("--basis", basis_text,
                      "cohesion the laws are fitted on: yield (E8's c*) or torque (c_T* from `wetshear-continuum "
                      "invert`, E52; the inputs must then be RUN.ct.json)")
+        ->capture_default_str();
+    laws->add_option("--torque-mu", torque_mu_text,
+                     "torque basis: the friction every c_T* is moved to and the contract's mu: dry (mu_T, at which "
+                     "the band model gives the dry runs' torque with c = 0, E58; E8's mu without a dry run) or "
+                     "macro (E8's macroscopic mu)")
         ->capture_default_str();
     laws->add_option("--e17-p-avg", e17_text,
                      "band pressure in E16 for E17: one (the mean over the family's runs, the study's) or per-run "
@@ -182,6 +187,7 @@ int main(int argc, char** argv) {
       if (!select_file.empty()) lopt.selection = ws::calib::Selection::from_toml(select_file);
       lopt.basis = ws::calib::parse_basis(basis_text);
       lopt.e17_p_avg = ws::calib::parse_p_avg(e17_text);
+      lopt.torque_mu = ws::calib::parse_torque_mu(torque_mu_text);
       std::filesystem::path laws_h5 = laws_out;
       laws_h5.replace_extension(".h5");
       std::vector<std::filesystem::path> inputs = files;

@@ -78,11 +78,11 @@ def constants(laws):
         for k, v in node.items():
             visit(v, f"{path}/{k}" if path else k)
 
-    visit({"mu": laws["mu"], "families": laws["families"]}, "")
+    visit({"mu": laws["mu"], "families": laws["families"], **({"mu_E8": laws["mu_E8"]} if "mu_E8" in laws else {})}, "")
     return out
 
 
-LAW_ORDER = ["mu", "c0", "E10", "c0_over_gamma", "E11", "E12", "E13", "E17", "E18", "energy"]
+LAW_ORDER = ["mu", "mu_E8", "c0", "E10", "c0_over_gamma", "E11", "E12", "E13", "E17", "E18", "energy"]
 
 
 def order_key(path):
@@ -93,10 +93,12 @@ def order_key(path):
     return (LAW_ORDER.index(law) if law in LAW_ORDER else 99, fam_rank, path)
 
 
-def label(path):
+def label(path, law=None):
     parts = path.split("/")
-    if parts[0] == "mu":
+    if parts[0] == "mu_E8":
         return "μ (E8, macroscopic)"
+    if parts[0] == "mu":
+        return "μ_T (E58, the dry runs' torque)" if law == "E58" else "μ (E8, macroscopic)"
     fam, rest = parts[1], parts[2:]
     return f"{fam}: " + " / ".join(rest)
 
@@ -397,7 +399,7 @@ def tables_md(doc, path):
         dp = p.get("difference_in_combined_stderr")
         prev_cells = (f"{fmt(p.get('value'), p.get('stderr'))} | {'–' if dp is None else f'{dp:+.1f}'} | "
                       if prev else "")
-        t.append(f"| {label(c['path'])} | {c['law']} | {fmt(c['value'], c['stderr'])} | {c['n_points']} | {res} | "
+        t.append(f"| {label(c['path'], c['law'])} | {c['law']} | {fmt(c['value'], c['stderr'])} | {c['n_points']} | {res} | "
                  f"{fmt(q.get('value'), q.get('stderr'))} | {diff} | {prev_cells}"
                  f"{fmt(o.get('value'), o.get('stderr'))} |")
     r = ["| run | seed | μ | c* (E8) | c_T* (E52) | T_net [N m] | E14 | 2×band | band vs outer | CPU s |",

@@ -300,20 +300,25 @@ def fig03_mu(ctx, F):
     """μ of every run against γ* and V_b; filled: the runs of the macroscopic μ; its error band."""
     laws = ctx.laws
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.8))
-    used = set(laws["mu"].get("runs", []))
+    mu_e8 = laws.get("mu_E8", laws["mu"])  # every run's μ is E8's; the contract's μ_T (E58) beside it
+    used = set(mu_e8.get("runs", []))
     for fam, color in (("liquid", "C0"), ("dry", "k"), ("linear:equal-distance", "C1"), ("linear:equal-energy", "C2")):
         rs = [m for m in laws.get("mu_by_run", []) if m["family"] == fam or (fam == "dry" and m["gamma_N_m"] == 0)]
         for k, ax in enumerate(axs):
             for filled in (True, False):
                 sub = [m for m in rs if (m["run"] in used) == filled]
                 if sub:
-                    ax.errorbar([m["gamma_star"] if k == 0 else m["vb_nl"] for m in sub], [m["mu"] for m in sub],
+                    ax.errorbar([m["gamma_star"] if k == 0 else (m["vb_nl"] if m["gamma_N_m"] > 0 else 0.0) for m in sub], [m["mu"] for m in sub],
                                 yerr=[m["mu_stderr"] for m in sub], fmt="o", capsize=2, color=color,
                                 mfc=color if filled else "none", label=f"{fam}{'' if filled else ' (not in μ)'}")
-    mu, se = val(laws["mu"]), val(laws["mu"], "stderr")
+    mu, se = val(mu_e8), val(mu_e8, "stderr")
     for ax in axs:
         ax.axhspan(mu - se, mu + se, color="r", alpha=0.15, lw=0)
-        ax.axhline(mu, color="r", lw=1, label=f"macroscopic μ = {mu:.4f} ± {se:.2g} (band: ± 1 stderr)")
+        ax.axhline(mu, color="r", lw=1, label=f"macroscopic μ (E8) = {mu:.4f} ± {se:.2g} (band: ± 1 stderr)")
+        if laws["mu"].get("law") == "E58":
+            mt, st = val(laws["mu"]), val(laws["mu"], "stderr")
+            ax.axhspan(mt - st, mt + st, color="m", alpha=0.15, lw=0)
+            ax.axhline(mt, color="m", lw=1, ls="--", label=f"μ_T of the dry torque (E58) = {mt:.4f} ± {st:.2g}")
     axs[0].set(xlabel="γ* = γ/(ρ g d_p²)", ylabel="μ", title="μ against γ* (all runs)")
     axs[1].set(xlabel="V_b [nl] (log; linear below 1 nl)", ylabel="μ", title="μ against V_b (all runs)")
     vb_axis(axs[1])

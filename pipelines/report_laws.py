@@ -106,8 +106,15 @@ def law_entries(doc, families=FAMILIES):
     """Every law of a laws.json with a row per parameter, as dicts: section, law (the object),
     name (the parameter, or None for a weighted mean's value), symbol, tag (the law), where
     (the group). In the order the report lists them."""
-    out = [{"section": "macroscopic", "law": doc.get("mu", {}), "name": None, "symbol": "μ", "tag": "E8",
-            "where": "macroscopic friction"}]
+    mu = doc.get("mu", {})
+    if mu.get("law") == "E58":  # the torque basis at mu_T of the dry runs: the contract's mu, E8's beside it
+        out = [{"section": "macroscopic", "law": mu, "name": None, "symbol": "μ_T", "tag": "E58",
+                "where": "contract friction, from the dry runs' torque"},
+               {"section": "macroscopic", "law": doc.get("mu_E8", {}), "name": None, "symbol": "μ", "tag": "E8",
+                "where": "macroscopic friction"}]
+    else:
+        out = [{"section": "macroscopic", "law": mu, "name": None, "symbol": "μ", "tag": "E8",
+                "where": "macroscopic friction"}]
     coh = doc.get("cohesion", {})
     for key in ("c0_over_gamma", "p"):
         if isinstance(coh.get(key), dict) and "status" in coh[key]:

@@ -32,6 +32,8 @@ def resolve(laws, pointer):
     """The law object or parameter at a JSON pointer; S_c_star=VB75 names the group at 75 nl,
     S_c_star=FITTED the first fitted group."""
     parts = pointer.strip("/").split("/")
+    if parts[0] == "mu_E8" and "mu_E8" not in laws:  # laws.json before E58: its mu was E8's
+        parts[0] = "mu"
     node = laws
     for k in parts:
         if k in ("S_c_star=VB75", "S_c_star=FITTED") and isinstance(node, dict):

@@ -564,3 +564,59 @@ TEST(Laws, YieldInterceptAtAFixedMu) {
   EXPECT_NEAR(cs, c, 1e-12);
   EXPECT_TRUE(std::isnan(RunSummary{}.c_star_at_mu(0.2).first));  // no covariance: not a number
 }
+
+// E58: the torque basis's reference mu. Every run's E8 mu is 0.012 below the band friction
+// mu_T that the torques belong to, so each c_T* at its own mu carries -dc/dmu * 0.012 of false
+// cohesion (the dry runs too). mu_T of the dry runs removes it; E8's mu (--torque-mu macro) keeps
+// it in every c0*; without a dry run the laws fall back to E8's mu and say so.
+TEST(Laws, TorqueBasisAtTheDryRunsMuT) {
+  const Truth t;
+  const double bias = 0.012, slope = -12.0, se_T = 0.004;
+  auto as_torque = [&](RunSummary& r, double c_true, double mu_run) {
+    r.torque_basis = true;
+    r.mu = mu_run;
+    r.c = c_true + slope * (mu_run - t.mu);  // c_T*(mu) is linear in mu with slope dc_T*/dmu
+    r.c_dmu = slope;
+    r.c_se_torque = r.c_se = se_T;
+  };
+  auto runs = sweep(31, 0.0);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    RunSummary& r = runs[i];
+    as_torque(r, r.gamma_star * (t.c0g + t.p * r.sc_star), t.mu - bias + 0.002 * std::sin(double(i)));
+  }
+  const auto liquid_only = runs;
+  for (int s = 1; s <= 3; ++s) {
+    RunSummary dry = runs.front();
+    dry.source = fmt::format("dry_s{}", s);
+    dry.family = "dry";
+    dry.gamma = dry.gamma_star = dry.vb_nl = dry.sc_star = dry.energy_star = dry.f_max = 0.0;
+    as_torque(dry, 0.0, t.mu - bias + 0.001 * s);
+    runs.push_back(dry);
+  }
+  LawsOptions opt = all_runs();
+  opt.basis = ws::calib::CohesionBasis::torque;
+  const json doc = fit_laws(runs, opt);
+  ASSERT_EQ(doc["mu"]["law"], "E58") << doc["mu"].dump();
+  EXPECT_NEAR(doc["mu"]["value"].get<double>(), t.mu, 1e-12);  // each dry run's c_T*(mu_T) = 0
+  EXPECT_NEAR(doc["mu"]["stderr"].get<double>(), se_T / std::abs(slope) / std::sqrt(3.0), 1e-12);
+  EXPECT_EQ(doc["mu"]["runs"].size(), 3u);
+  EXPECT_NEAR(doc["mu_E8"]["value"].get<double>(), t.mu - bias, 0.002);
+  EXPECT_NEAR(doc["cohesion_basis"]["reference_mu"]["value"].get<double>(), t.mu, 1e-12);
+  EXPECT_NEAR(doc["families"]["dry"]["c_star"]["value"].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(doc["cohesion"]["c0_over_gamma"]["value"].get<double>(), t.c0g, 1e-9);
+  EXPECT_NEAR(doc["cohesion"]["p"]["value"].get<double>(), t.p, 1e-9);
+
+  // E8's mu: every c_T* keeps about -slope * bias = 0.144 of false cohesion, c0/gamma* with it.
+  opt.torque_mu = ws::calib::TorqueMu::macro;
+  const json e8 = fit_laws(runs, opt);
+  EXPECT_EQ(e8["mu"]["law"], "E8");
+  EXPECT_NEAR(e8["families"]["dry"]["c_star"]["value"].get<double>(), -slope * bias, 0.03);
+  EXPECT_GT(e8["cohesion"]["c0_over_gamma"]["value"].get<double>() - t.c0g, 0.05);
+
+  // No dry run: E8's mu, with the reason.
+  opt.torque_mu = ws::calib::TorqueMu::dry;
+  const json none = fit_laws(liquid_only, opt);
+  EXPECT_EQ(none["mu"]["law"], "E8");
+  EXPECT_NE(none["cohesion_basis"]["reference_mu"]["why"].get<std::string>().find("no dry run"), std::string::npos);
+  EXPECT_THROW(ws::calib::parse_torque_mu("wet"), ws::InputError);
+}

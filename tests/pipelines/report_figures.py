@@ -143,7 +143,7 @@ other = json.load(open(os.path.join(res, json.load(open(os.path.join(res, "manif
 for doc in (laws, other):
     b = doc["cohesion_basis"]["basis"]
     fam = doc["families"]["liquid"]
-    want = [("μ (E8", doc["mu"])]
+    want = [("μ (E8", doc.get("mu_E8", doc["mu"]))] + ([("μ_T (E58", doc["mu"])] if doc["mu"].get("law") == "E58" else [])
     want += [(sym, fam[key]) for sym, key in (("g (E18", "E18"), ("h (E18", "E18"), ("e (E17", "E17"), ("p (E12", "E12"))]
     want += [("u (energy", fam["energy"]["scaling_line"]), ("v (energy", fam["energy"]["scaling_line"]),
              ("β (energy", fam["energy"]["scaling_power"])]
@@ -151,7 +151,7 @@ for doc in (laws, other):
     for sym, law in want:
         if law.get("status") != "fitted":
             continue
-        name = {"μ": None, "g": "g", "h": "h", "e": "e", "p": "p", "u": "u", "v": "v", "β": "beta", "α": "alpha",
+        name = {"μ": None, "μ_T": None, "g": "g", "h": "h", "e": "e", "p": "p", "u": "u", "v": "v", "β": "beta", "α": "alpha",
                 "k": "k", "b": "b"}[sym.split(" ")[0]]
         p = law["parameters"][name] if name else law
         ok = abs(p["value"]) > 3 * p["stderr"] and law["n_points"] >= 4

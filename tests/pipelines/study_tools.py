@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: GPL-3.0-or-later
 """The issue-28 tools on small inputs: pipelines/offsets.py on a tiny run that kept its snapshots
-(every knob at two kernel widths, E8 at a fixed mu against the run's own), and
+(every knob at two kernel widths, E8 at a fixed mu against the run's own), pipelines/protocol.py
+(two windows of that run; the run as two rate groups), and
 pipelines/study_compare.py on the committed reference sweep's laws.json (known differences).
 
     study_tools.py SOURCE_DIR BIN_DIR WORK_DIR
@@ -55,6 +56,25 @@ before = {f: os.path.getmtime(os.path.join(work, "o", f)) for f in os.listdir(os
 run("/usr/bin/python3", f"{src}/pipelines/offsets.py", "--bin", bins, "--out", "o", "--window", "0.2,0.4",
     "--widths", "0.5,1", "--calibrate-args", "--p-min 0", "dry=dry.h5")
 check(all(os.path.getmtime(os.path.join(work, "o", f)) == t for f, t in before.items()), "outputs reused")
+
+# protocol.py (the window and the rate): two windows of the same run, and the run as two "groups"
+out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "window", "--bin", bins, "--out", "p",
+          "--windows", "0.2,0.3:0.3,0.4", "--calibrate-args=--p-min 0", "dry=dry.h5")
+with open(os.path.join(work, "p", "protocol-window.json")) as f:
+    win = json.load(f)["result"]
+w1, w2 = win["0.2,0.3"]["dry"][0], win["0.3,0.4"]["dry"][0]
+check(w1["torque_N_m"] != w2["torque_N_m"], "each window its own torque")
+for w in (w1, w2):
+    # E58: the dry run's c_T* vanishes at its own mu_T, mu_T = mu - c_T* / (dc_T*/dmu)
+    check(abs(w["c_T_star_at_dry_mu_T"]) < 1e-9, "the dry run's c_T* at its mu_T is zero")
+    check(abs(w["mu_T"] - (w["mu"] - w["c_T_star"] / w["dc_T_dmu"])) < 1e-12 and w["dc_T_dmu"] < 0,
+          "mu_T from E52's sensitivity (negative: more friction, less cohesion for the same torque)")
+check("| [0.3,0.4] s | dry | 1 |" in out, "the window table")
+out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "rate", "--bin", bins, "--out", "p",
+          "--calibrate-args=--p-min 0", "--group", "A", "dry=dry.h5", "--group", "B", "dry=dry.h5,dry.h5")
+line = next(ln for ln in out.splitlines() if ln.startswith("| B | dry | 2 |"))
+check("(+0.0 ± " in line and "(Δ +0.000 ± " in line,
+      "the same run twice: 0 % from the first group, an unresolved base as an absolute difference")
 
 # study_compare on the committed reference sweep: E12's p is 2.725 +- 0.187 against 2.1977 (+24 %,
 # +2.8 sigma); E17 there used each run's own P_avg (not the study's definition); mu 0.1447 +- 0.0015 is

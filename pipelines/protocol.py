@@ -1,0 +1,190 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The protocol's own knobs in the full cell, one at a time (issue 28, docs/reference-study.md
+"The averaging window and the rotation rate").
+
+    protocol.py window --bin build/bin --out DIR --windows 4,10:10,20:20,32:32,80 dry=RUN.h5 liquid75=RUN.h5
+        runs that kept their snapshots over a long shear (`output.keep_snapshots = true`): each is
+        re-coarse-grained over every window (`wetshear-dem cg`, the default width 1 d_p) and
+        calibrated with the default analysis, so that the same run answers for each window.
+    protocol.py rate --bin build/bin --out DIR --group "0.025 1/s" dry=A.h5,B.h5 liquid75=C.h5 \\
+                     --group "0.01 1/s" dry=D.h5,E.h5 liquid75=F.h5
+        runs of one protocol each (their own coarse-graining): per group and run kind the mean over
+        the replicas (different packings) with the standard error of that mean from their scatter
+        (the fit's own error for one run), and each group's difference from the first in per cent.
+
+Per run: E8's mu and c*, c_T* (E52) at the run's own mu, mu_T (E58: the friction at which the
+band model gives the run's torque with c = 0), c_T* at the dry runs' mu_T of the same window or
+group (the laws' default torque basis), and the net torque T [N m]. Writes DIR/protocol-KIND.json
+and DIR/protocol-KIND.md; with --page, the table goes between the page's <!-- protocol-KIND -->
+markers. Existing outputs are reused, so an interrupted study continues.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import offsets
+import page
+
+QUANTITIES = [("mu", "mu", 4), ("c_star", "c*", 3), ("c_T_star", "c_T* (own mu)", 3), ("mu_T", "mu_T", 4),
+              ("c_T_star_at_dry_mu_T", "c_T* (dry mu_T)", 3), ("torque_N_m", "T [N m]", 4)]
+
+
+def analyse(a, h5, tag):
+    """offsets.row() of one run file (its own fields) with the torque in N m."""
+    try:
+        doc = offsets.calibrate(a.bin, h5, tag, a.calibrate_args.split(), a.out)
+    except offsets.Failed as e:
+        sys.exit(f"protocol: {h5}: {e}")
+    r = offsets.row(doc, None)
+    r["torque_N_m"] = doc["torque"]["mean_star"] * doc["scales"]["torque_N_m"] if "torque_N_m" in doc["scales"] \
+        else doc["torque"]["mean_star"] * doc["scales"]["f_g_N"] * doc["scales"]["d_p_m"]
+    r["torque_N_m_stderr"] = r["torque_N_m"] * doc["torque"]["stderr_star"] / doc["torque"]["mean_star"]
+    r["c_T_star_at_dry_mu_T_stderr"] = r["c_T_star_stderr_from_torque"]
+    return r
+
+
+def at_dry_mu_t(rows, dry_mu_t):
+    """Each run's c_T* moved to the dry runs' mu_T along E52's sensitivity (E58)."""
+    for r in rows:
+        r["c_T_star_at_dry_mu_T"] = r["c_T_star"] + r["dc_T_dmu"] * (dry_mu_t - r["mu"])
+
+
+def mean_of(rows, q):
+    """Mean over replicas and its standard error: their scatter / sqrt(n), the fit's own for one run."""
+    v = [r[q] for r in rows if r.get(q) is not None]
+    if not v:
+        return None, None
+    m = sum(v) / len(v)
+    if len(v) > 1:
+        return m, math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))
+    e = rows[0].get(f"{q}_stderr")
+    return m, e
+
+
+def weighted(rows, q):
+    """Inverse-variance weighted mean of q (mu_T over the dry runs), Birge-scaled."""
+    v = [(r[q], r[f"{q}_stderr"]) for r in rows if r.get(q) is not None and r.get(f"{q}_stderr")]
+    w = sum(1 / e ** 2 for _, e in v)
+    m = sum(x / e ** 2 for x, e in v) / w
+    chi2 = sum(((x - m) / e) ** 2 for x, e in v) / (len(v) - 1) if len(v) > 1 else 1.0
+    return m, math.sqrt(max(1.0, chi2) / w)
+
+
+def pm(v, e, d):
+    if v is None:
+        return "–"
+    return f"{v:.{d}f}" + (f" ± {e:.{d}f}" if e is not None else "")
+
+
+def spec_runs(specs):
+    """NAME=A.h5[,B.h5...] -> {NAME: [A.h5, ...]}."""
+    out = {}
+    for s in specs:
+        if "=" not in s:
+            sys.exit(f"protocol: {s!r}: expected NAME=RUN.h5[,RUN.h5...]")
+        n, files = s.split("=", 1)
+        out[n] = files.split(",")
+        for f in out[n]:
+            if not os.path.exists(f):
+                sys.exit(f"protocol: {n}: {f}: no such run file")
+    return out
+
+
+def table(groups, label):
+    """groups: [(group label, {kind: [rows]})]: one line per group and kind, difference from the first."""
+    head = f"| {label} | runs | n | " + " | ".join(t for _, t, _ in QUANTITIES) + " |"
+    lines = [head, "|" + " --- |" * (head.count("|") - 1)]
+    base = {}
+    for gi, (g, kinds) in enumerate(groups):
+        for kind, rows in kinds.items():
+            cells = []
+            for q, _, d in QUANTITIES:
+                m, e = mean_of(rows, q)
+                cell = pm(m, e, d)
+                if gi == 0:
+                    base[(kind, q)] = (m, e)
+                elif base.get((kind, q), (None,))[0] is not None and m is not None:
+                    # the difference from the first group: in per cent of a resolved value, else absolute
+                    b, be = base[(kind, q)]
+                    err = math.hypot(e or 0, be or 0)
+                    if abs(b) > 2 * (be or 0) and b != 0:
+                        cell += f" ({100 * (m - b) / abs(b):+.1f} ± {100 * err / abs(b):.1f} %)"
+                    else:
+                        cell += f" (Δ {m - b:+.{d}f} ± {err:.{d}f})"
+                cells.append(cell)
+            lines.append(f"| {g} | {kind} | {len(rows)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def finish(a, kind, out_doc, md):
+    path = os.path.join(a.out, f"protocol-{kind}.json")
+    tmp = f"{path}.partial-{os.getpid()}"
+    with open(tmp, "w") as f:
+        json.dump(out_doc, f, indent=1)
+    os.replace(tmp, path)
+    with open(os.path.join(a.out, f"protocol-{kind}.md"), "w") as f:
+        f.write(md)
+    if a.page:
+        page.fill_markers(a.page, {f"protocol-{kind}": md.rstrip("\n").split("\n")})
+    print(md)
+
+
+def window(a):
+    runs = {n: fs[0] for n, fs in spec_runs(a.runs).items()}
+    groups, doc = [], {"schema": "wetshear/protocol-window/1", "runs": runs, "windows_s": a.windows.split(":"), "result": {}}
+    for w in a.windows.split(":"):
+        kinds = {}
+        for name, h5 in runs.items():
+            cg = os.path.join(a.out, f"{name}.t{w.replace(',', '-')}.h5")
+            if not os.path.exists(cg):
+                print(f"protocol: {name}: coarse-graining over [{w}] s", flush=True)
+                offsets.run([f"{a.bin}/wetshear-dem", "cg", h5, "--window", w, "--out", cg, "-q"])
+            kinds[name] = [analyse(a, cg, f"{name}.t{w.replace(',', '-')}")]
+        if "dry" in kinds:
+            at_dry_mu_t([r for rs in kinds.values() for r in rs], weighted(kinds["dry"], "mu_T")[0])
+        groups.append((f"[{w}] s", kinds))
+        doc["result"][w] = kinds
+    finish(a, "window", doc, table(groups, "window"))
+
+
+def rate(a):
+    if len(a.group) < 1:
+        sys.exit("protocol rate: give at least one --group LABEL NAME=RUNS...")
+    groups, doc = [], {"schema": "wetshear/protocol-rate/1", "result": {}}
+    for g in a.group:
+        label, specs = g[0], spec_runs(g[1:])
+        kinds = {}
+        for name, files in specs.items():
+            kinds[name] = [analyse(a, h5, os.path.basename(h5)[:-3]) for h5 in files]
+        if "dry" in kinds:
+            mt, _ = weighted(kinds["dry"], "mu_T")
+            at_dry_mu_t([r for rs in kinds.values() for r in rs], mt)
+        groups.append((label, kinds))
+        doc["result"][label] = {"runs": specs, "rows": kinds}
+    finish(a, "rate", doc, table(groups, "rotation rate"))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="kind", required=True)
+    for name in ("window", "rate"):
+        p = sub.add_parser(name)
+        p.add_argument("--bin", required=True)
+        p.add_argument("--out", required=True)
+        p.add_argument("--page", help="put the table between the page's <!-- protocol-KIND --> markers")
+        p.add_argument("--calibrate-args", default="", help="options for every `wetshear-calibrate run` "
+                       "(e.g. '--p-min 0' for the shallow tiny cell)")
+    sub.choices["window"].add_argument("--windows", required=True, help="t0,t1[:t0,t1...] [s]")
+    sub.choices["window"].add_argument("runs", nargs="+", help="NAME=RUN.h5 (kept snapshots)")
+    sub.choices["rate"].add_argument("--group", nargs="+", action="append", required=True,
+                                     metavar="LABEL NAME=RUNS", help="a label, then NAME=A.h5,B.h5 ...")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    {"window": window, "rate": rate}[a.kind](a)
+
+
+if __name__ == "__main__":
+    main()
