@@ -715,7 +715,7 @@ namespace {
 // its counts as integers, and its data x, y, sigma on the dimension scale `point` (the index of
 // the point; attribute `runs` names each point's run(s), one line per point).
 void write_h5_node(h5::Group& g, const json& j) {
-  const auto real = [](const json& x) { return x.is_number() ? x.get<double>() : NAN; };  // "inf" etc.: NaN
+  const auto real = [](const json& x) { return x.is_number() ? x.get<double>() : NAN; };  // null: NaN
   for (const auto& [k, v] : j.items()) {
     if (!v.is_object()) continue;
     if (v.value("status", "") == "fitted" && v.contains("data")) {

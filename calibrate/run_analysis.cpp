@@ -111,7 +111,9 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                   {"gamma_star", p.gamma / sc.surface_tension()},  // docs/physics.md §2: gamma / (f_g / d_p)
                   {"vb_nl", p.vb_nl},
                   {"theta_rad", p.theta},
-                  {"kc_N_m", std::isinf(p.kc) ? nlohmann::json("inf") : nlohmann::json(p.kc)},
+                  // JSON has no inf: an infinite k_c (no adhesion, V_b = 0) is null, flagged beside it
+                  {"kc_N_m", std::isinf(p.kc) ? nlohmann::json(nullptr) : nlohmann::json(p.kc)},
+                  {"kc_infinite", std::isinf(p.kc)},
                   {"f_max_N", p.f_max},
                   {"S_c_m", p.s_c},
                   {"S_c_star", p.s_c / sc.length()},  // §2

@@ -35,7 +35,8 @@ std::string toml_type_name(const toml::node& n) {
 }
 
 nlohmann::json range_json(double lo, double hi) {
-  return nlohmann::json::array({lo, std::isinf(hi) ? nlohmann::json("inf") : nlohmann::json(hi)});
+  // JSON has no inf: an open upper end is null (docs/calibration-output.md, "selection")
+  return nlohmann::json::array({lo, std::isinf(hi) ? nlohmann::json(nullptr) : nlohmann::json(hi)});
 }
 
 }  // namespace

@@ -64,6 +64,21 @@ for run in man["runs"]:
         check(abs(rel["torque_net_band"] - (band["torque_net"]["value"] - net) / net) < 1e-9,
               f"{run['name']}: the band model is compared with the net torque")
 laws = json.load(open(os.path.join(out, "laws.json")))
+
+
+def strings_for_numbers(node, path=""):
+    """Every string that stands for a non-finite number (JSON has none: the programs write null)."""
+    if isinstance(node, dict):
+        return [x for k, v in node.items() for x in strings_for_numbers(v, f"{path}/{k}")]
+    if isinstance(node, list):
+        return [x for i, v in enumerate(node) for x in strings_for_numbers(v, f"{path}[{i}]")]
+    return [path] if isinstance(node, str) and node.strip().lower() in ("inf", "-inf", "+inf", "nan", "infinity") else []
+
+
+for name in ["laws.json", "laws-yield.json"] + [os.path.join("runs", f) for f in sorted(os.listdir(os.path.join(out, "runs")))
+                                                if f.endswith(".json")]:
+    bad = strings_for_numbers(json.load(open(os.path.join(out, name))))
+    check(not bad, f"{name}: no number written as a string ({bad[:3]})")
 check(laws["mu"]["value"] > 0 and laws["cohesion"]["p"]["status"] == "fitted", "laws.json has mu and p")
 check(all("runs" in law and "left_out" in law for law in (laws["mu"], laws["cohesion"]["p"])),
       "laws.json lists the runs used and left out")
