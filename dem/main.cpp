@@ -8,6 +8,7 @@
 #include <optional>
 #include <string_view>
 
+#include "common/checksum.hpp"
 #include "common/cli.hpp"
 #include "common/error.hpp"
 #include "common/files.hpp"
@@ -114,6 +115,11 @@ int main(int argc, char** argv) {
     plan_cmd->add_option("--config", plan_config, "scene file (TOML)")->check(CLI::ExistingFile);
     plan_cmd->add_option("--preset", plan_preset, preset_help)->excludes("--config");
     plan_cmd->add_option("--set", plan_sets, "override a key (repeatable)");
+    bool plan_keys = false;
+    plan_cmd->add_flag("--keys", plan_keys,
+                       "also print every scene key as the run file's /parameters would hold it (\"keys\"), the "
+                       "packing's SHA-256 (\"packing_sha256\") and the keys a fill of this scene records "
+                       "(\"packing_keys\"): to match existing run and packing files to this run (pipelines/share.py)");
     plan_cmd->add_option("--packing", plan_packing, "settled packing (else the counts are estimated from the scene)")
         ->check(CLI::ExistingFile);
 
@@ -367,11 +373,17 @@ int main(int argc, char** argv) {
                              "box.strain over the shear rate of E57 and time.dt_over_tcol)");
       const auto p = ws::dem::scene::plan_run(
           cfg, plan_packing.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_packing));
+      std::string keys;
+      if (plan_keys)
+        keys = fmt::format(", \"keys\": {}, \"packing_sha256\": \"{}\", \"packing_keys\": {}",
+                           ws::dem::scene::scene_keys_json(cfg).dump(),
+                           plan_packing.empty() ? std::string(ws::dem::scene::kNoPacking) : ws::sha256_file(plan_packing),
+                           nlohmann::json(ws::dem::scene::fingerprint(cfg, &ws::dem::scene::defines_packing)).dump());
       std::cout << fmt::format(
           "{{\"free\": {}, \"wall\": {}, \"particles_from\": \"{}\", \"steps\": {}, \"fill_free\": {}, "
-          "\"fill_steps_max\": {}, \"threads\": {}, \"checkpoint_interval_s\": {}}}\n",
+          "\"fill_steps_max\": {}, \"threads\": {}, \"checkpoint_interval_s\": {}{}}}\n",
           p.free, p.wall, p.from_packing ? "packing" : "estimate", p.steps, p.fill_free, p.fill_steps_max, p.threads,
-          p.checkpoint_interval);
+          p.checkpoint_interval, keys);
       return 0;
     }
     if (*fill_cmd) {

@@ -212,20 +212,36 @@ void write_run_attributes(h5::Group& root, const config::Config& cfg, const std:
   root.attr("particle_steps_per_s", particle_steps_per_s, "1/s");
 }
 
-void write_scene_keys(h5::Group& g, const config::Config& cfg) {
+namespace {
+/// Every scene key with its type as the run file stores it: reals and integers as numbers (with
+/// their unit), booleans, everything else (strings, "auto") as its text.
+template <class Real, class Integer, class Boolean, class Text>
+void for_each_scene_key(const config::Config& cfg, Real real, Integer integer, Boolean boolean, Text text) {
   const config::Schema& schema = scene_schema();
   for (const auto& [key, value] : cfg.values()) {
     const config::Key* k = schema.find(key);
-    if (k && k->type == config::Type::Real && !value.is_auto) {
-      g.attr(key, cfg.real(key), k->unit);
-    } else if (k && k->type == config::Type::Integer && !value.is_auto) {
-      g.attr(key, cfg.integer(key), k->unit.empty() ? std::string("1") : k->unit);
-    } else if (k && k->type == config::Type::Boolean) {
-      g.attr(key, cfg.boolean(key));
-    } else {
-      g.attr(key, cfg.text(key));
-    }
+    if (k && k->type == config::Type::Real && !value.is_auto) real(key, cfg.real(key), k->unit);
+    else if (k && k->type == config::Type::Integer && !value.is_auto)
+      integer(key, cfg.integer(key), k->unit.empty() ? std::string("1") : k->unit);
+    else if (k && k->type == config::Type::Boolean) boolean(key, cfg.boolean(key));
+    else text(key, cfg.text(key));
   }
+}
+}  // namespace
+
+void write_scene_keys(h5::Group& g, const config::Config& cfg) {
+  for_each_scene_key(
+      cfg, [&](const std::string& k, double v, const std::string& u) { g.attr(k, v, u); },
+      [&](const std::string& k, long long v, const std::string& u) { g.attr(k, v, u); },
+      [&](const std::string& k, bool v) { g.attr(k, v); }, [&](const std::string& k, const std::string& v) { g.attr(k, v); });
+}
+
+nlohmann::json scene_keys_json(const config::Config& cfg) {
+  nlohmann::json j = nlohmann::json::object();
+  const auto number = [&](const std::string& k, auto v, const std::string&) { j[k] = v; };
+  for_each_scene_key(cfg, number, number, [&](const std::string& k, bool v) { j[k] = v; },
+                     [&](const std::string& k, const std::string& v) { j[k] = v; });
+  return j;
 }
 
 namespace {
@@ -380,8 +396,8 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
   const auto ckpt = checkpoint_path(opts.out);
   // The packing: its path for the record, its checksum in the fingerprint (another file, or
   // the same name with other content, is another run).
-  const std::string packing_path = opts.packing ? opts.packing->string() : "none (filled by the run from the scene)";
-  const std::string packing_sha = opts.packing ? sha256_file(*opts.packing) : "none (filled by the run from the scene)";
+  const std::string packing_path = opts.packing ? opts.packing->string() : kNoPacking;
+  const std::string packing_sha = opts.packing ? sha256_file(*opts.packing) : kNoPacking;
   const std::string fp =
       fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); }) + "packing_sha256=" + packing_sha + "\n";
   const Periodicity per(sp.geom.Phi);

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "common/config.hpp"
 
 namespace ws::h5 {
@@ -30,6 +32,12 @@ void write_run_attributes(h5::Group& root, const config::Config& cfg, const std:
                           double cpu, double particle_steps_per_s);
 /// One attribute per scene key with its value and unit (a run file's /parameters, docs/run-file.md).
 void write_scene_keys(h5::Group& g, const config::Config& cfg);
+/// The same keys and values as JSON (`wetshear-dem plan --keys`): what a run of this
+/// configuration would write to /parameters, so that a run file can be matched to a run not yet
+/// made (pipelines/share.py).
+nlohmann::json scene_keys_json(const config::Config& cfg);
+/// The run file's `packing` and `packing_sha256` of a run without --packing.
+inline constexpr const char* kNoPacking = "none (filled by the run from the scene)";
 
 /// Checkpoint path for a run file.
 std::filesystem::path checkpoint_path(const std::filesystem::path& out);

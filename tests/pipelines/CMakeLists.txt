@@ -85,3 +85,10 @@ add_test(NAME sweep_hostile_files
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_hostile.py ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/bin ${CMAKE_CURRENT_BINARY_DIR}/sweep-hostile)
 set_tests_properties(sweep_hostile_files PROPERTIES LABELS unit TIMEOUT 600)
+
+# Runs and packings shared between sweeps (pipelines/share.py): the tiny sweep again, from the
+# smoke test's results, computes nothing and fits the same laws.
+add_test(NAME sweep_shares_identical_runs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/share_runs.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bin
+                 ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/share-runs)
+set_tests_properties(sweep_shares_identical_runs PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
