@@ -20,14 +20,16 @@ nlohmann::json analyse(const SyntheticRun& s, const std::string& tag) {
   return ws::calib::analyse_run(ws::calib::read_run(path));
 }
 
-/// Every number in the document is finite (NaN would be written as null by nlohmann).
+/// Every number in the document is finite (NaN would be written as null by nlohmann); the one
+/// documented null is an infinite k_c (`kc_infinite`: no adhesion).
 void expect_no_nan(const nlohmann::json& j, const std::string& where = "") {
   if (j.is_number()) {
     EXPECT_TRUE(std::isfinite(j.get<double>())) << where;
   } else if (j.is_null()) {
     ADD_FAILURE() << "null (NaN) at " << where;
   } else if (j.is_object()) {
-    for (const auto& [k, v] : j.items()) expect_no_nan(v, where + "/" + k);
+    for (const auto& [k, v] : j.items())  // JSON has no inf: an infinite k_c is null, flagged beside it
+      if (!(k == "kc_N_m" && v.is_null() && j.value("kc_infinite", false))) expect_no_nan(v, where + "/" + k);
   } else if (j.is_array()) {
     for (std::size_t i = 0; i < j.size(); ++i) expect_no_nan(j[i], where + "/" + std::to_string(i));
   }
