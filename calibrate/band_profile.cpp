@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "calibrate/ceres_report.hpp"
+#include "calibrate/least_squares.hpp"
 #include "common/error.hpp"
 
 namespace ws::calib {

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "calibrate/least_squares.hpp"
+#include "calibrate/fit_result.hpp"
 
 namespace ceres {
 class Problem;

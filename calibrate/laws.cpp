@@ -72,10 +72,6 @@ struct Points {
 
 bool is_fitted(const json& j) { return j.value("status", "") == "fitted"; }
 
-json not_fitted(const std::string& law, const std::string& reason) {
-  return {{"law", law}, {"status", "not fitted"}, {"reason", reason}};
-}
-
 /// rss, rms and dof of a fit, with the reduced chi-square chi2/dof of the weighted residuals and the
 /// Birge factor sqrt(max(1, chi2_red)) by which its standard errors are already inflated
 /// (calibrate/least_squares.hpp; docs/calibration-output.md).
@@ -88,50 +84,106 @@ json residual_json(const FitResult& f) {
           {"birge", number(std::isfinite(chi2_red) ? std::sqrt(std::max(1.0, chi2_red)) : NAN)}};
 }
 
-json fitted(const std::string& law, const std::string& relation, const FitResult& f, const Points& pts) {
-  json j = {{"law", law}, {"relation", relation}, {"status", "fitted"}, {"n_points", f.n_points}};
-  json params = json::object();
-  for (const auto& p : f.params) params[p.name] = {{"value", number(p.value)}, {"stderr", number(p.se)}};
-  j["parameters"] = params;
-  if (f.params.size() == 1) {
-    j["value"] = number(f.params[0].value);
-    j["stderr"] = number(f.params[0].se);
+/// One law's outcome, typed: what later fits read from it (fitted(), value, se, reason) and what
+/// LAWS.json shows of it (to_json, once, where the document is assembled). A law is a weighted
+/// mean (E8's mu, c0*, ...), a fit (FitResult), or not fitted (no fit was possible or asked for).
+struct Law {
+  enum class Kind { none, mean, fit };
+  enum class Status { fitted, not_fitted, not_selected, error };
+  std::string law, relation;
+  Kind kind = Kind::none;
+  Status status = Status::not_fitted;
+  std::string reason;
+  double value = NAN, se = NAN;  ///< a weighted mean's, or a one-parameter fit's
+  FitResult fit;                 ///< Kind::fit and fitted
+  WeightedMean mean;             ///< Kind::mean and fitted
+  Points pts;
+  json extra = json::object();   ///< fields of this law beside the common ones (vb_nl, P_avg, ...)
+  bool fitted() const { return status == Status::fitted; }
+};
+
+Law not_fitted(const std::string& law, const std::string& reason) {
+  Law l;
+  l.law = law;
+  l.reason = reason;
+  return l;
+}
+
+void to_json(json& j, const Law& l) {
+  using S = Law::Status;
+  if (l.kind == Law::Kind::none) {
+    j = {{"law", l.law}, {"status", "not fitted"}, {"reason", l.reason}};
+  } else if (l.kind == Law::Kind::mean) {
+    if (l.fitted())
+      j = {{"law", l.law},          {"status", "fitted"},       {"method", "inverse-variance weighted mean"},
+           {"value", l.mean.value}, {"stderr", number(l.mean.se)}, {"n_points", l.mean.n},
+           {"chi2_red", number(l.mean.chi2_red)}, {"runs", l.pts.runs},
+           {"data", {{"y", l.pts.y}, {"sigma", l.pts.sigma}}}};
+    else
+      j = {{"law", l.law}, {"status", "error"}, {"reason", l.reason}, {"runs", l.pts.runs}};
+    j["left_out"] = l.pts.left_out;
+    if (!l.pts.left_y.empty()) j["left_out_data"] = {{"y", l.pts.left_y}};
+  } else {
+    j = {{"law", l.law}, {"relation", l.relation}};
+    if (l.status == S::fitted) {
+      const FitResult& f = l.fit;
+      j["status"] = "fitted";
+      j["n_points"] = f.n_points;
+      json params = json::object();
+      for (const auto& p : f.params) params[p.name] = {{"value", number(p.value)}, {"stderr", number(p.se)}};
+      j["parameters"] = params;
+      if (f.params.size() == 1) {
+        j["value"] = number(f.params[0].value);
+        j["stderr"] = number(f.params[0].se);
+      }
+      j["residual"] = residual_json(f);
+      std::vector<std::string> names;
+      for (const auto& p : f.params) names.push_back(p.name);
+      j["covariance"] = covariance_json(names, f.covariance);  // for propagating the law's error
+      j["runs"] = l.pts.runs;
+      j["data"] = {{"x", l.pts.x}, {"y", l.pts.y}, {"sigma", l.pts.sigma}};
+    } else {
+      j["status"] = l.status == S::not_selected ? "not selected" : "error";
+      j["reason"] = l.reason;
+      if (l.status == S::error) j["runs"] = l.pts.runs;
+    }
+    l.pts.annotate(j);
   }
-  j["residual"] = residual_json(f);
-  std::vector<std::string> names;
-  for (const auto& p : f.params) names.push_back(p.name);
-  j["covariance"] = covariance_json(names, f.covariance);  // for propagating the law's error
-  j["runs"] = pts.runs;
-  j["data"] = {{"x", pts.x}, {"y", pts.y}, {"sigma", pts.sigma}};
-  pts.annotate(j);
-  return j;
+  for (const auto& [k, v] : l.extra.items()) j[k] = v;
 }
 
 /// Fit, or report the fit's InputError (too few points, degenerate x) as status "error";
 /// a group whose every run the selection left out is "not selected" (no fit was asked for).
-json attempt(const std::string& law, const std::string& relation, const Points& pts,
-             const std::function<FitResult(const Points&)>& fit) {
+Law attempt(const std::string& law, const std::string& relation, const Points& pts,
+            const std::function<FitResult(const Points&)>& fit) {
+  Law l;
+  l.law = law;
+  l.relation = relation;
+  l.kind = Law::Kind::fit;
+  l.pts = pts;
   if (pts.x.empty() && !pts.left_out.empty()) {
-    json j = {{"law", law}, {"relation", relation}, {"status", "not selected"},
-              {"reason", "the selection leaves out every run of this group"}};
-    pts.annotate(j);
-    return j;
+    l.status = Law::Status::not_selected;
+    l.reason = "the selection leaves out every run of this group";
+    return l;
   }
   // A law the data cannot fit (too few or degenerate points: InputError; a singular covariance, as
   // the reference sweep's yield-basis energy power law once had: NumericalError) is reported with its
   // reason; the other laws are still fitted.
-  auto failed = [&](const char* why) {
-    json j = {{"law", law}, {"relation", relation}, {"status", "error"}, {"reason", why}, {"runs", pts.runs}};
-    pts.annotate(j);
-    return j;
-  };
   try {
-    return fitted(law, relation, fit(pts), pts);
+    l.fit = fit(pts);
+    l.status = Law::Status::fitted;
+    if (l.fit.params.size() == 1) {
+      l.value = l.fit.params[0].value;
+      l.se = l.fit.params[0].se;
+    }
   } catch (const InputError& e) {
-    return failed(e.what());
+    l.status = Law::Status::error;
+    l.reason = e.what();
   } catch (const NumericalError& e) {
-    return failed(e.what());
+    l.status = Law::Status::error;
+    l.reason = e.what();
   }
+  return l;
 }
 
 /// A fit forced through the origin is also fitted with a free intercept (same points, same errors):
@@ -153,38 +205,39 @@ json free_intercept(const std::string& law, const std::string& param, const Poin
   }
 }
 
-json proportional(const std::string& law, const std::string& relation, const std::string& param, const Points& pts) {
-  json j = attempt(law, relation, pts, [&](const Points& p) {
+Law proportional(const std::string& law, const std::string& relation, const std::string& param, const Points& pts) {
+  Law l = attempt(law, relation, pts, [&](const Points& p) {
     return fit_proportional(law + " " + relation, param, p.x, p.y, p.sigma, p.shared);
   });
-  if (is_fitted(j)) j["free_intercept"] = free_intercept(law, param, pts);
-  return j;
+  if (l.fitted()) l.extra["free_intercept"] = free_intercept(law, param, pts);
+  return l;
 }
 
-json line(const std::string& law, const std::string& relation, const std::string& slope, const std::string& icpt,
-          const Points& pts) {
+Law line(const std::string& law, const std::string& relation, const std::string& slope, const std::string& icpt,
+         const Points& pts) {
   return attempt(law, relation, pts, [&](const Points& p) {
     return fit_line(law + " " + relation, slope, icpt, p.x, p.y, p.sigma, {}, p.shared);
   });
 }
 
-json mean_json(const std::string& law, const std::string& what, const std::vector<const RunSummary*>& rs,
-               const std::function<double(const RunSummary&)>& v, const std::function<double(const RunSummary&)>& s,
-               const LawFilter& filter = {}) {
-  Points p;
-  for (const auto* r : rs) p.offer(filter, *r, 0.0, v(*r), s(*r));
-  json j;
+/// The inverse-variance weighted mean of v over the runs the filter admits (errors s).
+Law weighted(const std::string& law, const std::string& what, const std::vector<const RunSummary*>& rs,
+             const std::function<double(const RunSummary&)>& v, const std::function<double(const RunSummary&)>& s,
+             const LawFilter& filter = {}) {
+  Law l;
+  l.law = law;
+  l.kind = Law::Kind::mean;
+  for (const auto* r : rs) l.pts.offer(filter, *r, 0.0, v(*r), s(*r));
   try {
-    const WeightedMean m = weighted_mean(what, p.y, p.sigma);
-    j = {{"law", law},          {"status", "fitted"},        {"method", "inverse-variance weighted mean"},
-         {"value", m.value},    {"stderr", number(m.se)},    {"n_points", m.n},
-         {"chi2_red", number(m.chi2_red)}, {"runs", p.runs}, {"data", {{"y", p.y}, {"sigma", p.sigma}}}};
+    l.mean = weighted_mean(what, l.pts.y, l.pts.sigma);
+    l.status = Law::Status::fitted;
+    l.value = l.mean.value;
+    l.se = l.mean.se;
   } catch (const InputError& e) {
-    j = {{"law", law}, {"status", "error"}, {"reason", e.what()}, {"runs", p.runs}};
+    l.status = Law::Status::error;
+    l.reason = e.what();
   }
-  j["left_out"] = p.left_out;
-  if (!p.left_y.empty()) j["left_out_data"] = {{"y", p.left_y}};
-  return j;
+  return l;
 }
 
 /// Plain mean over runs with the standard error of the mean (NaN for one run): the bulk solid
@@ -211,7 +264,7 @@ SampleMean sample_mean(const Runs& runs, Value value) {
 struct E17Variant {
   P_avg which;
   std::function<double(const RunSummary&)> c_eq;
-  std::map<std::string, json> ceq0;
+  std::map<std::string, Law> ceq0;
   Points pts;
 };
 
@@ -273,7 +326,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     gamma_star_of[key(r->gamma)] = r->gamma_star;
     by_sc[key(r->sc_star)].push_back(r);
   }
-  fam["mu"] = mean_json("E8", family + " mu", runs, [](const RunSummary& r) { return r.mu; },
+  fam["mu"] = weighted("E8", family + " mu", runs, [](const RunSummary& r) { return r.mu; },
                         [](const RunSummary& r) { return r.mu_se; });
 
   // c0* per gamma: runs with S_c = 0 (V_b = 0 or k_c = inf): bridge only while touching.
@@ -287,7 +340,7 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   const auto c_eq_run = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, r.p_avg); };
   const auto c_eq_se = [&](const RunSummary& r) { return r.torque_se / r.M_star; };
   std::array<E17Variant, 2> e17{E17Variant{P_avg::one, c_eq_one, {}, {}}, E17Variant{P_avg::per_run, c_eq_run, {}, {}}};
-  std::map<std::string, json> c0;
+  std::map<std::string, Law> c0;
   json c0_json = json::object(), e10 = json::object(), e11 = json::object(), e13 = json::object(),
        c_vs_e = json::object();
   for (const auto& [g, rs] : by_gamma) {
@@ -297,24 +350,25 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     if (zero.empty()) {
       c0[g] = not_fitted("c0", fmt::format("no V_b = 0 (S_c = 0) run for gamma = {} N/m ({}): c0* needs one", g, family));
       for (auto& v : e17) v.ceq0[g] = c0[g];
-      missing_c0.push_back(c0[g]["reason"]);
+      missing_c0.push_back(c0[g].reason);
     } else {
-      c0[g] = mean_json("c0", "c0*", zero, [](const RunSummary& r) { return r.c; },
+      c0[g] = weighted("c0", "c0*", zero, [](const RunSummary& r) { return r.c; },
                         [](const RunSummary& r) { return r.c_se; }, sel["c0"]);
-      for (auto& v : e17) v.ceq0[g] = mean_json("c_eq0", "c_eq0*", zero, v.c_eq, c_eq_se, sel["c0"]);
+      for (auto& v : e17) v.ceq0[g] = weighted("c_eq0", "c_eq0*", zero, v.c_eq, c_eq_se, sel["c0"]);
     }
-    c0[g]["gamma_N_m"] = rs.front()->gamma;
-    c0[g]["gamma_star"] = rs.front()->gamma_star;
-    c0_json[gl] = c0[g];
+    json c0g = c0[g];
+    c0g["gamma_N_m"] = rs.front()->gamma;
+    c0g["gamma_star"] = rs.front()->gamma_star;
+    c0_json[gl] = c0g;
 
     // E10 (docs/physics.md): c* - c0* = a S_c*, per surface tension.
-    if (!is_fitted(c0[g])) {
-      e10[gl] = not_fitted("E10", c0[g]["reason"]);
+    if (!c0[g].fitted()) {
+      e10[gl] = not_fitted("E10", c0[g].reason);
     } else {
       Points pts;
-      pts.shared.push_back({{}, c0[g]["stderr"].is_number() ? c0[g]["stderr"].get<double>() : 0.0});
+      pts.shared.push_back({{}, c0[g].se});
       for (const auto* r : wet)
-        if (pts.offer(sel["E10"], *r, r->sc_star, r->c - c0[g]["value"].get<double>(), r->c_se))
+        if (pts.offer(sel["E10"], *r, r->sc_star, r->c - c0[g].value, r->c_se))
           pts.shared[0].sensitivity.back() = -1.0;
       e10[gl] = proportional("E10", "c* - c0* = a S_c*", "a", pts);
     }
@@ -338,15 +392,15 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
       pl.offer(sel["E11"], *r, r->gamma_star, r->c, r->c_se);
       pt.offer(sel["E13"], *r, r->gamma_star, r->torque, r->torque_se);
     }
-    json j = attempt("E11", "ln c* = alpha ln gamma* + k (c* = b gamma*^alpha, b = exp(k))", pl, [](const Points& q) {
+    const json where = {{"vb_nl", rs.front()->vb_nl}, {"S_c_star", rs.front()->sc_star}};
+    Law l11 = attempt("E11", "ln c* = alpha ln gamma* + k (c* = b gamma*^alpha, b = exp(k))", pl, [](const Points& q) {
       return fit_power_law("E11 c* = b gamma*^alpha", q.x, q.y, q.sigma);
     });
-    j["vb_nl"] = rs.front()->vb_nl;
-    j["S_c_star"] = rs.front()->sc_star;
-    e11[sl] = j;
-    e13[sl] = line("E13", "T_z* = l gamma* + t", "l", "t", pt);
-    e13[sl]["vb_nl"] = rs.front()->vb_nl;
-    e13[sl]["S_c_star"] = rs.front()->sc_star;
+    l11.extra = where;
+    e11[sl] = l11;
+    Law l13 = line("E13", "T_z* = l gamma* + t", "l", "t", pt);
+    l13.extra = where;
+    e13[sl] = l13;
   }
   fam["E11"] = e11;
   fam["E13"] = e13;
@@ -356,13 +410,12 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   {
     Points p;
     std::string reason;
-    for (const auto& [g, j] : c0)
-      if (is_fitted(j)) p.add(gamma_star_of[g], j["value"], j["stderr"].is_number() ? j["stderr"].get<double>() : NAN,
-                              fmt::format("c0 at gamma = {} N/m", g));
-      else reason = j["reason"];
-    json j = p.x.empty() ? not_fitted("c0_over_gamma", reason)
-                         : proportional("c0_over_gamma", "c0* = (c0/gamma) gamma*", "c0_over_gamma", p);
-    if (!reason.empty()) j["warning"] = reason;
+    for (const auto& [g, l] : c0)
+      if (l.fitted()) p.add(gamma_star_of[g], l.value, l.se, fmt::format("c0 at gamma = {} N/m", g));
+      else reason = l.reason;
+    Law j = p.x.empty() ? not_fitted("c0_over_gamma", reason)
+                        : proportional("c0_over_gamma", "c0* = (c0/gamma) gamma*", "c0_over_gamma", p);
+    if (!reason.empty()) j.extra["warning"] = reason;
     fam["c0_over_gamma"] = j;
   }
 
@@ -370,14 +423,12 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
   Points p12, p18, pline, ppow;
   std::map<std::string, std::size_t> shared_of;
   for (const auto& [g, rs] : by_gamma) {
-    if (!is_fitted(c0[g])) continue;
-    const double c0v = c0[g]["value"], c0s = c0[g]["stderr"].is_number() ? c0[g]["stderr"].get<double>() : 0.0;
+    if (!c0[g].fitted()) continue;
+    const double c0v = c0[g].value, c0s = c0[g].se;
     p12.shared.push_back({std::vector<double>(p12.x.size(), 0.0), c0s});
     p18.shared.push_back({std::vector<double>(p18.x.size(), 0.0), c0s});
     ppow.shared.push_back({std::vector<double>(ppow.x.size(), 0.0), c0s});
-    for (auto& v : e17)
-      v.pts.shared.push_back({std::vector<double>(v.pts.x.size(), 0.0),
-                              v.ceq0[g]["stderr"].is_number() ? v.ceq0[g]["stderr"].get<double>() : 0.0});
+    for (auto& v : e17) v.pts.shared.push_back({std::vector<double>(v.pts.x.size(), 0.0), v.ceq0[g].se});
     for (const auto* r : rs) {
       const double gs = r->gamma_star;
       pline.offer(sel["energy"], *r, r->energy_star / gs, r->c / gs, r->c_se / gs);
@@ -389,8 +440,8 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
         p18.shared.back().sensitivity.back() = -1.0 / gs;
       // E17: (c_eq* - c_eq0*) / gamma* = e S_c*
       for (auto& v : e17)
-        if (is_fitted(v.ceq0[g]) && v.pts.offer(sel["E17"], *r, r->sc_star,
-                                                (v.c_eq(*r) - v.ceq0[g]["value"].get<double>()) / gs, c_eq_se(*r) / gs))
+        if (v.ceq0[g].fitted() &&
+            v.pts.offer(sel["E17"], *r, r->sc_star, (v.c_eq(*r) - v.ceq0[g].value) / gs, c_eq_se(*r) / gs))
           v.pts.shared.back().sensitivity.back() = -1.0 / gs;
       if (r->energy_star > 0.0 && ppow.offer(sel["energy"], *r, r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs))
         ppow.shared.back().sensitivity.back() = -1.0 / gs;
@@ -402,9 +453,9 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
                              : line("E18", "(c* - c0*) / gamma* = g S_c* + h", "g", "h", p18);
   // The variant the options choose is "E17"; the other is reported beside it.
   for (const auto& v : e17) {
-    json j = v.pts.x.empty() ? not_fitted("E17", no_c0)
-                             : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", v.pts);
-    j["P_avg"] = v.which == P_avg::one
+    Law j = v.pts.x.empty() ? not_fitted("E17", no_c0)
+                            : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", v.pts);
+    j.extra["P_avg"] = v.which == P_avg::one
                      ? json{{"value", number(one_p.value)}, {"stderr", number(one_p.se)}, {"n_points", one_p.n},
                             {"definition", "one P_avg* for every run: the mean over the family's runs of the band's "
                                            "mean pressure"}}
@@ -570,10 +621,11 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   // Macroscopic friction for the continuum: inverse-variance weighted mean of the per-run fits
   // (E8) over the runs of its selection (the study: 0.02 <= gamma <= 0.04 N/m, where mu is
   // constant); every run's mu is listed for the plots of mu against gamma* and V_b.
-  doc["mu_E8"] = mean_json("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
-                           [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
+  const Law mu_e8 = weighted("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
+                             [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
+  doc["mu_E8"] = mu_e8;
   doc["mu_by_run"] = json::array();
-  const double mu_macro = is_fitted(doc["mu_E8"]) ? doc["mu_E8"]["value"].get<double>() : NAN;
+  const double mu_macro = mu_e8.fitted() ? mu_e8.value : NAN;
   // The contract's mu is the friction the basis's cohesions belong to: E8's on the yield basis;
   // on the torque basis the reference mu every c_T* is moved to (E58): mu_T of the dry runs by
   // default (the band model then gives the dry torque with c = 0, where E8's mu depends on the
@@ -591,16 +643,16 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
       // E58: each dry run's c_T*(mu) = c_T* + dc_T*/dmu (mu - mu_run) vanishes at mu_T; its error
       // is the torque's alone (sigma_c_T from the torque / |dc_T*/dmu|). Replicas (different
       // packings) enter as runs of the weighted mean, whose Birge factor covers their scatter.
-      json mt = mean_json("E58", "mu_T", dry_runs, [](const RunSummary& r) { return r.mu - r.c / r.c_dmu; },
-                          [](const RunSummary& r) { return std::abs(r.c_se_torque / r.c_dmu); });
-      mt["definition"] = "mu_T: the friction at which the band model's net torque with c = 0 equals the dry runs' "
-                         "measured one (E58; weighted mean over the dry runs)";
-      if (is_fitted(mt)) {
-        mu_ref = mt["value"].get<double>();
+      Law mt = weighted("E58", "mu_T", dry_runs, [](const RunSummary& r) { return r.mu - r.c / r.c_dmu; },
+                        [](const RunSummary& r) { return std::abs(r.c_se_torque / r.c_dmu); });
+      mt.extra["definition"] = "mu_T: the friction at which the band model's net torque with c = 0 equals the dry "
+                               "runs' measured one (E58; weighted mean over the dry runs)";
+      if (mt.fitted()) {
+        mu_ref = mt.value;
         ref_reason = "the default (--torque-mu dry): mu_T of the dry runs (E58)";
         doc["mu"] = mt;
       } else {
-        ref_reason = "mu_T of the dry runs could not be formed (" + mt.value("reason", "") + "): E8's macroscopic mu";
+        ref_reason = "mu_T of the dry runs could not be formed (" + mt.reason + "): E8's macroscopic mu";
       }
     }
   }
@@ -656,9 +708,9 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   std::vector<std::string> missing_liquid_c0;
   for (const auto& [f, rs] : fams) {
     if (f == "dry") {
-      families[f] = {{"mu", mean_json("E8", "dry mu", rs, [](const RunSummary& r) { return r.mu; },
+      families[f] = {{"mu", weighted("E8", "dry mu", rs, [](const RunSummary& r) { return r.mu; },
                                       [](const RunSummary& r) { return r.mu_se; })},
-                     {"c_star", mean_json("E8", "dry c*", rs, [](const RunSummary& r) { return r.c; },
+                     {"c_star", weighted("E8", "dry c*", rs, [](const RunSummary& r) { return r.c; },
                                           [](const RunSummary& r) { return r.c_se; })},
                      // E8's intercept with the slope fixed at the macroscopic mu (yield basis; the
                      // torque basis's c_T* is already at its reference mu).
@@ -666,7 +718,7 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
                       opt.basis == CohesionBasis::torque
                           ? json{{"status", "not applicable"},
                                  {"reason", "the torque basis's c_T* is at its reference mu (cohesion_basis.reference_mu)"}}
-                          : mean_json("E8", "dry c* at the macroscopic mu", rs,
+                          : weighted("E8", "dry c* at the macroscopic mu", rs,
                                       [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).first; },
                                       [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).second; })},
                      {"note", "dry model: no adhesion, the cohesion laws E10-E18 do not apply"}};

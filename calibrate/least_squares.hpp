@@ -21,35 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "calibrate/fit_result.hpp"
+
 namespace ws::calib {
-
-/// Optional robust loss (a one-line switch).
-struct LossSpec {
-  enum class Kind { None, Huber, Cauchy };
-  Kind kind = Kind::None;
-  double scale = 1.0;  ///< residual scale where the loss turns robust (units of y / sigma)
-  /// "none", "huber", "huber:0.5", "cauchy", "cauchy:2" (InputError otherwise).
-  static LossSpec parse(const std::string& text);
-  std::string to_string() const;
-};
-
-struct Estimate {
-  std::string name;
-  double value = 0.0;
-  double se = 0.0;  ///< NaN when unavailable (no degrees of freedom)
-};
-
-struct FitResult {
-  std::vector<Estimate> params;
-  std::vector<double> covariance;  ///< p x p row-major, after scaling
-  std::size_t n_points = 0;
-  std::size_t dof = 0;
-  double rss = 0.0;  ///< sum of squared (weighted) residuals, without the robust loss
-  double rms = 0.0;  ///< sqrt(rss / n)
-  std::string loss = "none";
-  std::string rss_note;  ///< how rss was formed when not plain (e.g. GLS)
-  const Estimate& operator[](const std::string& name) const;
-};
 
 /// A shared error source: point i carries sensitivity[i] * (error of the source).
 struct SharedError {

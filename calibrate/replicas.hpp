@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "calibrate/laws.hpp"
+#include "calibrate/run_summary.hpp"
 
 namespace ws::calib {
 
