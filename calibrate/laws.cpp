@@ -313,101 +313,116 @@ json e13_shared_t(const std::map<std::string, std::vector<const RunSummary*>>& b
   return j;
 }
 
-/// The laws of one adhesive family (liquid, linear, linear:<kind>).
-json family_laws(const std::string& family, const std::vector<const RunSummary*>& runs,
-                 const std::vector<const RunSummary*>& dry, double mu_macro, const LawsOptions& opt,
-                 std::vector<std::string>& missing_c0) {
+/// The laws of one adhesive family (liquid, linear, linear:<kind>), in four steps that share the
+/// family's runs grouped by surface tension and by bridge volume, its c0* per surface tension and
+/// its two E17 variants: per surface tension (c0*, E10, c = qE + r), per bridge volume (E11, E13),
+/// c0/gamma* across surface tensions, and the laws over all surface tensions (E12, E18, E17, the
+/// energy scaling). Each step adds its laws to `fam`.
+struct FamilyLaws {
+  const std::string& family;
+  const std::vector<const RunSummary*>& runs;
+  const std::vector<const RunSummary*>& dry;
+  double mu_macro;
+  const LawsOptions& opt;
   const Selection& sel = opt.selection;
-  json fam;
   std::map<std::string, std::vector<const RunSummary*>> by_gamma, by_sc;
   std::map<std::string, double> gamma_star_of;
-  for (const auto* r : runs) {
-    by_gamma[key(r->gamma)].push_back(r);
-    gamma_star_of[key(r->gamma)] = r->gamma_star;
-    by_sc[key(r->sc_star)].push_back(r);
-  }
-  fam["mu"] = weighted("E8", family + " mu", runs, [](const RunSummary& r) { return r.mu; },
-                        [](const RunSummary& r) { return r.mu_se; });
-
-  // c0* per gamma: runs with S_c = 0 (V_b = 0 or k_c = inf): bridge only while touching.
-  // c_eq0* likewise from the torque (E16 with the macroscopic mu).
-  // E16 with the run's own M (its bed height) and the macroscopic mu.
-  // E17 in two variants: one P_avg* for every run of the family (the study's definition, the mean
-  // of the runs' band pressures) and each run's own P_avg*. With one P_avg, c_eq - c_eq0 is
-  // (T - T0) / M whatever mu; with the run's own, the scatter of P_avg between runs enters times mu.
-  const SampleMean one_p = sample_mean(runs, [](const RunSummary* r) { return r->p_avg; });
-  const auto c_eq_one = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, one_p.value); };
-  const auto c_eq_run = [&](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, r.p_avg); };
-  const auto c_eq_se = [&](const RunSummary& r) { return r.torque_se / r.M_star; };
-  std::array<E17Variant, 2> e17{E17Variant{P_avg::one, c_eq_one, {}, {}}, E17Variant{P_avg::per_run, c_eq_run, {}, {}}};
   std::map<std::string, Law> c0;
-  json c0_json = json::object(), e10 = json::object(), e11 = json::object(), e13 = json::object(),
-       c_vs_e = json::object();
-  for (const auto& [g, rs] : by_gamma) {
-    std::vector<const RunSummary*> zero, wet;
-    for (const auto* r : rs) (r->sc_star == 0.0 ? zero : wet).push_back(r);
-    const std::string gl = "gamma=" + g;
-    if (zero.empty()) {
-      c0[g] = not_fitted("c0", fmt::format("no V_b = 0 (S_c = 0) run for gamma = {} N/m ({}): c0* needs one", g, family));
-      for (auto& v : e17) v.ceq0[g] = c0[g];
-      missing_c0.push_back(c0[g].reason);
-    } else {
-      c0[g] = weighted("c0", "c0*", zero, [](const RunSummary& r) { return r.c; },
-                        [](const RunSummary& r) { return r.c_se; }, sel["c0"]);
-      for (auto& v : e17) v.ceq0[g] = weighted("c_eq0", "c_eq0*", zero, v.c_eq, c_eq_se, sel["c0"]);
-    }
-    json c0g = c0[g];
-    c0g["gamma_N_m"] = rs.front()->gamma;
-    c0g["gamma_star"] = rs.front()->gamma_star;
-    c0_json[gl] = c0g;
+  std::vector<std::string> missing_c0;
+  // E16 with the run's own M (its bed height) and the macroscopic mu. E17 in two variants: one
+  // P_avg* for every run of the family (the study's definition, the mean of the runs' band
+  // pressures) and each run's own P_avg*. With one P_avg, c_eq - c_eq0 is (T - T0) / M whatever mu;
+  // with the run's own, the scatter of P_avg between runs enters times mu.
+  SampleMean one_p = sample_mean(runs, [](const RunSummary* r) { return r->p_avg; });
+  std::function<double(const RunSummary&)> c_eq_se = [](const RunSummary& r) { return r.torque_se / r.M_star; };
+  std::array<E17Variant, 2> e17{
+      E17Variant{P_avg::one, [this](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, one_p.value); }, {}, {}},
+      E17Variant{P_avg::per_run, [this](const RunSummary& r) { return equivalent_cohesion(r.torque, r.M_star, mu_macro, r.p_avg); }, {}, {}}};
+  json fam;
 
-    // E10 (docs/physics.md): c* - c0* = a S_c*, per surface tension.
-    if (!c0[g].fitted()) {
-      e10[gl] = not_fitted("E10", c0[g].reason);
-    } else {
-      Points pts;
-      pts.shared.push_back({{}, c0[g].se});
-      for (const auto* r : wet)
-        if (pts.offer(sel["E10"], *r, r->sc_star, r->c - c0[g].value, r->c_se))
-          pts.shared[0].sensitivity.back() = -1.0;
-      e10[gl] = proportional("E10", "c* - c0* = a S_c*", "a", pts);
+  FamilyLaws(const std::string& f, const std::vector<const RunSummary*>& rs, const std::vector<const RunSummary*>& d,
+             double mu, const LawsOptions& o)
+      : family(f), runs(rs), dry(d), mu_macro(mu), opt(o) {
+    for (const auto* r : runs) {
+      by_gamma[key(r->gamma)].push_back(r);
+      gamma_star_of[key(r->gamma)] = r->gamma_star;
+      by_sc[key(r->sc_star)].push_back(r);
     }
-
-    // Adhesive energy: c* = q E* + r per surface tension.
-    Points pe;
-    for (const auto* r : rs) pe.offer(sel["energy"], *r, r->energy_star, r->c, r->c_se);
-    c_vs_e[gl] = line("energy", "c* = q E* + r", "q", "r", pe);
+    fam["mu"] = weighted("E8", family + " mu", runs, [](const RunSummary& r) { return r.mu; },
+                         [](const RunSummary& r) { return r.mu_se; });
   }
-  fam["c0"] = c0_json;
-  fam["E10"] = e10;
+  FamilyLaws(const FamilyLaws&) = delete;  // the E17 variants capture this
+  FamilyLaws& operator=(const FamilyLaws&) = delete;
 
-  // E11: ln c* = alpha ln gamma* + k at fixed V_b (fixed S_c*), i.e. c* = b gamma*^alpha, b = exp(k);
-  // fitted as the power law in c* (see fit_power_law). E13: T_z* = l gamma* + t per bridge volume,
-  // with the dry run as its gamma* = 0 point (t is then the measured dry torque).
-  for (const auto& [s, rs] : by_sc) {
-    const std::string sl = "S_c_star=" + s;
-    Points pl, pt;
-    for (const auto* r : dry) pt.offer_as(sel["E13"], *r, rs.front()->vb_nl, 0.0, r->torque, r->torque_se);
-    for (const auto* r : rs) {
-      pl.offer(sel["E11"], *r, r->gamma_star, r->c, r->c_se);
-      pt.offer(sel["E13"], *r, r->gamma_star, r->torque, r->torque_se);
+  /// c0* per gamma: runs with S_c = 0 (V_b = 0 or k_c = inf): bridge only while touching; c_eq0*
+  /// likewise from the torque (E16 with the macroscopic mu). E10 (docs/physics.md): c* - c0* =
+  /// a S_c*, and the adhesive energy's c* = q E* + r, per surface tension.
+  void per_surface_tension(json& c_vs_e) {
+    json c0_json = json::object(), e10 = json::object();
+    for (const auto& [g, rs] : by_gamma) {
+      std::vector<const RunSummary*> zero, wet;
+      for (const auto* r : rs) (r->sc_star == 0.0 ? zero : wet).push_back(r);
+      const std::string gl = "gamma=" + g;
+      if (zero.empty()) {
+        c0[g] = not_fitted("c0", fmt::format("no V_b = 0 (S_c = 0) run for gamma = {} N/m ({}): c0* needs one", g, family));
+        for (auto& v : e17) v.ceq0[g] = c0[g];
+        missing_c0.push_back(c0[g].reason);
+      } else {
+        c0[g] = weighted("c0", "c0*", zero, [](const RunSummary& r) { return r.c; },
+                         [](const RunSummary& r) { return r.c_se; }, sel["c0"]);
+        for (auto& v : e17) v.ceq0[g] = weighted("c_eq0", "c_eq0*", zero, v.c_eq, c_eq_se, sel["c0"]);
+      }
+      json c0g = c0[g];
+      c0g["gamma_N_m"] = rs.front()->gamma;
+      c0g["gamma_star"] = rs.front()->gamma_star;
+      c0_json[gl] = c0g;
+      if (!c0[g].fitted()) {
+        e10[gl] = not_fitted("E10", c0[g].reason);
+      } else {
+        Points pts;
+        pts.shared.push_back({{}, c0[g].se});
+        for (const auto* r : wet)
+          if (pts.offer(sel["E10"], *r, r->sc_star, r->c - c0[g].value, r->c_se)) pts.shared[0].sensitivity.back() = -1.0;
+        e10[gl] = proportional("E10", "c* - c0* = a S_c*", "a", pts);
+      }
+      Points pe;
+      for (const auto* r : rs) pe.offer(sel["energy"], *r, r->energy_star, r->c, r->c_se);
+      c_vs_e[gl] = line("energy", "c* = q E* + r", "q", "r", pe);
     }
-    const json where = {{"vb_nl", rs.front()->vb_nl}, {"S_c_star", rs.front()->sc_star}};
-    Law l11 = attempt("E11", "ln c* = alpha ln gamma* + k (c* = b gamma*^alpha, b = exp(k))", pl, [](const Points& q) {
-      return fit_power_law("E11 c* = b gamma*^alpha", q.x, q.y, q.sigma);
-    });
-    l11.extra = where;
-    e11[sl] = l11;
-    Law l13 = line("E13", "T_z* = l gamma* + t", "l", "t", pt);
-    l13.extra = where;
-    e13[sl] = l13;
+    fam["c0"] = c0_json;
+    fam["E10"] = e10;
   }
-  fam["E11"] = e11;
-  fam["E13"] = e13;
-  fam["E13_shared_t"] = e13_shared_t(by_sc, dry, sel["E13"]);
 
-  // c0*/gamma*: line through the origin of c0* against gamma*.
-  {
+  /// E11: ln c* = alpha ln gamma* + k at fixed V_b (fixed S_c*), i.e. c* = b gamma*^alpha, b = exp(k);
+  /// fitted as the power law in c* (see fit_power_law). E13: T_z* = l gamma* + t per bridge volume,
+  /// with the dry run as its gamma* = 0 point (t is then the measured dry torque), and with one t.
+  void per_bridge_volume() {
+    json e11 = json::object(), e13 = json::object();
+    for (const auto& [s, rs] : by_sc) {
+      const std::string sl = "S_c_star=" + s;
+      Points pl, pt;
+      for (const auto* r : dry) pt.offer_as(sel["E13"], *r, rs.front()->vb_nl, 0.0, r->torque, r->torque_se);
+      for (const auto* r : rs) {
+        pl.offer(sel["E11"], *r, r->gamma_star, r->c, r->c_se);
+        pt.offer(sel["E13"], *r, r->gamma_star, r->torque, r->torque_se);
+      }
+      const json where = {{"vb_nl", rs.front()->vb_nl}, {"S_c_star", rs.front()->sc_star}};
+      Law l11 = attempt("E11", "ln c* = alpha ln gamma* + k (c* = b gamma*^alpha, b = exp(k))", pl, [](const Points& q) {
+        return fit_power_law("E11 c* = b gamma*^alpha", q.x, q.y, q.sigma);
+      });
+      l11.extra = where;
+      e11[sl] = l11;
+      Law l13 = line("E13", "T_z* = l gamma* + t", "l", "t", pt);
+      l13.extra = where;
+      e13[sl] = l13;
+    }
+    fam["E11"] = e11;
+    fam["E13"] = e13;
+    fam["E13_shared_t"] = e13_shared_t(by_sc, dry, sel["E13"]);
+  }
+
+  /// c0*/gamma*: line through the origin of c0* against gamma*.
+  void c0_over_gamma() {
     Points p;
     std::string reason;
     for (const auto& [g, l] : c0)
@@ -419,60 +434,70 @@ json family_laws(const std::string& family, const std::vector<const RunSummary*>
     fam["c0_over_gamma"] = j;
   }
 
-  // E12 / E18 / E17 and the energy scaling: all surface tensions together.
-  Points p12, p18, pline, ppow;
-  std::map<std::string, std::size_t> shared_of;
-  for (const auto& [g, rs] : by_gamma) {
-    if (!c0[g].fitted()) continue;
-    const double c0v = c0[g].value, c0s = c0[g].se;
-    p12.shared.push_back({std::vector<double>(p12.x.size(), 0.0), c0s});
-    p18.shared.push_back({std::vector<double>(p18.x.size(), 0.0), c0s});
-    ppow.shared.push_back({std::vector<double>(ppow.x.size(), 0.0), c0s});
-    for (auto& v : e17) v.pts.shared.push_back({std::vector<double>(v.pts.x.size(), 0.0), v.ceq0[g].se});
-    for (const auto* r : rs) {
-      const double gs = r->gamma_star;
-      pline.offer(sel["energy"], *r, r->energy_star / gs, r->c / gs, r->c_se / gs);
-      if (r->sc_star == 0.0) continue;
-      // E12: (c* - c0*) / gamma* = p S_c*; E18 (g S_c* + h) on its own selection.
-      if (p12.offer(sel["E12"], *r, r->sc_star, (r->c - c0v) / gs, r->c_se / gs))
-        p12.shared.back().sensitivity.back() = -1.0 / gs;
-      if (p18.offer(sel["E18"], *r, r->sc_star, (r->c - c0v) / gs, r->c_se / gs))
-        p18.shared.back().sensitivity.back() = -1.0 / gs;
-      // E17: (c_eq* - c_eq0*) / gamma* = e S_c*
-      for (auto& v : e17)
-        if (v.ceq0[g].fitted() &&
-            v.pts.offer(sel["E17"], *r, r->sc_star, (v.c_eq(*r) - v.ceq0[g].value) / gs, c_eq_se(*r) / gs))
-          v.pts.shared.back().sensitivity.back() = -1.0 / gs;
-      if (r->energy_star > 0.0 && ppow.offer(sel["energy"], *r, r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs))
-        ppow.shared.back().sensitivity.back() = -1.0 / gs;
+  /// E12 / E18 / E17 and the energy scaling: all surface tensions together, each c0* (c_eq0*) a
+  /// shared error of its surface tension's points.
+  void across_surface_tensions(json& energy) {
+    Points p12, p18, pline, ppow;
+    for (const auto& [g, rs] : by_gamma) {
+      if (!c0[g].fitted()) continue;
+      const double c0v = c0[g].value, c0s = c0[g].se;
+      for (Points* q : {&p12, &p18, &ppow}) q->shared.push_back({std::vector<double>(q->x.size(), 0.0), c0s});
+      for (auto& v : e17) v.pts.shared.push_back({std::vector<double>(v.pts.x.size(), 0.0), v.ceq0[g].se});
+      for (const auto* r : rs) {
+        const double gs = r->gamma_star;
+        pline.offer(sel["energy"], *r, r->energy_star / gs, r->c / gs, r->c_se / gs);
+        if (r->sc_star == 0.0) continue;
+        // E12: (c* - c0*) / gamma* = p S_c*; E18 (g S_c* + h) on its own selection.
+        if (p12.offer(sel["E12"], *r, r->sc_star, (r->c - c0v) / gs, r->c_se / gs))
+          p12.shared.back().sensitivity.back() = -1.0 / gs;
+        if (p18.offer(sel["E18"], *r, r->sc_star, (r->c - c0v) / gs, r->c_se / gs))
+          p18.shared.back().sensitivity.back() = -1.0 / gs;
+        // E17: (c_eq* - c_eq0*) / gamma* = e S_c*
+        for (auto& v : e17)
+          if (v.ceq0[g].fitted() &&
+              v.pts.offer(sel["E17"], *r, r->sc_star, (v.c_eq(*r) - v.ceq0[g].value) / gs, c_eq_se(*r) / gs))
+            v.pts.shared.back().sensitivity.back() = -1.0 / gs;
+        if (r->energy_star > 0.0 && ppow.offer(sel["energy"], *r, r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs))
+          ppow.shared.back().sensitivity.back() = -1.0 / gs;
+      }
     }
+    const std::string no_c0 = missing_c0.empty() ? "no run with S_c > 0 and a c0*" : missing_c0.front();
+    fam["E12"] = p12.x.empty() ? not_fitted("E12", no_c0) : proportional("E12", "(c* - c0*) / gamma* = p S_c*", "p", p12);
+    fam["E18"] = p18.x.empty() ? not_fitted("E18", no_c0) : line("E18", "(c* - c0*) / gamma* = g S_c* + h", "g", "h", p18);
+    // The variant the options choose is "E17"; the other is reported beside it.
+    for (const auto& v : e17) {
+      Law j = v.pts.x.empty() ? not_fitted("E17", no_c0)
+                              : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", v.pts);
+      j.extra["P_avg"] = v.which == P_avg::one
+                             ? json{{"value", number(one_p.value)}, {"stderr", number(one_p.se)}, {"n_points", one_p.n},
+                                    {"definition", "one P_avg* for every run: the mean over the family's runs of the "
+                                                   "band's mean pressure"}}
+                             : json{{"definition", "each run's own P_avg* (E16)"}};
+      fam[v.which == opt.e17_p_avg ? "E17" : (v.which == P_avg::one ? "E17_one_P_avg" : "E17_per_run_P_avg")] = j;
+    }
+    energy["scaling_line"] = line("energy", "c*/gamma* = u (E*/gamma*) + v", "u", "v", pline);
+    energy["scaling_power"] =
+        ppow.x.empty() ? not_fitted("energy", "no run with E* > 0")
+                       : attempt("energy", "(c* - c0*)/gamma* = A (E*/gamma*)^beta, A = exp(lnA)", ppow, [](const Points& q) {
+                           return fit_power_law("energy scaling (c* - c0*)/gamma* = A (E*/gamma*)^beta", q.x, q.y,
+                                                q.sigma, {"beta", "lnA", "A"}, q.shared);
+                         });
   }
-  const std::string no_c0 = missing_c0.empty() ? "no run with S_c > 0 and a c0*" : missing_c0.front();
-  fam["E12"] = p12.x.empty() ? not_fitted("E12", no_c0) : proportional("E12", "(c* - c0*) / gamma* = p S_c*", "p", p12);
-  fam["E18"] = p18.x.empty() ? not_fitted("E18", no_c0)
-                             : line("E18", "(c* - c0*) / gamma* = g S_c* + h", "g", "h", p18);
-  // The variant the options choose is "E17"; the other is reported beside it.
-  for (const auto& v : e17) {
-    Law j = v.pts.x.empty() ? not_fitted("E17", no_c0)
-                            : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", v.pts);
-    j.extra["P_avg"] = v.which == P_avg::one
-                     ? json{{"value", number(one_p.value)}, {"stderr", number(one_p.se)}, {"n_points", one_p.n},
-                            {"definition", "one P_avg* for every run: the mean over the family's runs of the band's "
-                                           "mean pressure"}}
-                     : json{{"definition", "each run's own P_avg* (E16)"}};
-    fam[v.which == opt.e17_p_avg ? "E17" : (v.which == P_avg::one ? "E17_one_P_avg" : "E17_per_run_P_avg")] = j;
-  }
+};
+
+json family_laws(const std::string& family, const std::vector<const RunSummary*>& runs,
+                 const std::vector<const RunSummary*>& dry, double mu_macro, const LawsOptions& opt,
+                 std::vector<std::string>& missing_c0) {
+  FamilyLaws f(family, runs, dry, mu_macro, opt);
   json energy;
-  energy["c_vs_E"] = c_vs_e;
-  energy["scaling_line"] = line("energy", "c*/gamma* = u (E*/gamma*) + v", "u", "v", pline);
-  energy["scaling_power"] =
-      ppow.x.empty() ? not_fitted("energy", "no run with E* > 0")
-                     : attempt("energy", "(c* - c0*)/gamma* = A (E*/gamma*)^beta, A = exp(lnA)", ppow, [](const Points& q) {
-                         return fit_power_law("energy scaling (c* - c0*)/gamma* = A (E*/gamma*)^beta", q.x, q.y,
-                                              q.sigma, {"beta", "lnA", "A"}, q.shared);
-                       });
-  fam["energy"] = energy;
-  return fam;
+  energy["c_vs_E"] = json::object();
+  f.per_surface_tension(energy["c_vs_E"]);
+  f.per_bridge_volume();
+  f.c0_over_gamma();
+  f.across_surface_tensions(energy);
+  f.fam["energy"] = energy;
+  missing_c0 = f.missing_c0;
+  return f.fam;
 }
 
 }  // namespace
@@ -560,9 +585,10 @@ RunSummary summary_from_json(const json& doc, const std::string& source, Cohesio
   return r;
 }
 
-json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
-  if (runs.empty()) throw InputError("laws: no runs given");
-  // One geometry and one set of scales for every fit.
+namespace {
+
+/// One geometry and one set of scales for every fit (InputError naming each run that differs).
+void check_one_cell(const std::vector<RunSummary>& runs) {
   const RunSummary& r0 = runs.front();
   std::vector<std::string> errors;
   for (const auto& r : runs) {
@@ -578,17 +604,18 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
                                    r.source, r0.source));
   }
   if (!errors.empty()) throw InputError(errors);
+}
 
-  const Scales& sc = r0.scales;
-  const auto& g = r0.geometry;
-  // E15 at the mean bed height of the runs (each run's own M enters its E16; the nominal H
-  // must agree, the settled bed heights of different packings may differ).
+/// The document's head: schema, version, inputs, scales, the cell (E15 at the mean bed height of
+/// the runs: each run's own M enters its E16; the nominal H must agree, the settled bed heights of
+/// different packings may differ), the selection and the cohesion basis.
+json document_head(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
+  const Scales& sc = runs.front().scales;
+  const auto& g = runs.front().geometry;
   double H_bed = 0.0;
   for (const auto& r : runs) H_bed += r.geometry.H_bed / static_cast<double>(runs.size());
   const double M = geometric_factor(g.R_o, g.R_i, g.R_s, H_bed);
   const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
-  const Selection& sel = opt.selection;
-
   json doc;
   doc["schema"] = "wetshear-calibrate/laws/1";
   doc["version"] = cli::version_string("wetshear-calibrate");
@@ -602,7 +629,7 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   doc["geometry"] = {{"R_o_m", g.R_o},   {"R_i_m", g.R_i},     {"R_s_m", g.R_s},    {"H_m", g.H},
                      {"H_bed_m", H_bed}, {"Phi_rad", g.Phi},   {"M_m3", M},         {"M_star", M_star},
                      {"M_definition", "E15 at H_bed, the mean settled bed height of the runs"}};
-  doc["selection"] = sel.to_json();
+  doc["selection"] = opt.selection.to_json();
   doc["cohesion_basis"] = {
       {"basis", basis_name(opt.basis)},
       {"definition", opt.basis == CohesionBasis::yield
@@ -611,126 +638,104 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
                            "moved to the reference mu (reference_mu) to first order, with the torque's error"},
       {"laws", "c0, E10, E11, E12, E18, c0_over_gamma, energy (and the contract's cohesion); E13 uses T_z*, E17 c_eq* "
                "(E16), whatever the basis"}};
+  // Bulk solid fraction: plain mean over runs, standard error of the mean.
+  const SampleMean phi = sample_mean(runs, [](const RunSummary& r) { return r.solid_fraction; });
+  doc["density"] = {
+      {"solid_fraction", {{"value", phi.value}, {"stderr", number(phi.se)}, {"n_points", runs.size()}, {"runs", sources},
+                          {"method", "mean over runs of the bulk solid fraction"}}},
+      {"density_kg_m3", {{"value", phi.value * sc.rho}, {"stderr", number(phi.se * sc.rho)}}}};
+  return doc;
+}
 
-  // Replicas (E53, docs/physics.md §7.2): every parameter point once, the mean of its runs from
-  // different packings, with the larger of fit error and measured spread.
-  ReplicaMerge merged = merge_replicas(runs);
-  const std::vector<RunSummary>& points = merged.points;
-  std::vector<const RunSummary*> all;
-  for (const auto& r : points) all.push_back(&r);
-  // Macroscopic friction for the continuum: inverse-variance weighted mean of the per-run fits
-  // (E8) over the runs of its selection (the study: 0.02 <= gamma <= 0.04 N/m, where mu is
-  // constant); every run's mu is listed for the plots of mu against gamma* and V_b.
-  const Law mu_e8 = weighted("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
-                             [](const RunSummary& r) { return r.mu_se; }, sel["mu"]);
-  doc["mu_E8"] = mu_e8;
-  doc["mu_by_run"] = json::array();
-  const double mu_macro = mu_e8.fitted() ? mu_e8.value : NAN;
-  // The contract's mu is the friction the basis's cohesions belong to: E8's on the yield basis;
-  // on the torque basis the reference mu every c_T* is moved to (E58): mu_T of the dry runs by
-  // default (the band model then gives the dry torque with c = 0, where E8's mu depends on the
-  // coarse-graining width and misses it), E8's with --torque-mu macro or without a dry run.
-  doc["mu"] = doc["mu_E8"];
-  double mu_ref = mu_macro;
-  std::string ref_reason = opt.basis == CohesionBasis::yield ? "yield basis: E8's macroscopic mu"
-                           : opt.torque_mu == TorqueMu::macro ? "--torque-mu macro: E8's macroscopic mu"
-                                                              : "no dry run (gamma = 0) among the runs: E8's macroscopic mu";
-  if (opt.basis == CohesionBasis::torque && opt.torque_mu == TorqueMu::dry) {
-    std::vector<const RunSummary*> dry_runs;
-    for (const auto& r : runs)
-      if (r.gamma == 0.0) dry_runs.push_back(&r);
-    if (!dry_runs.empty()) {
-      // E58: each dry run's c_T*(mu) = c_T* + dc_T*/dmu (mu - mu_run) vanishes at mu_T; its error
-      // is the torque's alone (sigma_c_T from the torque / |dc_T*/dmu|). Replicas (different
-      // packings) enter as runs of the weighted mean, whose Birge factor covers their scatter.
-      Law mt = weighted("E58", "mu_T", dry_runs, [](const RunSummary& r) { return r.mu - r.c / r.c_dmu; },
-                        [](const RunSummary& r) { return std::abs(r.c_se_torque / r.c_dmu); });
-      mt.extra["definition"] = "mu_T: the friction at which the band model's net torque with c = 0 equals the dry "
-                               "runs' measured one (E58; weighted mean over the dry runs)";
-      if (mt.fitted()) {
-        mu_ref = mt.value;
-        ref_reason = "the default (--torque-mu dry): mu_T of the dry runs (E58)";
-        doc["mu"] = mt;
-      } else {
-        ref_reason = "mu_T of the dry runs could not be formed (" + mt.reason + "): E8's macroscopic mu";
-      }
-    }
+/// The contract's mu: the friction the basis's cohesions belong to. E8's on the yield basis; on the
+/// torque basis the reference mu every c_T* is moved to (E58): mu_T of the dry runs by default (the
+/// band model then gives the dry torque with c = 0, where E8's mu depends on the coarse-graining
+/// width and misses it), E8's with --torque-mu macro or without a dry run.
+struct ReferenceMu {
+  Law law;
+  double value = NAN;
+  std::string why;
+};
+
+ReferenceMu reference_mu(const std::vector<RunSummary>& runs, const Law& mu_e8, const LawsOptions& opt) {
+  ReferenceMu ref{mu_e8, mu_e8.fitted() ? mu_e8.value : NAN,
+                  opt.basis == CohesionBasis::yield   ? "yield basis: E8's macroscopic mu"
+                  : opt.torque_mu == TorqueMu::macro ? "--torque-mu macro: E8's macroscopic mu"
+                                                     : "no dry run (gamma = 0) among the runs: E8's macroscopic mu"};
+  if (opt.basis != CohesionBasis::torque || opt.torque_mu != TorqueMu::dry) return ref;
+  std::vector<const RunSummary*> dry_runs;
+  for (const auto& r : runs)
+    if (r.gamma == 0.0) dry_runs.push_back(&r);
+  if (dry_runs.empty()) return ref;
+  // E58: each dry run's c_T*(mu) = c_T* + dc_T*/dmu (mu - mu_run) vanishes at mu_T; its error
+  // is the torque's alone (sigma_c_T from the torque / |dc_T*/dmu|). Replicas (different
+  // packings) enter as runs of the weighted mean, whose Birge factor covers their scatter.
+  Law mt = weighted("E58", "mu_T", dry_runs, [](const RunSummary& r) { return r.mu - r.c / r.c_dmu; },
+                    [](const RunSummary& r) { return std::abs(r.c_se_torque / r.c_dmu); });
+  mt.extra["definition"] = "mu_T: the friction at which the band model's net torque with c = 0 equals the dry "
+                           "runs' measured one (E58; weighted mean over the dry runs)";
+  if (!mt.fitted()) {
+    ref.why = "mu_T of the dry runs could not be formed (" + mt.reason + "): E8's macroscopic mu";
+    return ref;
   }
-  doc["cohesion_basis"]["reference_mu"] = {
-      {"law", doc["mu"].value("law", "E8")}, {"value", number(mu_ref)}, {"why", ref_reason},
-      {"mu_E8", number(mu_macro)}};
+  return {mt, mt.value, "the default (--torque-mu dry): mu_T of the dry runs (E58)"};
+}
+
+/// Every run's (point's) mu, for the plots of mu against gamma* and V_b; on the yield basis also its
+/// free c* and, for the estimator question (docs/calibration-output.md: E8's free (mu, c*) trade mu
+/// against c* at nearly fixed torque), its intercept at the macroscopic mu.
+json mu_by_run(const std::vector<RunSummary>& points, double mu_macro) {
+  json rows = json::array();
   for (const auto& r : points) {
     json row = {{"run", r.source}, {"family", r.family}, {"gamma_N_m", r.gamma},  {"gamma_star", r.gamma_star},
                 {"vb_nl", r.vb_nl},  {"mu", r.mu},         {"mu_stderr", r.mu_se}};
-    // The estimator question (docs/calibration-output.md): E8's free (mu, c*) trade mu against c* at
-    // nearly fixed torque; beside each run's free c*, its intercept at the macroscopic mu.
     if (!r.torque_basis) {
       const auto [c, se] = r.c_star_at_mu(mu_macro);
       row["c_star"] = number(r.c);
       row["c_star_stderr"] = number(r.c_se);
       row["c_star_at_mu_macro"] = {{"value", number(c)}, {"stderr", number(se)}};
     }
-    doc["mu_by_run"].push_back(row);
+    rows.push_back(row);
   }
+  return rows;
+}
 
-  // Bulk solid fraction: plain mean over runs, standard error of the mean.
-  {
-    const SampleMean phi = sample_mean(runs, [](const RunSummary& r) { return r.solid_fraction; });
-    const double m = phi.value, se = phi.se;
-    doc["density"] = {
-        {"solid_fraction", {{"value", m}, {"stderr", number(se)}, {"n_points", runs.size()}, {"runs", sources},
-                            {"method", "mean over runs of the bulk solid fraction"}}},
-        {"density_kg_m3", {{"value", m * sc.rho}, {"stderr", number(se * sc.rho)}}}};
+/// Torque basis (E52): each run's c_T* was found with its own mu, whose scatter between runs
+/// (far above the yield fit's stated error) would swamp the torque's information. The laws
+/// take every c_T* at the one reference mu instead (E58), to first order in the difference
+/// (c_T*(mu_ref) = c_T* + dc_T*/dmu (mu_ref - mu)), with the torque's error alone; the
+/// reference mu's own error is common to all points (it cancels in c - c0).
+/// With replicas each run is moved with its own mu before the points are merged again, so
+/// that the cohesion's spread is measured on the moved values.
+void move_to_reference_mu(ReplicaMerge& merged, const std::vector<RunSummary>& runs, double mu_ref) {
+  std::vector<RunSummary> each(runs);
+  for (auto& r : each) {
+    r.c += r.c_dmu * (mu_ref - r.mu);
+    r.c_se = r.c_se_torque;
   }
+  remerge_cohesion(merged, each);
+}
 
-  // Torque basis (E52): each run's c_T* was found with its own mu, whose scatter between runs
-  // (far above the yield fit's stated error) would swamp the torque's information. The laws
-  // take every c_T* at the one reference mu instead (E58), to first order in the difference
-  // (c_T*(mu_ref) = c_T* + dc_T*/dmu (mu_ref - mu)), with the torque's error alone; the
-  // reference mu's own error is common to all points (it cancels in c - c0).
-  // With replicas each run is moved with its own mu before the points are merged again, so
-  // that the cohesion's spread is measured on the moved values.
-  if (opt.basis == CohesionBasis::torque && std::isfinite(mu_ref)) {
-    std::vector<RunSummary> each(runs);
-    for (auto& r : each) {
-      r.c += r.c_dmu * (mu_ref - r.mu);
-      r.c_se = r.c_se_torque;
-    }
-    remerge_cohesion(merged, each);
-  }
-  doc["replicas"] = replicas_json(merged, runs);
-  const std::vector<RunSummary>& moved = merged.points;
-  std::map<std::string, std::vector<const RunSummary*>> fams;
-  // §5.3: gamma = 0 is the plain dry model, whatever contact.model says.
-  for (const auto& r : moved) fams[r.gamma == 0.0 ? std::string("dry") : r.family].push_back(&r);
-  const std::vector<const RunSummary*> dry = fams.count("dry") ? fams.at("dry") : std::vector<const RunSummary*>{};
-  json families = json::object();
-  std::vector<std::string> missing_liquid_c0;
-  for (const auto& [f, rs] : fams) {
-    if (f == "dry") {
-      families[f] = {{"mu", weighted("E8", "dry mu", rs, [](const RunSummary& r) { return r.mu; },
-                                      [](const RunSummary& r) { return r.mu_se; })},
-                     {"c_star", weighted("E8", "dry c*", rs, [](const RunSummary& r) { return r.c; },
-                                          [](const RunSummary& r) { return r.c_se; })},
-                     // E8's intercept with the slope fixed at the macroscopic mu (yield basis; the
-                     // torque basis's c_T* is already at its reference mu).
-                     {"c_star_at_mu_macro",
-                      opt.basis == CohesionBasis::torque
-                          ? json{{"status", "not applicable"},
-                                 {"reason", "the torque basis's c_T* is at its reference mu (cohesion_basis.reference_mu)"}}
-                          : weighted("E8", "dry c* at the macroscopic mu", rs,
-                                      [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).first; },
-                                      [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).second; })},
-                     {"note", "dry model: no adhesion, the cohesion laws E10-E18 do not apply"}};
-      continue;
-    }
-    std::vector<std::string> missing;
-    families[f] = family_laws(f, rs, dry, mu_macro, opt, missing);
-    if (f == "liquid") missing_liquid_c0 = missing;
-  }
-  doc["families"] = families;
+/// The dry family: no adhesion, no cohesion laws; its mu, its cohesion (zero for a cohesionless bed
+/// within its error, or the offset the report names) and, on the yield basis, E8's intercept with
+/// the slope fixed at the macroscopic mu (the torque basis's c_T* is already at its reference mu).
+json dry_family(const std::vector<const RunSummary*>& rs, double mu_macro, CohesionBasis basis) {
+  return {{"mu", weighted("E8", "dry mu", rs, [](const RunSummary& r) { return r.mu; },
+                          [](const RunSummary& r) { return r.mu_se; })},
+          {"c_star", weighted("E8", "dry c*", rs, [](const RunSummary& r) { return r.c; },
+                              [](const RunSummary& r) { return r.c_se; })},
+          {"c_star_at_mu_macro",
+           basis == CohesionBasis::torque
+               ? json{{"status", "not applicable"},
+                      {"reason", "the torque basis's c_T* is at its reference mu (cohesion_basis.reference_mu)"}}
+               : json(weighted("E8", "dry c* at the macroscopic mu", rs,
+                               [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).first; },
+                               [&](const RunSummary& r) { return r.c_star_at_mu(mu_macro).second; }))},
+          {"note", "dry model: no adhesion, the cohesion laws E10-E18 do not apply"}};
+}
 
-  // Contract with the continuum stage: c*(V_b, gamma) = gamma* (c0_over_gamma + p S_c*(V_b)).
+/// Contract with the continuum stage: c*(V_b, gamma) = gamma* (c0_over_gamma + p S_c*(V_b)).
+json contract_cohesion(const json& families) {
   json cohesion;
   if (families.contains("liquid")) {
     cohesion["p"] = families["liquid"]["E12"];
@@ -741,22 +746,69 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   }
   cohesion["family"] = "liquid";
   cohesion["relation"] = "c*(V_b, gamma) = gamma* (c0_over_gamma + p S_c*(V_b))";
-  doc["cohesion"] = cohesion;
+  return cohesion;
+}
 
-  if (!opt.allow_partial) {
-    std::vector<std::string> fail;
-    const auto need = [&](const std::string& name, const json& j) {
-      if (!is_fitted(j)) fail.push_back(fmt::format("{}: {}: {}", name, j.value("status", "?"), j.value("reason", "")));
-    };
-    need("mu", doc["mu"]);
-    need("cohesion.p (E12)", cohesion["p"]);
-    need("cohesion.c0_over_gamma", cohesion["c0_over_gamma"]);
-    for (const auto& m : missing_liquid_c0) fail.push_back("cohesion (E12, c0*): " + m);
-    if (!fail.empty()) {
-      fail.push_back("(the continuum stage needs these; --allow-partial writes the document anyway)");
-      throw InputError(fail);
-    }
+/// The laws the continuum stage needs, or InputError listing each that is missing.
+void require_contract(const json& doc, const std::vector<std::string>& missing_liquid_c0) {
+  std::vector<std::string> fail;
+  const auto need = [&](const std::string& name, const json& j) {
+    if (!is_fitted(j)) fail.push_back(fmt::format("{}: {}: {}", name, j.value("status", "?"), j.value("reason", "")));
+  };
+  need("mu", doc["mu"]);
+  need("cohesion.p (E12)", doc["cohesion"]["p"]);
+  need("cohesion.c0_over_gamma", doc["cohesion"]["c0_over_gamma"]);
+  for (const auto& m : missing_liquid_c0) fail.push_back("cohesion (E12, c0*): " + m);
+  if (!fail.empty()) {
+    fail.push_back("(the continuum stage needs these; --allow-partial writes the document anyway)");
+    throw InputError(fail);
   }
+}
+
+}  // namespace
+
+json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
+  if (runs.empty()) throw InputError("laws: no runs given");
+  check_one_cell(runs);
+  json doc = document_head(runs, opt);
+
+  // Replicas (E53, docs/physics.md §7.2): every parameter point once, the mean of its runs from
+  // different packings, with the larger of fit error and measured spread.
+  ReplicaMerge merged = merge_replicas(runs);
+  std::vector<const RunSummary*> all;
+  for (const auto& r : merged.points) all.push_back(&r);
+  // Macroscopic friction: inverse-variance weighted mean of the per-run fits (E8) over the runs of
+  // its selection (the study: 0.02 <= gamma <= 0.04 N/m, where mu is constant).
+  const Law mu_e8 = weighted("E8", "mu", all, [](const RunSummary& r) { return r.mu; },
+                             [](const RunSummary& r) { return r.mu_se; }, opt.selection["mu"]);
+  const double mu_macro = mu_e8.fitted() ? mu_e8.value : NAN;
+  const ReferenceMu ref = reference_mu(runs, mu_e8, opt);
+  doc["mu_E8"] = mu_e8;
+  doc["mu"] = ref.law;
+  doc["cohesion_basis"]["reference_mu"] = {
+      {"law", ref.law.law}, {"value", number(ref.value)}, {"why", ref.why}, {"mu_E8", number(mu_macro)}};
+  doc["mu_by_run"] = mu_by_run(merged.points, mu_macro);
+  if (opt.basis == CohesionBasis::torque && std::isfinite(ref.value)) move_to_reference_mu(merged, runs, ref.value);
+  doc["replicas"] = replicas_json(merged, runs);
+
+  std::map<std::string, std::vector<const RunSummary*>> fams;
+  // §5.3: gamma = 0 is the plain dry model, whatever contact.model says.
+  for (const auto& r : merged.points) fams[r.gamma == 0.0 ? std::string("dry") : r.family].push_back(&r);
+  const std::vector<const RunSummary*> dry = fams.count("dry") ? fams.at("dry") : std::vector<const RunSummary*>{};
+  json families = json::object();
+  std::vector<std::string> missing_liquid_c0;
+  for (const auto& [f, rs] : fams) {
+    if (f == "dry") {
+      families[f] = dry_family(rs, mu_macro, opt.basis);
+      continue;
+    }
+    std::vector<std::string> missing;
+    families[f] = family_laws(f, rs, dry, mu_macro, opt, missing);
+    if (f == "liquid") missing_liquid_c0 = missing;
+  }
+  doc["families"] = families;
+  doc["cohesion"] = contract_cohesion(families);
+  if (!opt.allow_partial) require_contract(doc, missing_liquid_c0);
   return doc;
 }
 
