@@ -96,61 +96,45 @@ GridField shear_stress(const RunData& run, RunOptions::Stress which) {
 
 }  // namespace
 
-nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
-  const RunParameters& p = run.par;
+namespace {
+
+nlohmann::json model_json(const RunParameters& p) {
   const Scales& sc = p.scales;
-  const std::string name = run.path.string();
-  nlohmann::json doc;
-  doc["schema"] = "wetshear-calibrate/run/1";
-  doc["version"] = cli::version_string("wetshear-calibrate");
-  doc["run_file"] = name;
-  doc["model"] = {{"contact_model", p.model},
-                  {"family", p.family},
-                  {"equivalence", p.equivalence},
-                  {"gamma_N_m", p.gamma},
-                  {"gamma_star", p.gamma / sc.surface_tension()},  // docs/physics.md §2: gamma / (f_g / d_p)
-                  {"vb_nl", p.vb_nl},
-                  {"theta_rad", p.theta},
-                  // JSON has no inf: an infinite k_c (no adhesion, V_b = 0) is null, flagged beside it
-                  {"kc_N_m", std::isinf(p.kc) ? nlohmann::json(nullptr) : nlohmann::json(p.kc)},
-                  {"kc_infinite", std::isinf(p.kc)},
-                  {"f_max_N", p.f_max},
-                  {"S_c_m", p.s_c},
-                  {"S_c_star", p.s_c / sc.length()},  // §2
-                  {"energy_J", p.energy},
-                  {"energy_star", p.energy / sc.energy()}};  // §2: E / (f_g d_p)
-  doc["scales"] = scales_json(sc);
+  return {{"contact_model", p.model},
+          {"family", p.family},
+          {"equivalence", p.equivalence},
+          {"gamma_N_m", p.gamma},
+          {"gamma_star", p.gamma / sc.surface_tension()},  // docs/physics.md §2: gamma / (f_g / d_p)
+          {"vb_nl", p.vb_nl},
+          {"theta_rad", p.theta},
+          // JSON has no inf: an infinite k_c (no adhesion, V_b = 0) is null, flagged beside it
+          {"kc_N_m", std::isinf(p.kc) ? nlohmann::json(nullptr) : nlohmann::json(p.kc)},
+          {"kc_infinite", std::isinf(p.kc)},
+          {"f_max_N", p.f_max},
+          {"S_c_m", p.s_c},
+          {"S_c_star", p.s_c / sc.length()},  // §2
+          {"energy_J", p.energy},
+          {"energy_star", p.energy / sc.energy()}};  // §2: E / (f_g d_p)
+}
+
+/// The cell, with E15 at the measured filling height (the settled bed), not the nominal H.
+nlohmann::json geometry_json(const RunParameters& p, double M) {
   const auto& g = p.geometry;
-  // E15 with the measured filling height (the settled bed), not the nominal H.
-  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H_bed);
-  const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
-  doc["geometry"] = {{"R_o_m", g.R_o},
-                     {"R_i_m", g.R_i},
-                     {"R_s_m", g.R_s},
-                     {"H_m", g.H},
-                     {"H_bed_m", g.H_bed},
-                     {"Phi_rad", g.Phi},
-                     {"M_m3", M},
-                     {"M_star", M_star},
-                     {"M_nominal_H_m3", geometric_factor(g.R_o, g.R_i, g.R_s, g.H)},
-                     {"M_definition", "E15 with H = H_bed, the settled bed height of the run's packing"}};
+  const double d = p.scales.d_p;
+  return {{"R_o_m", g.R_o},
+          {"R_i_m", g.R_i},
+          {"R_s_m", g.R_s},
+          {"H_m", g.H},
+          {"H_bed_m", g.H_bed},
+          {"Phi_rad", g.Phi},
+          {"M_m3", M},
+          {"M_star", M / (d * d * d)},
+          {"M_nominal_H_m3", geometric_factor(g.R_o, g.R_i, g.R_s, g.H)},
+          {"M_definition", "E15 with H = H_bed, the settled bed height of the run's packing"}};
+}
 
-  const auto [phi, n_phi] = bulk_solid_fraction(run, opt.wall_margin);
-  doc["solid_fraction"] = {{"value", phi},
-                           {"n_points", n_phi},
-                           {"region", fmt::format("{:g} d_p from the cylinders, the bottom and H_bed", opt.wall_margin)}};
-
-  // Shear band (§7.1), restricted to the heights inside the bulk, and its (P*, tau*) points.
-  Band band = detect_band(run.gammadot, opt.band_fraction);
-  const BulkCriterion bulk = restrict_to_bulk(band, run.solid_fraction, phi, opt.bulk_fraction);
-  std::vector<double> P = band.sample(run.pressure), tau = band.sample(shear_stress(run, opt.stress));
-  const auto inertial = inertial_number_stats(band.sample(run.gammadot), P, sc);  // P in Pa, before scaling
-  for (auto& v : P) v /= sc.stress();  // §2: P* = P / (f_g / d_p^2)
-  for (auto& v : tau) v /= sc.stress();
-  double p_avg = 0.0;
-  for (double v : P) p_avg += v;
-  p_avg /= static_cast<double>(P.size());
-
+/// Each band height with its erf fit of the angular velocity profile.
+nlohmann::json band_heights_json(const RunData& run, const Band& band, const Scales& sc) {
   const auto profiles = fit_band_profiles(run.omega, band);
   nlohmann::json heights = nlohmann::json::array();
   for (std::size_t k = 0; k < band.heights.size(); ++k) {
@@ -173,42 +157,34 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
                        {"r_max_m", h.r_max},
                        {"erf", erf}});
   }
-  doc["band"] = {{"fraction", band.fraction},
-                 {"n_points", P.size()},
-                 {"P_avg_star", p_avg},
-                 {"P_avg_Pa", p_avg * sc.stress()},
-                 {"P_avg_definition", "mean pressure over the band points inside the bulk"},
-                 {"bulk_criterion", {{"solid_fraction_over_bulk_min", bulk.fraction},
-                                     {"bulk_solid_fraction", bulk.phi_bulk},
-                                     {"z_excluded_m", bulk.z_excluded},
-                                     {"solid_fraction_excluded", bulk.phi_excluded}}},
-                 {"inertial_number", inertial},
-                 {"heights", heights},
-                 // The band's points, for plots of tau* against P* (the fit uses P* > P*_min).
-                 {"points", {{"P_star", P}, {"tau_star", tau}}}};
+  return heights;
+}
 
-  // E8: tau* = mu P* + c*
-  const YieldFit y = fit_yield(P, tau, opt.p_min, opt.loss);
-  doc["yield"] = {{"law", "E8"},
-                  {"relation", "tau* = mu P* + c*"},
-                  {"P_min_star", opt.p_min},
-                  {"stress_measure", opt.stress == RunOptions::Stress::shear ? "sqrt(sigma_rphi^2 + sigma_phiz^2)"
-                                                                             : "sqrt(J2)"},
-                  {"loss", y.fit.loss},
-                  {"n_points", y.fit.n_points},
-                  {"mu", estimate(y.mu, y.mu_se)},
-                  {"c_star", estimate(y.c, y.c_se)},
-                  {"c_Pa", estimate(y.c * sc.stress(), y.c_se * sc.stress())},
-                  {"covariance", yield_covariance(y)},
-                  {"residual", {{"rss", y.fit.rss}, {"rms", y.fit.rms}, {"dof", y.fit.dof}}}};
+nlohmann::json yield_json(const YieldFit& y, const RunOptions& opt, const Scales& sc) {
+  return {{"law", "E8"},
+          {"relation", "tau* = mu P* + c*"},
+          {"P_min_star", opt.p_min},
+          {"stress_measure", opt.stress == RunOptions::Stress::shear ? "sqrt(sigma_rphi^2 + sigma_phiz^2)" : "sqrt(J2)"},
+          {"loss", y.fit.loss},
+          {"n_points", y.fit.n_points},
+          {"mu", estimate(y.mu, y.mu_se)},
+          {"c_star", estimate(y.c, y.c_se)},
+          {"c_Pa", estimate(y.c * sc.stress(), y.c_se * sc.stress())},
+          {"covariance", yield_covariance(y)},
+          {"residual", {{"rss", y.fit.rss}, {"rms", y.fit.rms}, {"dof", y.fit.dof}}}};
+}
 
-  // Steady-state torques (E9) with block-averaged standard errors: net = outer - inner, each
-  // wall group's torque on the material, and the balance outer + inner (~0 in steady state).
+/// Steady-state torques (E9) with block-averaged standard errors: net = outer - inner, each
+/// wall group's torque on the material, and the balance outer + inner (~0 in steady state);
+/// E14 and E16 with this run's E8 fit.
+nlohmann::json torque_json(const RunData& run, const RunOptions& opt, double M_star, const YieldFit& y, double p_avg) {
+  const Scales& sc = run.par.scales;
   const double t0 = opt.t_steady.value_or(run.t_start);
   std::size_t n_steady = 0;
   for (double t : run.t) n_steady += t >= t0 && t <= run.t_end;
   if (n_steady < 8)
-    throw InputError(fmt::format("{}: {} torque samples at t >= {:g} s (steady state), need at least 8", name, n_steady, t0));
+    throw InputError(fmt::format("{}: {} torque samples at t >= {:g} s (steady state), need at least 8", run.path.string(),
+                                 n_steady, t0));
   std::vector<double> T, balance(run.t.size());
   for (std::size_t i = 0; i < run.t.size(); ++i) {
     if (run.t[i] >= t0 && run.t[i] <= run.t_end) T.push_back(run.torque_net[i]);  // the fields' window
@@ -220,22 +196,73 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   const nlohmann::json outer = torque_estimate(run, run.torque_outer, t0, sc);
   bal["relative_to_outer"] = number(bal["mean_N_m"].get<double>() / outer["mean_N_m"].get<double>());
   bal["definition"] = "torque_outer + torque_inner: zero in steady state (the smooth walls carry no z torque)";
-  doc["torque"] = {{"t_steady_s", t0},
-                   {"n_samples", ba.n},
-                   {"mean_N_m", ba.mean},
-                   {"stderr_N_m", ba.se},
-                   {"stderr_uncorrelated_N_m", ba.se_uncorrelated},
-                   {"n_effective", ba.n_effective},
-                   {"block_size", ba.levels[ba.plateau_level].block_size},
-                   {"plateau_found", ba.plateau_found},
-                   {"mean_star", T_star},
-                   {"stderr_star", T_se_star},
-                   {"definition", "mean_N_m, stderr_N_m: the net torque of E9, torque_outer - torque_inner"},
-                   {"outer", outer},
-                   {"inner", torque_estimate(run, run.torque_inner, t0, sc)},
-                   {"balance", bal},
-                   {"macro_star", macro_torque(M_star, y.mu, p_avg, y.c)},              // E14 (net footing)
-                   {"c_eq_star", equivalent_cohesion(T_star, M_star, y.mu, p_avg)}};  // E16 (this run's mu)
+  return {{"t_steady_s", t0},
+          {"n_samples", ba.n},
+          {"mean_N_m", ba.mean},
+          {"stderr_N_m", ba.se},
+          {"stderr_uncorrelated_N_m", ba.se_uncorrelated},
+          {"n_effective", ba.n_effective},
+          {"block_size", ba.levels[ba.plateau_level].block_size},
+          {"plateau_found", ba.plateau_found},
+          {"mean_star", T_star},
+          {"stderr_star", T_se_star},
+          {"definition", "mean_N_m, stderr_N_m: the net torque of E9, torque_outer - torque_inner"},
+          {"outer", outer},
+          {"inner", torque_estimate(run, run.torque_inner, t0, sc)},
+          {"balance", bal},
+          {"macro_star", macro_torque(M_star, y.mu, p_avg, y.c)},              // E14 (net footing)
+          {"c_eq_star", equivalent_cohesion(T_star, M_star, y.mu, p_avg)}};  // E16 (this run's mu)
+}
+
+}  // namespace
+
+nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
+  const RunParameters& p = run.par;
+  const Scales& sc = p.scales;
+  nlohmann::json doc;
+  doc["schema"] = "wetshear-calibrate/run/1";
+  doc["version"] = cli::version_string("wetshear-calibrate");
+  doc["run_file"] = run.path.string();
+  doc["model"] = model_json(p);
+  doc["scales"] = scales_json(sc);
+  const auto& g = p.geometry;
+  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H_bed);  // E15 at the settled bed
+  const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
+  doc["geometry"] = geometry_json(p, M);
+
+  const auto [phi, n_phi] = bulk_solid_fraction(run, opt.wall_margin);
+  doc["solid_fraction"] = {{"value", phi},
+                           {"n_points", n_phi},
+                           {"region", fmt::format("{:g} d_p from the cylinders, the bottom and H_bed", opt.wall_margin)}};
+
+  // Shear band (§7.1), restricted to the heights inside the bulk, and its (P*, tau*) points.
+  Band band = detect_band(run.gammadot, opt.band_fraction);
+  const BulkCriterion bulk = restrict_to_bulk(band, run.solid_fraction, phi, opt.bulk_fraction);
+  std::vector<double> P = band.sample(run.pressure), tau = band.sample(shear_stress(run, opt.stress));
+  const auto inertial = inertial_number_stats(band.sample(run.gammadot), P, sc);  // P in Pa, before scaling
+  for (auto& v : P) v /= sc.stress();  // §2: P* = P / (f_g / d_p^2)
+  for (auto& v : tau) v /= sc.stress();
+  double p_avg = 0.0;
+  for (double v : P) p_avg += v;
+  p_avg /= static_cast<double>(P.size());
+  doc["band"] = {{"fraction", band.fraction},
+                 {"n_points", P.size()},
+                 {"P_avg_star", p_avg},
+                 {"P_avg_Pa", p_avg * sc.stress()},
+                 {"P_avg_definition", "mean pressure over the band points inside the bulk"},
+                 {"bulk_criterion", {{"solid_fraction_over_bulk_min", bulk.fraction},
+                                     {"bulk_solid_fraction", bulk.phi_bulk},
+                                     {"z_excluded_m", bulk.z_excluded},
+                                     {"solid_fraction_excluded", bulk.phi_excluded}}},
+                 {"inertial_number", inertial},
+                 {"heights", band_heights_json(run, band, sc)},
+                 // The band's points, for plots of tau* against P* (the fit uses P* > P*_min).
+                 {"points", {{"P_star", P}, {"tau_star", tau}}}};
+
+  // E8: tau* = mu P* + c*
+  const YieldFit y = fit_yield(P, tau, opt.p_min, opt.loss);
+  doc["yield"] = yield_json(y, opt, sc);
+  doc["torque"] = torque_json(run, opt, M_star, y, p_avg);
   return doc;
 }
 
