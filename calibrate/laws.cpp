@@ -753,7 +753,7 @@ void run_laws(const std::vector<std::filesystem::path>& calib_files, const std::
               const LawsOptions& opt) {
   std::vector<RunSummary> runs;
   for (const auto& f : calib_files) {
-    const json doc = read_json(f);
+    const json doc = read_json(f, opt.inputs);
     try {
       runs.push_back(summary_from_json(doc, f.string(), opt.basis));
     } catch (const json::exception& e) {
@@ -765,7 +765,7 @@ void run_laws(const std::vector<std::filesystem::path>& calib_files, const std::
   h5.replace_extension(".h5");
   // LAWS.json and LAWS.h5 together or neither (common/files.hpp FileGroup).
   FileGroup group;
-  group.add_text(out, doc.dump(2) + "\n");
+  group.add_text(out, json_text(doc));
   h5::Writer w(h5);
   fill_laws_h5(doc, w);
   w.stage();

@@ -12,6 +12,7 @@
 
 #include "calibrate/run_file.hpp"
 #include "calibrate/selection.hpp"
+#include "common/files.hpp"
 
 namespace ws::calib {
 
@@ -64,6 +65,7 @@ struct LawsOptions {
   Selection selection = Selection::study_defaults();  ///< which runs feed each law
   CohesionBasis basis = CohesionBasis::yield;         ///< recorded in LAWS.json (the summaries carry it)
   P_avg e17_p_avg = P_avg::one;                       ///< which E17 variant is "E17" (the other is beside it)
+  JsonTrust inputs{"wetshear-calibrate"};              ///< run_laws(): --accept-edited-json
 };
 
 /// The LAWS.json document (schema "wetshear-calibrate/laws/1"). Throws InputError

@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
                      "TOML file whose [laws] table says which runs feed each law (a sweep file; default: the "
                      "reference study's selection, docs/calibration-output.md)")
         ->check(CLI::ExistingFile);
+    ws::cli::add_accept_edited_json_flag(*laws, lopt.inputs.accept_edited);
     laws->add_flag("--allow-partial", lopt.allow_partial,
                    "write the document even if a law the continuum stage needs (mu, cohesion.p, "
                    "cohesion.c0_over_gamma, density) could not be fitted");

@@ -29,6 +29,16 @@ void add_verbosity_flags(App& app, Verbosity& v) {
   app.add_flag("-v,--verbose", v.verbose, "also print inputs, derived parameters and results");
 }
 
+/// --accept-edited-json (common/files.hpp kAcceptEditedJson) on a subcommand that reads JSON
+/// documents the programs wrote: read one whose content checksum is missing or does not
+/// match, with a warning. App is a CLI::App.
+template <class App>
+void add_accept_edited_json_flag(App& sub, bool& accept) {
+  sub.add_flag("--accept-edited-json", accept,
+               "read a JSON input whose content checksum is missing or does not match (edited by hand, "
+               "or written before checksums), with a warning for each such file");
+}
+
 /// What an unknown subcommand WORD gets: "unknown subcommand 'rnu' (did you mean 'run'?); the
 /// subcommands are: a, b, c" ("" when WORD is one of them).
 std::string unknown_subcommand(const std::string& word, const std::vector<std::string>& names);

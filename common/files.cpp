@@ -17,7 +17,10 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <sstream>
+#include <string_view>
 
+#include "common/checksum.hpp"
 #include "common/error.hpp"
 
 namespace ws {
@@ -79,18 +82,75 @@ void write_text_atomic(const fs::path& path, const std::string& text) {
   g.commit();
 }
 
-std::string json_text(const nlohmann::json& doc) { return doc.dump(2) + "\n"; }
+namespace {
+
+// The content checksum of a JSON document (docs/reliability.md): the second line of the file,
+// the SHA-256 of the file's bytes without that line.
+constexpr const char* kChecksumMember = "checksum";
+constexpr std::string_view kFirstLine = "{\n";
+constexpr std::string_view kChecksumStart = "  \"checksum\": \"sha256:";
+constexpr std::string_view kChecksumEnd = "\",\n";
+constexpr std::size_t kHexDigits = 64;
+
+/// Why `text`, the file of `doc`, does not carry the checksum of its content ("" if it does).
+std::string checksum_problem(const std::string& text, const nlohmann::json& doc) {
+  const std::size_t hex = kFirstLine.size() + kChecksumStart.size(), end = hex + kHexDigits;
+  const bool in_place = text.starts_with(kFirstLine) &&
+                        text.compare(kFirstLine.size(), kChecksumStart.size(), kChecksumStart) == 0 &&
+                        text.size() >= end + kChecksumEnd.size() &&
+                        text.compare(end, kChecksumEnd.size(), kChecksumEnd) == 0;
+  if (in_place) {
+    const std::string body = std::string(kFirstLine) + text.substr(end + kChecksumEnd.size());
+    if (sha256_hex(body) == text.substr(hex, kHexDigits)) return "";
+    return "its content changed since it was written (its checksum does not match)";
+  }
+  if (doc.is_object() && doc.contains(kChecksumMember))
+    return "its content changed since it was written (its checksum is not on the second line, where the "
+           "programs write it: re-formatted or edited)";
+  return "it has no content checksum (not written by the programs, or by a version before checksums)";
+}
+
+}  // namespace
+
+std::string json_text(const nlohmann::json& doc) {
+  if (!doc.is_object() || doc.empty() || (doc.size() == 1 && doc.contains(kChecksumMember)))
+    throw std::logic_error("json_text: a document is a non-empty object");
+  std::string body;
+  if (doc.contains(kChecksumMember)) {  // the checksum of a document read back: made anew
+    nlohmann::json content = doc;
+    content.erase(kChecksumMember);
+    body = content.dump(2) + "\n";
+  } else {
+    body = doc.dump(2) + "\n";
+  }
+  return std::string(kFirstLine) + std::string(kChecksumStart) + sha256_hex(body) + std::string(kChecksumEnd) +
+         body.substr(kFirstLine.size());
+}
 
 void write_json_atomic(const fs::path& path, const nlohmann::json& doc) { write_text_atomic(path, json_text(doc)); }
 
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
+nlohmann::json read_json(const fs::path& path, const JsonTrust& trust) {
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw InputError(fmt::format("{}: cannot read", path.string()));
+  const std::string text = std::move(bytes).str();
+  nlohmann::json doc;
   try {
-    return nlohmann::json::parse(in);
+    doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("{}: not valid JSON: {}", path.string(), without_library_code(e)));
   }
+  if (const std::string problem = checksum_problem(text, doc); !problem.empty()) {
+    if (!trust.accept_edited)
+      throw InputError(fmt::format("{}: {}; refused (check it, or pass {} to read it anyway)", path.string(), problem,
+                                   kAcceptEditedJson));
+    std::cerr << fmt::format("{}: warning: {}: {}; read anyway ({})\n", trust.program, path.string(), problem,
+                             kAcceptEditedJson);
+  }
+  if (doc.is_object()) doc.erase(kChecksumMember);
+  return doc;
 }
 
 std::string json_error_message(const fs::path& file, const std::exception& e) {

@@ -21,14 +21,32 @@ void write_text_atomic(const std::filesystem::path& path, const std::string& tex
 /// (for FileGroup); throws naming the file and the reason (e.g. a full disk).
 std::filesystem::path stage_text(const std::filesystem::path& path, const std::string& text);
 
-/// The text of a JSON document as the programs write it: indented, with a final newline.
+/// The text of a JSON document as the programs write it: indented, with a final newline, and
+/// the content checksum on its second line, `  "checksum": "sha256:HEX",`, HEX being the
+/// SHA-256 of the file's bytes without that line (docs/reliability.md: a Python writer
+/// produces the same line with pipelines/json_checksum.py). `doc` is a non-empty object; a
+/// "checksum" member it has is replaced.
 std::string json_text(const nlohmann::json& doc);
 
-/// `doc` indented, atomically.
+/// `doc` as json_text(), atomically.
 void write_json_atomic(const std::filesystem::path& path, const nlohmann::json& doc);
 
-/// Parse a JSON file; InputError naming the file if it is missing or malformed.
-nlohmann::json read_json(const std::filesystem::path& path);
+/// The option that makes a program read a JSON document whose checksum is missing or does
+/// not match its content.
+inline constexpr const char* kAcceptEditedJson = "--accept-edited-json";
+
+/// What read_json() does with a document whose checksum is missing or does not match.
+struct JsonTrust {
+  std::string program;         ///< names the warning ("PROGRAM: warning: ...")
+  bool accept_edited = false;  ///< kAcceptEditedJson given: read it, one warning line on stderr
+};
+
+/// Parse a JSON file the programs wrote and verify its content checksum; return the
+/// document without its "checksum" member. InputError (exit 2) naming the file if it is
+/// missing or malformed, and, unless `trust.accept_edited`, if its content changed since it
+/// was written or it has no checksum (the message names kAcceptEditedJson); with it, the
+/// same as a warning on stderr.
+nlohmann::json read_json(const std::filesystem::path& path, const JsonTrust& trust = {});
 
 /// "FILE: what (...)" for a JSON library error met while interpreting the document of FILE
 /// (a value of the wrong type or a missing member), without the library's error code.

@@ -14,7 +14,9 @@
 
 namespace ws::continuum {
 
-nlohmann::json read_json_file(const std::filesystem::path& path) { return ws::read_json(path); }
+nlohmann::json read_json_file(const std::filesystem::path& path, const JsonTrust& trust) {
+  return ws::read_json(path, trust);
+}
 
 Laws parse_laws(const nlohmann::json& doc, const std::string& source) {
   std::vector<std::string> errors;
@@ -65,7 +67,9 @@ Laws parse_laws(const nlohmann::json& doc, const std::string& source) {
   return laws;
 }
 
-Laws read_laws(const std::filesystem::path& path) { return parse_laws(read_json_file(path), path.string()); }
+Laws read_laws(const std::filesystem::path& path, const JsonTrust& trust) {
+  return parse_laws(read_json_file(path, trust), path.string());
+}
 
 Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales) {
   if (!(liquid.vb >= 0.0) || !(liquid.gamma >= 0.0))

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/files.hpp"
 #include "common/physics/scaling.hpp"
 
 namespace ws::continuum {
@@ -26,7 +27,7 @@ struct Laws {
 
 /// Parse the laws document; InputError listing every missing or invalid entry.
 Laws parse_laws(const nlohmann::json& doc, const std::string& source);
-Laws read_laws(const std::filesystem::path& path);
+Laws read_laws(const std::filesystem::path& path, const JsonTrust& trust = {});
 
 /// Liquid-bridge parameters of a prediction (SI).
 struct Liquid {
@@ -50,7 +51,8 @@ struct Cohesion {
 /// InputError says so.
 Cohesion cohesion(const Laws& laws, const Liquid& liquid, const Scales& scales);
 
-/// JSON file parsed with errors naming the file (InputError).
-nlohmann::json read_json_file(const std::filesystem::path& path);
+/// A JSON document the programs wrote, its content checksum verified (ws::read_json):
+/// InputError naming the file.
+nlohmann::json read_json_file(const std::filesystem::path& path, const JsonTrust& trust = {});
 
 }  // namespace ws::continuum

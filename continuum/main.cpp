@@ -49,6 +49,7 @@ struct PredictArgs {
   std::vector<std::string> runs;
   std::optional<double> vb_nl, gamma;
   ws::cli::Verbosity verbosity;
+  ws::JsonTrust json_inputs{"wetshear-continuum"};  // --accept-edited-json
 };
 
 /// A JSON input read by `read`, with library errors reported as bad input naming the file
@@ -71,7 +72,7 @@ int run_predict(const PredictArgs& a) {
   if (!a.out.empty() && !a.csv.empty()) ws::check_distinct_outputs({{"--out", a.out}, {"--csv", a.csv + ".band.csv"}});
   if (!a.out.empty()) lock_out.emplace("--out", a.out, inputs);
   if (!a.csv.empty()) lock_csv.emplace("--csv", a.csv + ".band.csv", inputs);
-  const wc::Laws laws = read_document(a.laws, [&] { return wc::read_laws(a.laws); });
+  const wc::Laws laws = read_document(a.laws, [&] { return wc::read_laws(a.laws, a.json_inputs); });
   const auto scene = ws::scene_schema().load(a.config);
   wc::PredictionCase in;
   in.geometry = wc::geometry_from_scene(scene);
@@ -104,14 +105,14 @@ int run_predict(const PredictArgs& a) {
   nlohmann::json runs = nlohmann::json::array();
   for (const auto& path : a.runs) {
     const auto run =
-        read_document(path, [&] { return wc::parse_run_calibration(wc::read_json_file(path), path); });
+        read_document(path, [&] { return wc::parse_run_calibration(wc::read_json_file(path, a.json_inputs), path); });
     runs.push_back(wc::compare_with_run(laws, run));
     if (runs.back()["predicted"]["band"]["status"] != "solved")
       warnings.push_back(path + ": no band: " + runs.back()["predicted"]["band"]["reason"].get<std::string>());
   }
   if (!a.runs.empty()) doc["runs"] = runs;
   doc["warnings"] = warnings;
-  const std::string text = doc.dump(2) + "\n";
+  const std::string text = ws::json_text(doc);
   ws::FileGroup files;  // the JSON and the CSV together or neither
   if (a.out.empty()) {
     std::cout << text;
@@ -159,6 +160,7 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     pr->add_option("--runs", pa.runs, "per-run calibration JSON (wetshear-calibrate run): compare side by side")
         ->check(CLI::ExistingFile);
+    ws::cli::add_accept_edited_json_flag(*pr, pa.json_inputs.accept_edited);
     std::vector<std::string> inv_files;
     std::string inv_out;
     auto* inv = app.add_subcommand("invert",
@@ -168,6 +170,8 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     inv->add_option("--out", inv_out, "output JSON (one run only; default RUN.ct.json beside each input)");
+    ws::JsonTrust inv_inputs{"wetshear-continuum"};
+    ws::cli::add_accept_edited_json_flag(*inv, inv_inputs.accept_edited);
     if (const int rc = ws::cli::parse<CLI::ParseError>("wetshear-continuum", app, argc, argv); rc >= 0) return rc;
     ws::cli::note_deprecated("wetshear-continuum", argc, argv, {{"--R_o", "--R-o"}, {"--R_i", "--R-i"}, {"--R_s", "--R-s"}});
     pa.verbosity = verb;
@@ -175,7 +179,7 @@ int main(int argc, char** argv) {
       if (!(std::isfinite(g.R_o) && std::isfinite(g.H) && g.R_i >= 0.0 && g.R_i < g.R_s && g.R_s < g.R_o && g.H > 0.0))
         throw ws::InputError(fmt::format("--R_i {} --R_s {} --R_o {} --H {}: need finite 0 <= R_i < R_s < R_o and H > 0 (m)",
                                          g.R_i, g.R_s, g.R_o, g.H));
-      std::cout << geometry_factor_json(g).dump(2) << '\n';
+      std::cout << ws::json_text(geometry_factor_json(g));
       return 0;
     }
     if (*inv) {
@@ -202,7 +206,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < inv_files.size(); ++i) {
         const std::string& f = inv_files[i];
         const std::filesystem::path& out = outs[i];
-        const auto doc = read_document(f, [&] { return wc::add_torque_cohesion(wc::read_json_file(f), f); });
+        const auto doc = read_document(f, [&] { return wc::add_torque_cohesion(wc::read_json_file(f, inv_inputs), f); });
         files.add_text(out, ws::json_text(doc));
         if (!doc["torque_cohesion"]["compare"]["agree"].get<bool>())
           std::cerr << "wetshear-continuum: note: " << f << ": "

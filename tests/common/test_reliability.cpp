@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "common/checksum.hpp"
@@ -202,4 +205,70 @@ TEST(Checksum, Sha256OfTheStandardVectors) {  // FIPS 180-4 examples
   spit(d / "f", std::string(100000, 'a'));
   EXPECT_EQ(ws::sha256_file(d / "f"), ws::sha256_hex(std::string(100000, 'a')));
   EXPECT_THROW(ws::sha256_file(d / "missing"), ws::InputError);
+}
+
+// Issue 32 item 9: the content checksum of the JSON documents the programs write.
+TEST(JsonChecksum, KnownAnswerOverTheBytesWithoutTheChecksumLine) {
+  // sha256 of "{\n  \"a\": 1,\n  \"b\": [\n    0.5,\n    \"x\"\n  ]\n}\n" (sha256sum; the same in
+  // pipelines/json_checksum.py, checked by reliability_regressions 32.9)
+  const std::string want =
+      "{\n  \"checksum\": \"sha256:c072ba557fc68e54c0a9140b941a989d701b3fd9cd25c8888bbcb55cb0bf2760\",\n"
+      "  \"a\": 1,\n  \"b\": [\n    0.5,\n    \"x\"\n  ]\n}\n";
+  const nlohmann::json doc = {{"b", {0.5, "x"}}, {"a", 1}};
+  EXPECT_EQ(ws::json_text(doc), want);
+  nlohmann::json read_back = doc;  // a document read back carries a checksum member: made anew
+  read_back["checksum"] = "sha256:0000";
+  EXPECT_EQ(ws::json_text(read_back), want);
+  EXPECT_EQ(ws::json_text(nlohmann::json{{"a", 1}, {"b", {0.5, "x"}}}), want) << "members in key order";
+  EXPECT_THROW(ws::json_text(nlohmann::json::object()), std::logic_error);
+  EXPECT_THROW(ws::json_text(nlohmann::json::array({1})), std::logic_error);
+  EXPECT_THROW(ws::json_text(nlohmann::json{{"checksum", "x"}}), std::logic_error);
+}
+
+TEST(JsonChecksum, AnEditedOrUncheckedDocumentIsRefusedUnlessAccepted) {
+  const fs::path d = scratch("json_checksum");
+  const nlohmann::json doc = {{"mu", {{"value", 0.16}, {"stderr", 0.005}}}, {"schema", "s/1"}};
+  ws::write_json_atomic(d / "good.json", doc);
+  EXPECT_EQ(ws::read_json(d / "good.json"), doc) << "verified, returned without its checksum";
+  const std::string text = slurp(d / "good.json");
+  std::string digit = text;
+  digit.replace(digit.find("0.16"), 4, "0.17");
+  std::string hex = text;
+  hex[40] = hex[40] == 'a' ? 'b' : 'a';
+  std::string moved = text;  // the checksum member elsewhere: re-formatted
+  const std::size_t line = moved.find('\n') + 1, end = moved.find('\n', line) + 1;
+  const std::string checksum_line = moved.substr(line, end - line);
+  moved.erase(line, end - line);
+  moved.insert(moved.rfind('}'), ",\n" + checksum_line.substr(0, checksum_line.size() - 2) + "\n");
+  std::string none = text;
+  none.erase(line, end - line);
+  for (const auto& [name, body, why] :
+       {std::tuple{"digit", digit, "content changed since it was written"},
+        std::tuple{"hex", hex, "content changed since it was written"},
+        std::tuple{"crlf", std::string("{\r\n") + text.substr(2), "content changed since it was written"},
+        std::tuple{"moved", moved, "not on the second line"}, std::tuple{"none", none, "no content checksum"}}) {
+    const fs::path f = d / (std::string(name) + ".json");
+    spit(f, body);
+    ASSERT_TRUE(nlohmann::json::accept(body)) << name << " is still valid JSON";
+    try {
+      (void)ws::read_json(f);
+      ADD_FAILURE() << name << ": read without complaint";
+    } catch (const ws::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(f.string()), std::string::npos) << what;
+      EXPECT_NE(what.find(why), std::string::npos) << what;
+      EXPECT_NE(what.find("--accept-edited-json"), std::string::npos) << what;
+    }
+    testing::internal::CaptureStderr();
+    const nlohmann::json got = ws::read_json(f, {"wetshear-test", true});
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_FALSE(got.contains("checksum"));
+    EXPECT_EQ(got["mu"]["value"].get<double>(), std::string(name) == "digit" ? 0.17 : 0.16);
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_TRUE(err.starts_with("wetshear-test: warning: " + f.string() + ": ")) << err;
+    EXPECT_NE(err.find(why), std::string::npos) << err;
+  }
+  testing::internal::CaptureStderr();
+  (void)ws::read_json(d / "good.json", {"wetshear-test", true});
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << "no warning for an intact document";
 }

@@ -21,6 +21,8 @@ import h5py
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "pipelines"))
+import json_checksum  # noqa: E402  (the checksum of the documents, issue 32 item 9)
 TINY = os.path.join(ROOT, "pipelines", "scenes", "tiny.toml")
 DATA = os.path.join(ROOT, "tests", "continuum", "data")
 BIN, S = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -115,7 +117,7 @@ for sets in [["linear.kc=inf", "linear.fmax=1e6"], ["linear.kc=inf", "linear.fma
 doc = json.load(open(C))
 doc["model"]["family"] = None
 bad = f"{S}/bad.calib.json"
-json.dump(doc, open(bad, "w"))
+json_checksum.write_json(bad, doc)  # a wrong document with a valid checksum: the reader's own checks
 for ext in (".json", ".h5"):
     with open(f"{S}/LAWS{ext}", "w") as f:
         f.write("earlier\n")
@@ -187,13 +189,13 @@ for argv in [[DEM, "contact", "--rows", "200"], [DEM, "schema"],
 # 9. Wrong JSON and wrong-kind HDF5 inputs: exit 2 naming the file, no library text.
 doc = json.load(open(C))
 doc["model"] = None
-json.dump(doc, open(f"{S}/null.calib.json", "w"))
+json_checksum.write_json(f"{S}/null.calib.json", doc)
 rc, err, _ = run([CAL, "laws", f"{S}/null.calib.json", "--out", f"{S}/o9.json"])
 check(rc == 2 and "null.calib.json" in err and "[json.exception" not in err,
       f"9 laws on \"model\": null: exit 2 naming the file, no library code (rc {rc}: {err.strip()[-120:]})")
 runs = json.load(open(f"{DATA}/run.calib.json"))
 runs["yield_fit"] = {"mu": None}
-json.dump(runs, open(f"{S}/null.run.calib.json", "w"))
+json_checksum.write_json(f"{S}/null.run.calib.json", runs)
 rc, err, _ = run([CON, "predict", "--laws", f"{DATA}/laws.json", "--config", TINY, "--runs", f"{S}/null.run.calib.json"])
 check(rc in (0, 2) and "[json.exception" not in err, f"9 predict --runs with a mangled document: no library code (rc {rc})")
 rc, err, _ = run([DEM, "run", "--config", TINY, "--packing", R, "--out", f"{S}/o9.h5", "--quiet"])
@@ -412,6 +414,54 @@ rc, err, dt = run(["bash", "-c", f"ulimit -v 150000; exec {DEM} fill --config {P
                    "--set particles.d_mean=0.4e-3 --memory 100"], timeout=90)
 check(rc == 1 and "out of memory" in err and "std::bad_alloc" not in err and os.listdir(d) == [],
       f"32.8 an allocation that fails (ulimit -v): exit 1 saying out of memory (rc {rc}, {dt:.1f} s) {err[-200:]}")
+
+# 32.9 JSON documents carry a content checksum: a changed digit is refused with exit 2 naming
+# the file, saying the content changed and naming --accept-edited-json; with it, exit 0 and one
+# warning line. Python's json_checksum gives the checksum the C++ programs give.
+d = fresh("i32-9")
+known = json_checksum.json_text({"a": 1, "b": [0.5, "x"]})
+check(known == '{\n  "checksum": "sha256:c072ba557fc68e54c0a9140b941a989d701b3fd9cd25c8888bbcb55cb0bf2760",\n'
+      '  "a": 1,\n  "b": [\n    0.5,\n    "x"\n  ]\n}\n', "32.9 Python's checksum: the known answer of test_common")
+check(all(json_checksum.problem(open(f).read()) is None for f in (C, f"{DATA}/laws.json", f"{DATA}/run.calib.json")),
+      "32.9 the C++ programs' calib.json and the sealed fixtures verify in Python")
+text = open(C).read()
+i = text.index('"P_avg_Pa": ') + len('"P_avg_Pa": ')
+j = i + next(k for k, ch in enumerate(text[i:]) if ch in ",\n")
+old_value = float(text[i:j])
+digit = j - 1 if text[j - 1].isdigit() else j - 2
+edited = text[:digit] + ("1" if text[digit] != "1" else "2") + text[digit + 1:]
+new_value = float(edited[i:j])
+older = json.dumps({k: v for k, v in json.loads(text).items() if k != "checksum"}, indent=2)  # before checksums
+for name, body in [("digit", edited), ("reformatted", json.dumps(json.loads(text), indent=1)), ("older", older)]:
+    f = f"{d}/{name}.calib.json"
+    with open(f, "w") as g:
+        g.write(body)
+    why = "no content checksum" if name == "older" else "content changed since it was written"
+    for what, argv, out in [("invert", [CON, "invert", f], f"{d}/{name}.ct.json"),
+                            ("calibrate laws", [CAL, "laws", f, "--out", f"{d}/{name}.laws.json", "--allow-partial"],
+                             f"{d}/{name}.laws.json"),
+                            ("predict --runs", [CON, "predict", "--laws", f"{DATA}/laws.json", "--config", TINY,
+                                                "--runs", f, "--out", f"{d}/{name}.pred.json"], f"{d}/{name}.pred.json")]:
+        before = os.listdir(d)
+        rc, err, _ = run(argv)
+        check(rc == 2 and f in err and why in err and "--accept-edited-json" in err and new_files(d, before) == [],
+              f"32.9 {what} on a {name} calib.json: exit 2 naming the file, the change and the flag, nothing "
+              f"written (rc {rc}) {err.strip()[-200:]}")
+        rc, err, _ = run(argv + ["--accept-edited-json"])
+        warnings = [x for x in err.splitlines() if "--accept-edited-json" in x]
+        check(rc == 0 and os.path.exists(out) and len(warnings) == 1 and warnings[0].startswith(
+              f"{os.path.basename(argv[0])}: warning: {f}: ") and why in warnings[0],
+              f"32.9 {what} --accept-edited-json on a {name} calib.json: exit 0, one warning line (rc {rc}) {err[-300:]}")
+ct = json.load(open(f"{d}/digit.ct.json"))
+check(new_value != old_value and ct["band"]["P_avg_Pa"] == new_value and json_checksum.problem(
+      open(f"{d}/digit.ct.json").read()) is None,
+      f"32.9 the accepted edit ({old_value} -> {new_value}) reaches invert's output, which has a checksum of its own")
+json_checksum.write_json(f"{d}/py.calib.json", json.load(open(C)))  # Python's json.dumps, not nlohmann's dump
+rc, err, _ = run([CON, "invert", f"{d}/py.calib.json"])
+check(rc == 0 and "warning" not in err, f"32.9 a document Python wrote with json_checksum is accepted (rc {rc}) {err[-200:]}")
+outs = [f"{d}/{n}.{k}.json" for n in ("digit", "reformatted", "older") for k in ("ct", "laws", "pred")]
+check(all(json_checksum.problem(open(f).read()) is None for f in outs),
+      "32.9 the outputs of invert, laws and predict made from accepted inputs carry checksums of their own")
 
 # 32.5 The output lock cannot race: a process delayed between its open and its flock (while
 # the first holder finished and removed the lock file, and a third took a new one) must not
