@@ -21,6 +21,8 @@ Drives the real binaries with hostile input and faults and classifies every invo
   resources run or fill past --memory or --disk: refused before any compute
   lock-race three writers, one delayed between its open and its flock: never two successes at once
   resume    SIGTERM, then a resume with a changed output key or another packing: refused, checkpoint kept
+  edited    a program's JSON document edited after it was written (a digit, its checksum, re-formatted,
+            no checksum): refused naming the file and --accept-edited-json; with it, one warning line
 
 Outcomes: exit 0 / 2 / 1 / 3, signal, timeout, NaN in an output, a complete-marked output
 after a failure, and "unexpected" (an exit code the class does not allow, an input changed,
@@ -48,6 +50,9 @@ import h5py
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "pipelines"))
+import json_checksum  # noqa: E402  (the content checksum of the programs' JSON, issue 32 item 9)
+
 TINY = os.path.join(ROOT, "pipelines", "scenes", "tiny.toml")
 DATA = os.path.join(ROOT, "tests", "continuum", "data")
 TIMEOUT = 60.0  # s per invocation; a case that needs more is a hang
@@ -161,10 +166,11 @@ def same_result(path, reference):
 
 class Case:
     def __init__(self, cls, argv, outputs=(), allowed=(0, 2), inputs=(), reference=None, stdout=None,
-                 keep=(), note="", absent=(), env=None):
+                 keep=(), note="", absent=(), env=None, check=None):
         self.cls, self.argv, self.outputs, self.allowed = cls, argv, list(outputs), set(allowed)
         self.inputs, self.reference, self.stdout, self.keep, self.note = list(inputs), reference, stdout, keep, note
         self.absent, self.env = list(absent), env  # files that must not appear (canaries); extra environment
+        self.check = check  # check(rc, stderr): None, or what is wrong with the messages
 
 
 def run_case(case, workdir):
@@ -200,6 +206,9 @@ def run_case(case, workdir):
                 flags.append("NaN in output")
     if any(m in err for m in RAW_MESSAGES):
         flags.append("unexpected")
+    if case.check and (wrong := case.check(rc, err)):
+        flags.append("unexpected")
+        detail += f"\n{wrong}"
     for pth, h in before.items():
         if sha(pth) != h:
             flags.append("unexpected")
@@ -495,7 +504,10 @@ class Suite:
         with open(src) as f:
             doc = json.load(f)
         bad = f"{d}/{os.path.basename(src)}"
-        text = json.dumps(self.mutate_json(doc), indent=1)
+        content = {k: v for k, v in self.mutate_json(doc).items() if k != "checksum"}
+        text = json.dumps(content, indent=1) + "\n"
+        if content:  # with a valid checksum: a wrong document as a writer made it (edits: class "edited")
+            text = json_checksum.seal(text)
         if self.rng.random() < 0.15:
             text = text[: self.rng.randrange(len(text) + 1)]
         with open(bad, "w") as f:
@@ -773,6 +785,72 @@ class Suite:
         ok = q.returncode == 2 and word in err and sha(out + ".ckpt") == ck and not os.path.exists(out)
         return ("exit 2" if ok else "unexpected"), [] if ok else ["unexpected"], f"resume with {change}: rc {q.returncode} {err[-300:]}"
 
+    def case_edited(self, d):
+        """Issue 32 item 9: a program's JSON document changed after it was written. Refused with
+        exit 2 naming the file and --accept-edited-json, or with that flag read with one warning."""
+        con, cal = self.exe("continuum"), self.exe("calibrate")
+        which = self.rng.choice(["laws", "invert", "predict", "runs"])
+        src = f"{DATA}/laws.json" if which == "predict" else self.calib
+        with open(src) as f:
+            original = f.read()
+        line_end = original.index("\n", 2) + 1  # the checksum line is original[2:line_end]
+        how = self.rng.choice(["digit", "hex", "no checksum", "re-formatted", "blank", "crlf", "member", "moved",
+                               "none"])
+        text = original
+        if how == "digit":
+            at = [i for i, ch in enumerate(original) if ch.isdigit() and i >= line_end]
+            i = self.rng.choice(at)
+            text = original[:i] + self.rng.choice([c for c in "123456789" if c != original[i]]) + original[i + 1:]
+        elif how == "hex":
+            i = self.rng.randrange(line_end - 67, line_end - 3)
+            text = original[:i] + self.rng.choice([c for c in "0123456789abcdefABCDEF" if c != original[i]]) \
+                + original[i + 1:]
+        elif how == "no checksum":
+            text = original[:2] + original[line_end:]
+        elif how == "re-formatted":
+            text = json.dumps(json.loads(original), indent=self.rng.choice([None, 1, 2, 4]),
+                              sort_keys=self.rng.random() < 0.5) + "\n"
+        elif how == "blank":
+            i = self.rng.choice([i for i, ch in enumerate(original) if ch == "\n"])
+            text = original[:i] + self.rng.choice([" ", "\n", "\t"]) + original[i:]
+        elif how == "crlf":
+            text = original.replace("\n", "\r\n")
+        elif how == "member":
+            text = original[:line_end] + '  "comment": "edited by hand",\n' + original[line_end:]
+        elif how == "moved":
+            text = original[:2] + original[line_end:].rstrip().rstrip("}").rstrip() + ",\n" \
+                + original[2:line_end - 2] + "\n}\n"
+        bad = f"{d}/{os.path.basename(src)}"
+        with open(bad, "w", newline="") as f:
+            f.write(text)
+        accept = self.rng.random() < 0.5
+        out = f"{d}/out.json"
+        argv, outs = {
+            "laws": ([cal, "laws", bad, "--out", out, "--allow-partial"], [out, f"{d}/out.h5"]),
+            "invert": ([con, "invert", bad, "--out", out], [out]),
+            "predict": ([con, "predict", "--laws", bad, "--config", TINY, "--out", out], [out]),
+            "runs": ([con, "predict", "--laws", f"{DATA}/laws.json", "--config", TINY, "--runs", bad, "--out", out],
+                     [out]),
+        }[which]
+        changed = text != original
+
+        def check(rc, err):
+            flag = "--accept-edited-json"
+            named = [x for x in err.splitlines() if bad in x and flag in x]
+            if not changed:
+                return f"the intact file was reported: {named}" if named else None
+            if not accept:
+                if rc == 2 and (named or f"{bad}: not valid JSON" in err):
+                    return None
+                return f"an edited file not refused with exit 2 naming it and {flag}"
+            warnings = [x for x in named if x.startswith(f"{os.path.basename(argv[0])}: warning: {bad}: ")]
+            if len(warnings) != 1 or "refused" in err:
+                return f"with {flag}: not exactly one warning line for the file ({len(warnings)})"
+            return None
+        allowed = (0,) if not changed else (0, 2) if accept else (2,)
+        return Case("edited", argv + (["--accept-edited-json"] if accept else []), outs, allowed, inputs=[bad],
+                    check=check, note=f"{which} {how}{' accepted' if accept else ''}")
+
     # ------------------------------------------------------------------ special classes (serial)
     def case_disk_full(self, d, mount):
         """An earlier result on a tmpfs with little room; the command must fail cleanly and keep it."""
@@ -863,7 +941,7 @@ def main():
     s.setup()
     weights = [("config", 0.36), ("garbage", 0.10), ("h5", 0.14), ("json", 0.13), ("same-out", 0.04),
                ("stdout", 0.03), ("sweep", 0.04), ("sidecar", 0.04), ("partial", 0.04), ("lammps", 0.04),
-               ("select", 0.02), ("resources", 0.02)]
+               ("select", 0.02), ("resources", 0.02), ("edited", 0.04)]
     mount = f"{s.work}/tmpfs"
     os.makedirs(mount)
     root = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", mount],
