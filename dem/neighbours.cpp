@@ -10,7 +10,11 @@
 #include <cstdlib>
 #include <limits>
 #include <numbers>
+#include <new>
 #include <stdexcept>
+#include <string_view>
+
+#include "dem/region_errors.hpp"
 
 namespace ws::dem {
 
@@ -213,6 +217,13 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   std::vector<std::size_t> offset(static_cast<std::size_t>(nthreads) + 1, 0);
   std::vector<std::size_t> seam_offset(static_cast<std::size_t>(nthreads) + 1, 0);
   const auto earlier = [](const Pair& x, const Pair& y) { return pair_order_key(x) < pair_order_key(y); };
+  // The region can run out of memory (the lists grow): an exception may not leave it, so
+  // each thread's work runs through `errors` and the first exception is thrown after it.
+  RegionErrors errors;
+  static const bool inject_bad_alloc = [] {  // the regression test's failing allocation
+    const char* v = std::getenv("WETSHEAR_TEST_BAD_ALLOC");
+    return v != nullptr && std::string_view(v) == "neighbours";
+  }();
 #pragma omp parallel num_threads(nthreads)
   {
     const auto id = static_cast<std::size_t>(omp_get_thread_num());
@@ -221,7 +232,8 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
     mine.clear();
     seam.clear();
 #pragma omp for schedule(static) nowait
-    for (std::uint32_t a = 0; a < n; ++a) {
+    for (std::uint32_t a = 0; a < n; ++a) errors.run([&] {
+      if (inject_bad_alloc && a + 1 == n) throw std::bad_alloc();
       const std::size_t first = mine.size();
       auto direct = [&](std::uint32_t b) {
         if (b <= a || (!p.is_free(a) && !p.is_free(b))) return;
@@ -245,22 +257,25 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
           if (within(b, y, a)) seam.push_back(canonical(p, b, a, s));  // (b, a's image s Phi)
         });
       }
-    }
+    });
     offset[id + 1] = mine.size();
     seam_offset[id + 1] = seam.size();
 #pragma omp barrier
 #pragma omp single
-    {
+    errors.run([&] {
       for (int t = 0; t < nthreads; ++t) {
         offset[static_cast<std::size_t>(t) + 1] += offset[static_cast<std::size_t>(t)];
         seam_offset[static_cast<std::size_t>(t) + 1] += seam_offset[static_cast<std::size_t>(t)];
       }
       direct_.resize(offset.back());
       seam_.resize(seam_offset.back());
+    });
+    if (!errors.failed()) {  // after the single's barrier: every thread sees the same
+      std::copy(mine.begin(), mine.end(), direct_.begin() + static_cast<std::ptrdiff_t>(offset[id]));
+      std::copy(seam.begin(), seam.end(), seam_.begin() + static_cast<std::ptrdiff_t>(seam_offset[id]));
     }
-    std::copy(mine.begin(), mine.end(), direct_.begin() + static_cast<std::ptrdiff_t>(offset[id]));
-    std::copy(seam.begin(), seam.end(), seam_.begin() + static_cast<std::ptrdiff_t>(seam_offset[id]));
   }
+  errors.rethrow();
   std::sort(seam_.begin(), seam_.end(), earlier);
   pairs.resize(direct_.size() + seam_.size());
   std::merge(direct_.begin(), direct_.end(), seam_.begin(), seam_.end(), pairs.begin(), earlier);

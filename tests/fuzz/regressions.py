@@ -463,6 +463,24 @@ outs = [f"{d}/{n}.{k}.json" for n in ("digit", "reformatted", "older") for k in 
 check(all(json_checksum.problem(open(f).read()) is None for f in outs),
       "32.9 the outputs of invert, laws and predict made from accepted inputs carry checksums of their own")
 
+# 32.8 (remainder) An allocation that fails inside an OpenMP parallel region (the neighbour
+# list's, WETSHEAR_TEST_BAD_ALLOC=neighbours) is the same exit 1, not "terminate called" (an
+# exception cannot leave the region: it is kept and thrown after it).
+d = fresh("i32-8-omp")
+for what, argv in [("run, 1 thread", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{d}/o.h5", "--quiet",
+                                      "--set", "run.threads=1"] + SHORT),
+                   ("run, 2 threads", [DEM, "run", "--config", TINY, "--packing", P, "--out", f"{d}/o.h5", "--quiet",
+                                       "--set", "run.threads=2"] + SHORT),
+                   ("fill, 6 173 particles on 2 threads: the region's second thread fails",
+                    [DEM, "fill", "--config", os.path.join(ROOT, "pipelines", "scenes", "quick.toml"), "--out",
+                     f"{d}/o.h5", "--quiet", "--set", "run.threads=2"])]:
+    p = subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=60,
+                       env=dict(os.environ, WETSHEAR_TEST_BAD_ALLOC="neighbours"))
+    err = p.stderr.decode(errors="replace")
+    check(p.returncode == 1 and "out of memory" in err and "terminate called" not in err and os.listdir(d) == [],
+          f"32.8 an allocation failing in the neighbour list's OpenMP region ({what}): exit 1 saying out of memory, "
+          f"nothing left (rc {p.returncode}, {os.listdir(d)}) {err[-200:]}")
+
 # 32.5 The output lock cannot race: a process delayed between its open and its flock (while
 # the first holder finished and removed the lock file, and a third took a new one) must not
 # write the output beside the third.
