@@ -890,6 +890,31 @@ void fill_laws_h5(const json& laws, h5::Writer& w) {
 }
 }  // namespace
 
+namespace {
+/// Replace every string of the document that names one of the paths (alone, or joined by " + ")
+/// by its new name.
+void relative_paths(json& j, const std::map<std::string, std::string>& rel) {
+  if (j.is_object() || j.is_array()) {
+    for (auto& v : j) relative_paths(v, rel);
+  } else if (j.is_string()) {
+    const std::string s = j.get<std::string>();
+    std::string out;
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t plus = s.find(" + ", start);
+      const std::string part = s.substr(start, plus == std::string::npos ? std::string::npos : plus - start);
+      const auto it = rel.find(part);
+      if (it == rel.end()) return;  // not (only) paths
+      out += it->second;
+      if (plus == std::string::npos) break;
+      out += " + ";
+      start = plus + 3;
+    }
+    j = out;
+  }
+}
+}  // namespace
+
 void write_laws_h5(const json& laws, const std::filesystem::path& path) {
   h5::Writer w(path);
   fill_laws_h5(laws, w);
@@ -907,7 +932,14 @@ void run_laws(const std::vector<std::filesystem::path>& calib_files, const std::
       throw InputError(json_error_message(f, e));
     }
   }
-  const json doc = fit_laws(runs, opt);
+  json doc = fit_laws(runs, opt);
+  // Every path LAWS.json records (its inputs, the runs of each law, merged replicas "A + B", the
+  // selection file) relative to LAWS.json's folder; the messages above name them as given.
+  std::map<std::string, std::string> rel;
+  for (const auto& f : calib_files) rel[f.string()] = path_in_document(f, out);
+  if (std::filesystem::is_regular_file(opt.selection.source))  // a --select file, not a built-in selection's label
+    rel[opt.selection.source] = path_in_document(opt.selection.source, out);
+  relative_paths(doc, rel);
   std::filesystem::path h5 = out;
   h5.replace_extension(".h5");
   // LAWS.json and LAWS.h5 together or neither (common/files.hpp FileGroup).

@@ -171,8 +171,9 @@ int main(int argc, char** argv) {
       // run file or a full standard output leaves no new file.
       ws::FileGroup outputs;
       for (const auto& f : run_files) {
-        const auto doc = ws::calib::analyse_run(ws::calib::read_run(f), ropt);
+        auto doc = ws::calib::analyse_run(ws::calib::read_run(f), ropt);
         const std::filesystem::path out = run_out.empty() ? default_calib_path(f) : std::filesystem::path(run_out);
+        doc["run_file"] = ws::path_in_document(f, out);  // relative to the document's folder
         outputs.add_text(out, ws::json_text(doc));
         if (!verb.quiet) std::cout << out.string() << '\n';
         if (verb.verbose)

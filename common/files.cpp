@@ -112,6 +112,21 @@ std::string checksum_problem(const std::string& text, const nlohmann::json& doc)
 
 }  // namespace
 
+std::string path_in_document(const std::filesystem::path& p, const std::filesystem::path& document) {
+  if (document.empty()) return p.string();
+  std::error_code e1, e2;
+  const auto target = std::filesystem::weakly_canonical(std::filesystem::absolute(p), e1);
+  const auto folder = std::filesystem::weakly_canonical(std::filesystem::absolute(document).parent_path(), e2);
+  if (e1 || e2) return p.string();
+  const auto rel = target.lexically_relative(folder);
+  return rel.empty() ? p.string() : rel.generic_string();
+}
+
+std::filesystem::path path_from_document(const std::string& recorded, const std::filesystem::path& document) {
+  const std::filesystem::path p(recorded);
+  return p.is_absolute() || document.empty() ? p : document.parent_path() / p;
+}
+
 std::string json_text(const nlohmann::json& doc) {
   if (!doc.is_object() || doc.empty() || (doc.size() == 1 && doc.contains(kChecksumMember)))
     throw std::logic_error("json_text: a document is a non-empty object");

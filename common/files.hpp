@@ -48,6 +48,15 @@ struct JsonTrust {
 /// same as a warning on stderr.
 nlohmann::json read_json(const std::filesystem::path& path, const JsonTrust& trust = {});
 
+/// How a JSON document at `document` records the path `p`: relative to the document's own folder,
+/// so that a results folder moved or copied elsewhere keeps its references (docs/calibration-
+/// output.md, "Paths"); as given when the document goes to standard output (`document` empty).
+std::string path_in_document(const std::filesystem::path& p, const std::filesystem::path& document);
+
+/// A path that the document at `document` recorded, usable from the working directory: a relative
+/// one is relative to the document's folder.
+std::filesystem::path path_from_document(const std::string& recorded, const std::filesystem::path& document);
+
 /// "FILE: what (...)" for a JSON library error met while interpreting the document of FILE
 /// (a value of the wrong type or a missing member), without the library's error code.
 std::string json_error_message(const std::filesystem::path& file, const std::exception& e);

@@ -91,7 +91,9 @@ int run_predict(const PredictArgs& a) {
   nlohmann::json doc;
   doc["schema"] = "wetshear-continuum/prediction/1";
   doc["version"] = ws::cli::version_string("wetshear-continuum");
-  doc["inputs"] = {{"laws", a.laws}, {"config", a.config}, {"contact_model", scene.str("contact.model")}};
+  doc["inputs"] = {{"laws", ws::path_in_document(a.laws, a.out)},  // relative to the document's folder
+                   {"config", ws::path_in_document(a.config, a.out)},
+                   {"contact_model", scene.str("contact.model")}};
   doc["laws"] = {{"mu", laws.mu}, {"mu_stderr", laws.mu_stderr}, {"p", laws.p},
                  {"c0_over_gamma", laws.c0_over_gamma}, {"solid_fraction", laws.solid_fraction}};
   std::vector<std::string> warnings;
@@ -107,6 +109,8 @@ int run_predict(const PredictArgs& a) {
     const auto run =
         read_document(path, [&] { return wc::parse_run_calibration(wc::read_json_file(path, a.json_inputs), path); });
     runs.push_back(wc::compare_with_run(laws, run));
+    // the run file as the per-run document recorded it, now relative to this document's folder
+    runs.back()["run"] = ws::path_in_document(ws::path_from_document(runs.back()["run"], path), a.out);
     if (runs.back()["predicted"]["band"]["status"] != "solved")
       warnings.push_back(path + ": no band: " + runs.back()["predicted"]["band"]["reason"].get<std::string>());
   }
@@ -206,7 +210,9 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < inv_files.size(); ++i) {
         const std::string& f = inv_files[i];
         const std::filesystem::path& out = outs[i];
-        const auto doc = read_document(f, [&] { return wc::add_torque_cohesion(wc::read_json_file(f, inv_inputs), f); });
+        auto doc = read_document(f, [&] { return wc::add_torque_cohesion(wc::read_json_file(f, inv_inputs), f); });
+        if (doc.contains("run_file") && doc["run_file"].is_string())  // relative to this document's folder
+          doc["run_file"] = ws::path_in_document(ws::path_from_document(doc["run_file"], f), out);
         files.add_text(out, ws::json_text(doc));
         if (!doc["torque_cohesion"]["compare"]["agree"].get<bool>())
           std::cerr << "wetshear-continuum: note: " << f << ": "

@@ -9,6 +9,7 @@ reference study's page generator (pipelines/reference_study.py) compares constan
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -75,6 +76,25 @@ def strings_for_numbers(node, path=""):
     return [path] if isinstance(node, str) and node.strip().lower() in ("inf", "-inf", "+inf", "nan", "infinity") else []
 
 
+# Every path a JSON records is relative to the JSON's own folder (docs/calibration-output.md,
+# "Paths"): it names an existing file from there, also in a copy of the results folder.
+copy = out + "-moved"
+shutil.rmtree(copy, ignore_errors=True)
+shutil.copytree(out, copy, symlinks=True)
+for where in (out, copy):
+    lj = json.load(open(os.path.join(where, "laws.json")))
+    named = lj["inputs"] + [p for r in lj["mu"]["runs"] for p in r.split(" + ")]  # replicas: "A + B"
+    check(all(not os.path.isabs(p) and os.path.isfile(os.path.join(where, p)) for p in named),
+          f"{where}: laws.json's inputs and runs resolve from its folder ({named[:2]})")
+    for f in sorted(os.listdir(os.path.join(where, "runs"))):
+        d = json.load(open(os.path.join(where, "runs", f))) if f.endswith((".calib.json", ".ct.json")) else None
+        if d is not None:
+            check(os.path.isfile(os.path.join(where, "runs", d["run_file"])), f"{f}: run_file {d['run_file']} resolves")
+        if f.endswith(".pred.json"):
+            d = json.load(open(os.path.join(where, "runs", f)))
+            check(all(os.path.isfile(os.path.join(where, "runs", r["run"])) for r in d["runs"]) and
+                  os.path.isfile(os.path.join(where, "runs", d["inputs"]["laws"])), f"{f}: its run and laws resolve")
+shutil.rmtree(copy)
 for name in ["laws.json", "laws-yield.json"] + [os.path.join("runs", f) for f in sorted(os.listdir(os.path.join(out, "runs")))
                                                 if f.endswith(".json")]:
     bad = strings_for_numbers(json.load(open(os.path.join(out, name))))
