@@ -103,8 +103,8 @@ def label(p):
     return f"{v:g} {p['unit'] if p['unit'] != '1' else ''}".strip()
 
 
-def main():
-    out = sys.argv[1] if len(sys.argv) > 1 else "results/accuracy"
+def load_study(out):
+    """The manifest, its points (each with load_point's values and cost) and the knobs in order."""
     man = json.load(open(f"{out}/manifest.json"))
     long_cost = None
     if man.get("long_run"):
@@ -118,42 +118,52 @@ def main():
     for p in points:
         if p["knob"] not in knobs:
             knobs.append(p["knob"])
-    # Run-to-run noise: the spread of the replicas (other random packings, same settings).
-    # A DEM run's error is taken as the larger of its fit's standard error and this spread.
-    base_scale = man["base"].get("geometry.scale")
+    return man, points, knobs
 
-    def cell_scale(p):
+
+class Noise:
+    """Run-to-run noise: the spread of the replicas (other random packings, same settings).
+    A DEM run's error is taken as the larger of its fit's standard error and this spread."""
+
+    def __init__(self, man, points):
+        self.base_scale = man["base"].get("geometry.scale")
+        self.groups = {}  # replica knob -> its points (same settings, other packings)
+        for p in points:
+            if p["kind"] == "dem" and p["key"] == "run.seed":
+                self.groups.setdefault(p["knob"], []).append(p)
+        self.spreads = {}  # replica knob -> {quantity: {...}}
+        for k, reps in self.groups.items():
+            self.spreads[k] = {"scale": self.cell_scale(reps[0]), "n": len(reps)}
+            for q, _, _ in QUANTITIES:
+                xs = [p["values"][q][0] for p in reps if math.isfinite(p["values"][q][0])]
+                if len(xs) >= 2:
+                    m = sum(xs) / len(xs)
+                    self.spreads[k][q] = {"sd": math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)), "mean": m,
+                                          "fit_stderr_mean": sum(p["values"][q][1] for p in reps) / len(reps)}
+        # The spread of a point's own cell size, else that of the base cell (conservative for
+        # larger cells, whose pressure range is wider).
+        self.base_group = next((k for k, reps in self.groups.items() if not reps[0].get("fixed")), None)
+
+    def cell_scale(self, p):
         if p["key"] == "geometry.scale":
             return float(p["value"])
-        return float(p.get("fixed", {}).get("geometry.scale", base_scale if base_scale is not None else 1.0))
+        return float(p.get("fixed", {}).get("geometry.scale",
+                                            self.base_scale if self.base_scale is not None else 1.0))
 
-    groups = {}  # replica knob -> its points (same settings, other packings)
-    for p in points:
-        if p["kind"] == "dem" and p["key"] == "run.seed":
-            groups.setdefault(p["knob"], []).append(p)
-    spreads = {}  # replica knob -> {quantity: {...}}
-    for k, reps in groups.items():
-        spreads[k] = {"scale": cell_scale(reps[0]), "n": len(reps)}
-        for q, _, _ in QUANTITIES:
-            xs = [p["values"][q][0] for p in reps if math.isfinite(p["values"][q][0])]
-            if len(xs) >= 2:
-                m = sum(xs) / len(xs)
-                spreads[k][q] = {"sd": math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)), "mean": m,
-                                 "fit_stderr_mean": sum(p["values"][q][1] for p in reps) / len(reps)}
-    # The spread of a point's own cell size, else that of the base cell (conservative for
-    # larger cells, whose pressure range is wider).
-    base_group = next((k for k, reps in groups.items() if not reps[0].get("fixed")), None)
+    def spread_for(self, p):
+        for k in self.groups:
+            if self.spreads[k]["scale"] == self.cell_scale(p):
+                return self.spreads[k]
+        return self.spreads.get(self.base_group, {})
 
-    def spread_for(p):
-        for k in groups:
-            if spreads[k]["scale"] == cell_scale(p):
-                return spreads[k]
-        return spreads.get(base_group, {})
-
-    def error(p, q):
+    def error(self, p, q):
         se = p["values"][q][1]
-        sp = spread_for(p) if p["kind"] == "dem" else {}
+        sp = self.spread_for(p) if p["kind"] == "dem" else {}
         return max(se, sp[q]["sd"]) if q in sp else se
+
+
+def deviations(points, knobs, noise):
+    """Each point's deviation from its knob's reference (p["dev"]) and cost ratio; the rows in knob order."""
     rows = []
     for k in knobs:
         pts = [p for p in points if p["knob"] == k]
@@ -162,15 +172,18 @@ def main():
             p["dev"] = {}
             for q, _, _ in QUANTITIES:
                 x, x0 = p["values"][q][0], ref["values"][q][0]
-                s, s0 = error(p, q), error(ref, q)
+                s, s0 = noise.error(p, q), noise.error(ref, q)
                 if p is ref:
                     p["dev"][q] = (0.0, 0.0)
                 else:
                     p["dev"][q] = ((x - x0) / abs(x0), math.sqrt(s * s + s0 * s0) / abs(x0))
             p["cost_ratio"] = p["cpu_s"] / ref["cpu_s"]
             rows.append(p)
+    return rows
 
-    # CSV: every number, with units in the header.
+
+def write_table(out, rows):
+    """table.csv: every number, with units in the header."""
     with open(f"{out}/table.csv.partial", "w", newline="") as f:
         w = csv.writer(f)
         head = ["knob", "value", "unit", "reference", "base", "particles", "cpu_s", "cost_ratio", "inertial_number"]
@@ -187,7 +200,14 @@ def main():
             w.writerow(line)
     os.replace(f"{out}/table.csv.partial", f"{out}/table.csv")
 
-    # Plot: deviation against cost, one curve per knob, one panel per quantity.
+
+def knob_points(rows, k):
+    """The points of knob k, cheapest first."""
+    return sorted((p for p in rows if p["knob"] == k), key=lambda p: p["cpu_s"])
+
+
+def plot_deviation(out, rows, knobs):
+    """deviation.png: deviation against cost, one curve per knob, one panel per quantity."""
     ncol = math.ceil(len(QUANTITIES) / 2)
     fig, axes = plt.subplots(2, ncol, figsize=(5 * ncol, 9.5))
     for ax in list(axes.flat)[len(QUANTITIES):]:
@@ -196,7 +216,7 @@ def main():
     for ax, (q, name, _) in zip(axes.flat, QUANTITIES):
         ax.axhspan(-100 * TOL, 100 * TOL, color="0.9", zorder=0, label="within 5 %")
         for i, k in enumerate(knobs):
-            pts = sorted((p for p in rows if p["knob"] == k), key=lambda p: p["cpu_s"])
+            pts = knob_points(rows, k)
             xs = [p["cpu_s"] for p in pts]
             ys = [100 * p["dev"][q][0] for p in pts]
             es = [100 * p["dev"][q][1] for p in pts]
@@ -217,18 +237,27 @@ def main():
     fig.savefig(f"{out}/deviation.png.partial.png", dpi=110)
     os.replace(f"{out}/deviation.png.partial.png", f"{out}/deviation.png")
 
-    # Verdicts: within 5 % of the reference, and whether the comparison resolves 5 %.
-    def verdict(p, q):
-        d, s = p["dev"][q]
-        if p["reference"]:
-            return "ref"
-        if not math.isfinite(d):
-            return "n/a"
-        # ok only where the measurement can tell: within 5 % and measured to 5 % or better
-        if abs(d) <= TOL and s <= TOL:
-            return "ok"
-        return "off" if abs(d) - 2 * s > TOL else "?"
-    summary = {"criterion": "|deviation| <= 5 % with a standard error <= 5 %, for mu, c* and c_T*", "knobs": {}, "replica_spread": spreads}
+
+def verdict(p, q):
+    """Within 5 % of the reference, and whether the comparison resolves 5 %."""
+    d, s = p["dev"][q]
+    if p["reference"]:
+        return "ref"
+    if not math.isfinite(d):
+        return "n/a"
+    # ok only where the measurement can tell: within 5 % and measured to 5 % or better
+    if abs(d) <= TOL and s <= TOL:
+        return "ok"
+    return "off" if abs(d) - 2 * s > TOL else "?"
+
+
+def pm(p, q):
+    d, s = p["dev"][q]
+    return "ref" if p["reference"] else f"{100 * d:+.1f} ± {100 * s:.1f}"
+
+
+def points_md(man, rows):
+    """The report's head and its table of every point's deviations and verdicts."""
     md = ["# Speed/accuracy study (generated by pipelines/accuracy/analyse.py)", "",
           f"Scene `{man['scene']}`; base settings (keys the scene leaves at their defaults omitted): "
           f"{json.dumps({k: v for k, v in man['base'].items() if v is not None})}.", "",
@@ -238,10 +267,6 @@ def main():
           "| knob | value | particles | CPU s | cost / ref | I | mu | c* | c_T* | Δmu % | Δc* % | Δc_T* % | ΔT/M % | "
           "ΔT/(M P_avg) % | Δcentre % | Δwidth % | verdict mu, c*, c_T* |",
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-
-    def pm(p, q):
-        d, s = p["dev"][q]
-        return "ref" if p["reference"] else f"{100 * d:+.1f} ± {100 * s:.1f}"
     for p in rows:
         mu, mus = p["values"]["mu"]
         c, cs = p["values"]["c_star"]
@@ -252,6 +277,12 @@ def main():
                   f"{pm(p, 'mu')} | {pm(p, 'c_star')} | {pm(p, 'c_T')} | {pm(p, 'torque')} | {pm(p, 'mu_T')} | "
                   f"{pm(p, 'centre')} | {pm(p, 'width')} | "
                   f"{verdict(p, 'mu')}, {verdict(p, 'c_star')}, {verdict(p, 'c_T')} |")
+    return md
+
+
+def spreads_md(spreads):
+    """One table of the run-to-run noise per replica group."""
+    md = []
     for k, sp in spreads.items():
         md += ["", f"## Run-to-run noise: {k} ({sp['n']} random packings, cell scale {sp['scale']:g})", "",
                "| quantity | mean | spread (sd) | sd / mean | mean fit stderr |", "|---|---|---|---|---|"]
@@ -263,46 +294,56 @@ def main():
     if spreads:
         md += ["", "A DEM point's error above is the larger of its fit's standard error and the spread of "
                "the replicas of its cell size (of the base cell where there are none)."]
+    return md
+
+
+def against_accurate_md(man, points, noise, summary):
+    """Each replica group's mean against the most accurate run (summary["against_accurate"])."""
     acc_ref = next((p for p in points if p["knob"] == man.get("accurate") and p["reference"]), None)
-    if acc_ref is not None and spreads:
-        md += ["", f"## Each replica group's mean against the most accurate run ({acc_ref['knob']} = "
-               f"{label(acc_ref)})", "",
-               "Error: the group's spread over sqrt(n) and the accurate run's fit error, in quadrature "
-               "(a single run's real error can exceed its fit error: compare the spreads above with the "
-               "mean fit errors).", "",
-               "| group | n | CPU s per run | " + " | ".join(f"Δ{name} %" for _, name, _ in QUANTITIES) + " |",
-               "|---|---|---|" + "---|" * len(QUANTITIES)]
-        summary["against_accurate"] = {}
-        for k, sp in spreads.items():
-            reps = groups[k]
-            cells, entry = [], {}
-            for q, _, _ in QUANTITIES:
-                x0, s0 = acc_ref["values"][q]
-                if q not in sp or not math.isfinite(x0):
-                    cells.append("n/a")
-                    continue
-                d = (sp[q]["mean"] - x0) / abs(x0)
-                e = math.hypot(sp[q]["sd"] / math.sqrt(sp["n"]), s0) / abs(x0)
-                cells.append(f"{100 * d:+.1f} ± {100 * e:.1f}")
-                entry[q] = [d, e]
-            cpu = sum(p["cpu_s"] for p in reps) / len(reps)
-            md.append(f"| {k} | {sp['n']} | {cpu:.0f} | " + " | ".join(cells) + " |")
-            summary["against_accurate"][k] = {"n": sp["n"], "cpu_s_per_run": cpu, "deviation": entry}
-    # The cost of the cohesion to 10 % on each basis: a single run's error is the larger of its
-    # fit error and its group's replica spread; n runs bring it down by sqrt(n), so 10 % of |c|
-    # takes n = (error / (0.1 |c|))^2 runs of the group's CPU time.
-    md += ["", "## Cost of the cohesion to 10 %, per basis", "",
-           "A single run's error: the larger of its mean fit error and the replicas' spread; runs needed "
-           "for 10 % of the group's mean cohesion: (error / 0.1 |c|)², at the group's CPU time per run.", "",
-           "| group | n | CPU s per run | basis | mean | single-run error | runs for 10 % | CPU h for 10 % |",
-           "|---|---|---|---|---|---|---|---|"]
+    if acc_ref is None or not noise.spreads:
+        return []
+    md = ["", f"## Each replica group's mean against the most accurate run ({acc_ref['knob']} = "
+          f"{label(acc_ref)})", "",
+          "Error: the group's spread over sqrt(n) and the accurate run's fit error, in quadrature "
+          "(a single run's real error can exceed its fit error: compare the spreads above with the "
+          "mean fit errors).", "",
+          "| group | n | CPU s per run | " + " | ".join(f"Δ{name} %" for _, name, _ in QUANTITIES) + " |",
+          "|---|---|---|" + "---|" * len(QUANTITIES)]
+    summary["against_accurate"] = {}
+    for k, sp in noise.spreads.items():
+        reps = noise.groups[k]
+        cells, entry = [], {}
+        for q, _, _ in QUANTITIES:
+            x0, s0 = acc_ref["values"][q]
+            if q not in sp or not math.isfinite(x0):
+                cells.append("n/a")
+                continue
+            d = (sp[q]["mean"] - x0) / abs(x0)
+            e = math.hypot(sp[q]["sd"] / math.sqrt(sp["n"]), s0) / abs(x0)
+            cells.append(f"{100 * d:+.1f} ± {100 * e:.1f}")
+            entry[q] = [d, e]
+        cpu = sum(p["cpu_s"] for p in reps) / len(reps)
+        md.append(f"| {k} | {sp['n']} | {cpu:.0f} | " + " | ".join(cells) + " |")
+        summary["against_accurate"][k] = {"n": sp["n"], "cpu_s_per_run": cpu, "deviation": entry}
+    return md
+
+
+def cohesion_cost_md(noise, summary):
+    """The cost of the cohesion to 10 % on each basis (summary["cohesion_to_10pc"]): a single run's
+    error is the larger of its fit error and its group's replica spread; n runs bring it down by
+    sqrt(n), so 10 % of |c| takes n = (error / (0.1 |c|))^2 runs of the group's CPU time."""
+    md = ["", "## Cost of the cohesion to 10 %, per basis", "",
+          "A single run's error: the larger of its mean fit error and the replicas' spread; runs needed "
+          "for 10 % of the group's mean cohesion: (error / 0.1 |c|)², at the group's CPU time per run.", "",
+          "| group | n | CPU s per run | basis | mean | single-run error | runs for 10 % | CPU h for 10 % |",
+          "|---|---|---|---|---|---|---|---|"]
     summary["cohesion_to_10pc"] = {}
-    for k, sp in spreads.items():
-        cpu = sum(p["cpu_s"] for p in groups[k]) / len(groups[k])
+    for k, sp in noise.spreads.items():
+        cpu = sum(p["cpu_s"] for p in noise.groups[k]) / len(noise.groups[k])
         # c_T* of every replica moved to the group's mean mu, as the laws move each point to the
         # macroscopic mu (docs/physics.md E53): the spread that remains is the torque's.
-        reps = [p for p in groups[k] if all(math.isfinite(x) for x in
-                                            (p["values"]["c_T"][0], p["values"]["mu"][0], p["move"]["dc_dmu"]))]
+        reps = [p for p in noise.groups[k] if all(math.isfinite(x) for x in
+                                                  (p["values"]["c_T"][0], p["values"]["mu"][0], p["move"]["dc_dmu"]))]
         if len(reps) >= 2 and "mu" in sp:
             moved = [p["values"]["c_T"][0] + p["move"]["dc_dmu"] * (sp["mu"]["mean"] - p["values"]["mu"][0])
                      for p in reps]
@@ -320,13 +361,20 @@ def main():
                                                                "cpu_s": n * cpu}
             md.append(f"| {k} | {sp['n']} | {cpu:.0f} | {name} | {m:.3f} | {err:.3f} | {math.ceil(n)} | "
                       f"{n * cpu / 3600:.2g} |")
-    def cheapest(ok):  # the reference itself is within 5 % by definition: say when nothing cheaper is
-        if not ok:
-            return "no setting"
-        return f"{label(ok[0])} (the reference: no cheaper setting resolved)" if ok[0]["reference"] else label(ok[0])
-    md += ["", "## Cheapest setting per knob within 5 %", ""]
+    return md
+
+
+def cheapest(ok):  # the reference itself is within 5 % by definition: say when nothing cheaper is
+    if not ok:
+        return "no setting"
+    return f"{label(ok[0])} (the reference: no cheaper setting resolved)" if ok[0]["reference"] else label(ok[0])
+
+
+def cheapest_md(rows, knobs, summary):
+    """The cheapest setting per knob within 5 % (summary["knobs"])."""
+    md = ["", "## Cheapest setting per knob within 5 %", ""]
     for k in knobs:
-        pts = sorted((p for p in rows if p["knob"] == k), key=lambda p: p["cpu_s"])
+        pts = knob_points(rows, k)
         ok_mu = [p for p in pts if verdict(p, "mu") in ("ok", "ref")]
         ok_both = [p for p in pts if verdict(p, "mu") in ("ok", "ref") and verdict(p, "c_star") in ("ok", "ref")]
         ok_torque = [p for p in pts if verdict(p, "mu") in ("ok", "ref") and verdict(p, "c_T") in ("ok", "ref")]
@@ -347,13 +395,32 @@ def main():
                      f"{pm(base, 'c_T')} % (c_T*) "
                      f"at {base['cost_ratio']:.2g} of the reference's cost")
         md.append(line + ".")
-    with open(f"{out}/summary.json.partial", "w") as f:
-        json.dump(summary, f, indent=1)
-    os.replace(f"{out}/summary.json.partial", f"{out}/summary.json")
+    return md
+
+
+def write_replacing(path, text):
+    """Write path through path.partial, so that a reader never sees half of it."""
+    with open(f"{path}.partial", "w") as f:
+        f.write(text)
+    os.replace(f"{path}.partial", path)
+
+
+def main():
+    out = sys.argv[1] if len(sys.argv) > 1 else "results/accuracy"
+    man, points, knobs = load_study(out)
+    noise = Noise(man, points)
+    rows = deviations(points, knobs, noise)
+    write_table(out, rows)
+    plot_deviation(out, rows, knobs)
+    summary = {"criterion": "|deviation| <= 5 % with a standard error <= 5 %, for mu, c* and c_T*", "knobs": {},
+               "replica_spread": noise.spreads}
+    md = points_md(man, rows) + spreads_md(noise.spreads)
+    md += against_accurate_md(man, points, noise, summary)
+    md += cohesion_cost_md(noise, summary)
+    md += cheapest_md(rows, knobs, summary)
+    write_replacing(f"{out}/summary.json", json.dumps(summary, indent=1))
     md += ["", "![deviation vs cost](deviation.png)", ""]
-    with open(f"{out}/report.md.partial", "w") as f:
-        f.write("\n".join(md) + "\n")
-    os.replace(f"{out}/report.md.partial", f"{out}/report.md")
+    write_replacing(f"{out}/report.md", "\n".join(md) + "\n")
     print(f"accuracy: {len(rows)} points of {len(knobs)} knobs -> {out}/report.md, table.csv, deviation.png",
           file=sys.stderr)
 
