@@ -204,7 +204,7 @@ def torque_plot(rows, outdir):
     plt.close(fig)
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("ref", help="results/reference")
     ap.add_argument("--quick", default="results/default", help="the quick sweep's results (make pipeline)")
@@ -218,22 +218,22 @@ def main():
     ap.add_argument("--settings-check", action="append", default=[], metavar="LABEL=RUN.ct.json",
                     help="a run of the default bridge at other settings (same packing), compared with the sweep's "
                          "liquid_g0.02_v14 (the settings table of the page)")
-    a = ap.parse_args()
-    ref = a.ref.rstrip("/")
-    manifest = load(f"{ref}/manifest.json")
-    laws, quick = load(f"{ref}/laws.json"), load(f"{a.quick}/laws.json")
-    laws_other = load(f"{ref}/{manifest.get('laws_other', 'laws-yield.json')}")
-    os.makedirs(a.out, exist_ok=True)
-    for png in sorted(glob.glob(f"{ref}/report/*.png")):
-        shutil.copy(png, a.out)
-    shutil.copy(f"{ref}/laws.json", f"{a.out}/laws.json")
-    shutil.copy(f"{ref}/report/report.md", f"{a.out}/report.md")
+    return ap.parse_args()
 
-    rows = run_table(ref, manifest)
+
+def copy_report(ref, out):
+    """The report's PNGs, report.md and the sweep's laws.json into the page's folder."""
+    os.makedirs(out, exist_ok=True)
+    for png in sorted(glob.glob(f"{ref}/report/*.png")):
+        shutil.copy(png, out)
+    shutil.copy(f"{ref}/laws.json", f"{out}/laws.json")
+    shutil.copy(f"{ref}/report/report.md", f"{out}/report.md")
+
+
+def sweep_cost(ref, manifest, rows, fill_cpu_s):
+    """The sweep's CPU time (runs, fills) and wall time."""
     cpu_total = sum(r["cpu_s"] for r in rows)
-    cpu_mean = cpu_total / len(rows)
     n_pack = len({r.get("packing", "packing") for r in manifest["runs"]})
-    fill_total = (a.fill_cpu_s or 0.0) * n_pack
     # The sweep's wall time: from started.epoch (if written) or the last generation of sweep.mk (a resumed
     # `make pipeline` writes it again, so write started.epoch to time a sweep across resumes) to the report.
     started = os.path.join(ref, "started.epoch")
@@ -241,28 +241,40 @@ def main():
     wall_total = None
     if os.path.exists(f"{ref}/report/report.md"):
         wall_total = os.path.getmtime(f"{ref}/report/report.md") - t0
+    return {"runs": len(rows), "packings": n_pack, "cpu_s_runs": cpu_total, "cpu_s_per_run_mean": cpu_total / len(rows),
+            "cpu_s_per_run_min": min(r["cpu_s"] for r in rows), "cpu_s_per_run_max": max(r["cpu_s"] for r in rows),
+            "cpu_s_fills": (fill_cpu_s or 0.0) * n_pack, "wall_s_sweep": wall_total}
 
+
+def resolution(c, cpu_mean):
+    """Whether constant c is resolved (error below the value) and the runs and CPU time that would
+    bring it to 3 standard errors (resolved) or resolve it (not resolved)."""
+    v, s = c["value"], c["stderr"]
+    c["resolved"] = bool(v is not None and s is not None and abs(v) > s)
+    c["significance"] = abs(v) / s if v is not None and s else None
+    runs_used = sum(len(r.split(" + ")) for r in c["runs"])
+    if c["resolved"] and c["significance"] < 3 and runs_used:
+        k = (3.0 / c["significance"]) ** 2  # errors fall as 1/sqrt(runs)
+        c["to_3_sigma"] = {"factor": k, "runs": math.ceil(runs_used * k),
+                           "cpu_h": math.ceil(runs_used * k) * cpu_mean / 3600.0}
+    if not c["resolved"] and v not in (None, 0) and s is not None and c["runs"]:
+        k = (s / abs(v)) ** 2  # errors fall as 1/sqrt(runs): k times the runs to bring s to |v|
+        c["to_resolve"] = {"factor": k, "runs": math.ceil(runs_used * k),
+                           "cpu_h": math.ceil(runs_used * k) * cpu_mean / 3600.0,
+                           "rule": "runs used x (stderr/|value|)^2 at the sweep's mean CPU time per run; "
+                                   "the point errors include the replica spread (E53)"}
+
+
+def constants_table(laws, quick, laws_other, manifest, previous, cpu_mean):
+    """Every fitted constant with its resolution, the quick sweep's and the previous sweep's value
+    beside it, and its value on the other cohesion basis."""
     cs, cq, co = constants(laws), constants(quick), constants(laws_other)
-    prev_label, _, prev_dir = (a.previous or "").partition("=")
-    cp = constants(load(f"{prev_dir.rstrip('/')}/laws.json")) if a.previous else {}
+    prev_label, _, prev_dir = (previous or "").partition("=")
+    cp = constants(load(f"{prev_dir.rstrip('/')}/laws.json")) if previous else {}
     table = []
     for path in sorted(cs, key=order_key):
         c = dict(cs[path], path=path)
-        v, s = c["value"], c["stderr"]
-        c["resolved"] = bool(v is not None and s is not None and abs(v) > s)
-        c["significance"] = abs(v) / s if v is not None and s else None
-        runs_used = sum(len(r.split(" + ")) for r in c["runs"])
-        if c["resolved"] and c["significance"] < 3 and runs_used:
-            k = (3.0 / c["significance"]) ** 2  # errors fall as 1/sqrt(runs)
-            c["to_3_sigma"] = {"factor": k, "runs": math.ceil(runs_used * k),
-                               "cpu_h": math.ceil(runs_used * k) * cpu_mean / 3600.0}
-        if not c["resolved"] and v not in (None, 0) and s is not None and c["runs"]:
-            k = (s / abs(v)) ** 2  # errors fall as 1/sqrt(runs): k times the runs to bring s to |v|
-            runs_used = sum(len(r.split(" + ")) for r in c["runs"])
-            c["to_resolve"] = {"factor": k, "runs": math.ceil(runs_used * k),
-                               "cpu_h": math.ceil(runs_used * k) * cpu_mean / 3600.0,
-                               "rule": "runs used x (stderr/|value|)^2 at the sweep's mean CPU time per run; "
-                                       "the point errors include the replica spread (E53)"}
+        resolution(c, cpu_mean)
         # E13's torques belong to the cell (E14: T = M (mu P_avg + c), P_avg grows with the bed):
         # the quick cell's l and t are listed, not compared; the previous sweep has this cell.
         compared = compare(c, cq.get(path), comparable=c["law"] != "E13")
@@ -276,31 +288,43 @@ def main():
             c["other_basis"] = {"basis": manifest.get("laws_other", "").replace("laws-", "").replace(".json", ""),
                                 "value": o["value"], "stderr": o["stderr"]}
         table.append(c)
+    return table
 
-    band = band_plot(ref, manifest, a.out)
-    torque_plot(rows, a.out)
 
-    # Run-to-run spread: the replicas (E53), against the runs' own fit errors.
+def replica_spreads(laws):
+    """Run-to-run spread: the replicas (E53), against the runs' own fit errors."""
     rep = laws.get("replicas", {})
     members = [m for p in rep.get("points", []) for m in p["members"]]
     fit_mean = {q: sum(m[f"{q}_stderr"] for m in members) / len(members) for q in ("mu", "torque")} if members else {}
-    spreads = {"replicas": rep, "members_mean_fit_stderr": fit_mean,
-               "spread_over_fit_stderr": {q: rep["spread"][{"mu": "mu", "torque": "torque_star"}[q]] / fit_mean[q]
-                                          for q in fit_mean if rep["spread"].get({"mu": "mu", "torque": "torque_star"}[q])}}
+    key = {"mu": "mu", "torque": "torque_star"}  # the spread's name of each quantity
+    return {"replicas": rep, "members_mean_fit_stderr": fit_mean,
+            "spread_over_fit_stderr": {q: rep["spread"][key[q]] / fit_mean[q] for q in fit_mean
+                                       if rep["spread"].get(key[q])}}
+
+
+def main():
+    a = parse_args()
+    ref = a.ref.rstrip("/")
+    manifest = load(f"{ref}/manifest.json")
+    laws, quick = load(f"{ref}/laws.json"), load(f"{a.quick}/laws.json")
+    laws_other = load(f"{ref}/{manifest.get('laws_other', 'laws-yield.json')}")
+    copy_report(ref, a.out)
+    rows = run_table(ref, manifest)
+    cost = sweep_cost(ref, manifest, rows, a.fill_cpu_s)
+    table = constants_table(laws, quick, laws_other, manifest, a.previous, cost["cpu_s_per_run_mean"])
+    band = band_plot(ref, manifest, a.out)
+    torque_plot(rows, a.out)
     pred_stats = {k: mean_sd([r[k] for r in rows]) for k in ("rel_E14_vs_net", "rel_band_vs_net", "rel_band_vs_outer",
                                                             "rel_band_centre")}
     settings = settings_checks(ref, a.settings_check, {
         "mu": pooled_member_sd(laws, "mu"), "c_T": pooled_member_sd(laws, "c_star"),
         "c_star": pooled_member_sd(laws_other if manifest.get("laws_basis") == "torque" else laws, "c_star"),
         "torque_relative": pooled_member_sd(laws, "torque_star", relative=True)})
-    doc = {"schema": "wetshear/reference-study/1", "settings_checks": settings, "sweep": manifest["sweep"], "scene": manifest["scene"],
-           "laws_basis": manifest.get("laws_basis"), "laws_version": laws.get("version"),
+    doc = {"schema": "wetshear/reference-study/1", "settings_checks": settings, "sweep": manifest["sweep"],
+           "scene": manifest["scene"], "laws_basis": manifest.get("laws_basis"), "laws_version": laws.get("version"),
            "units": "* quantities scaled as docs/physics.md §2; torques N m; CPU and wall time s",
-           "scales": laws["scales"], "geometry": laws["geometry"],
-           "cost": {"runs": len(rows), "packings": n_pack, "cpu_s_runs": cpu_total, "cpu_s_per_run_mean": cpu_mean,
-                    "cpu_s_per_run_min": min(r["cpu_s"] for r in rows), "cpu_s_per_run_max": max(r["cpu_s"] for r in rows),
-                    "cpu_s_fills": fill_total, "wall_s_sweep": wall_total},
-           "constants": table, "runs": rows, "spreads": spreads, "torque_prediction": pred_stats,
+           "scales": laws["scales"], "geometry": laws["geometry"], "cost": cost,
+           "constants": table, "runs": rows, "spreads": replica_spreads(laws), "torque_prediction": pred_stats,
            "band_dry": band, "solid_fraction": laws["density"]["solid_fraction"]}
     with open(f"{a.doc}.json.partial", "w") as f:
         json.dump(doc, f, indent=1)
