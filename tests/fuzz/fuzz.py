@@ -850,46 +850,53 @@ class Suite:
         return ("exit 0" if q.returncode == 0 else "unexpected"), flags, detail
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--bin", required=True)
-    ap.add_argument("--work", required=True)
-    ap.add_argument("--cases", type=int, default=5000)
-    ap.add_argument("--seed", type=int, default=20261215)
-    ap.add_argument("--jobs", type=int, default=2)
-    args = ap.parse_args()
-    t_start = time.time()
-    s = Suite(args)
-    s.setup()
-    weights = [("config", 0.36), ("garbage", 0.10), ("h5", 0.14), ("json", 0.13), ("same-out", 0.04),
-               ("stdout", 0.03), ("sweep", 0.04), ("sidecar", 0.04), ("partial", 0.04), ("lammps", 0.04),
-               ("select", 0.02), ("resources", 0.02)]
-    mount = f"{s.work}/tmpfs"
-    os.makedirs(mount)
-    root = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", mount],
-                                                stderr=subprocess.DEVNULL).returncode == 0
-    n_serial = {"disk-full": max(3, args.cases // 50) if root else 0, "writers": max(1, args.cases // 500),
-                "kill": max(1, args.cases // 500), "lock-race": max(1, args.cases // 1000),
-                "resume": max(1, args.cases // 500)}
-    n_parallel = args.cases - sum(n_serial.values())
-    table = {}
-    failures = []
+WEIGHTS = [("config", 0.36), ("garbage", 0.10), ("h5", 0.14), ("json", 0.13), ("same-out", 0.04),
+           ("stdout", 0.03), ("sweep", 0.04), ("sidecar", 0.04), ("partial", 0.04), ("lammps", 0.04),
+           ("select", 0.02), ("resources", 0.02)]  # the share of each class among the parallel cases
 
-    def record(cls, outcome, flags, detail):
-        row = table.setdefault(cls, {o: 0 for o in OUTCOMES} | {"cases": 0})
+
+class Tally:
+    """The outcomes per class and the details of every failure."""
+
+    def __init__(self):
+        self.table = {}
+        self.failures = []
+
+    def record(self, cls, outcome, flags, detail):
+        row = self.table.setdefault(cls, {o: 0 for o in OUTCOMES} | {"cases": 0})
         row["cases"] += 1
         row[outcome] += 1
         for f in flags:
             if f != outcome:
                 row[f] += 1
         if outcome in ("signal", "timeout", "unexpected") or flags:
-            failures.append(f"[{cls}] {detail}")
+            self.failures.append(f"[{cls}] {detail}")
 
+    def print_table(self, seed, t_start):
+        """The table of outcomes and the first 30 failures; the number of bad cases."""
+        table = self.table
+        total = {o: sum(r[o] for r in table.values()) for o in OUTCOMES}
+        total["cases"] = sum(r["cases"] for r in table.values())
+        cols = ["cases"] + OUTCOMES
+        print(f"\nfuzz: seed {seed}, {total['cases']} cases in {time.time() - t_start:.0f} s\n")
+        print("| class | " + " | ".join(cols) + " |")
+        print("| --- |" + " ---: |" * len(cols))
+        for cls in sorted(table):
+            print(f"| {cls} | " + " | ".join(str(table[cls][c]) for c in cols) + " |")
+        print("| **all** | " + " | ".join(f"**{total[c]}**" for c in cols) + " |")
+        bad = sum(total[o] for o in ("signal", "timeout", "NaN in output", "complete after failure", "unexpected"))
+        for f in self.failures[:30]:
+            print("\n" + f)
+        return bad
+
+
+def run_parallel(s, n, jobs, tally):
+    """n cases of the classes of WEIGHTS, drawn in order, run `jobs` at a time."""
     cases = []
-    for i in range(n_parallel):
+    for i in range(n):
         r, acc = s.rng.random(), 0.0
-        for cls, w in weights:
-            acc += w / sum(x for _, x in weights)
+        for cls, w in WEIGHTS:
+            acc += w / sum(x for _, x in WEIGHTS)
             if r <= acc:
                 break
         d = f"{s.work}/c{i:05d}"
@@ -903,52 +910,65 @@ def main():
             shutil.rmtree(d, ignore_errors=True)
         return case, outcome, flags, detail + ("\n" + case.note if case.note else "")
 
-    with cf.ThreadPoolExecutor(args.jobs) as ex:
+    with cf.ThreadPoolExecutor(jobs) as ex:
         for case, outcome, flags, detail in ex.map(go, cases):
-            record(case.cls, outcome, flags, detail)
+            tally.record(case.cls, outcome, flags, detail)
 
+
+def run_serial(s, n_serial, tally):
+    """The cases that must run alone: writers, lock races, resumes, kills."""
     for i in range(n_serial["writers"]):
         d = f"{s.work}/w{i:04d}"
         os.makedirs(d)
-        record("writers", *s.case_writers(d))
+        tally.record("writers", *s.case_writers(d))
         shutil.rmtree(d, ignore_errors=True)
-    for cls in ("lock-race", "resume"):
+    for cls, prefix in (("lock-race", "lock-race"), ("resume", "resume"), ("kill", "k")):
         for i in range(n_serial[cls]):
-            d = f"{s.work}/{cls}{i:04d}"
+            d = f"{s.work}/{prefix}{i:04d}"
             os.makedirs(d)
             outcome, flags, detail = getattr(s, "case_" + cls.replace("-", "_"))(d)
-            record(cls, outcome, flags, detail)
+            tally.record(cls, outcome, flags, detail)
             if not flags:
                 shutil.rmtree(d, ignore_errors=True)
-    for i in range(n_serial["kill"]):
-        d = f"{s.work}/k{i:04d}"
-        os.makedirs(d)
-        outcome, flags, detail = s.case_kill(d)
-        record("kill", outcome, flags, detail)
-        if not flags:
-            shutil.rmtree(d, ignore_errors=True)
+
+
+def run_disk_full(s, mount, n, tally):
+    """Outputs on the small tmpfs at `mount`, unmounted afterwards."""
+    try:
+        for i in range(n):
+            case = s.case_disk_full(mount, mount)
+            outcome, flags, detail = run_case(case, mount)
+            tally.record("disk-full", outcome, flags, detail + "\n" + case.note)
+    finally:
+        subprocess.run(["umount", mount], check=False)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--cases", type=int, default=5000)
+    ap.add_argument("--seed", type=int, default=20261215)
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args()
+    t_start = time.time()
+    s = Suite(args)
+    s.setup()
+    mount = f"{s.work}/tmpfs"
+    os.makedirs(mount)
+    root = os.geteuid() == 0 and subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", mount],
+                                                stderr=subprocess.DEVNULL).returncode == 0
+    n_serial = {"disk-full": max(3, args.cases // 50) if root else 0, "writers": max(1, args.cases // 500),
+                "kill": max(1, args.cases // 500), "lock-race": max(1, args.cases // 1000),
+                "resume": max(1, args.cases // 500)}
+    tally = Tally()
+    run_parallel(s, args.cases - sum(n_serial.values()), args.jobs, tally)
+    run_serial(s, n_serial, tally)
     if root:
-        try:
-            for i in range(n_serial["disk-full"]):
-                case = s.case_disk_full(mount, mount)
-                outcome, flags, detail = run_case(case, mount)
-                record("disk-full", outcome, flags, detail + "\n" + case.note)
-        finally:
-            subprocess.run(["umount", mount], check=False)
+        run_disk_full(s, mount, n_serial["disk-full"], tally)
     else:
         print("disk-full: skipped (cannot mount a small tmpfs: needs root and the right to mount)")
-
-    total = {o: sum(r[o] for r in table.values()) for o in OUTCOMES} | {"cases": sum(r["cases"] for r in table.values())}
-    cols = ["cases"] + OUTCOMES
-    print(f"\nfuzz: seed {args.seed}, {total['cases']} cases in {time.time() - t_start:.0f} s\n")
-    print("| class | " + " | ".join(cols) + " |")
-    print("| --- |" + " ---: |" * len(cols))
-    for cls in sorted(table):
-        print(f"| {cls} | " + " | ".join(str(table[cls][c]) for c in cols) + " |")
-    print("| **all** | " + " | ".join(f"**{total[c]}**" for c in cols) + " |")
-    bad = sum(total[o] for o in ("signal", "timeout", "NaN in output", "complete after failure", "unexpected"))
-    for f in failures[:30]:
-        print("\n" + f)
+    bad = tally.print_table(args.seed, t_start)
     print(f"\n{'FAIL' if bad else 'ok'}: {bad} cases with a signal, timeout, NaN, false completion or unexpected outcome")
     sys.exit(1 if bad else 0)
 
