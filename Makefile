@@ -61,7 +61,7 @@ test-slow: build
 # A private single-node Slurm cluster under $(BUILD)/slurm-test (tests/slurm/cluster.sh): the tiny
 # sweep through it, bitwise against the local launcher, and a job stopped by SIGTERM.
 test-slurm: build slurm-deps
-	/usr/bin/python3 tests/slurm/test_slurm.py $(CURDIR) $(abspath $(BUILD))
+	PYTHONPATH=$(CURDIR)/pipelines:$(CURDIR)/tests/pipelines /usr/bin/python3 tests/slurm/test_slurm.py $(CURDIR) $(abspath $(BUILD))
 
 test-sanitize: deps
 	cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWETSHEAR_SANITIZE=ON $(CMAKE_ARGS)

@@ -15,7 +15,6 @@ import math
 import os
 import re
 import subprocess
-import sys
 from types import SimpleNamespace
 
 import h5py
@@ -25,7 +24,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from report_laws import (SYMBOL, curve, estimate_of, fit_quality, fitted, group_label,  # noqa: E402
                          label_of, law_entries, line_parameters, power_parameters, resolved, val)
 

@@ -19,6 +19,8 @@ import subprocess
 import sys
 import tomllib
 
+from slurm.launch import rate
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # A sweep file is data from anyone: every value that reaches the generated makefile is checked
@@ -262,8 +264,6 @@ def scene_seed_of(scene):
 def estimate(bin_dir, scene, runs, packings):
     """The sweep's DEM cost before anything runs: particles x steps from `wetshear-dem plan` at the
     one-thread rate measured in docs/performance.md (pipelines/slurm/launch.py); fills at their cap."""
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "slurm"))
-    from launch import rate  # noqa: E402
     p = plan(bin_dir, scene, runs[0]["sets"])
     run_s = (p["free"] + p["wall"]) * p["steps"] / rate(1)
     fill_s = (p["fill_free"] + p["wall"]) * p["fill_steps_max"] / rate(1)

@@ -23,8 +23,7 @@ import sys
 import h5py
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from report_laws import estimate_of, fit_quality, law_entries  # noqa: E402
+from report_laws import estimate_of, fit_quality, law_entries
 
 
 def _py(v):

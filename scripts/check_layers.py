@@ -17,8 +17,7 @@ import re
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from check_citations import repository_files  # noqa: E402  (one file list for both checks)
+from check_citations import repository_files  # one file list for both checks
 
 STAGES = ("common", "dem", "calibrate", "continuum")
 ALLOWED = {

@@ -16,6 +16,10 @@ function(ws_add_tests name library label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The Python tests import the pipelines' modules, tests/pipelines/checks.py and the repository
+# checkers by their names, as the scripts import each other (ARCHITECTURE.md, pipelines/).
+set(WS_PYTHONPATH "PYTHONPATH=${PROJECT_SOURCE_DIR}/pipelines:${PROJECT_SOURCE_DIR}/tests/pipelines:${PROJECT_SOURCE_DIR}/scripts")
+
 foreach(stage physics common dem cg calibrate continuum pipelines scripts fuzz slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})

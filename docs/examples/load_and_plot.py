@@ -5,6 +5,7 @@ mu of every run against V_b with the macroscopic law. Usage: load_and_plot.py RE
 import os
 import sys
 
+# A user runs it from anywhere without setting PYTHONPATH (docs/loading-data.md): pipelines/ by its path.
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipelines"))
 import matplotlib  # noqa: E402
 

@@ -18,6 +18,7 @@ import subprocess
 import sys
 import tomllib
 
+# Run as pipelines/accuracy/study.py, it has pipelines/accuracy/ first on sys.path, not pipelines/.
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from sweep import fail, write_if_changed  # noqa: E402  (one implementation for both generators)
 

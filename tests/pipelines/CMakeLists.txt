@@ -92,3 +92,8 @@ add_test(NAME sweep_shares_identical_runs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/share_runs.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bin
                  ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/share-runs)
 set_tests_properties(sweep_shares_identical_runs PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
+# Their imports: the pipelines' modules and checks.py by name (WS_PYTHONPATH, tests/CMakeLists.txt).
+set_tests_properties(pipeline_smoke_tiny accuracy_smoke_tiny user_files_h5py_xdmf_vtk report_curves_match_laws
+                     readme_block_runs study_tools report_figures_and_tables wetshear_io_loads_results
+                     install_runs_preset messages_and_sweep_progress sweep_hostile_files sweep_shares_identical_runs
+                     PROPERTIES ENVIRONMENT "${WS_PYTHONPATH}")

@@ -14,8 +14,7 @@ import sys
 
 import h5py
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from checks import check, finish, fresh  # noqa: E402
+from checks import check, finish, fresh
 
 cmake, build, scratch = sys.argv[1], os.path.abspath(sys.argv[2]), os.path.abspath(sys.argv[3])
 fresh(scratch)

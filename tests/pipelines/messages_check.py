@@ -15,12 +15,10 @@ import sys
 
 import h5py
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from checks import check, finish, fresh  # noqa: E402
+import sweep_progress
+from checks import check, finish, fresh
 
 src, bindir, res, scratch = sys.argv[1:5]
-sys.path.insert(0, os.path.join(src, "pipelines"))
-import sweep_progress  # noqa: E402
 
 fresh(scratch)
 

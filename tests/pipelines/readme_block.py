@@ -11,8 +11,7 @@ import re
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from checks import check, finish, fresh  # noqa: E402
+from checks import check, finish, fresh
 
 src, bindir, scratch = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
 fresh(scratch)

@@ -18,12 +18,10 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from checks import check, finish  # noqa: E402
+from checks import check, finish
+from report_laws import curve
 
 src = sys.argv[1]
-sys.path.insert(0, os.path.join(src, "pipelines"))
-from report_laws import curve  # noqa: E402
 
 
 def law(**params):

@@ -14,12 +14,10 @@ import os
 import sys
 import xml.etree.ElementTree as ET
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from checks import check, finish, fresh  # noqa: E402
+import report
+from checks import check, finish, fresh
 
 src, res, scratch = sys.argv[1], sys.argv[2], sys.argv[3]
-sys.path.insert(0, os.path.join(src, "pipelines"))
-import report  # noqa: E402
 
 # 1. The fit quality, from the residuals where calibrate does not write it.
 chi2, birge = report.fit_quality({"residual": {"rss": 6.0, "dof": 3, "rms": 1.0}})

@@ -14,8 +14,7 @@ import sys
 
 import h5py
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from checks import check, finish, fresh  # noqa: E402
+from checks import check, finish, fresh
 
 src, bindir, scratch = sys.argv[1], sys.argv[2], sys.argv[3]
 out = os.path.join(scratch, "results", "tiny")

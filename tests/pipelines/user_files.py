@@ -14,9 +14,8 @@ import sys
 import h5py
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from checks import check, finish, fresh  # noqa: E402
-from vtk_files import provenance_comment, read_pvd, read_vtk_xml, read_xdmf  # noqa: E402
+from checks import check, finish, fresh
+from vtk_files import provenance_comment, read_pvd, read_vtk_xml, read_xdmf
 
 src, bindir, scratch = sys.argv[1:4]
 fresh(scratch)

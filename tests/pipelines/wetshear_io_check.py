@@ -15,12 +15,10 @@ import sys
 import h5py
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from checks import check, finish, fresh  # noqa: E402
+import wetshear_io as wio
+from checks import check, finish, fresh
 
 src, res, scratch = sys.argv[1], sys.argv[2], sys.argv[3]
-sys.path.insert(0, os.path.join(src, "pipelines"))
-import wetshear_io as wio  # noqa: E402
 
 fresh(scratch)
 man = json.load(open(os.path.join(res, "manifest.json")))

@@ -6,4 +6,5 @@ add_test(NAME citations COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/c
 add_test(NAME layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --root ${PROJECT_SOURCE_DIR})
 add_test(NAME repository_checks_selftest
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_checks.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(citations layers repository_checks_selftest PROPERTIES LABELS unit TIMEOUT 120)
+set_tests_properties(citations layers repository_checks_selftest PROPERTIES LABELS unit TIMEOUT 120
+                     ENVIRONMENT "${WS_PYTHONPATH}")

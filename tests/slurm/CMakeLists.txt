@@ -13,3 +13,5 @@ add_test(NAME slurm_dry_run_and_report_comparison
                  ${PROJECT_BINARY_DIR}/tests/pipelines/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/reduced)
 set_tests_properties(slurm_dry_run_and_report_comparison PROPERTIES LABELS unit TIMEOUT 120
                      FIXTURES_REQUIRED smoke_results)
+set_tests_properties(slurm_launcher_requests slurm_dry_run_and_report_comparison
+                     PROPERTIES ENVIRONMENT "${WS_PYTHONPATH}")

@@ -2,12 +2,9 @@
 """report.md without what pipelines/report.py documents as varying between two reports of the
 same results (its VARYING patterns and VARYING_COLUMNS): used by test_slurm.py (the local and the
 Slurm launcher's reports) and checked by test_reduced.py."""
-import os
 import re
-import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipelines"))
-import report  # noqa: E402  (its VARYING fields)
+import report  # its VARYING fields
 
 
 def report_body(path, results):

@@ -4,18 +4,17 @@
 the one docs/performance.md reports, the time and memory it asks for, the split of a run longer
 than the partition's limit into chained parts, Slurm's time formats, and the job script.
 
-    tests/slurm/test_launch.py SRC
+    PYTHONPATH=SRC/pipelines:SRC/tests/pipelines tests/slurm/test_launch.py SRC   (as ctest runs it)
 """
 import os
 import re
 import subprocess
 import sys
 
+from checks import check, finish
+from slurm import launch
+
 src = os.path.abspath(sys.argv[1])
-sys.path.insert(0, os.path.join(src, "pipelines", "slurm"))
-sys.path.insert(0, os.path.join(src, "tests", "pipelines"))
-import launch  # noqa: E402
-from checks import check, finish  # noqa: E402
 
 # The rate is the measured one (a re-measurement that changes the doc must change the launcher).
 perf = open(os.path.join(src, "docs", "performance.md")).read()
@@ -64,8 +63,8 @@ check(fill["particles"] == 13259 + 1014 and fill["steps"] == 369171, "the fill: 
 # Requests that cannot work are refused with exit 2 and the key.
 for args, what in (((paper, "run", 0.5, None, 2), "SLURM_SAFETY"), ((paper, "run", 1.5, 300, 2), "SLURM_TIME_LIMIT"),
                    ((dict(paper, fill_steps_max=10**9), "fill", 1.5, 3600, 2), "fill.t_max")):
-    p = subprocess.run([sys.executable, "-c", f"import sys; sys.path.insert(0, {os.path.dirname(launch.__file__)!r}); "
-                        f"import launch; launch.request(*{args!r})"], capture_output=True, text=True)
+    p = subprocess.run([sys.executable, "-c", f"from slurm import launch; launch.request(*{args!r})"],
+                       capture_output=True, text=True)
     check(p.returncode == 2 and what in p.stderr, f"refused with exit 2 naming {what}: {p.stderr.strip()[:120]}")
 
 # The job script: one srun step, requeue on exit 75 for a run, the options of SLURM_ARGS.

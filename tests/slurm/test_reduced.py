@@ -12,11 +12,8 @@ import shutil
 import subprocess
 import sys
 
-here = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(here, "..", "pipelines"))
-sys.path.insert(0, here)
-from checks import check, finish, fresh  # noqa: E402
-from report_compare import report_body  # noqa: E402
+from checks import check, finish, fresh
+from report_compare import report_body
 
 src, bindir, res, scratch = sys.argv[1:5]
 fresh(scratch)

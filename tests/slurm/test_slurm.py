@@ -12,7 +12,7 @@ BUILD/slurm-test (tests/slurm/cluster.sh), then checks that
      by Ctrl-C on make) while the job runs leaves it running, and started again re-attaches;
 and stops every daemon it started (by pid), also when a check fails or the test is interrupted.
 
-    tests/slurm/test_slurm.py SRC BUILD
+    PYTHONPATH=SRC/pipelines:SRC/tests/pipelines tests/slurm/test_slurm.py SRC BUILD   (as make test-slurm runs it)
 """
 import json
 import os
@@ -25,11 +25,8 @@ import time
 import h5py
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pipelines"))
-from checks import check, failures, finish, fresh  # noqa: E402
-
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from report_compare import report_body  # noqa: E402
+from checks import check, failures, finish, fresh
+from report_compare import report_body
 
 src, build = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 root = os.path.join(build, "slurm-test")
