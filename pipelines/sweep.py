@@ -19,6 +19,8 @@ import subprocess
 import sys
 import tomllib
 
+from slurm.launch import rate
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # A sweep file is data from anyone: every value that reaches the generated makefile is checked
@@ -262,8 +264,6 @@ def scene_seed_of(scene):
 def estimate(bin_dir, scene, runs, packings):
     """The sweep's DEM cost before anything runs: particles x steps from `wetshear-dem plan` at the
     one-thread rate measured in docs/performance.md (pipelines/slurm/launch.py); fills at their cap."""
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "slurm"))
-    from launch import rate  # noqa: E402
     p = plan(bin_dir, scene, runs[0]["sets"])
     run_s = (p["free"] + p["wall"]) * p["steps"] / rate(1)
     fill_s = (p["fill_free"] + p["wall"]) * p["fill_steps_max"] / rate(1)
@@ -282,7 +282,7 @@ SLURM_MK = [
     "--time-limit '$(SLURM_TIME_LIMIT)' $(if $(SLURM_RATE),--rate $(SLURM_RATE))", ""]
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("sweep", help="pipelines/sweeps/NAME.toml (a relative path must lie inside the repository)")
     ap.add_argument("--bin", required=True, help="directory of the wetshear programs")
@@ -302,14 +302,23 @@ def main():
     if not os.path.isabs(a.sweep) and not inside_repository(a.sweep):
         fail(f"{a.sweep}: resolves to {os.path.realpath(a.sweep)}, outside the repository {ROOT}; "
              f"give an absolute path to use a sweep file from elsewhere")
+    return a
+
+
+def read_sweep(path):
     try:
-        with open(a.sweep, "rb") as f:
+        with open(path, "rb") as f:
             sweep = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
-        fail(f"{a.sweep}: {e}")
+        fail(f"{path}: {e}")
     unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops", "laws", "share"}
     if unknown:
-        fail(f"{a.sweep}: unknown key(s) {sorted(unknown)}")
+        fail(f"{path}: unknown key(s) {sorted(unknown)}")
+    return sweep
+
+
+def scene_of(a, sweep):
+    """The scene file: --scene, else the sweep's preset of pipelines/scenes/."""
     if a.scene:
         scene = check_path("--scene", a.scene)
     else:
@@ -327,57 +336,65 @@ def main():
                  f"repository; a scene file elsewhere is given with --scene on the command line")
     if not os.path.isfile(scene):
         fail(f"{a.sweep}: scene {scene}: no such file")
-    scene_seed = scene_seed_of(scene)
-    runs = expand(sweep, a.bin, scene_seed)
-    out = a.out
+    return scene
+
+
+def calibrate_settings(path, sweep):
+    """The sweep's [calibrate] table: wetshear-calibrate run's arguments (quoted) and the laws' basis."""
     cal = sweep.get("calibrate", {})
     if not isinstance(cal, dict):
-        fail(f"{a.sweep}: calibrate = {cal!r}: expected a table [calibrate]")
+        fail(f"{path}: calibrate = {cal!r}: expected a table [calibrate]")
     unknown = set(cal) - {"args", "laws_basis"}
     if unknown:
-        fail(f"{a.sweep}: [calibrate]: unknown key(s) {sorted(unknown)}; allowed args, laws_basis")
+        fail(f"{path}: [calibrate]: unknown key(s) {sorted(unknown)}; allowed args, laws_basis")
     cal_words = cal.get("args", [])
     if not isinstance(cal_words, list) or not all(
             isinstance(w, str) and (OPTION_RE.fullmatch(w) or WORD_RE.fullmatch(w)) for w in cal_words):
-        fail(f"{a.sweep}: [calibrate] args = {cal_words!r}: expected a list of option words (--name) and their "
+        fail(f"{path}: [calibrate] args = {cal_words!r}: expected a list of option words (--name) and their "
              f"values (numbers or words of letters, digits and _ . , + -)")
-    cal_args = make_args(cal_words)
     # The cohesion the laws are fitted on (wetshear-calibrate laws --basis): laws.json on this
     # basis, laws-OTHER.json on the other one, for the report's side-by-side plots.
     basis = cal.get("laws_basis", "torque")
     if basis not in ("yield", "torque"):
-        fail(f"{a.sweep}: [calibrate] laws_basis = {basis!r}; allowed yield, torque")
+        fail(f"{path}: [calibrate] laws_basis = {basis!r}; allowed yield, torque")
+    return make_args(cal_words), basis
+
+
+def contact_loops(path, sweep):
     loops = sweep.get("contact_loops", {"gamma": 0.02, "vb_nl": [14]})
     if not isinstance(loops, dict) or set(loops) - {"gamma", "vb_nl"}:
-        fail(f"{a.sweep}: contact_loops = {loops!r}: expected a table with gamma and vb_nl")
+        fail(f"{path}: contact_loops = {loops!r}: expected a table with gamma and vb_nl")
     number("contact_loops.gamma", loops.get("gamma", 0.02), 0)
     numbers("contact_loops.vb_nl", loops.get("vb_nl", [14]), 0)
-    os.makedirs(f"{out}/runs", exist_ok=True)
-    os.makedirs(f"{out}/contact", exist_ok=True)
-    os.makedirs(f"{out}/report", exist_ok=True)
-    other = "yield" if basis == "torque" else "torque"
+    return loops
 
-    mk = [f"# Generated by pipelines/sweep.py from {a.sweep}: do not edit.",
-          f"BIN := {a.bin}", f"OUT := {out}", f"SCENE := {scene}", "PY := /usr/bin/python3",
-          ".DELETE_ON_ERROR:", ".PHONY: all", ""]
-    # Folders to share identical runs and packings from: the sweep's `share` names other sweeps
-    # (results/NAME beside this one); --share adds folders given on the command line.
+
+def share_folders(a, sweep):
+    """Folders to share identical runs and packings from: the sweep's `share` names other sweeps
+    (results/NAME beside this one); --share adds folders given on the command line."""
     names = sweep.get("share", [])
     if not isinstance(names, list) or not all(isinstance(n, str) and NAME_RE.fullmatch(n) for n in names):
         fail(f"{a.sweep}: share = {names!r}: a list of sweep names (letters, digits, _ and -), whose results "
              f"folders beside this one's are shared from")
-    share = [os.path.join(os.path.dirname(os.path.normpath(out)), n) for n in names]
+    share = [os.path.join(os.path.dirname(os.path.normpath(a.out)), n) for n in names]
     share += [check_path("--share", d) for d in a.share]
-    share = [d for d in share if os.path.normpath(d) != os.path.normpath(out)]
-    fill_recipe, run_recipe = dem_recipes(a.launcher, os.path.basename(os.path.normpath(out)), share)
-    if a.launcher == "slurm":
-        mk += SLURM_MK
+    return [d for d in share if os.path.normpath(d) != os.path.normpath(a.out)]
+
+
+def packing_rules(out, runs, fill_recipe):
+    """The fills' rules (and their .args files); the packings as (stem, seed), the shared one first."""
+    mk = []
     packings = sorted({(r["packing"], r["seed"]) for r in runs}, key=lambda p: (p[0] != "packing", p[1]))
     for stem, seed in packings:
         args = [] if stem == "packing" else ["--set", f"run.seed={seed}"]
         write_if_changed(f"{out}/{stem}.args", shlex.join(args) + "\n")
         mk += [f"$(OUT)/{stem}.h5: $(SCENE) $(OUT)/{stem}.args", fill_recipe(stem, args)]
-    runs_h5, calibs, preds = [], [], []
+    return mk, packings
+
+
+def run_rules(out, runs, run_recipe, cal_args):
+    """Each run's rules (and its .args file): the DEM run, its calibration, E52 and the prediction."""
+    mk, calibs, preds = [], [], []
     for r in runs:
         base = f"$(OUT)/runs/{r['name']}"
         args = [w for s in r["sets"] for w in ("--set", s)]
@@ -393,18 +410,16 @@ def main():
                f"{base}.pred.json: {base}.ct.json $(OUT)/laws.json $(SCENE)",
                f"\t$(BIN)/wetshear-continuum predict --laws $(OUT)/laws.json --config $(SCENE) "
                f"--vb-nl {r['vb_nl']!r} --gamma {r['gamma']!r} --runs {base}.ct.json --out $@ --csv {base}"]
-        runs_h5.append(f"{base}.h5")
         calibs.append(f"{base}.ct.json")
         preds.append(f"{base}.pred.json")
-    # The sweep file's [laws] table says which runs feed each law (wetshear-calibrate laws --select).
-    mk += ["", f"$(OUT)/laws.json: {a.sweep} " + " ".join(calibs),
-           f"\t$(BIN)/wetshear-calibrate laws {' '.join(calibs)} --select {a.sweep} --basis {basis} --out $@",
-           f"$(OUT)/laws-{other}.json: {a.sweep} " + " ".join(calibs),
-           f"\t$(BIN)/wetshear-calibrate laws {' '.join(calibs)} --select {a.sweep} --basis {other} "
-           f"--allow-partial --out $@"]
-    loop_files = []
+    return mk, calibs, preds
+
+
+def contact_rules(bin_dir, loops):
+    """The force-overlap loops: the liquid bridge at each V_b and its two linear equivalents."""
+    mk, loop_files = [], []
     lg = loops.get("gamma", 0.02)
-    table = equivalence_kc(a.bin, lg, [v for v in loops.get("vb_nl", [14]) if v > 0] or [14])
+    table = equivalence_kc(bin_dir, lg, [v for v in loops.get("vb_nl", [14]) if v > 0] or [14])
     for vb in loops.get("vb_nl", [14]):
         f = f"$(OUT)/contact/liquid_v{fmt(vb)}.csv"
         mk += ["", f"{f}:", f"\t$(BIN)/wetshear-dem contact --model liquid --gamma {lg!r} --vb-nl {vb!r} "
@@ -416,12 +431,46 @@ def main():
                 mk += [f"{f}:", f"\t$(BIN)/wetshear-dem contact --model linear --gamma {lg!r} --vb-nl {vb!r} "
                                 f"--kc {table[float(vb)][kind]} > $@.partial 2> $@.energy && mv $@.partial $@"]
                 loop_files.append(f)
-    manifest = {"sweep": a.sweep, "scene": scene, "runs": runs, "contact_gamma": lg, "laws_basis": basis,
-                "laws_other": f"laws-{other}.json",
-                "contact_vb_nl": loops.get("vb_nl", [14])}
+    return mk, loop_files
+
+
+def main():
+    a = parse_args()
+    sweep = read_sweep(a.sweep)
+    scene = scene_of(a, sweep)
+    scene_seed = scene_seed_of(scene)
+    runs = expand(sweep, a.bin, scene_seed)
+    out = a.out
+    cal_args, basis = calibrate_settings(a.sweep, sweep)
+    loops = contact_loops(a.sweep, sweep)
+    os.makedirs(f"{out}/runs", exist_ok=True)
+    os.makedirs(f"{out}/contact", exist_ok=True)
+    os.makedirs(f"{out}/report", exist_ok=True)
+    other = "yield" if basis == "torque" else "torque"
+
+    mk = [f"# Generated by pipelines/sweep.py from {a.sweep}: do not edit.",
+          f"BIN := {a.bin}", f"OUT := {out}", f"SCENE := {scene}", "PY := /usr/bin/python3",
+          ".DELETE_ON_ERROR:", ".PHONY: all", ""]
+    fill_recipe, run_recipe = dem_recipes(a.launcher, os.path.basename(os.path.normpath(out)), share_folders(a, sweep))
+    if a.launcher == "slurm":
+        mk += SLURM_MK
+    lines, packings = packing_rules(out, runs, fill_recipe)
+    mk += lines
+    lines, calibs, preds = run_rules(out, runs, run_recipe, cal_args)
+    mk += lines
+    # The sweep file's [laws] table says which runs feed each law (wetshear-calibrate laws --select).
+    mk += ["", f"$(OUT)/laws.json: {a.sweep} " + " ".join(calibs),
+           f"\t$(BIN)/wetshear-calibrate laws {' '.join(calibs)} --select {a.sweep} --basis {basis} --out $@",
+           f"$(OUT)/laws-{other}.json: {a.sweep} " + " ".join(calibs),
+           f"\t$(BIN)/wetshear-calibrate laws {' '.join(calibs)} --select {a.sweep} --basis {other} "
+           f"--allow-partial --out $@"]
+    lines, loop_files = contact_rules(a.bin, loops)
+    mk += lines
+    manifest = {"sweep": a.sweep, "scene": scene, "runs": runs, "contact_gamma": loops.get("gamma", 0.02),
+                "laws_basis": basis, "laws_other": f"laws-{other}.json", "contact_vb_nl": loops.get("vb_nl", [14])}
     write_if_changed(f"{out}/manifest.json", json.dumps(manifest, indent=1) + "\n")
-    mk += ["", f"$(OUT)/report/report.md: pipelines/report.py $(OUT)/manifest.json $(OUT)/laws.json $(OUT)/laws-{other}.json " +
-           " ".join(preds + loop_files),
+    mk += ["", f"$(OUT)/report/report.md: pipelines/report.py $(OUT)/manifest.json $(OUT)/laws.json "
+               f"$(OUT)/laws-{other}.json " + " ".join(preds + loop_files),
            "\t$(PY) pipelines/report.py $(OUT)",
            # runs.csv beside laws.json: one row per run (pipelines/wetshear_io.py)
            "", "$(OUT)/runs.csv: pipelines/wetshear_io.py $(OUT)/manifest.json " + " ".join(preds),
