@@ -552,7 +552,8 @@ RunSummary summary_from_json(const json& doc, const std::string& source, Cohesio
   r.p_avg = G("/band/P_avg_star");
   r.solid_fraction = G("/solid_fraction/value");
   r.geometry = {G("/geometry/R_o_m"), G("/geometry/R_i_m"), G("/geometry/R_s_m"), G("/geometry/H_m"),
-                G("/geometry/Phi_rad"), G("/geometry/H_bed_m")};
+                G("/geometry/Phi_rad")};
+  r.H_bed = G("/geometry/H_bed_m");
   r.M_star = G("/geometry/M_star");
   r.scales.d_p = G("/scales/d_p_m");
   r.scales.rho = G("/scales/rho_kg_m3");
@@ -584,8 +585,8 @@ json fit_laws(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
   // E15 at the mean bed height of the runs (each run's own M enters its E16; the nominal H
   // must agree, the settled bed heights of different packings may differ).
   double H_bed = 0.0;
-  for (const auto& r : runs) H_bed += r.geometry.H_bed / static_cast<double>(runs.size());
-  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, H_bed);
+  for (const auto& r : runs) H_bed += r.H_bed / static_cast<double>(runs.size());
+  const double M = geometry_factor(g.at_height(H_bed)).M;
   const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
   const Selection& sel = opt.selection;
 

@@ -9,7 +9,7 @@
 namespace ws::calib {
 
 using physics::equivalent_cohesion;  // E16: c_eq = T_z / M - mu P_avg
-using physics::geometric_factor;     // E15: M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3)
+using physics::geometry_factor;      // E15: M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3) (.M)
 using physics::macro_torque;         // E14: T_z^macro = M (mu P_avg + c)
 
 }  // namespace ws::calib

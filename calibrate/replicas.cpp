@@ -76,7 +76,7 @@ ReplicaMerge merge_replicas(const std::vector<RunSummary>& runs) {
                    &RunSummary::M_star, &RunSummary::c_dmu, &RunSummary::cov_mu_mu, &RunSummary::cov_mu_c,
                    &RunSummary::cov_c_c})
       avg(f);
-    p.geometry.H_bed = mean_of(runs, idx, [](const RunSummary& r) { return r.geometry.H_bed; });
+    p.H_bed = mean_of(runs, idx, [](const RunSummary& r) { return r.H_bed; });
     p.mu_se = point_error(runs, idx, [](const RunSummary& r) { return r.mu_se; }, m.spread_mu);
     p.torque_se = point_error(runs, idx, [](const RunSummary& r) { return r.torque_se; }, m.spread_torque);
   }

@@ -50,7 +50,7 @@ std::pair<double, std::size_t> bulk_solid_fraction(const RunData& run, double ma
   for (std::size_t ir = 0; ir < f.r.size(); ++ir)
     for (std::size_t iz = 0; iz < f.z.size(); ++iz) {
       const double r = f.r[ir], z = f.z[iz];
-      if (r < g.R_i + m || r > g.R_o - m || z < m || z > g.H_bed - m) continue;
+      if (r < g.R_i + m || r > g.R_o - m || z < m || z > run.par.H_bed - m) continue;
       s += f.at(ir, iz);
       ++n;
     }
@@ -107,10 +107,10 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   doc["model"] = {{"contact_model", p.model},
                   {"family", p.family},
                   {"equivalence", p.equivalence},
-                  {"gamma_N_m", p.gamma},
-                  {"gamma_star", p.gamma / sc.surface_tension()},  // docs/physics.md §2: gamma / (f_g / d_p)
+                  {"gamma_N_m", p.liquid.gamma},
+                  {"gamma_star", p.liquid.gamma / sc.surface_tension()},  // docs/physics.md §2: gamma / (f_g / d_p)
                   {"vb_nl", p.vb_nl},
-                  {"theta_rad", p.theta},
+                  {"theta_rad", p.liquid.theta},
                   // JSON has no inf: an infinite k_c (no adhesion, V_b = 0) is null, flagged beside it
                   {"kc_N_m", std::isinf(p.kc) ? nlohmann::json(nullptr) : nlohmann::json(p.kc)},
                   {"kc_infinite", std::isinf(p.kc)},
@@ -122,17 +122,17 @@ nlohmann::json analyse_run(const RunData& run, const RunOptions& opt) {
   doc["scales"] = scales_json(sc);
   const auto& g = p.geometry;
   // E15 with the measured filling height (the settled bed), not the nominal H.
-  const double M = geometric_factor(g.R_o, g.R_i, g.R_s, g.H_bed);
+  const double M = geometry_factor(g.at_height(p.H_bed)).M;
   const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
   doc["geometry"] = {{"R_o_m", g.R_o},
                      {"R_i_m", g.R_i},
                      {"R_s_m", g.R_s},
                      {"H_m", g.H},
-                     {"H_bed_m", g.H_bed},
+                     {"H_bed_m", p.H_bed},
                      {"Phi_rad", g.Phi},
                      {"M_m3", M},
                      {"M_star", M_star},
-                     {"M_nominal_H_m3", geometric_factor(g.R_o, g.R_i, g.R_s, g.H)},
+                     {"M_nominal_H_m3", geometry_factor(g).M},
                      {"M_definition", "E15 with H = H_bed, the settled bed height of the run's packing"}};
 
   const auto [phi, n_phi] = bulk_solid_fraction(run, opt.wall_margin);

@@ -5,7 +5,6 @@
 #include <fmt/ranges.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "calibrate/least_squares.hpp"
 #include "common/error.hpp"
@@ -86,19 +85,21 @@ RunData read_run(const std::filesystem::path& path) {
   p.scales.d_p = R("d_p");
   p.scales.rho = R("rho");
   p.scales.g = R("g");
-  p.geometry = {R("R_o"), R("R_i"), R("R_s"), R("H"), R("Phi"), R("bed_height")};
+  p.geometry = {R("R_o"), R("R_i"), R("R_s"), R("H"), R("Phi")};
+  p.H_bed = R("bed_height");
   p.omega_rot = R("omega_rot");
-  p.theta = R("liquid.theta_deg") * std::numbers::pi / 180.0;
+  const double theta_deg = R("liquid.theta_deg");
   p.vb_nl = p.model == "liquid" ? R("liquid.vb_nl") : (par.has_attr("liquid.vb_nl") ? R("liquid.vb_nl") : 0.0);
-  p.gamma = p.model == "dry" ? 0.0 : R("liquid.gamma");
+  const double gamma = p.model == "dry" ? 0.0 : R("liquid.gamma");
+  p.liquid = physics::Liquid::from_keys(p.vb_nl, gamma, theta_deg);
   p.f_max = p.model == "dry" ? 0.0 : R("f_max");
   p.s_c = p.model == "dry" ? 0.0 : R("S_c");
   p.kc = p.model == "linear" ? R("linear.kc") : std::numeric_limits<double>::infinity();
   if (p.model == "liquid")  // E7 (docs/physics.md) for mean particles (r = d_p / 2, contact force f_max)
-    p.energy = physics::capillary_energy(0.5 * p.scales.d_p, p.vb_nl * kNanolitre, p.theta, p.f_max);
+    p.energy = physics::capillary_energy(0.5 * p.scales.d_p, p.liquid.vb, p.liquid.theta, p.f_max);
   else if (p.model == "linear")  // E6/E7: E_lin = f_max^2 / (2 k_c)
     p.energy = physics::linear_energy(p.f_max, p.kc);
-  for (double v : {p.scales.d_p, p.scales.rho, p.scales.g, p.geometry.R_o, p.geometry.H, p.geometry.Phi, p.geometry.H_bed})
+  for (double v : {p.scales.d_p, p.scales.rho, p.scales.g, p.geometry.R_o, p.geometry.H, p.geometry.Phi, p.H_bed})
     if (!(v > 0.0) || !std::isfinite(v))
       throw InputError(s.item("parameters: d_p, rho, g, R_o, H, Phi and bed_height must be positive and finite"));
   if (par.has_attr("f_g")) {

@@ -8,29 +8,26 @@
 #include <vector>
 
 #include "calibrate/band.hpp"
+#include "common/physics/cell.hpp"
+#include "common/physics/liquid.hpp"
 #include "common/physics/scaling.hpp"
 
 namespace ws::calib {
-
-struct RunGeometry {
-  double R_o = 0, R_i = 0, R_s = 0, H = 0, Phi = 0;  ///< [m], Phi [rad]; H the nominal fill height
-  double H_bed = 0;  ///< the settled bed height the packing measured [m] (parameters/bed_height): E15's H
-};
 
 struct RunParameters {
   std::string model;        ///< contact.model: dry, liquid, linear
   std::string equivalence;  ///< linear.equivalence if recorded ("" otherwise)
   std::string family;       ///< model, or "linear:<equivalence>"
-  double gamma = 0;         ///< surface tension [N/m] (0 for dry)
-  double vb_nl = 0;         ///< liquid.vb_nl [nl]
-  double theta = 0;         ///< contact angle [rad]
+  double vb_nl = 0;         ///< liquid.vb_nl as recorded [nl]
+  physics::Liquid liquid;   ///< SI: V_b, gamma (0 for dry), theta
   double kc = 0;            ///< linear.kc [N/m] (may be inf)
   double f_max = 0;         ///< [N]
   double s_c = 0;           ///< rupture / interaction distance for mean particles [m]
   double energy = 0;        ///< adhesive energy E (E7 or E_lin) [J]
   double omega_rot = 0;     ///< [rad/s]
   Scales scales;
-  RunGeometry geometry;
+  physics::CellGeometry geometry;  ///< as the run file records it; H the nominal fill height
+  double H_bed = 0;  ///< the settled bed height the packing measured [m] (parameters/bed_height): E15's H
 };
 
 struct RunData {

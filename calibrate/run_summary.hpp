@@ -34,7 +34,8 @@ struct RunSummary {
   /// error sqrt(var(c*) - cov(mu, c*)^2 / var(mu)). Yield basis only (the torque basis moves c_T* itself).
   std::pair<double, double> c_star_at_mu(double mu0) const;
   bool torque_basis = false;
-  RunGeometry geometry;
+  physics::CellGeometry geometry;  ///< H the nominal fill height
+  double H_bed = 0;                ///< the run's settled bed height [m]
   Scales scales;
 };
 

@@ -233,57 +233,45 @@ Schema& Schema::add(Key key) {
   return *this;
 }
 
-Schema& Schema::real(std::string name, std::string unit, std::string default_text, Range range,
-                     std::string description, bool allow_inf, bool allow_auto) {
+namespace {
+/// The fields every key has; the builders below add their type's own.
+Key make_key(std::string name, Type type, std::string default_text, std::string description) {
   Key k;
   k.name = std::move(name);
-  k.type = Type::Real;
-  k.unit = std::move(unit);
+  k.type = type;
   k.default_text = std::move(default_text);
-  k.range = range;
   k.description = std::move(description);
-  k.allow_inf = allow_inf;
-  k.allow_auto = allow_auto;
+  return k;
+}
+}  // namespace
+
+Schema& Schema::real(std::string name, std::string unit, std::string default_text, Range range,
+                     std::string description, RealOptions options) {
+  Key k = make_key(std::move(name), Type::Real, std::move(default_text), std::move(description));
+  k.unit = std::move(unit);
+  k.range = range;
+  k.allow_inf = options.allow_inf;
+  k.allow_auto = options.allow_auto;
   return add(std::move(k));
 }
 
 Schema& Schema::integer(std::string name, std::string default_text, Range range, std::string description) {
-  Key k;
-  k.name = std::move(name);
-  k.type = Type::Integer;
+  Key k = make_key(std::move(name), Type::Integer, std::move(default_text), std::move(description));
   k.unit = "1";
-  k.default_text = std::move(default_text);
   k.range = range;
-  k.description = std::move(description);
   return add(std::move(k));
 }
 
-Schema& Schema::boolean(std::string name, std::string default_text, std::string description) {
-  Key k;
-  k.name = std::move(name);
-  k.type = Type::Boolean;
-  k.default_text = std::move(default_text);
-  k.description = std::move(description);
-  return add(std::move(k));
-}
-
-Schema& Schema::string(std::string name, std::string default_text, std::string description) {
-  Key k;
-  k.name = std::move(name);
-  k.type = Type::String;
-  k.default_text = std::move(default_text);
-  k.description = std::move(description);
-  return add(std::move(k));
+Schema& Schema::plain(Type type, std::string name, std::string default_text, std::string description) {
+  if (type != Type::Boolean && type != Type::String)
+    throw std::logic_error("Schema::plain is for boolean and string keys: " + name);
+  return add(make_key(std::move(name), type, std::move(default_text), std::move(description)));
 }
 
 Schema& Schema::choice(std::string name, std::vector<std::string> choices, std::string default_text,
                        std::string description) {
-  Key k;
-  k.name = std::move(name);
-  k.type = Type::Choice;
+  Key k = make_key(std::move(name), Type::Choice, std::move(default_text), std::move(description));
   k.choices = std::move(choices);
-  k.default_text = std::move(default_text);
-  k.description = std::move(description);
   return add(std::move(k));
 }
 

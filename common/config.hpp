@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -61,6 +62,13 @@ struct Value {
 
 class Schema;
 
+/// What a real key accepts beyond the numbers of its range, named at the call:
+/// `s.real(..., {.allow_inf = true})` (k_c = inf), `{.allow_auto = true}` (f_max = "auto").
+struct RealOptions {
+  bool allow_inf = false;   ///< Key::allow_inf
+  bool allow_auto = false;  ///< Key::allow_auto
+};
+
 /// Validated values of every key of a schema (defaults filled in).
 class Config {
  public:
@@ -78,6 +86,13 @@ class Config {
 
  private:
   friend class Schema;
+
+/// What a real key accepts beyond the numbers of its range, named at the call:
+/// `s.real(..., {.allow_inf = true})` (k_c = inf), `{.allow_auto = true}` (f_max = "auto").
+struct RealOptions {
+  bool allow_inf = false;   ///< Key::allow_inf
+  bool allow_auto = false;  ///< Key::allow_auto
+};
   std::map<std::string, Value> values_;
 };
 
@@ -86,10 +101,16 @@ class Schema {
   explicit Schema(std::string title) : title_(std::move(title)) {}
   Schema& add(Key key);
   Schema& real(std::string name, std::string unit, std::string default_text, Range range,
-               std::string description, bool allow_inf = false, bool allow_auto = false);
+               std::string description, RealOptions options = {});
   Schema& integer(std::string name, std::string default_text, Range range, std::string description);
-  Schema& boolean(std::string name, std::string default_text, std::string description);
-  Schema& string(std::string name, std::string default_text, std::string description);
+  /// A key without unit or range: Type::Boolean or Type::String (boolean() and string() below).
+  Schema& plain(Type type, std::string name, std::string default_text, std::string description);
+  Schema& boolean(std::string name, std::string default_text, std::string description) {
+    return plain(Type::Boolean, std::move(name), std::move(default_text), std::move(description));
+  }
+  Schema& string(std::string name, std::string default_text, std::string description) {
+    return plain(Type::String, std::move(name), std::move(default_text), std::move(description));
+  }
   Schema& choice(std::string name, std::vector<std::string> choices, std::string default_text,
                  std::string description);
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "common/scene_schema.hpp"
 
+#include "common/physics/scaling.hpp"
+
 namespace ws {
 
 const config::Schema& scene_schema() {
@@ -35,9 +37,11 @@ const config::Schema& scene_schema() {
     s.real("liquid.gamma", "N/m", "0.020", Range::closed(0, 10), "surface tension gamma (E3)");
     s.real("liquid.vb_nl", "nl", "14", Range::closed(0, 1e5), "liquid bridge volume V_b in nanolitres (E4, E5)");
     s.real("liquid.theta_deg", "deg", "20", Range::closed_open(0, 90), "contact angle theta (E3, E4)");
-    s.real("linear.kc", "N/m", "1.0", Range::positive(), "adhesive stiffness k_c of the linear model (E6); inf: adhesion only while touching", true);
+    s.real("linear.kc", "N/m", "1.0", Range::positive(), "adhesive stiffness k_c of the linear model (E6); inf: adhesion only while touching",
+           {.allow_inf = true});
     s.real("linear.fmax", "N", "auto", Range::non_negative(),
-           "maximum adhesive force f_max^lin (E6); auto: the liquid model's f_max (E3) from liquid.gamma", false, true);
+           "maximum adhesive force f_max^lin (E6); auto: the liquid model's f_max (E3) from liquid.gamma",
+           {.allow_auto = true});
     s.boolean("linear.size_scaled", "false",
               "scale f_max^lin and k_c of each pair by 2 r / d_p (r: the pair's effective radius, E1) as the liquid "
               "bridge's force is; false: the same law for every pair, as in the reference study (E6)");
@@ -113,6 +117,12 @@ const config::Schema& scene_schema() {
     return s;
   }();
   return schema;
+}
+
+physics::CellGeometry scene_geometry(const config::Config& c) {
+  const double scale = c.real("geometry.scale");
+  return {scale * c.real("geometry.R_o"), scale * c.real("geometry.R_i"), scale * c.real("geometry.R_s"),
+          scale * c.real("geometry.H"), c.real("geometry.phi_deg") * kDegree};
 }
 
 }  // namespace ws

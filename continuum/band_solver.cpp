@@ -345,7 +345,7 @@ double shoot_bottom_radius(const YieldProfile& yield, const CellGeometry& geomet
 }
 
 BandSolution solve_band(const YieldProfile& yield, const CellGeometry& geometry, const BandOptions& options) {
-  geometry.validate();
+  validate(geometry);
   if (std::abs(yield.H() - geometry.H) > 1e-12 * geometry.H)
     throw InputError(fmt::format("band solver: pressure profile height {} m differs from the fill height {} m",
                                  yield.H(), geometry.H));

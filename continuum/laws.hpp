@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/physics/liquid.hpp"
 #include "common/physics/scaling.hpp"
 
 namespace ws::continuum {
@@ -28,12 +29,8 @@ struct Laws {
 Laws parse_laws(const nlohmann::json& doc, const std::string& source);
 Laws read_laws(const std::filesystem::path& path);
 
-/// Liquid-bridge parameters of a prediction (SI).
-struct Liquid {
-  double vb = 0.0;     ///< bridge volume V_b [m^3]
-  double gamma = 0.0;  ///< surface tension [N/m]
-  double theta = 0.0;  ///< contact angle [rad]
-};
+/// Liquid-bridge parameters of a prediction (SI; common/physics/liquid.hpp).
+using physics::Liquid;
 
 struct Cohesion {
   double gamma_star = 0.0;  ///< gamma / (f_g / d_p) (§2)

@@ -79,9 +79,9 @@ int run_predict(const PredictArgs& a) {
   in.scales.rho = scene.real("particles.density");
   in.scales.g = laws.scales.g;
   const bool dry = scene.str("contact.model") == "dry";
-  in.liquid.vb = a.vb_nl.value_or(scene.real("liquid.vb_nl")) * ws::kNanolitre;
-  in.liquid.gamma = dry && !a.gamma ? 0.0 : a.gamma.value_or(scene.real("liquid.gamma"));
-  in.liquid.theta = scene.real("liquid.theta_deg") * std::numbers::pi / 180.0;
+  in.liquid = ws::physics::Liquid::from_keys(a.vb_nl.value_or(scene.real("liquid.vb_nl")),
+                                             dry && !a.gamma ? 0.0 : a.gamma.value_or(scene.real("liquid.gamma")),
+                                             scene.real("liquid.theta_deg"));
   if (!a.density_from.empty()) {
     in.density = wc::read_density_column(a.density_from);
     in.density_source = a.density_from;

@@ -21,7 +21,7 @@ YieldProfile yield_profile(const Laws& laws, const PredictionCase& in, const Coh
 }
 
 Prediction predict(const Laws& laws, const PredictionCase& in, const BandOptions& options) {
-  in.geometry.validate();
+  validate(in.geometry);
   Prediction p;
   p.input = in;
   p.cohesion = cohesion(laws, in.liquid, in.scales);

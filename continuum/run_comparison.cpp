@@ -55,7 +55,7 @@ MeasuredRun parse_run_calibration(const nlohmann::json& doc, const std::string& 
     }
   }
   if (!errors.empty()) throw InputError(errors);
-  run.geometry.validate();
+  validate(run.geometry);
   return run;
 }
 

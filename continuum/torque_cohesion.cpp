@@ -34,7 +34,7 @@ Evaluation evaluate(const TorqueCohesionInput& in, double c, const BandOptions& 
 }  // namespace
 
 TorqueCohesion invert_torque(const TorqueCohesionInput& in, const BandOptions& options) {
-  in.geometry.validate();
+  validate(in.geometry);
   std::vector<std::string> errors;
   if (!(in.torque_net > 0.0 && std::isfinite(in.torque_net)))
     errors.push_back(fmt::format("measured net torque {:g} N m: must be positive and finite", in.torque_net));

@@ -22,12 +22,7 @@ namespace {
 /// The engine of a bench case, built from the scene's contact and time parameters; a
 /// bed (no rotation, omega_rot = 0) or the sheared cell.
 EngineSettings engine_settings(const scene::SceneParams& sp, simd::Level level) {
-  EngineSettings es;
-  es.dt = sp.dt;
-  es.gravity = {0, 0, -kGravity};
-  es.omega_rot = sp.omega_rot;
-  es.skin = sp.skin;
-  es.deterministic = sp.deterministic;
+  EngineSettings es = scene::engine_settings(sp, scene::Stage::Shear);
   es.simd = level;
   return es;
 }
@@ -109,10 +104,10 @@ BenchResult run_bench(const config::Config& cfg, const std::optional<std::filesy
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         Engine<Law> e(law, std::move(parts), Periodicity(sp.geom.Phi),
-                      SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal}, engine_settings(sp, level));
+                      SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal()}, engine_settings(sp, level));
         return time_engine(e, steps, warmup);
       },
-      scene::make_contact(sp));
+      sp.contact);
 }
 
 BenchResult run_bed_bench(const config::Config& cfg, const std::filesystem::path& data, std::uint64_t steps,
@@ -126,10 +121,10 @@ BenchResult run_bed_bench(const config::Config& cfg, const std::filesystem::path
       [&](const auto& law) {
         using Law = std::decay_t<decltype(law)>;
         Engine<Law> e(law, io::particles_from(d), Periodicity(),
-                      SmoothWalls{true, 0.0, c.radius, c.z_floor, sp.normal}, engine_settings(sp, level));
+                      SmoothWalls{true, 0.0, c.radius, c.z_floor, sp.normal()}, engine_settings(sp, level));
         return time_engine(e, steps, 0);
       },
-      scene::make_contact(sp));
+      sp.contact);
 }
 
 BedContainer bed_container(const io::LammpsData& d, const std::filesystem::path& data) {

@@ -2,7 +2,9 @@
 // wetshear-dem: the DEM producer (docs/physics.md §4-6).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -34,6 +36,15 @@ void check_like_key(std::vector<std::string>& errors, const std::string& option,
   if (!inf_ok && !(std::isfinite(value) && k->range.contains(value)))
     errors.push_back(fmt::format("{} {}: allowed {} {} (as {}){}", option, value, k->range.to_string(), k->unit, key,
                                  k->range.why.empty() ? "" : " (" + k->range.why + ")"));
+}
+
+/// A command-line word checked against the choices of the scene key it stands for, e.g.
+/// `contact --model` against contact.model.
+void check_like_choice(std::vector<std::string>& errors, const std::string& option, const std::string& value,
+                       const std::string& key) {
+  const ws::config::Key* k = ws::scene_schema().find(key);
+  if (std::find(k->choices.begin(), k->choices.end(), value) == k->choices.end())
+    errors.push_back(fmt::format("{} {}: expected one of {} (as {})", option, value, fmt::join(k->choices, ", "), key));
 }
 
 /// "t0,t1": exactly two numbers in s with t1 > t0 >= 0.
@@ -247,7 +258,7 @@ int main(int argc, char** argv) {
         std::cout << fmt::format("k={:.17g} kt={:.17g} gamma0={:.17g} gammat={:.17g} mu={:.17g} dt={:.17g} t_col={:.17g} "
                                  "skin={:.17g} d_p={:.17g} d_min={:.17g} d_max={:.17g} density={:.17g} g={:.17g} "
                                  "mass_mean={:.17g}",
-                                 sp.normal.k, sp.tangential.kt, sp.normal.gamma0, sp.tangential.gammat, sp.tangential.mu,
+                                 sp.normal().k, sp.tangential().kt, sp.normal().gamma0, sp.tangential().gammat, sp.tangential().mu,
                                  sp.dt, sp.t_col, sp.skin, sp.d_p, sp.d_min, sp.d_max, sp.rho, ws::kGravity,
                                  sp.mass_mean());
         if (!bench_packing.empty())
@@ -324,6 +335,7 @@ int main(int argc, char** argv) {
       tp.kc = std::strtod(kc_text.c_str(), &end);
       if (end == kc_text.c_str() || *end != '\0') throw ws::InputError("--kc " + kc_text + ": expected a number in N/m or inf");
       std::vector<std::string> errors;
+      check_like_choice(errors, "--model", tp.model, "contact.model");
       check_like_key(errors, "--diameter", tp.diameter, "particles.d_mean");
       check_like_key(errors, "--k", tp.k, "contact.k");
       check_like_key(errors, "--gamma0", tp.gamma0, "contact.gamma0");

@@ -4,11 +4,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numbers>
+#include <type_traits>
+#include <variant>
 
 #include "common/error.hpp"
-#include "common/physics/scaling.hpp"
+#include "common/physics/liquid.hpp"
 #include "dem/contact/pair.hpp"
+#include "dem/scene/params.hpp"
 
 namespace ws::dem {
 namespace {
@@ -62,35 +64,31 @@ TwoParticleResult drive(const Law& law, const TwoParticleOptions& o, double f_ma
 }  // namespace
 
 TwoParticleResult run_two_particle(const TwoParticleOptions& o) {
+  // The options that stand for scene keys (the model, diameter, k, gamma0, the liquid, kc,
+  // fmax) are checked against the scene schema by `wetshear-dem contact` (dem/main.cpp); these
+  // three belong to this scene alone.
   std::vector<std::string> errors;
   auto check = [&](bool ok, const std::string& msg) {
     if (!ok) errors.push_back(msg);
   };
-  check(o.model == "dry" || o.model == "liquid" || o.model == "linear",
-        fmt::format("--model {}: expected dry, liquid or linear", o.model));
-  check(std::isfinite(o.diameter) && o.diameter > 0, fmt::format("--diameter {}: must be > 0 m", o.diameter));
-  check(std::isfinite(o.vb_nl) && o.vb_nl >= 0, fmt::format("--vb-nl {}: must be >= 0 nl", o.vb_nl));
-  check(std::isfinite(o.gamma) && o.gamma >= 0, fmt::format("--gamma {}: must be >= 0 N/m", o.gamma));
-  check(o.theta_deg >= 0 && o.theta_deg < 90, fmt::format("--theta-deg {}: allowed [0, 90)", o.theta_deg));
-  check(o.kc > 0, fmt::format("--kc {}: must be > 0 N/m (inf allowed)", o.kc));
   check(std::isfinite(o.speed) && o.speed > 0, fmt::format("--speed {}: must be > 0 m/s", o.speed));
   check(o.rows_per_phase >= 200, fmt::format("rows per phase {}: at least 200", o.rows_per_phase));
-  check(o.k > 0 && std::isfinite(o.k), fmt::format("--k {}: must be > 0 N/m", o.k));
-  check(std::isfinite(o.gamma0) && o.gamma0 >= 0, fmt::format("--gamma0 {}: must be >= 0 kg/s", o.gamma0));
-  check(o.fmax == -1.0 || (std::isfinite(o.fmax) && o.fmax >= 0),
-        fmt::format("--fmax {}: must be >= 0 N (default: the liquid f_max)", o.fmax));
   check(o.substeps_per_phase >= o.rows_per_phase, "substeps per phase must be >= rows per phase");
   if (!errors.empty()) throw InputError(errors);
 
-  const double theta = o.theta_deg * std::numbers::pi / 180.0;
-  law::NormalLinear normal{o.k, o.gamma0};
-  law::TangentialSpring tang{o.k, o.gamma0, 0.0};
-  const double f_liquid = law::bridge_max_force(o.diameter, o.gamma, theta);  // E3
-  if (o.model == "dry") return drive(DryContact{normal, tang, {}}, o, 0.0);
-  if (o.model == "liquid")
-    return drive(LiquidContact{normal, tang, {o.gamma, theta, o.vb_nl * kNanolitre}}, o, f_liquid);
+  const auto liquid = physics::Liquid::from_keys(o.vb_nl, o.gamma, o.theta_deg);
+  const law::NormalLinear normal{o.k, o.gamma0};
+  const law::TangentialSpring tang{o.k, o.gamma0, 0.0};
+  const double f_liquid = law::bridge_max_force(o.diameter, liquid.gamma, liquid.theta);  // E3
   const double fmax = o.fmax >= 0 ? o.fmax : f_liquid;
-  return drive(LinearContact{normal, tang, {fmax, o.kc, o.diameter}}, o, fmax);
+  return std::visit(
+      [&](const auto& contact) {
+        using Adhesion = typename std::decay_t<decltype(contact)>::AdhesionLaw;
+        // The adhesive force at contact: E3 for the bridge, the linear law's f_max, none when dry.
+        const double f0 = std::is_same_v<Adhesion, law::LiquidBridge> ? f_liquid : Adhesion::kActive ? fmax : 0.0;
+        return drive(contact, o, f0);
+      },
+      scene::make_contact(o.model, normal, tang, liquid, {fmax, o.kc, o.diameter}));
 }
 
 }  // namespace ws::dem

@@ -27,6 +27,7 @@ struct Scales {
   double length() const { return d_p; }
 };
 
-inline constexpr double kNanolitre = 1e-12;  // m^3
+inline constexpr double kNanolitre = 1e-12;             // m^3
+inline constexpr double kDegree = std::numbers::pi / 180.0;  // rad
 
 }  // namespace ws

@@ -4,6 +4,8 @@
 // the yield law (E14) and the equivalent cohesion of a measured torque (E16). Any consistent
 // units: SI (lengths in m, M in m^3, stresses in Pa, torque in N m) or scaled (M* = M / d_p^3,
 // stresses in f_g / d_p^2, torque in f_g d_p).
+#include "common/physics/cell.hpp"
+
 namespace ws::physics {
 
 /// E15 split into the boundary surfaces it sums over. With a uniform yield stress tau on every
@@ -18,16 +20,17 @@ struct GeometryFactor {
   double inner_wall = 0.0;
   double rotating_bottom = 0.0;
   double static_bottom = 0.0;
-  /// E15: M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3).
+  /// E15 in its printed form, M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3):
+  /// the M of the calibration (per run and across runs).
+  double M = 0.0;
+  /// E15 as the sum of its parts: the M of the continuum model. It equals M up to round-off
+  /// (the last bits differ); each stage keeps the form its committed results were computed with.
   double total() const { return outer_wall + inner_wall + rotating_bottom + static_bottom; }
 };
 
-/// E15 by parts. H is the filling height (the measured bed height of a run, E20). No checks:
-/// the callers validate their geometry.
-GeometryFactor geometry_factor_parts(double R_o, double R_i, double R_s, double H);
-
-/// E15 in its printed form, M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3).
-double geometric_factor(double R_o, double R_i, double R_s, double H);
+/// E15 for the cell g, by parts and whole; g.H is the filling height (the measured bed height
+/// of a run, E20; CellGeometry::at_height). No checks: the callers validate their geometry.
+GeometryFactor geometry_factor(const CellGeometry& g);
 
 /// E14: T_z^macro = M (mu P_avg + c), on the footing of the net torque of E9.
 inline double macro_torque(double M, double mu, double p_avg, double c) { return M * (mu * p_avg + c); }

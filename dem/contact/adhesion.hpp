@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "common/physics/contact.hpp"
+#include "common/physics/liquid.hpp"
 #include "dem/contact/lanes.hpp"
 
 namespace ws::dem::law {
@@ -56,6 +57,7 @@ class LiquidBridge {
   LiquidBridge(double gamma, double theta, double vb)
       : gamma_(gamma), theta_(theta), vb_(vb), two_pi_gamma_cos_(2.0 * std::numbers::pi * gamma * std::cos(theta)),
         sc_(rupture_distance(vb, theta)), inv_vb_(vb > 0.0 ? 1.0 / vb : 0.0) {}
+  explicit LiquidBridge(const physics::Liquid& l) : LiquidBridge(l.gamma, l.theta, l.vb) {}
   double gamma() const { return gamma_; }
   double theta() const { return theta_; }
   double vb() const { return vb_; }

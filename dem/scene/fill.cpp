@@ -225,16 +225,12 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   insert(p, n_target, sp.d_max);
   const double z_top = sp.d_max + n_target * v_mean / (0.25 * area);
   // Settle with the dry law (packings are shared by runs that differ in adhesion).
-  EngineSettings es;
-  es.dt = sp.fill_dt;  // fill.dt_over_tcol: the packing does not depend on the shear's time step
-  es.gravity = {0, 0, -kGravity};
-  es.skin = sp.skin;
-  es.drag = sp.fill_drag;
-  SmoothWalls walls{true, g.R_i, g.R_o, 0.0, sp.normal};
+  const EngineSettings es = engine_settings(sp, Stage::Settle);
+  SmoothWalls walls{true, g.R_i, g.R_o, 0.0, sp.normal()};
   const double e_ref = sp.mass_mean() * kGravity * sp.d_p;
   Packing pk;
   auto settle = [&](Particles parts, double t_min, const std::string& stage) {
-    Engine<DryContact> e(DryContact{sp.normal, sp.tangential, {}}, std::move(parts), per, walls, es);
+    Engine<DryContact> e(DryContact{sp.normal(), sp.tangential(), {}}, std::move(parts), per, walls, es);
     std::size_t nfree = 0;
     for (auto k : e.particles().kind) nfree += k == Kind::Free;
     for (;;) {

@@ -10,13 +10,15 @@
 
 #include "common/error.hpp"
 #include "common/physics/scaling.hpp"
+#include "dem/engine.hpp"
 #include "dem/periodicity.hpp"
 #include "dem/validate.hpp"
 #include "common/physics/timestep.hpp"
+#include "common/scene_schema.hpp"
 
 namespace ws::dem::scene {
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = kDegree;
 constexpr double kMaxSteps = 1e12;       ///< steps of a run or a settling (the counter is exact far beyond)
 constexpr double kMaxRows = 1e7;         ///< time-series rows or output files of one run
 constexpr double kMaxParticles = 5e7;    ///< particles of a cell, nodes of a field grid
@@ -59,46 +61,50 @@ std::string wedge_problem(const CellGeometry& g, double reach, double d_max) {
 
 double SceneParams::mass_mean() const { return rho * std::numbers::pi / 6.0 * d_p * d_p * d_p; }
 
+const law::NormalLinear& SceneParams::normal() const {
+  return std::visit([](const auto& law) -> const law::NormalLinear& { return law.normal; }, contact);
+}
+
+const law::TangentialSpring& SceneParams::tangential() const {
+  return std::visit([](const auto& law) -> const law::TangentialSpring& { return law.tangential; }, contact);
+}
+
 double SceneParams::max_range() const {
   const double r = 0.5 * d_max;  // the largest effective radius
-  if (model == "liquid") return liquid.range(r);
-  if (model == "linear") return linear.range(r);
-  return 0.0;
+  return std::visit([&](const auto& law) { return law.range(r); }, contact);
 }
 
 double SceneParams::f_max() const {
-  if (model == "liquid") return liquid.contact_force(0.5 * d_p);
-  if (model == "linear") return linear.contact_force(0.5 * d_p);
-  return 0.0;
+  return std::visit(
+      [&](const auto& law) {
+        if constexpr (std::decay_t<decltype(law)>::AdhesionLaw::kActive) return law.adhesion.contact_force(0.5 * d_p);
+        else return 0.0;
+      },
+      contact);
 }
 
 double SceneParams::rupture() const {
-  if (model == "liquid") return liquid.range(0.5 * d_p);
-  if (model == "linear") return linear.range(0.5 * d_p);
-  return 0.0;
+  return std::visit([&](const auto& law) { return law.range(0.5 * d_p); }, contact);
 }
 
 SceneParams params_from(const config::Config& c) {
   SceneParams s;
   std::vector<std::string> errors;
   const double scale = c.real("geometry.scale");
-  s.geom = {scale * c.real("geometry.R_o"), scale * c.real("geometry.R_i"), scale * c.real("geometry.R_s"),
-            scale * c.real("geometry.H"), c.real("geometry.phi_deg") * kDeg};
+  s.geom = scene_geometry(c);
   s.d_p = c.real("particles.d_mean");
   const double ratio = c.real("particles.size_ratio");
   s.d_min = 2.0 * s.d_p / (1.0 + ratio);  // uniform in [d_min, ratio d_min] with mean d_p (§4.2)
   s.d_max = ratio * s.d_min;
   s.rho = c.real("particles.density");
-  s.normal = {c.real("contact.k"), c.real("contact.gamma0")};
-  s.tangential = {c.real("contact.kt_over_k") * s.normal.k, c.real("contact.gammat_over_gamma0") * s.normal.gamma0,
-                  c.real("contact.mu_p")};
-  s.model = c.str("contact.model");
-  const double theta = c.real("liquid.theta_deg") * kDeg;
-  const double gamma = c.real("liquid.gamma");
-  s.liquid = {gamma, theta, c.real("liquid.vb_nl") * kNanolitre};
-  const double fmax = c.is_auto("linear.fmax") ? law::bridge_max_force(s.d_p, gamma, theta)  // E3
+  const law::NormalLinear normal{c.real("contact.k"), c.real("contact.gamma0")};
+  const law::TangentialSpring tangential{c.real("contact.kt_over_k") * normal.k,
+                                         c.real("contact.gammat_over_gamma0") * normal.gamma0, c.real("contact.mu_p")};
+  const auto liquid = physics::Liquid::from_keys(c.real("liquid.vb_nl"), c.real("liquid.gamma"), c.real("liquid.theta_deg"));
+  const double fmax = c.is_auto("linear.fmax") ? law::bridge_max_force(s.d_p, liquid.gamma, liquid.theta)  // E3
                                                : c.real("linear.fmax");
-  s.linear = {fmax, c.real("linear.kc"), s.d_p, c.boolean("linear.size_scaled")};
+  s.contact = make_contact(c.str("contact.model"), normal, tangential, liquid,
+                           {fmax, c.real("linear.kc"), s.d_p, c.boolean("linear.size_scaled")});
   s.omega_rot = 2.0 * std::numbers::pi * c.real("drive.f_rot");
   s.skin = c.real("neighbours.skin") * s.d_p;
   s.t_end = c.real("time.t_end");
@@ -131,10 +137,10 @@ SceneParams params_from(const config::Config& c) {
                                  2.0 * s.d_p));
   // The neighbour list's largest centre-to-centre cut: 2 r_max + rupture distance + skin.
   if (const std::string w = wedge_problem(g, s.d_max + s.max_range() + s.skin, s.d_max); !w.empty()) errors.push_back(w);
-  s.t_col = physics::collision_time(s.normal.k, s.normal.gamma0, 0.5 * s.mass_mean());  // E25, two mean particles
+  s.t_col = physics::collision_time(normal.k, normal.gamma0, 0.5 * s.mass_mean());  // E25, two mean particles
   s.dt = c.real("time.dt_over_tcol") * s.t_col;
   const double m_min = s.rho * std::numbers::pi / 6.0 * s.d_min * s.d_min * s.d_min;
-  s.dt_limit = physics::stability_limit(s.normal.k, s.tangential.kt, s.normal.gamma0, m_min);
+  s.dt_limit = physics::stability_limit(normal.k, tangential.kt, normal.gamma0, m_min);
   s.fill_dt = c.real("fill.dt_over_tcol") * s.t_col;
   // The derived quantities, each blamed on the keys it comes from (a NaN must not reach a
   // message about another key).
@@ -144,11 +150,11 @@ SceneParams params_from(const config::Config& c) {
     throw InputError(errors);
   }
   if (!std::isfinite(s.t_col)) {
-    const double m_r = 0.5 * s.mass_mean(), critical = 2.0 * std::sqrt(s.normal.k * m_r);
+    const double m_r = 0.5 * s.mass_mean(), critical = 2.0 * std::sqrt(normal.k * m_r);
     errors.push_back(fmt::format(
         "contact.gamma0 = {} kg/s with contact.k = {} N/m: the contact of two mean particles (reduced mass {:.4g} kg) "
         "is overdamped, so it has no collision time t_col to set the time step (§5.5); allowed contact.gamma0 < "
-        "2 sqrt(k m_r) = {:.4g} kg/s, or a larger contact.k", s.normal.gamma0, s.normal.k, m_r, critical));
+        "2 sqrt(k m_r) = {:.4g} kg/s, or a larger contact.k", normal.gamma0, normal.k, m_r, critical));
     throw InputError(errors);
   }
   for (const auto& [key, dt] : {std::pair{"time.dt_over_tcol", s.dt}, std::pair{"fill.dt_over_tcol", s.fill_dt}})
@@ -157,7 +163,7 @@ SceneParams params_from(const config::Config& c) {
           "{} = {}: the time step {:.4g} s is above the stability limit {:.4g} s of the stiffest, lightest "
           "pair (d_min = {:.4g} m); allowed {} <= {:.4g} (§5.5)",
           key, dt / s.t_col, dt, s.dt_limit, s.d_min, key, s.dt_limit / s.t_col));
-  if (s.model == "linear" && !(fmax > 0))
+  if (std::holds_alternative<LinearContact>(s.contact) && !(fmax > 0))
     errors.push_back("linear.fmax: the linear model needs f_max > 0 (set linear.fmax or liquid.gamma > 0)");
   // Counts that must fit the integers and the memory they are kept in.
   const double steps = s.t_end / s.dt, fill_steps = s.fill_t_max / s.fill_dt;
@@ -196,13 +202,13 @@ SceneParams params_from(const config::Config& c) {
     // area d_p^2 (the solid fraction ~0.6 lowers it, force chains raise it), overlap F / k. A run refuses start overlaps
     // above kMaxStartOverlap of the smaller diameter (validate_particles), so a fill whose
     // settled bed would exceed it is refused here, before the compute.
-    const double overlap = s.rho * kGravity * g.H * s.d_p * s.d_p / s.normal.k;
+    const double overlap = s.rho * kGravity * g.H * s.d_p * s.d_p / normal.k;
     if (!(overlap <= kMaxStartOverlap * s.d_min))
       errors.push_back(fmt::format(
           "contact.k = {} N/m with particles.density = {} kg/m^3 and geometry.H = {:.4g} m (scaled): the settled bed "
           "would overlap by about {:.3g} of the smallest diameter under its own weight, more than the {} a run "
           "accepts at its start; allowed contact.k >= {:.4g} N/m (or a lighter or lower bed)",
-          s.normal.k, s.rho, g.H, overlap / s.d_min, kMaxStartOverlap, s.normal.k * overlap / (kMaxStartOverlap * s.d_min)));
+          normal.k, s.rho, g.H, overlap / s.d_min, kMaxStartOverlap, normal.k * overlap / (kMaxStartOverlap * s.d_min)));
   }
   if (const std::string& name = c.str("scene.name"); name.size() > kMaxNameLength)
     errors.push_back(fmt::format("scene.name = \"{}...\": {} characters; allowed at most {} (stored as an attribute)",
@@ -214,10 +220,28 @@ SceneParams params_from(const config::Config& c) {
   return s;
 }
 
-AnyContact make_contact(const SceneParams& sp) {
-  if (sp.model == "liquid") return LiquidContact{sp.normal, sp.tangential, sp.liquid};
-  if (sp.model == "linear") return LinearContact{sp.normal, sp.tangential, sp.linear};
-  return DryContact{sp.normal, sp.tangential, {}};
+AnyContact make_contact(const std::string& model, const law::NormalLinear& normal,
+                        const law::TangentialSpring& tangential, const physics::Liquid& liquid,
+                        const law::LinearAdhesion& linear) {
+  if (model == "dry") return DryContact{normal, tangential, {}};
+  if (model == "liquid") return LiquidContact{normal, tangential, law::LiquidBridge(liquid)};
+  if (model == "linear") return LinearContact{normal, tangential, linear};
+  throw InputError(fmt::format("contact model '{}': expected dry, liquid or linear", model));
+}
+
+EngineSettings engine_settings(const SceneParams& sp, Stage stage) {
+  EngineSettings es;
+  es.gravity = {0, 0, -kGravity};
+  es.skin = sp.skin;
+  if (stage == Stage::Settle) {
+    es.dt = sp.fill_dt;  // fill.dt_over_tcol: the packing does not depend on the shear's time step
+    es.drag = sp.fill_drag;
+  } else {
+    es.dt = sp.dt;
+    es.omega_rot = sp.omega_rot;
+    es.deterministic = sp.deterministic;
+  }
+  return es;
 }
 
 bool defines_packing(const std::string& key) {

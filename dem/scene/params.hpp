@@ -9,24 +9,31 @@
 #include <variant>
 
 #include "common/config.hpp"
+#include "common/physics/cell.hpp"
+#include "common/physics/liquid.hpp"
 #include "common/physics/scaling.hpp"
 #include "dem/contact/pair.hpp"
 
+namespace ws::dem {
+struct EngineSettings;  // dem/engine.hpp
+}  // namespace ws::dem
+
 namespace ws::dem::scene {
 
-struct CellGeometry {
-  double R_o = 0, R_i = 0, R_s = 0, H = 0;  ///< [m], scaled
-  double Phi = 0;                           ///< wedge angle [rad]
-};
+using physics::CellGeometry;  ///< [m], scaled by geometry.scale; Phi the wedge [rad]
+
+using AnyContact = std::variant<DryContact, LiquidContact, LinearContact>;
+/// The one place where the model name (contact.model: dry, liquid or linear; InputError for
+/// another) picks a law. Names are resolved at set-up, never in the time loop; everything
+/// after dispatches on the variant with std::visit.
+AnyContact make_contact(const std::string& model, const law::NormalLinear& normal,
+                        const law::TangentialSpring& tangential, const physics::Liquid& liquid,
+                        const law::LinearAdhesion& linear);
 
 struct SceneParams {
   CellGeometry geom;
   double d_p = 0, d_min = 0, d_max = 0, rho = 0;  ///< diameters [m], density [kg/m^3]
-  law::NormalLinear normal;
-  law::TangentialSpring tangential;
-  std::string model;  ///< dry | liquid | linear
-  law::LiquidBridge liquid;
-  law::LinearAdhesion linear;
+  AnyContact contact;  ///< the law contact.model chose, with its parameters
   double omega_rot = 0;                 ///< [rad/s]
   double t_col = 0, dt = 0, dt_limit = 0;  ///< [s]
   double skin = 0;                      ///< [m]
@@ -41,6 +48,8 @@ struct SceneParams {
   double cg_width = 0, cg_spacing = 0, cg_t_start = 0, cg_interval = 0;  ///< [m], [m], [s], [s]
 
   Scales scales() const { return {d_p, rho, kGravity}; }
+  const law::NormalLinear& normal() const;          ///< of the chosen law (every law has the same)
+  const law::TangentialSpring& tangential() const;  ///< of the chosen law
   double mass_mean() const;  ///< mass of a sphere of diameter d_p [kg]
   double max_range() const;  ///< largest adhesive range of any pair [m]
   double f_max() const;      ///< adhesive force at contact of two mean particles [N]
@@ -50,9 +59,11 @@ struct SceneParams {
 /// Derive and cross-check; InputError lists every problem with the keys involved.
 SceneParams params_from(const config::Config& cfg);
 
-using AnyContact = std::variant<DryContact, LiquidContact, LinearContact>;
-/// The one place where the model name picks a law (names are resolved at set-up, never in the time loop).
-AnyContact make_contact(const SceneParams& sp);
+/// What the engine of the cell runs with: the shear (time.dt_over_tcol, the rotation,
+/// run.deterministic) or the settling of the fill (fill.dt_over_tcol, the fill's drag, nothing
+/// turning, always the deterministic sum: run.deterministic does not define a packing).
+enum class Stage { Shear, Settle };
+EngineSettings engine_settings(const SceneParams& sp, Stage stage);
 
 /// Keys that define a settled packing (geometry, particles, the dry contact, fill, seed).
 bool defines_packing(const std::string& key);

@@ -401,13 +401,8 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
   const std::string fp =
       fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); }) + "packing_sha256=" + packing_sha + "\n";
   const Periodicity per(sp.geom.Phi);
-  const SmoothWalls walls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal};
-  EngineSettings es;
-  es.dt = sp.dt;
-  es.gravity = {0, 0, -kGravity};
-  es.omega_rot = sp.omega_rot;
-  es.skin = sp.skin;
-  es.deterministic = sp.deterministic;
+  const SmoothWalls walls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal()};
+  const EngineSettings es = engine_settings(sp, Stage::Shear);
 
   const auto steps_of = [&](double interval) {
     return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / sp.dt)));
@@ -610,7 +605,7 @@ std::vector<std::filesystem::path> run_sidecars(const std::filesystem::path& out
 RunStatus run_split_bottom(const config::Config& cfg, const RunOptions& opts) {
   const SceneParams sp = params_from(cfg);
   if (sp.threads > 0) omp_set_num_threads(sp.threads);
-  return std::visit([&](const auto& law) { return shear(law, cfg, sp, opts); }, make_contact(sp));
+  return std::visit([&](const auto& law) { return shear(law, cfg, sp, opts); }, sp.contact);
 }
 
 Plan plan_run(const config::Config& cfg, const std::optional<std::filesystem::path>& packing) {

@@ -151,7 +151,7 @@ TEST(Cli, RunAndLawsEndToEnd) {
   // E16 with the run's own mu equals c* when the torque is M (mu P_avg + c); here it is not, check the formula
   const double M_star = one["geometry"]["M_star"], P_avg = one["band"]["P_avg_star"];
   EXPECT_NEAR(one["torque"]["c_eq_star"].get<double>(), T / M_star - mu * P_avg, 1e-9 * std::abs(T / M_star));
-  EXPECT_NEAR(M_star, geometric_factor(0.110, 0.0147, 0.085, s.H_bed) / std::pow(2.2e-3, 3), 1e-6);  // E15 at the bed height
+  EXPECT_NEAR(M_star, geometry_factor({0.110, 0.0147, 0.085, s.H_bed}).M / std::pow(2.2e-3, 3), 1e-6);  // E15 at the bed height
 
   // Across runs.
   const fs::path laws = d / "LAWS.json";

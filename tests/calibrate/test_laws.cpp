@@ -35,7 +35,7 @@ struct Truth {
 
 double m_star() {
   const ws::Scales sc;
-  return geometric_factor(0.110, 0.0147, 0.085, 0.040) / std::pow(sc.d_p, 3);
+  return geometry_factor({0.110, 0.0147, 0.085, 0.040}).M / std::pow(sc.d_p, 3);
 }
 
 std::string key(double v) { return fmt::format("{:.6g}", v); }
@@ -67,7 +67,8 @@ std::vector<RunSummary> sweep(unsigned seed, double sigma_c, bool energy = false
       r.torque = macro_torque(M, t.mu, t.p_avg, c) + sigma_T * N(rng);  // E14
       r.torque_se = sigma_T;
       r.solid_fraction = 0.6;
-      r.geometry = {0.110, 0.0147, 0.085, 0.040, std::numbers::pi / 6, 0.040};
+      r.geometry = {0.110, 0.0147, 0.085, 0.040, std::numbers::pi / 6};
+      r.H_bed = 0.040;
       r.M_star = M;
       out.push_back(r);
     }

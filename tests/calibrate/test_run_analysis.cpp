@@ -54,11 +54,11 @@ TEST(RunAnalysis, GeometricFactorUsesTheBedHeight) {
   const auto b = analyse(s, "bed36")["geometry"];
   // E15: M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3); dM/dH = 2 pi (R_o^2 - R_i^2).
   const double dMdH = 2.0 * M_PI * (s.R_o * s.R_o - s.R_i * s.R_i);
-  EXPECT_NEAR(a["M_m3"].get<double>(), geometric_factor(s.R_o, s.R_i, s.R_s, 0.039), 1e-15);
+  EXPECT_NEAR(a["M_m3"].get<double>(), geometry_factor({s.R_o, s.R_i, s.R_s, 0.039}).M, 1e-15);
   EXPECT_NEAR(a["M_m3"].get<double>() - b["M_m3"].get<double>(), dMdH * 0.003, 1e-12);
   EXPECT_NEAR(a["H_bed_m"].get<double>(), 0.039, 0.0);
   EXPECT_NEAR(a["H_m"].get<double>(), 0.040, 0.0);  // the nominal height is reported beside it
-  EXPECT_NEAR(a["M_nominal_H_m3"].get<double>(), geometric_factor(s.R_o, s.R_i, s.R_s, 0.040), 1e-15);
+  EXPECT_NEAR(a["M_nominal_H_m3"].get<double>(), geometry_factor({s.R_o, s.R_i, s.R_s, 0.040}).M, 1e-15);
   EXPECT_GT(a["M_nominal_H_m3"].get<double>() - a["M_m3"].get<double>(), 0.5 * dMdH * 0.001);
 }
 

@@ -13,8 +13,8 @@ Schema make_schema() {
   Schema s("test");
   s.real("contact.k", "N/m", "120", Range::positive(), "stiffness");
   s.real("contact.mu_p", "1", "0.01", Range::closed(0, 10), "friction");
-  s.real("linear.kc", "N/m", "1.0", Range::positive(), "adhesive stiffness", true);
-  s.real("linear.fmax", "N", "auto", Range::non_negative(), "max force", false, true);
+  s.real("linear.kc", "N/m", "1.0", Range::positive(), "adhesive stiffness", {.allow_inf = true});
+  s.real("linear.fmax", "N", "auto", Range::non_negative(), "max force", {.allow_auto = true});
   s.integer("run.seed", "1", Range::closed(0, 100), "seed");
   s.choice("contact.model", {"dry", "liquid", "linear"}, "liquid", "model");
   s.boolean("run.flag", "false", "a flag");

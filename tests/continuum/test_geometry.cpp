@@ -16,7 +16,7 @@ TEST(GeometryFactor, ReferenceCellMatchesHandCalculation) {
   const double hand = 3.208604339138522558519e-3;
   const wc::GeometryFactor m = wc::geometry_factor(g);
   EXPECT_NEAR(m.total(), hand, 1e-12 * hand);
-  EXPECT_NEAR(wc::geometry_factor_e15(g), hand, 1e-12 * hand);
+  EXPECT_NEAR(m.M, hand, 1e-12 * hand);
   // Parts (same hand calculation), with the signs of E9: rotating +, static -.
   EXPECT_NEAR(m.outer_wall, 3.041061688674919855e-3, 1e-12 * hand);
   EXPECT_NEAR(m.inner_wall, -5.430934052113747367e-5, 1e-12 * hand);
@@ -32,7 +32,7 @@ TEST(GeometryFactor, ScalesAsLengthCubed) {
 }
 
 TEST(GeometryFactor, RejectsInconsistentRadii) {
-  EXPECT_THROW(wc::geometry_factor({0.05, 0.0147, 0.085, 0.04}), ws::InputError);  // R_o < R_s
-  EXPECT_THROW(wc::geometry_factor({0.11, 0.09, 0.085, 0.04}), ws::InputError);    // R_i > R_s
-  EXPECT_THROW(wc::geometry_factor({0.11, 0.0147, 0.085, 0.0}), ws::InputError);   // H = 0
+  EXPECT_THROW(wc::validate({0.05, 0.0147, 0.085, 0.04}), ws::InputError);  // R_o < R_s
+  EXPECT_THROW(wc::validate({0.11, 0.09, 0.085, 0.04}), ws::InputError);    // R_i > R_s
+  EXPECT_THROW(wc::validate({0.11, 0.0147, 0.085, 0.0}), ws::InputError);   // H = 0
 }

@@ -207,10 +207,12 @@ TEST(TwoParticleScene, LoopShapeAndRowCounts) {
 }
 
 TEST(TwoParticleScene, BadOptionsAreRejectedTogether) {
+  // The scene's own options; those that stand for scene keys are the command line's to check
+  // (SchemaDoc.ContactOptionsAreCheckedLikeTheirSceneKeys).
   TwoParticleOptions o;
-  o.model = "wet";
-  o.diameter = -1.0;
-  o.vb_nl = NAN;
+  o.speed = NAN;
+  o.rows_per_phase = 10;
+  o.substeps_per_phase = 5;
   try {
     run_two_particle(o);
     FAIL();

@@ -179,8 +179,8 @@ TEST(Extremes, ParticleAtTheSeamNextToTheInnerWall) {
   s.gravity = {0, 0, -ws::kGravity};
   s.omega_rot = sp.omega_rot;
   s.skin = sp.skin;
-  Engine<LiquidContact> e(std::get<LiquidContact>(scene::make_contact(sp)), p, Periodicity(sp.geom.Phi),
-                          SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal}, s);
+  Engine<LiquidContact> e(std::get<LiquidContact>(sp.contact), p, Periodicity(sp.geom.Phi),
+                          SmoothWalls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal()}, s);
   for (int k = 0; k < 3000; ++k) e.step();
   const auto& q = e.particles();
   for (std::size_t i = 0; i < q.size(); ++i) {

@@ -38,6 +38,25 @@ TEST(SchemaDoc, RunHelpListsEveryKeyWithUnitDefaultAndRange) {
   EXPECT_NE(help.find("[N/m] default 120 range (0, 1e+09]"), std::string::npos) << help;
 }
 
+TEST(SchemaDoc, ContactOptionsAreCheckedLikeTheirSceneKeys) {
+  // `wetshear-dem contact`: each option that stands for a scene key gets that key's range (or
+  // choices), all problems at once, exit 2.
+  const std::string cmd = std::string(WS_BINARY_DIR) +
+                          "/bin/wetshear-dem contact --diameter -1 --vb-nl -2 --gamma 11 --theta-deg 95 "
+                          "--kc 0 --k 0 --gamma0 -1 --model linear --fmax -1 2>&1";
+  const auto [msg, status] = capture(cmd);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << msg;
+  for (const char* expected :
+       {"--diameter -1: allowed [1e-06, 1] m (as particles.d_mean)", "--vb-nl -2: allowed [0, 100000] nl (as liquid.vb_nl)",
+        "--gamma 11: allowed [0, 10] N/m (as liquid.gamma)", "--theta-deg 95: allowed [0, 90) deg (as liquid.theta_deg)",
+        "--kc 0: allowed (0, inf] N/m (as linear.kc)", "--k 0: allowed (0, 1e+09] N/m (as contact.k)",
+        "--gamma0 -1: allowed [0, 1000] kg/s (as contact.gamma0)", "--fmax -1: allowed [0, inf] N (as linear.fmax)"})
+    EXPECT_NE(msg.find(expected), std::string::npos) << expected << "\n" << msg;
+  const auto [wet, wet_status] = capture(std::string(WS_BINARY_DIR) + "/bin/wetshear-dem contact --model wet 2>&1");
+  EXPECT_EQ(WEXITSTATUS(wet_status), 2) << wet;
+  EXPECT_NE(wet.find("--model wet: expected one of dry, liquid, linear (as contact.model)"), std::string::npos) << wet;
+}
+
 TEST(SchemaDoc, BadSceneFileGivesAllErrorsExitCode2AndNoOutput) {
   const std::string dir = ::testing::TempDir();
   const std::string scene = dir + "/bad_scene.toml", out = dir + "/bad_run.h5";

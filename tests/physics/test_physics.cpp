@@ -7,7 +7,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/physics/cell.hpp"
 #include "common/physics/contact.hpp"
+#include "common/physics/liquid.hpp"
 #include "common/physics/scaling.hpp"
 #include "common/physics/timestep.hpp"
 #include "common/physics/torque.hpp"
@@ -114,18 +116,48 @@ TEST(Physics, ScalesE19) {
   EXPECT_NEAR(0.02 / sc.surface_tension(), 0.40224162330198227, 1e-13);  // gamma* of physics.md §11
 }
 
+TEST(Physics, LiquidFromTheKeysUnits) {
+  // The scene keys' units to SI, by hand: 14 nl = 14e-12 m^3 = 1.4e-11 m^3; 20 deg = pi/9 rad.
+  const ph::Liquid l = ph::Liquid::from_keys(14.0, 0.020, 20.0);
+  EXPECT_NEAR(l.vb, 1.4e-11, 1e-26);
+  EXPECT_EQ(l.gamma, 0.020);
+  EXPECT_NEAR(l.theta, 0.3490658503988659153847381536977, 1e-16);
+  EXPECT_EQ(l.theta, kTheta);  // bitwise the reference angle the DEM has always used
+  const ph::Liquid right = ph::Liquid::from_keys(1000.0, 0.072, 90.0);
+  EXPECT_NEAR(right.vb, 1e-9, 1e-24);  // 1000 nl = 1 microlitre = 1e-9 m^3
+  EXPECT_NEAR(right.theta, kPi / 2.0, 1e-16);
+  EXPECT_EQ(ph::Liquid::from_keys(0.0, 0.0, 0.0).vb, 0.0);
+}
+
+TEST(Physics, GeometryFactorByHandE15) {
+  // R_o = 1, R_i = 0, R_s = 1/2, H = 1 (m), by hand: outer wall 2 pi, inner wall 0, rotating
+  // bottom (2/3) pi (1 - 1/8) = (7/12) pi, static bottom -(2/3) pi (1/8) = -(1/12) pi;
+  // M = 2 pi + (2/3) pi (1 + 0 - 2/8) = (5/2) pi = 7.853981633974483 m^3.
+  const ph::GeometryFactor m = ph::geometry_factor({1.0, 0.0, 0.5, 1.0});
+  EXPECT_NEAR(m.M, 7.853981633974483096, 1e-15);
+  EXPECT_NEAR(m.total(), 7.853981633974483096, 1e-15);
+  EXPECT_NEAR(m.outer_wall, 2.0 * kPi, 1e-15);
+  EXPECT_EQ(m.inner_wall, 0.0);
+  EXPECT_NEAR(m.rotating_bottom, 7.0 / 12.0 * kPi, 1e-15);
+  EXPECT_NEAR(m.static_bottom, -1.0 / 12.0 * kPi, 1e-15);
+  // The cell at another filling height: only H changes (E15 is linear in H, slope 2 pi (R_o^2 - R_i^2)).
+  const ph::CellGeometry cell{1.0, 0.0, 0.5, 1.0};
+  EXPECT_NEAR(ph::geometry_factor(cell.at_height(2.0)).M - m.M, 2.0 * kPi, 1e-14);
+  EXPECT_EQ(cell.at_height(2.0).R_s, 0.5);
+}
+
 TEST(Physics, GeometryFactorAndTorqueE14E15E16) {
   // Reference cell, H = 40 mm: M = 3.2086043391e-3 m^3 (docs/continuum.md); H_bed = 39 mm: 3.13394e-3.
-  EXPECT_NEAR(ph::geometric_factor(0.110, 0.0147, 0.085, 0.040), 3.208604339138522e-3, 1e-15);
-  EXPECT_NEAR(ph::geometric_factor(0.110, 0.0147, 0.085, 0.039), 3.133935530434677e-3, 1e-15);
-  const ph::GeometryFactor p = ph::geometry_factor_parts(0.110, 0.0147, 0.085, 0.040);
-  EXPECT_NEAR(p.total(), ph::geometric_factor(0.110, 0.0147, 0.085, 0.040), 1e-17);
+  EXPECT_NEAR(ph::geometry_factor({0.110, 0.0147, 0.085, 0.040}).M, 3.208604339138522e-3, 1e-15);
+  EXPECT_NEAR(ph::geometry_factor({0.110, 0.0147, 0.085, 0.039}).M, 3.133935530434677e-3, 1e-15);
+  const ph::GeometryFactor p = ph::geometry_factor({0.110, 0.0147, 0.085, 0.040});
+  EXPECT_NEAR(p.total(), ph::geometry_factor({0.110, 0.0147, 0.085, 0.040}).M, 1e-17);
   EXPECT_NEAR(p.outer_wall, 2.0 * kPi * 0.040 * 0.110 * 0.110, 1e-17);
   EXPECT_LT(p.inner_wall, 0.0);     // static parts count negative
   EXPECT_LT(p.static_bottom, 0.0);
   EXPECT_GT(p.rotating_bottom, 0.0);
   // dM/dH = 2 pi (R_o^2 - R_i^2): the filling height enters linearly.
-  const double dM = ph::geometric_factor(0.110, 0.0147, 0.085, 0.040) - ph::geometric_factor(0.110, 0.0147, 0.085, 0.039);
+  const double dM = ph::geometry_factor({0.110, 0.0147, 0.085, 0.040}).M - ph::geometry_factor({0.110, 0.0147, 0.085, 0.039}).M;
   EXPECT_NEAR(dM, 2.0 * kPi * 0.001 * (0.110 * 0.110 - 0.0147 * 0.0147), 1e-17);
   // E14 and E16 are inverse to each other.
   const double M = 3.2e-3, mu = 0.16, P = 250.0, c = 14.0;
