@@ -50,10 +50,8 @@ std::vector<double> parse_volumes(const std::string& text) {
 int main(int argc, char** argv) {
   return ws::cli::guarded_main("wetshear-calibrate", [&]() -> int {
     CLI::App app{"wetshear-calibrate: fit the yield law and the cohesion and torque laws from DEM run files"};
-    app.set_version_flag("--version", ws::cli::version_string("wetshear-calibrate"));
-    app.require_subcommand(1);
     ws::cli::Verbosity verb;
-    ws::cli::add_verbosity_flags(app, verb);
+    ws::cli::add_program_options(app, "wetshear-calibrate", verb);
 
     // run
     auto* run = app.add_subcommand("run", "analyse DEM run files: shear band, yield law (E8), torque, band shape");

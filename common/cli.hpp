@@ -20,10 +20,13 @@ struct Verbosity {
   bool quiet = false;    ///< errors only: no progress, no warnings, no list of written files
   bool verbose = false;  ///< also what is done: inputs, derived parameters, results
 };
-/// Add -q/--quiet and -v/--verbose to the program (call before adding subcommands: they are
-/// accepted after the subcommand too, `wetshear-dem run ... -q`). App is a CLI::App.
+/// The start of every program's command line (App a CLI::App; call before adding the
+/// subcommands): --version, exactly one subcommand, and -q/--quiet, -v/--verbose into v, which
+/// are accepted after the subcommand too (`wetshear-dem run ... -q`).
 template <class App>
-void add_verbosity_flags(App& app, Verbosity& v) {
+void add_program_options(App& app, const std::string& program, Verbosity& v) {
+  app.set_version_flag("--version", version_string(program));
+  app.require_subcommand(1);
   app.fallthrough();
   app.add_flag("-q,--quiet", v.quiet, "print only errors: no progress, warnings or list of written files");
   app.add_flag("-v,--verbose", v.verbose, "also print inputs, derived parameters and results");

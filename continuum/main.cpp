@@ -134,10 +134,8 @@ int run_predict(const PredictArgs& a) {
 int main(int argc, char** argv) {
   return ws::cli::guarded_main("wetshear-continuum", [&]() -> int {
     CLI::App app{"wetshear-continuum: predict the shear band and the torque from fitted laws"};
-    app.set_version_flag("--version", ws::cli::version_string("wetshear-continuum"));
-    app.require_subcommand(1);
     ws::cli::Verbosity verb;
-    ws::cli::add_verbosity_flags(app, verb);
+    ws::cli::add_program_options(app, "wetshear-continuum", verb);
 
     wc::CellGeometry g;
     auto* gf = app.add_subcommand("geometry-factor", "print M of E15 and its boundary parts as JSON [m^3]");

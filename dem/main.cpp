@@ -77,13 +77,11 @@ int main(int argc, char** argv) {
     }
   return ws::cli::guarded_main("wetshear-dem", [&]() -> int {
     CLI::App app{"wetshear-dem: discrete element simulations of wet granular materials in a split-bottom ring shear cell"};
-    app.set_version_flag("--version", ws::cli::version_string("wetshear-dem"));
-    app.require_subcommand(1);
+    ws::cli::Verbosity verb;
+    ws::cli::add_program_options(app, "wetshear-dem", verb);
     // --preset NAME: the scenes beside this binary (installed: PREFIX/share/wetshear/scenes), else the source tree's.
     const std::filesystem::path presets = ws::dem::preset_dir(ws::dem::self_path(argv[0]), WS_SOURCE_DIR);
     const std::string preset_help = "scene preset: " + ws::dem::preset_list(presets) + " (in " + presets.string() + ")";
-    ws::cli::Verbosity verb;
-    ws::cli::add_verbosity_flags(app, verb);
 
     auto* schema_cmd = app.add_subcommand("schema", "print the scene configuration reference");
     bool markdown = false;
