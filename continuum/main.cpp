@@ -80,9 +80,9 @@ int run_predict(const PredictArgs& a) {
   in.scales.rho = scene.real("particles.density");
   in.scales.g = laws.scales.g;
   const bool dry = scene.str("contact.model") == "dry";
-  in.liquid.vb = a.vb_nl.value_or(scene.real("liquid.vb_nl")) * ws::kNanolitre;
-  in.liquid.gamma = dry && !a.gamma ? 0.0 : a.gamma.value_or(scene.real("liquid.gamma"));
-  in.liquid.theta = scene.real("liquid.theta_deg") * std::numbers::pi / 180.0;
+  in.liquid = ws::physics::Liquid::from_keys(a.vb_nl.value_or(scene.real("liquid.vb_nl")),
+                                             dry && !a.gamma ? 0.0 : a.gamma.value_or(scene.real("liquid.gamma")),
+                                             scene.real("liquid.theta_deg"));
   if (!a.density_from.empty()) {
     in.density = wc::read_density_column(a.density_from);
     in.density_source = a.density_from;
@@ -139,10 +139,8 @@ int run_predict(const PredictArgs& a) {
 int main(int argc, char** argv) {
   return ws::cli::guarded_main("wetshear-continuum", [&]() -> int {
     CLI::App app{"wetshear-continuum: predict the shear band and the torque from fitted laws"};
-    app.set_version_flag("--version", ws::cli::version_string("wetshear-continuum"));
-    app.require_subcommand(1);
     ws::cli::Verbosity verb;
-    ws::cli::add_verbosity_flags(app, verb);
+    ws::cli::add_program_options(app, "wetshear-continuum", verb);
 
     wc::CellGeometry g;
     auto* gf = app.add_subcommand("geometry-factor", "print M of E15 and its boundary parts as JSON [m^3]");

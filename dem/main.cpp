@@ -2,7 +2,9 @@
 // wetshear-dem: the DEM producer (docs/physics.md §4-6).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -36,6 +38,15 @@ void check_like_key(std::vector<std::string>& errors, const std::string& option,
                                  k->range.why.empty() ? "" : " (" + k->range.why + ")"));
 }
 
+/// A command-line word checked against the choices of the scene key it stands for, e.g.
+/// `contact --model` against contact.model.
+void check_like_choice(std::vector<std::string>& errors, const std::string& option, const std::string& value,
+                       const std::string& key) {
+  const ws::config::Key* k = ws::scene_schema().find(key);
+  if (std::find(k->choices.begin(), k->choices.end(), value) == k->choices.end())
+    errors.push_back(fmt::format("{} {}: expected one of {} (as {})", option, value, fmt::join(k->choices, ", "), key));
+}
+
 /// "t0,t1": exactly two numbers in s with t1 > t0 >= 0.
 std::pair<double, double> parse_window(const std::string& text) {
   const auto bad = [&] {
@@ -66,13 +77,11 @@ int main(int argc, char** argv) {
     }
   return ws::cli::guarded_main("wetshear-dem", [&]() -> int {
     CLI::App app{"wetshear-dem: discrete element simulations of wet granular materials in a split-bottom ring shear cell"};
-    app.set_version_flag("--version", ws::cli::version_string("wetshear-dem"));
-    app.require_subcommand(1);
+    ws::cli::Verbosity verb;
+    ws::cli::add_program_options(app, "wetshear-dem", verb);
     // --preset NAME: the scenes beside this binary (installed: PREFIX/share/wetshear/scenes), else the source tree's.
     const std::filesystem::path presets = ws::dem::preset_dir(ws::dem::self_path(argv[0]), WS_SOURCE_DIR);
     const std::string preset_help = "scene preset: " + ws::dem::preset_list(presets) + " (in " + presets.string() + ")";
-    ws::cli::Verbosity verb;
-    ws::cli::add_verbosity_flags(app, verb);
 
     auto* schema_cmd = app.add_subcommand("schema", "print the scene configuration reference");
     bool markdown = false;
@@ -247,7 +256,7 @@ int main(int argc, char** argv) {
         std::cout << fmt::format("k={:.17g} kt={:.17g} gamma0={:.17g} gammat={:.17g} mu={:.17g} dt={:.17g} t_col={:.17g} "
                                  "skin={:.17g} d_p={:.17g} d_min={:.17g} d_max={:.17g} density={:.17g} g={:.17g} "
                                  "mass_mean={:.17g}",
-                                 sp.normal.k, sp.tangential.kt, sp.normal.gamma0, sp.tangential.gammat, sp.tangential.mu,
+                                 sp.normal().k, sp.tangential().kt, sp.normal().gamma0, sp.tangential().gammat, sp.tangential().mu,
                                  sp.dt, sp.t_col, sp.skin, sp.d_p, sp.d_min, sp.d_max, sp.rho, ws::kGravity,
                                  sp.mass_mean());
         if (!bench_packing.empty())
@@ -324,6 +333,7 @@ int main(int argc, char** argv) {
       tp.kc = std::strtod(kc_text.c_str(), &end);
       if (end == kc_text.c_str() || *end != '\0') throw ws::InputError("--kc " + kc_text + ": expected a number in N/m or inf");
       std::vector<std::string> errors;
+      check_like_choice(errors, "--model", tp.model, "contact.model");
       check_like_key(errors, "--diameter", tp.diameter, "particles.d_mean");
       check_like_key(errors, "--k", tp.k, "contact.k");
       check_like_key(errors, "--gamma0", tp.gamma0, "contact.gamma0");
