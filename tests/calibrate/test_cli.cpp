@@ -189,7 +189,9 @@ TEST(Cli, RunAndLawsEndToEnd) {
   const json LA = read_json(laws_all);
   EXPECT_EQ(LA["cohesion"]["p"]["runs"].size(), 12u);
   EXPECT_TRUE(LA["cohesion"]["p"]["left_out"].empty());
-  EXPECT_EQ(LA["selection"]["source"], sel.string());
+  // the selection file as LAWS.json records every path: relative to its own folder (beside it here)
+  EXPECT_EQ(LA["selection"]["source"], sel.filename().string());
+  EXPECT_EQ(LA["inputs"][0], fs::relative(calib[0], d).generic_string());
   std::ofstream(sel) << "[laws.E12]\ngamma = [0.1, 0]\n";
   const Result bad = run("laws" + join(calib) + " --out " + laws_all.string() + " --select " + sel.string());
   EXPECT_EQ(bad.rc, 2);
