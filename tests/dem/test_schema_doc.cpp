@@ -49,8 +49,8 @@ TEST(SchemaDoc, ContactOptionsAreCheckedLikeTheirSceneKeys) {
   for (const char* expected :
        {"--diameter -1: allowed [1e-06, 1] m (as particles.d_mean)", "--vb-nl -2: allowed [0, 100000] nl (as liquid.vb_nl)",
         "--gamma 11: allowed [0, 10] N/m (as liquid.gamma)", "--theta-deg 95: allowed [0, 90) deg (as liquid.theta_deg)",
-        "--kc 0: allowed (0, inf] N/m (as linear.kc)", "--k 0: allowed (0, 1e+09] N/m (as contact.k)",
-        "--gamma0 -1: allowed [0, 1000] kg/s (as contact.gamma0)", "--fmax -1: allowed [0, inf] N (as linear.fmax)"})
+        "--kc 0: allowed (0, inf) N/m (as linear.kc)", "--k 0: allowed (0, 1e+09] N/m (as contact.k)",
+        "--gamma0 -1: allowed [0, 1000] kg/s (as contact.gamma0)", "--fmax -1: allowed [0, inf) N (as linear.fmax)"})
     EXPECT_NE(msg.find(expected), std::string::npos) << expected << "\n" << msg;
   const auto [wet, wet_status] = capture(std::string(WS_BINARY_DIR) + "/bin/wetshear-dem contact --model wet 2>&1");
   EXPECT_EQ(WEXITSTATUS(wet_status), 2) << wet;
