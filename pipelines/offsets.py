@@ -104,6 +104,11 @@ def row(doc, mu_fixed):
             "macro_torque_star": doc["torque"].get("macro_star")}
 
 
+def c_T_at_mu(r, mu):
+    """A row's c_T* moved to the friction mu along E52's sensitivity (E58: mu = the dry runs' mu_T)."""
+    return r["c_T_star"] + r["dc_T_dmu"] * (mu - r["mu"])
+
+
 def pm(v, e, digits=3):
     if v is None:
         return "–"
@@ -190,7 +195,7 @@ def main():
                     r = result[name][label].get(wk)
                     if r is None or "error" in r:
                         continue
-                    r["c_T_star_at_dry_mu_T"] = r["c_T_star"] + r["dc_T_dmu"] * (rd["mu_T"] - r["mu"])
+                    r["c_T_star_at_dry_mu_T"] = c_T_at_mu(r, rd["mu_T"])
     # the runs themselves: contacts and bridges over the window, the bed's height profile
     t0, t1 = (float(x) for x in a.window.split(","))
     run_info = {}

@@ -39,9 +39,7 @@ def analyse(a, h5, tag):
     except offsets.Failed as e:
         sys.exit(f"protocol: {h5}: {e}")
     r = offsets.row(doc, None)
-    r["torque_N_m"] = doc["torque"]["mean_star"] * doc["scales"]["torque_N_m"] if "torque_N_m" in doc["scales"] \
-        else doc["torque"]["mean_star"] * doc["scales"]["f_g_N"] * doc["scales"]["d_p_m"]
-    r["torque_N_m_stderr"] = r["torque_N_m"] * doc["torque"]["stderr_star"] / doc["torque"]["mean_star"]
+    r["torque_N_m"], r["torque_N_m_stderr"] = doc["torque"]["mean_N_m"], doc["torque"]["stderr_N_m"]
     r["c_T_star_at_dry_mu_T_stderr"] = r["c_T_star_stderr_from_torque"]
     return r
 
@@ -49,7 +47,7 @@ def analyse(a, h5, tag):
 def at_dry_mu_t(rows, dry_mu_t):
     """Each run's c_T* moved to the dry runs' mu_T along E52's sensitivity (E58)."""
     for r in rows:
-        r["c_T_star_at_dry_mu_T"] = r["c_T_star"] + r["dc_T_dmu"] * (dry_mu_t - r["mu"])
+        r["c_T_star_at_dry_mu_T"] = offsets.c_T_at_mu(r, dry_mu_t)
 
 
 def mean_of(rows, q):
