@@ -77,3 +77,13 @@ endif()
 # wetshear-dem looks for `--preset NAME` (dem/presets.cpp: relative to its own path).
 install(TARGETS wetshear-dem wetshear-calibrate wetshear-continuum RUNTIME DESTINATION bin)
 install(DIRECTORY pipelines/scenes/ DESTINATION share/wetshear/scenes FILES_MATCHING PATTERN "*.toml")
+# The Python loader (docs/loading-data.md) and the one module it imports, where Debian's python3
+# finds modules of a prefix: PREFIX/lib/python3.X/dist-packages (/usr/local: on sys.path as it is).
+execute_process(COMMAND /usr/bin/python3 -c "import sys; print(f'python3.{sys.version_info.minor}')"
+                OUTPUT_VARIABLE ws_python_version OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE ws_python_rc)
+if(NOT ws_python_rc EQUAL 0)
+  set(ws_python_version python3)
+endif()
+set(WETSHEAR_PYTHON_DIR "lib/${ws_python_version}/dist-packages" CACHE STRING
+    "where cmake --install puts the Python loader wetshear_io, relative to the prefix")
+install(FILES pipelines/wetshear_io.py pipelines/report_laws.py DESTINATION ${WETSHEAR_PYTHON_DIR})

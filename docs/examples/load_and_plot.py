@@ -5,13 +5,16 @@ mu of every run against V_b with the macroscopic law. Usage: load_and_plot.py RE
 import os
 import sys
 
-# A user runs it from anywhere without setting PYTHONPATH (docs/loading-data.md): pipelines/ by its path.
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipelines"))
-import matplotlib  # noqa: E402
+import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import wetshear_io as wio  # noqa: E402
+
+try:  # installed (make install) or on PYTHONPATH (docs/loading-data.md)
+    import wetshear_io as wio
+except ImportError:  # run from a source tree as it is: pipelines/ beside this folder
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "pipelines"))
+    import wetshear_io as wio
 
 results, png = sys.argv[1], sys.argv[2]
 # --- the ten lines

@@ -3,7 +3,9 @@
 """Installed like a program (issue 33): `cmake --install BUILD --prefix TMP` puts the three
 programs in TMP/bin and the scene presets in TMP/share/wetshear/scenes; the installed
 wetshear-dem finds its presets there (not in the source tree), lists every preset in its help
-and for a typo, plans and runs `--preset tiny` from another directory.
+and for a typo, plans and runs `--preset tiny` from another directory; the Python loader
+wetshear_io is installed in TMP/lib/python3.X/dist-packages with what it imports, and opens that
+run from another directory with only the installed folder on the path (no source tree).
 
 Usage: install_check.py CMAKE BUILD SCRATCH"""
 import glob
@@ -48,4 +50,15 @@ check(r.returncode == 0, "the installed wetshear-dem run --preset tiny from anot
 if r.returncode == 0:
     with h5py.File(os.path.join(elsewhere, "tiny.h5")) as f:
         check(f.attrs["wetshear_complete"] == 1 and f.attrs["scene_name"] == "tiny", "a complete run of the tiny scene")
+    pydirs = glob.glob(os.path.join(prefix, "lib", "python3*", "dist-packages"))
+    check(len(pydirs) == 1 and os.path.isfile(os.path.join(pydirs[0], "wetshear_io.py")),
+          f"wetshear_io.py installed in PREFIX/lib/python3.X/dist-packages: {pydirs}")
+    probe = ("import wetshear_io as wio, sys; ds = wio.open_run('tiny.h5'); "
+             "print(wio.__file__); print(ds.attrs['scene_name'], ds.tau.attrs['units'], ds.r.size > 0)")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["PYTHONPATH"] = pydirs[0] if pydirs else ""
+    py = subprocess.run(["/usr/bin/python3", "-c", probe], cwd=elsewhere, env=env, capture_output=True, text=True)
+    lines = py.stdout.split("\n")
+    check(py.returncode == 0 and lines[0].startswith(prefix) and lines[1] == "tiny Pa True",
+          "the installed wetshear_io opens the run from another directory: " + (py.stdout + py.stderr)[-1500:])
 finish("install")
