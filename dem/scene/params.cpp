@@ -236,10 +236,15 @@ EngineSettings engine_settings(const SceneParams& sp, Stage stage) {
   if (stage == Stage::Settle) {
     es.dt = sp.fill_dt;  // fill.dt_over_tcol: the packing does not depend on the shear's time step
     es.drag = sp.fill_drag;
+    return es;
+  }
+  es.dt = sp.dt;
+  es.deterministic = sp.deterministic;
+  if (stage == Stage::Box) {
+    es.gravity = {};
+    es.sort = false;
   } else {
-    es.dt = sp.dt;
     es.omega_rot = sp.omega_rot;
-    es.deterministic = sp.deterministic;
   }
   return es;
 }

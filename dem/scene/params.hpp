@@ -59,10 +59,12 @@ struct SceneParams {
 /// Derive and cross-check; InputError lists every problem with the keys involved.
 SceneParams params_from(const config::Config& cfg);
 
-/// What the engine of the cell runs with: the shear (time.dt_over_tcol, the rotation,
-/// run.deterministic) or the settling of the fill (fill.dt_over_tcol, the fill's drag, nothing
-/// turning, always the deterministic sum: run.deterministic does not define a packing).
-enum class Stage { Shear, Settle };
+/// What the engine runs with: the shear of the cell (time.dt_over_tcol, the rotation,
+/// run.deterministic), the settling of the fill (fill.dt_over_tcol, the fill's drag, nothing
+/// turning, always the deterministic sum: run.deterministic does not define a packing), or the
+/// shear box (time.dt_over_tcol, run.deterministic; no gravity, nothing turning, no re-sort:
+/// its boundary moves the particles, E54).
+enum class Stage { Shear, Settle, Box };
 EngineSettings engine_settings(const SceneParams& sp, Stage stage);
 
 /// Keys that define a settled packing (geometry, particles, the dry contact, fill, seed).

@@ -300,12 +300,7 @@ RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams
                     const RunOptions& opts) {
   const auto ckpt = checkpoint_path(opts.out);
   const std::string fp = fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); });
-  EngineSettings es;
-  es.dt = sp.dt;
-  es.gravity = {};
-  es.skin = sp.skin;
-  es.sort = false;
-  es.deterministic = sp.deterministic;
+  const EngineSettings es = engine_settings(sp, Stage::Box);
   using E = Engine<Law, LeesEdwards>;
   std::optional<E> eng;
   BoxSeries ts;
