@@ -18,7 +18,7 @@ void validate(const CellGeometry& g);
 /// The scene's geometry with geometry.scale applied (as dem/ simulates it), validated.
 CellGeometry geometry_from_scene(const config::Config& scene);
 
-/// E15 by parts and whole (common/physics/torque.hpp); the continuum's M is the parts' total().
+/// E15 by parts and whole (common/physics/torque.hpp); M is the whole, as in the calibration.
 using physics::GeometryFactor;
 using physics::geometry_factor;
 

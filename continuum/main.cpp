@@ -29,7 +29,7 @@ namespace {
 
 nlohmann::json geometry_factor_json(const wc::CellGeometry& g) {
   const wc::GeometryFactor m = wc::geometry_factor(g);
-  return {{"M_m3", m.total()},
+  return {{"M_m3", m.M},
           {"formula", "E15: M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3)"},
           {"parts_m3",
            {{"outer_wall", m.outer_wall},

@@ -29,12 +29,12 @@ Prediction predict(const Laws& laws, const PredictionCase& in, const BandOptions
   const YieldProfile yield = yield_profile(laws, in, p.cohesion);
   p.P_avg = yield.pressure_mean();
   p.P_bottom = yield.pressure(0.0);
-  p.M = geometry_factor(in.geometry);
-  p.torque_e14 = p.M.total() * (laws.mu * p.P_avg + p.cohesion.c);  // E14
+  p.geometry_factor = geometry_factor(in.geometry);
+  p.torque_e14 = p.geometry_factor.M * (laws.mu * p.P_avg + p.cohesion.c);  // E14
   try {
     p.band = solve_band(yield, in.geometry, options);
     // E16 on the net-torque footing of M: the band's net torque 2 T_band.
-    p.c_eq_band = p.band->net_torque() / p.M.total() - laws.mu * p.P_avg;
+    p.c_eq_band = p.band->net_torque() / p.geometry_factor.M - laws.mu * p.P_avg;
   } catch (const NumericalError& e) {
     p.band_error = e.what();
   }
@@ -66,14 +66,14 @@ nlohmann::json to_json(const Prediction& p, const Laws& laws) {
                    {"P_avg_star", p.P_avg / sc.stress()},
                    {"P_bottom", quantity(p.P_bottom, "Pa")},
                    {"P_avg_definition", "height average of P(z) over 0 <= z <= H"}};
-  j["geometry_factor"] = {{"M_m3", p.M.total()},
-                          {"outer_wall_m3", p.M.outer_wall},
-                          {"inner_wall_m3", p.M.inner_wall},
-                          {"rotating_bottom_m3", p.M.rotating_bottom},
-                          {"static_bottom_m3", p.M.static_bottom}};
+  j["geometry_factor"] = {{"M_m3", p.geometry_factor.M},
+                          {"outer_wall_m3", p.geometry_factor.outer_wall},
+                          {"inner_wall_m3", p.geometry_factor.inner_wall},
+                          {"rotating_bottom_m3", p.geometry_factor.rotating_bottom},
+                          {"static_bottom_m3", p.geometry_factor.static_bottom}};
   j["torque_E14"] = {{"T", quantity(p.torque_e14, "N m")},
                      {"T_star", p.torque_e14 / sc.torque()},
-                     {"T_stderr_from_mu", quantity(p.M.total() * laws.mu_stderr * p.P_avg, "N m")},
+                     {"T_stderr_from_mu", quantity(p.geometry_factor.M * laws.mu_stderr * p.P_avg, "N m")},
                      {"formula", "M (mu P_avg + c)"},
                      {"predicts", "E9's net torque (outer - inner): M counts rotating minus static parts"}};
   if (p.band) {

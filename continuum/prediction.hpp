@@ -28,7 +28,7 @@ struct Prediction {
   double rho_bulk = 0.0;    ///< solid_fraction * rho [kg/m^3]
   double P_avg = 0.0;       ///< height average of P [Pa]
   double P_bottom = 0.0;    ///< P(0) [Pa]
-  GeometryFactor M;
+  GeometryFactor geometry_factor;  ///< E15: M and its boundary parts [m^3]
   double torque_e14 = 0.0;  ///< E14: M (mu P_avg + c) [N m]
   std::optional<BandSolution> band;
   std::string band_error;   ///< why no band, when band is empty

@@ -108,7 +108,7 @@ nlohmann::json compare_with_run(const Laws& laws, const MeasuredRun& run, const 
   nlohmann::json rel = {{"torque_net_E14", relative(p.torque_e14, run.torque)}};
   // E16 with the measured net torque and the calibrated mu (the band's measured P_avg when available).
   const double P_avg = run.P_avg.value_or(p.P_avg);
-  j["c_eq_E16_from_measured_torque_Pa"] = run.torque / p.M.total() - laws.mu * P_avg;
+  j["c_eq_E16_from_measured_torque_Pa"] = run.torque / p.geometry_factor.M - laws.mu * P_avg;
   if (p.band) {
     rel["torque_net_band"] = relative(p.band->net_torque(), run.torque);
     if (run.torque_outer) rel["torque_outer_band"] = relative(p.band->torque, *run.torque_outer);

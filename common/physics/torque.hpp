@@ -21,11 +21,9 @@ struct GeometryFactor {
   double rotating_bottom = 0.0;
   double static_bottom = 0.0;
   /// E15 in its printed form, M = 2 pi H (R_o^2 - R_i^2) + (2/3) pi (R_o^3 + R_i^3 - 2 R_s^3):
-  /// the M of the calibration (per run and across runs).
+  /// the M of every stage (calibration and continuum). The four parts sum to it up to round-off
+  /// (the last bits); they say where the torque acts, M is what the laws use.
   double M = 0.0;
-  /// E15 as the sum of its parts: the M of the continuum model. It equals M up to round-off
-  /// (the last bits differ); each stage keeps the form its committed results were computed with.
-  double total() const { return outer_wall + inner_wall + rotating_bottom + static_bottom; }
 };
 
 /// E15 for the cell g, by parts and whole; g.H is the filling height (the measured bed height

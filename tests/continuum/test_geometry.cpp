@@ -15,7 +15,6 @@ TEST(GeometryFactor, ReferenceCellMatchesHandCalculation) {
   //   M = pi * 1.021330482e-3        = 3.2086043391385226e-3 m^3
   const double hand = 3.208604339138522558519e-3;
   const wc::GeometryFactor m = wc::geometry_factor(g);
-  EXPECT_NEAR(m.total(), hand, 1e-12 * hand);
   EXPECT_NEAR(m.M, hand, 1e-12 * hand);
   // Parts (same hand calculation), with the signs of E9: rotating +, static -.
   EXPECT_NEAR(m.outer_wall, 3.041061688674919855e-3, 1e-12 * hand);
@@ -28,7 +27,7 @@ TEST(GeometryFactor, ReferenceCellMatchesHandCalculation) {
 TEST(GeometryFactor, ScalesAsLengthCubed) {
   const wc::CellGeometry g{0.110, 0.0147, 0.085, 0.040};
   const wc::CellGeometry half{0.055, 0.00735, 0.0425, 0.020};
-  EXPECT_NEAR(wc::geometry_factor(half).total(), wc::geometry_factor(g).total() / 8.0, 1e-15);
+  EXPECT_NEAR(wc::geometry_factor(half).M, wc::geometry_factor(g).M / 8.0, 1e-15);
 }
 
 TEST(GeometryFactor, RejectsInconsistentRadii) {

@@ -64,10 +64,10 @@ TEST(Prediction, HydrostaticPressureAndE14Torque) {
   EXPECT_NEAR(p.torque_e14, 3.2086043391385226e-3 * (0.16 * 227.592 + p.cohesion.c), 1e-12);
   ASSERT_TRUE(p.band.has_value()) << p.band_error;
   // E16 inverts E14: with the E14 torque it would return c itself.
-  EXPECT_NEAR(p.torque_e14 / p.M.total() - laws.mu * p.P_avg, p.cohesion.c, 1e-9);
+  EXPECT_NEAR(p.torque_e14 / p.geometry_factor.M - laws.mu * p.P_avg, p.cohesion.c, 1e-9);
   // E16 on M's footing (net torque): the band's net torque is twice its surface torque.
   EXPECT_NEAR(p.band->net_torque(), 2.0 * p.band->torque, 1e-15);
-  EXPECT_NEAR(p.c_eq_band, 2.0 * p.band->torque / p.M.total() - 0.16 * 227.592, 1e-9);
+  EXPECT_NEAR(p.c_eq_band, 2.0 * p.band->torque / p.geometry_factor.M - 0.16 * 227.592, 1e-9);
   // Like with like: the band model's net torque and E14's agree to a few per cent (E14 charges
   // the yield stress on every boundary, the band only on the shearing surface); comparing E14
   // with the surface torque alone would be 48 % off.
@@ -143,7 +143,7 @@ TEST(RunComparison, ReadsCalibrationOutputAndComparesSideBySide) {
   EXPECT_TRUE(rel.contains("band_centre"));
   EXPECT_LT(std::abs(rel["band_centre"].get<double>()), 0.1);
   // E16 with the measured torque and the run's band pressure, M at the bed height (E15).
-  const double M39 = wc::geometry_factor({0.110, 0.0147, 0.085, 0.039}).total();
+  const double M39 = wc::geometry_factor({0.110, 0.0147, 0.085, 0.039}).M;
   EXPECT_NEAR(j["predicted"]["geometry_factor"]["M_m3"].get<double>(), M39, 1e-15);
   EXPECT_NEAR(j["c_eq_E16_from_measured_torque_Pa"].get<double>(), 0.12 / M39 - 0.16 * 230.0, 1e-6);
   EXPECT_NEAR(j["fill_height"]["H_nominal_m"].get<double>(), 0.040, 1e-15);

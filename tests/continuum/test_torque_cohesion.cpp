@@ -61,8 +61,8 @@ TEST(TorqueCohesion, SensitivitiesAreTheBandMoments) {
   EXPECT_NEAR(1.0 / r.dc_dT, dTdc, 1e-5 * dTdc);
   EXPECT_NEAR(-r.dc_dmu / r.dc_dT, dTdmu, 1e-5 * dTdmu);
   // E14's footing: dT/dc is close to M (the band's area moment twice, against every boundary).
-  EXPECT_GT(1.0 / r.dc_dT, 0.5 * wc::geometry_factor(kCell).total());
-  EXPECT_LT(1.0 / r.dc_dT, 1.5 * wc::geometry_factor(kCell).total());
+  EXPECT_GT(1.0 / r.dc_dT, 0.5 * wc::geometry_factor(kCell).M);
+  EXPECT_LT(1.0 / r.dc_dT, 1.5 * wc::geometry_factor(kCell).M);
 }
 
 TEST(TorqueCohesion, StandardErrorMatchesTheScatterOfNoisyMeasurements) {

@@ -135,7 +135,7 @@ TEST(Physics, GeometryFactorByHandE15) {
   // M = 2 pi + (2/3) pi (1 + 0 - 2/8) = (5/2) pi = 7.853981633974483 m^3.
   const ph::GeometryFactor m = ph::geometry_factor({1.0, 0.0, 0.5, 1.0});
   EXPECT_NEAR(m.M, 7.853981633974483096, 1e-15);
-  EXPECT_NEAR(m.total(), 7.853981633974483096, 1e-15);
+  EXPECT_NEAR(m.outer_wall + m.inner_wall + m.rotating_bottom + m.static_bottom, m.M, 1e-15);
   EXPECT_NEAR(m.outer_wall, 2.0 * kPi, 1e-15);
   EXPECT_EQ(m.inner_wall, 0.0);
   EXPECT_NEAR(m.rotating_bottom, 7.0 / 12.0 * kPi, 1e-15);
@@ -151,7 +151,7 @@ TEST(Physics, GeometryFactorAndTorqueE14E15E16) {
   EXPECT_NEAR(ph::geometry_factor({0.110, 0.0147, 0.085, 0.040}).M, 3.208604339138522e-3, 1e-15);
   EXPECT_NEAR(ph::geometry_factor({0.110, 0.0147, 0.085, 0.039}).M, 3.133935530434677e-3, 1e-15);
   const ph::GeometryFactor p = ph::geometry_factor({0.110, 0.0147, 0.085, 0.040});
-  EXPECT_NEAR(p.total(), ph::geometry_factor({0.110, 0.0147, 0.085, 0.040}).M, 1e-17);
+  EXPECT_NEAR(p.outer_wall + p.inner_wall + p.rotating_bottom + p.static_bottom, p.M, 1e-17);  // the parts sum to M
   EXPECT_NEAR(p.outer_wall, 2.0 * kPi * 0.040 * 0.110 * 0.110, 1e-17);
   EXPECT_LT(p.inner_wall, 0.0);     // static parts count negative
   EXPECT_LT(p.static_bottom, 0.0);
