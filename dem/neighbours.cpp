@@ -18,12 +18,6 @@
 
 namespace ws::dem {
 
-std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b, int image) {
-  // 28 bits per id (kPairKeyIds), 8 bits for image + kMaxImage in [0, 254].
-  return (static_cast<std::uint64_t>(id_a) << 36) | (static_cast<std::uint64_t>(id_b) << 8) |
-         static_cast<std::uint64_t>(image + Periodicity::kMaxImage);
-}
-
 namespace {
 
 /// Canonical orientation of "b's image rotated by s is near a": smaller id first.
@@ -79,7 +73,7 @@ double max_radius(const Particles& p) {
 }
 
 /// Images 1..m this build needs (docs/physics.md §4.1), from the particles' smallest distance to the
-/// axis; throws where the wedge is too narrow for them, or where an id does not fit pair_key.
+/// axis; throws where the wedge is too narrow for them, or where an id is not below kMaxIds.
 int images_for_build(const Particles& p, const Periodicity& per, double cut) {
   double r2_min = std::numeric_limits<double>::infinity();
   std::uint32_t id_max = 0;
@@ -87,9 +81,9 @@ int images_for_build(const Particles& p, const Periodicity& per, double cut) {
     r2_min = std::min(r2_min, p.pos[i].x * p.pos[i].x + p.pos[i].y * p.pos[i].y);
     id_max = std::max(id_max, p.id[i]);
   }
-  if (p.size() > 0 && id_max >= kPairKeyIds)
-    throw std::length_error(fmt::format("neighbour list: particle id {} does not fit the pair keys (at most {} ids)",
-                                        id_max, kPairKeyIds));
+  if (p.size() > 0 && id_max >= kMaxIds)
+    throw std::length_error(fmt::format("neighbour list: particle id {} is beyond the list's limit (at most {} ids)",
+                                        id_max, kMaxIds));
   const double r_min = std::sqrt(r2_min);
   const int m = per.images_needed(r_min, cut);
   if (m > per.max_images())

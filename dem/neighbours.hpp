@@ -102,10 +102,11 @@ class NeighbourList {
   std::vector<Pair> direct_, seam_;
 };
 
-/// Persistent ids below this fit pair_key (build() throws std::length_error beyond).
-inline constexpr std::uint32_t kPairKeyIds = 1u << 28;
-/// Canonical key of a pair for history lookup: ids below kPairKeyIds, |image| <= kMaxImage.
-std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b, int image);
+/// Persistent ids below this (build(Particles&, const Periodicity&) throws std::length_error
+/// beyond): the history carry-over's table from id to index has an entry per id up to the
+/// largest, and as ids are distinct there are fewer particles, whose indices pair_order_key
+/// packs in 28 bits.
+inline constexpr std::uint32_t kMaxIds = 1u << 28;
 
 /// The list's order: (earlier partner, later partner, image, a) by index, packed in one
 /// integer (indices below 2^28, |image| <= kMaxImage). Unique per pair.

@@ -15,6 +15,7 @@
 #include "pair_keys.hpp"
 
 using namespace ws::dem;
+using ws::dem::test::pair_key;
 using ws::dem::test::sorted_pair_keys;
 using ws::physics::collision_time;
 using ws::physics::stability_limit;

@@ -14,8 +14,11 @@
 #include <stdexcept>
 
 #include "dem/engine.hpp"
+#include "pair_keys.hpp"
 
 using namespace ws::dem;
+using ws::dem::test::pair_key;
+using ws::dem::test::sorted_pair_keys;
 
 namespace {
 constexpr double kPi = std::numbers::pi;
@@ -27,12 +30,6 @@ Vec3 polar(double r, double angle, double z) { return {r * std::cos(angle), r * 
 
 std::uint64_t key(const Particles& p, const Pair& q) { return pair_key(p.id[q.a], p.id[q.b], q.image); }
 
-std::vector<std::uint64_t> keys(const Particles& p, const std::vector<Pair>& pairs) {
-  std::vector<std::uint64_t> k;
-  for (const auto& q : pairs) k.push_back(key(p, q));
-  std::sort(k.begin(), k.end());
-  return k;
-}
 }  // namespace
 
 TEST(PeriodicImages, RotationTableAndImagesNeeded) {
@@ -88,8 +85,8 @@ TEST(PeriodicImages, VerletListMatchesBruteForceInANarrowWedgeNearTheAxis) {
   NeighbourList nl({skin, range, true});
   nl.build(p, per);
   EXPECT_GE(nl.images(), 4);
-  const auto expect = keys(p, NeighbourList::brute_force(p, per, skin, range));
-  EXPECT_EQ(keys(p, nl.pairs), expect);
+  const auto expect = sorted_pair_keys(p, NeighbourList::brute_force(p, per, skin, range));
+  EXPECT_EQ(sorted_pair_keys(p, nl.pairs), expect);
   // Every listed pair is within its cut with the image it names (catches a wrong sign).
   std::map<int, int> per_image;
   int self = 0;
