@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// docs/physics.md §5.3-5.4: adhesion laws with hysteresis. Each law is a small value type:
+// docs/physics.md §5.3-5.4: adhesion laws with hysteresis. Each law is a small value type
+// (the concept AdhesionModel below lists what it provides; ARCHITECTURE.md, "How to add a contact law"):
+//   kActive                   false for no adhesion at all (the pair loop leaves it out)
 //   range(r)                  interaction distance beyond contact for a pair of effective radius r [m]
 //   force(delta, r, bridge&)  adhesive (attractive, >= 0) force magnitude [N] and bridge-state update
+//   contact_force(r)          (active laws) the force at contact [N]: f_max of the run file and the
+//                             two-particle scene, the sanity guard's energy bound
 // The state "bridge exists" lives in the pair's history, not in the law.
 // Net normal force of §5.3: (delta >= 0) f_n - f_a; (-S_c <= delta < 0, bridge) -f_a; else 0.
 #include <cmath>
+#include <concepts>
 #include <numbers>
 
 #include "common/physics/contact.hpp"
@@ -23,6 +28,23 @@ using physics::linear_energy;      // E7 for E6
 using physics::rupture_distance;   // E4
 using physics::scaled_separation;  // E5
 using physics::willett_decay;      // E5
+
+/// What Contact<Adhesion> (dem/contact/pair.hpp) and the code over it need of an adhesion law:
+/// a copyable value type with kActive, range and force on one pair (double, bool) and on
+/// lanes (Lanes<N>, LaneMask<N>; checked on 2), and, where it is active, contact_force.
+template <class A>
+concept AdhesionModel =
+    std::copy_constructible<A> &&
+    requires(const A& a, double x, bool& bridge, Lanes<2> xl, LaneMask<2>& bridge_l) {
+      { A::kActive } -> std::convertible_to<bool>;
+      { a.range(x) } -> std::same_as<double>;
+      { a.force(x, x, bridge) } -> std::same_as<double>;
+      { a.range(xl) } -> std::same_as<Lanes<2>>;
+      { a.force(xl, xl, bridge_l) } -> std::same_as<Lanes<2>>;
+    } &&
+    (!A::kActive || requires(const A& a, double r) {
+      { a.contact_force(r) } -> std::same_as<double>;
+    });
 
 /// Shared hysteresis (§5.3): bridge forms on touch, ruptures beyond range. Returns true
 /// (per lane: a mask) where the pair carries adhesion now. T: double, or Lanes<N>.
@@ -122,5 +144,7 @@ struct LinearAdhesion {
     return select(on, scale(r) * f, T(0.0));
   }
 };
+
+static_assert(AdhesionModel<NoAdhesion> && AdhesionModel<LiquidBridge> && AdhesionModel<LinearAdhesion>);
 
 }  // namespace ws::dem::law

@@ -157,14 +157,14 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
 
 }  // namespace ws::dem::simd
 
+/// Instantiates the kernel for lane count N and one contact law (a Contact<Adhesion>).
+#define WS_DEM_LANE_KERNEL(LAW, N)                                                                                 \
+  template std::size_t ws::dem::simd::evaluate_block<LAW, N>(const LAW&, const ws::dem::simd::PairArrays&, double,  \
+                                                             std::uint32_t, std::uint32_t, std::uint32_t*,           \
+                                                             ws::dem::PairResult*)
+
 /// Instantiates the kernel for lane count N and the three contact laws.
-#define WS_DEM_LANE_KERNELS(N)                                                                                    \
-  template std::size_t ws::dem::simd::evaluate_block<ws::dem::DryContact, N>(                                    \
-      const ws::dem::DryContact&, const PairArrays&, double, std::uint32_t, std::uint32_t, std::uint32_t*,       \
-      ws::dem::PairResult*);                                                                                      \
-  template std::size_t ws::dem::simd::evaluate_block<ws::dem::LiquidContact, N>(                                 \
-      const ws::dem::LiquidContact&, const PairArrays&, double, std::uint32_t, std::uint32_t, std::uint32_t*,    \
-      ws::dem::PairResult*);                                                                                      \
-  template std::size_t ws::dem::simd::evaluate_block<ws::dem::LinearContact, N>(                                 \
-      const ws::dem::LinearContact&, const PairArrays&, double, std::uint32_t, std::uint32_t, std::uint32_t*,    \
-      ws::dem::PairResult*)
+#define WS_DEM_LANE_KERNELS(N)                 \
+  WS_DEM_LANE_KERNEL(ws::dem::DryContact, N);    \
+  WS_DEM_LANE_KERNEL(ws::dem::LiquidContact, N); \
+  WS_DEM_LANE_KERNEL(ws::dem::LinearContact, N)

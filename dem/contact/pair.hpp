@@ -47,7 +47,7 @@ struct PairResultT {
 };
 using PairResult = PairResultT<double>;
 
-template <class Adhesion>
+template <law::AdhesionModel Adhesion>
 struct Contact {
   law::NormalLinear normal;
   law::TangentialSpring tangential;
@@ -56,6 +56,11 @@ struct Contact {
 
   /// Interaction range beyond contact for effective radius r [m].
   double range(double r) const { return adhesion.range(r); }
+  /// The adhesive force at contact for effective radius r [N] (0 without adhesion).
+  double contact_force(double r) const {
+    if constexpr (Adhesion::kActive) return adhesion.contact_force(r);
+    else return 0.0;
+  }
 
   PairResult evaluate(const PairState& s, PairHistory& h, double dt) const {
     PairResult out;

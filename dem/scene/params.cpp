@@ -75,12 +75,7 @@ double SceneParams::max_range() const {
 }
 
 double SceneParams::f_max() const {
-  return std::visit(
-      [&](const auto& law) {
-        if constexpr (std::decay_t<decltype(law)>::AdhesionLaw::kActive) return law.adhesion.contact_force(0.5 * d_p);
-        else return 0.0;
-      },
-      contact);
+  return std::visit([&](const auto& law) { return law.contact_force(0.5 * d_p); }, contact);
 }
 
 double SceneParams::rupture() const {

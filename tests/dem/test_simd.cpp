@@ -24,6 +24,7 @@ struct GrowingRange {
   T range(const T& r) const {
     return 0.2 * r;
   }
+  double contact_force(double) const { return 1e-4; }
   template <class T, class M>
   T force(const T& delta, const T& r, M& bridge) const {
     const M on = law::update_bridge(delta, range(r), bridge);

@@ -1,0 +1,6 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The test law's lane kernel on 2 lanes (tests/dem/CMakeLists.txt: compiled as dem/contact/kernel_sse2.cpp is).
+#include "dem/contact/kernel.hpp"
+#include "new_law.hpp"
+
+WS_DEM_LANE_KERNEL(ws::dem::test::PullContact, 2);
