@@ -32,6 +32,23 @@ void add_program_options(App& app, const std::string& program, Verbosity& v) {
   app.add_flag("-v,--verbose", v.verbose, "also print inputs, derived parameters and results");
 }
 
+/// A subcommand and what it does: the function that adds a subcommand declares its options
+/// beside the code that reads them and returns this (the action holding the options' storage);
+/// main() runs the one the command line chose (run_chosen). App is a CLI::App.
+template <class App>
+struct Subcommand {
+  App* app;
+  std::function<int()> run;
+};
+
+/// The exit code of the chosen subcommand's action (add_program_options requires exactly one).
+template <class App>
+int run_chosen(const std::vector<Subcommand<App>>& subcommands) {
+  for (const auto& s : subcommands)
+    if (s.app->parsed()) return s.run();
+  return 0;
+}
+
 /// --accept-edited-json (common/files.hpp kAcceptEditedJson) on a subcommand that reads JSON
 /// documents the programs wrote: read one whose content checksum is missing or does not
 /// match, with a warning. App is a CLI::App.
@@ -70,6 +87,22 @@ int parse(const std::string& program, App& app, int argc, char** argv) {
     return report_parse_error(where, e.what());
   }
   return -1;
+}
+
+/// A program's main(): an App (a CLI::App) with the description, add_program_options, the
+/// subcommands `commands(app, verbosity)` adds (returning a std::vector<Subcommand<App>>), the
+/// parse (ParseError: CLI::ParseError) and the chosen one's action, exceptions as guarded_main.
+template <class App, class ParseError, class Commands>
+int program_main(const std::string& program, const std::string& description, int argc, char** argv,
+                 Commands&& commands) {
+  return guarded_main(program, [&]() -> int {
+    App app{description};
+    Verbosity verb;
+    add_program_options(app, program, verb);
+    const std::vector<Subcommand<App>> subcommands = commands(app, static_cast<const Verbosity&>(verb));
+    if (const int rc = parse<ParseError>(program, app, argc, argv); rc >= 0) return rc;
+    return run_chosen(subcommands);
+  });
 }
 
 /// Options renamed to kebab-case: {old, new} pairs. Each old spelling found in argv (alone or

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -134,100 +135,125 @@ int run_predict(const PredictArgs& a) {
   return 0;
 }
 
+using Command = ws::cli::Subcommand<CLI::App>;
+
+Command geometry_factor_command(CLI::App& app, int argc, char** argv) {
+  auto g = std::make_shared<wc::CellGeometry>();
+  auto* gf = app.add_subcommand("geometry-factor", "print M of E15 and its boundary parts as JSON [m^3]");
+  gf->add_option("--R-o,--R_o", g->R_o, "outer cylinder radius [m]")->required();
+  gf->add_option("--R-i,--R_i", g->R_i, "inner cylinder radius [m]")->required();
+  gf->add_option("--R-s,--R_s", g->R_s, "split radius [m]")->required();
+  gf->add_option("--H", g->H, "fill height [m]")->required();
+  return {gf, [g, argc, argv] {
+            // the old spellings, still accepted (before the checks, as parsed)
+            ws::cli::note_deprecated("wetshear-continuum", argc, argv,
+                                     {{"--R_o", "--R-o"}, {"--R_i", "--R-i"}, {"--R_s", "--R-s"}});
+            if (!(std::isfinite(g->R_o) && std::isfinite(g->H) && g->R_i >= 0.0 && g->R_i < g->R_s && g->R_s < g->R_o &&
+                  g->H > 0.0))
+              throw ws::InputError(fmt::format(
+                  "--R_i {} --R_s {} --R_o {} --H {}: need finite 0 <= R_i < R_s < R_o and H > 0 (m)", g->R_i, g->R_s,
+                  g->R_o, g->H));
+            std::cout << ws::json_text(geometry_factor_json(*g));
+            return 0;
+          }};
+}
+
+Command predict_command(CLI::App& app, const ws::cli::Verbosity& verb) {
+  auto pa = std::make_shared<PredictArgs>();
+  auto* pr = app.add_subcommand("predict", "predict pressure, band and torque for a scene from calibrated laws");
+  pr->add_option("--laws", pa->laws, "LAWS.json written by wetshear-calibrate")->required()->check(CLI::ExistingFile);
+  pr->add_option("--config", pa->config, "scene TOML (geometry, particles, liquid)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  pr->add_option("--vb-nl", pa->vb_nl, "override liquid.vb_nl: bridge volume [nl]");
+  pr->add_option("--gamma", pa->gamma, "override liquid.gamma: surface tension [N/m]");
+  pr->add_option("--out", pa->out, "write the JSON here (atomically) instead of stdout");
+  pr->add_option("--csv", pa->csv, "write PREFIX.band.csv: z, r_c(z), r_c'(z), P(z), tau_y(z)");
+  pr->add_option("--density-from", pa->density_from,
+                 "DEM run file (HDF5): pressure from its measured density profile /fields/density")
+      ->check(CLI::ExistingFile);
+  pr->add_option("--runs", pa->runs, "per-run calibration JSON (wetshear-calibrate run): compare side by side")
+      ->check(CLI::ExistingFile);
+  ws::cli::add_accept_edited_json_flag(*pr, pa->json_inputs.accept_edited);
+  return {pr, [pa, &verb] {
+            pa->verbosity = verb;
+            if (pa->vb_nl && !(*pa->vb_nl >= 0.0 && std::isfinite(*pa->vb_nl)))
+              throw ws::InputError(fmt::format("--vb-nl {}: must be a finite volume >= 0 nl", *pa->vb_nl));
+            if (pa->gamma && !(*pa->gamma >= 0.0 && std::isfinite(*pa->gamma)))
+              throw ws::InputError(fmt::format("--gamma {}: must be a finite surface tension >= 0 N/m", *pa->gamma));
+            return run_predict(*pa);
+          }};
+}
+
+/// RUN.ct.json beside RUN.calib.json (or beside any other input, its stem with .ct.json).
+std::filesystem::path default_ct_path(const std::string& input) {
+  std::filesystem::path out = input;
+  const std::string name = out.filename().string();
+  const std::string stem =
+      name.size() > 11 && name.ends_with(".calib.json") ? name.substr(0, name.size() - 11) : out.stem().string();
+  out.replace_filename(stem + ".ct.json");
+  return out;
+}
+
+int run_invert(const std::vector<std::string>& inv_files, const std::string& inv_out, const ws::JsonTrust& inv_inputs) {
+  if (!inv_out.empty() && inv_files.size() != 1)
+    throw ws::InputError("--out names one file but " + std::to_string(inv_files.size()) + " inputs were given");
+  // Every output checked and claimed first (none may be any of the inputs), all documents
+  // staged, then committed together: a failure anywhere leaves no new file.
+  const std::vector<std::filesystem::path> inputs(inv_files.begin(), inv_files.end());
+  std::vector<std::filesystem::path> outs;
+  std::vector<ws::OutputLock> locks;
+  for (const auto& f : inv_files) {
+    const std::filesystem::path out = inv_out.empty() ? default_ct_path(f) : std::filesystem::path(inv_out);
+    locks.emplace_back("--out", out, inputs);
+    outs.push_back(out);
+  }
+  ws::FileGroup files;
+  for (std::size_t i = 0; i < inv_files.size(); ++i) {
+    const std::string& f = inv_files[i];
+    const std::filesystem::path& out = outs[i];
+    auto doc = read_document(f, [&] { return wc::add_torque_cohesion(wc::read_json_file(f, inv_inputs), f); });
+    if (doc.contains("run_file") && doc["run_file"].is_string())  // relative to this document's folder
+      doc["run_file"] = ws::path_in_document(ws::path_from_document(doc["run_file"], f), out);
+    files.add_text(out, ws::json_text(doc));
+    if (!doc["torque_cohesion"]["compare"]["agree"].get<bool>())
+      std::cerr << "wetshear-continuum: note: " << f << ": "
+                << doc["torque_cohesion"]["compare"]["note"].get<std::string>() << '\n';
+    if (doc["torque_cohesion"].contains("warning"))
+      std::cerr << "wetshear-continuum: warning: " << f << ": " << doc["torque_cohesion"]["warning"].get<std::string>()
+                << '\n';
+    std::cout << out.string() << '\n';
+  }
+  ws::check_stdout();
+  files.commit();
+  return 0;
+}
+
+Command invert_command(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> files;
+    std::string out;
+    ws::JsonTrust inputs{"wetshear-continuum"};
+  };
+  auto a = std::make_shared<Args>();
+  auto* inv = app.add_subcommand("invert",
+                                 "cohesion c_T from each run's measured net torque through the band model (E52): "
+                                 "writes RUN.ct.json, the per-run calibration with a torque_cohesion section");
+  inv->add_option("RUN.calib.json", a->files, "per-run calibration JSON (wetshear-calibrate run)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  inv->add_option("--out", a->out, "output JSON (one run only; default RUN.ct.json beside each input)");
+  ws::cli::add_accept_edited_json_flag(*inv, a->inputs.accept_edited);
+  return {inv, [a] { return run_invert(a->files, a->out, a->inputs); }};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  return ws::cli::guarded_main("wetshear-continuum", [&]() -> int {
-    CLI::App app{"wetshear-continuum: predict the shear band and the torque from fitted laws"};
-    ws::cli::Verbosity verb;
-    ws::cli::add_program_options(app, "wetshear-continuum", verb);
-
-    wc::CellGeometry g;
-    auto* gf = app.add_subcommand("geometry-factor", "print M of E15 and its boundary parts as JSON [m^3]");
-    gf->add_option("--R-o,--R_o", g.R_o, "outer cylinder radius [m]")->required();
-    gf->add_option("--R-i,--R_i", g.R_i, "inner cylinder radius [m]")->required();
-    gf->add_option("--R-s,--R_s", g.R_s, "split radius [m]")->required();
-    gf->add_option("--H", g.H, "fill height [m]")->required();
-
-    PredictArgs pa;
-    auto* pr = app.add_subcommand("predict", "predict pressure, band and torque for a scene from calibrated laws");
-    pr->add_option("--laws", pa.laws, "LAWS.json written by wetshear-calibrate")->required()->check(CLI::ExistingFile);
-    pr->add_option("--config", pa.config, "scene TOML (geometry, particles, liquid)")->required()->check(CLI::ExistingFile);
-    pr->add_option("--vb-nl", pa.vb_nl, "override liquid.vb_nl: bridge volume [nl]");
-    pr->add_option("--gamma", pa.gamma, "override liquid.gamma: surface tension [N/m]");
-    pr->add_option("--out", pa.out, "write the JSON here (atomically) instead of stdout");
-    pr->add_option("--csv", pa.csv, "write PREFIX.band.csv: z, r_c(z), r_c'(z), P(z), tau_y(z)");
-    pr->add_option("--density-from", pa.density_from,
-                   "DEM run file (HDF5): pressure from its measured density profile /fields/density")
-        ->check(CLI::ExistingFile);
-    pr->add_option("--runs", pa.runs, "per-run calibration JSON (wetshear-calibrate run): compare side by side")
-        ->check(CLI::ExistingFile);
-    ws::cli::add_accept_edited_json_flag(*pr, pa.json_inputs.accept_edited);
-    std::vector<std::string> inv_files;
-    std::string inv_out;
-    auto* inv = app.add_subcommand("invert",
-                                   "cohesion c_T from each run's measured net torque through the band model (E52): "
-                                   "writes RUN.ct.json, the per-run calibration with a torque_cohesion section");
-    inv->add_option("RUN.calib.json", inv_files, "per-run calibration JSON (wetshear-calibrate run)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    inv->add_option("--out", inv_out, "output JSON (one run only; default RUN.ct.json beside each input)");
-    ws::JsonTrust inv_inputs{"wetshear-continuum"};
-    ws::cli::add_accept_edited_json_flag(*inv, inv_inputs.accept_edited);
-    if (const int rc = ws::cli::parse<CLI::ParseError>("wetshear-continuum", app, argc, argv); rc >= 0) return rc;
-    ws::cli::note_deprecated("wetshear-continuum", argc, argv, {{"--R_o", "--R-o"}, {"--R_i", "--R-i"}, {"--R_s", "--R-s"}});
-    pa.verbosity = verb;
-    if (*gf) {
-      if (!(std::isfinite(g.R_o) && std::isfinite(g.H) && g.R_i >= 0.0 && g.R_i < g.R_s && g.R_s < g.R_o && g.H > 0.0))
-        throw ws::InputError(fmt::format("--R_i {} --R_s {} --R_o {} --H {}: need finite 0 <= R_i < R_s < R_o and H > 0 (m)",
-                                         g.R_i, g.R_s, g.R_o, g.H));
-      std::cout << ws::json_text(geometry_factor_json(g));
-      return 0;
-    }
-    if (*inv) {
-      if (!inv_out.empty() && inv_files.size() != 1)
-        throw ws::InputError("--out names one file but " + std::to_string(inv_files.size()) + " inputs were given");
-      // Every output checked and claimed first (none may be any of the inputs), all documents
-      // staged, then committed together: a failure anywhere leaves no new file.
-      const std::vector<std::filesystem::path> inputs(inv_files.begin(), inv_files.end());
-      std::vector<std::filesystem::path> outs;
-      std::vector<ws::OutputLock> locks;
-      for (const auto& f : inv_files) {
-        std::filesystem::path out = inv_out;
-        if (out.empty()) {
-          out = f;
-          const std::string name = out.filename().string();
-          const std::string stem = name.size() > 11 && name.ends_with(".calib.json") ? name.substr(0, name.size() - 11)
-                                                                                     : out.stem().string();
-          out.replace_filename(stem + ".ct.json");
-        }
-        locks.emplace_back("--out", out, inputs);
-        outs.push_back(out);
-      }
-      ws::FileGroup files;
-      for (std::size_t i = 0; i < inv_files.size(); ++i) {
-        const std::string& f = inv_files[i];
-        const std::filesystem::path& out = outs[i];
-        auto doc = read_document(f, [&] { return wc::add_torque_cohesion(wc::read_json_file(f, inv_inputs), f); });
-        if (doc.contains("run_file") && doc["run_file"].is_string())  // relative to this document's folder
-          doc["run_file"] = ws::path_in_document(ws::path_from_document(doc["run_file"], f), out);
-        files.add_text(out, ws::json_text(doc));
-        if (!doc["torque_cohesion"]["compare"]["agree"].get<bool>())
-          std::cerr << "wetshear-continuum: note: " << f << ": "
-                    << doc["torque_cohesion"]["compare"]["note"].get<std::string>() << '\n';
-        if (doc["torque_cohesion"].contains("warning"))
-          std::cerr << "wetshear-continuum: warning: " << f << ": "
-                    << doc["torque_cohesion"]["warning"].get<std::string>() << '\n';
-        std::cout << out.string() << '\n';
-      }
-      ws::check_stdout();
-      files.commit();
-      return 0;
-    }
-    if (pa.vb_nl && !(*pa.vb_nl >= 0.0 && std::isfinite(*pa.vb_nl)))
-      throw ws::InputError(fmt::format("--vb-nl {}: must be a finite volume >= 0 nl", *pa.vb_nl));
-    if (pa.gamma && !(*pa.gamma >= 0.0 && std::isfinite(*pa.gamma)))
-      throw ws::InputError(fmt::format("--gamma {}: must be a finite surface tension >= 0 N/m", *pa.gamma));
-    return run_predict(pa);
-  });
+  return ws::cli::program_main<CLI::App, CLI::ParseError>(
+      "wetshear-continuum", "wetshear-continuum: predict the shear band and the torque from fitted laws", argc, argv,
+      [&](CLI::App& app, const ws::cli::Verbosity& verb) {
+        return std::vector<Command>{geometry_factor_command(app, argc, argv), predict_command(app, verb),
+                                    invert_command(app)};
+      });
 }
