@@ -56,8 +56,20 @@ void NeighbourList::build(Particles& p, LeesEdwards& box) {
           "{:.4g} m (a pair would see two images); use more particles",
           "xyz"[d], len[static_cast<std::size_t>(d)], cut_max));
   images_ = 1;
+  find_box_pairs(p, box, reach, cut_max);  // 2. and 3.
+  history.assign(pairs.size(), PairHistory{});  // 4.
+  if (carry) carry_box_history(p);
+  build_gather(n);
+  build_pos_ = p.pos;
+  old_ids_ = p.id;
+  ++builds;
+  build_seconds += omp_get_wtime() - t_start;
+}
 
+void NeighbourList::find_box_pairs(const Particles& p, const LeesEdwards& box, double reach, double cut_max) {
   // 2. Cells at least cut_max wide, periodic in x and y; z is crossed by the images iz.
+  const std::size_t n = p.size();
+  const std::array<double, 3> len{box.lx(), box.ly(), box.lz()};
   std::array<int, 3> nc{};
   for (std::size_t d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>(std::floor(len[d] / cut_max)));
   auto coord = [&](double v, std::size_t d) {
@@ -109,27 +121,21 @@ void NeighbourList::build(Particles& p, LeesEdwards& box) {
   }
   std::sort(pairs.begin(), pairs.end(),
             [](const Pair& x, const Pair& y) { return pair_order_key(x) < pair_order_key(y); });
+}
 
+void NeighbourList::carry_box_history(const Particles& p) {
   // 4. History by the pair's ids (a pair has one image: the sides exceed twice the cut), the
   //    spring unchanged (translations turn nothing).
-  history.assign(pairs.size(), PairHistory{});
-  if (carry) {
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> old;
-    old.reserve(old_pairs_.size());
-    for (std::uint32_t k = 0; k < old_pairs_.size(); ++k)
-      if (!old_history_[k].empty()) old.emplace_back(id_key(old_ids_[old_pairs_[k].a], old_ids_[old_pairs_[k].b]), k);
-    std::sort(old.begin(), old.end());
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const std::uint64_t key = id_key(p.id[pairs[k].a], p.id[pairs[k].b]);
-      const auto it = std::lower_bound(old.begin(), old.end(), std::pair{key, std::uint32_t{0}});
-      if (it != old.end() && it->first == key) history[k] = old_history_[it->second];
-    }
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> old;
+  old.reserve(old_pairs_.size());
+  for (std::uint32_t k = 0; k < old_pairs_.size(); ++k)
+    if (!old_history_[k].empty()) old.emplace_back(id_key(old_ids_[old_pairs_[k].a], old_ids_[old_pairs_[k].b]), k);
+  std::sort(old.begin(), old.end());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const std::uint64_t key = id_key(p.id[pairs[k].a], p.id[pairs[k].b]);
+    const auto it = std::lower_bound(old.begin(), old.end(), std::pair{key, std::uint32_t{0}});
+    if (it != old.end() && it->first == key) history[k] = old_history_[it->second];
   }
-  build_gather(n);
-  build_pos_ = p.pos;
-  old_ids_ = p.id;
-  ++builds;
-  build_seconds += omp_get_wtime() - t_start;
 }
 
 std::vector<Pair> NeighbourList::brute_force(const Particles& p, const LeesEdwards& box, double skin,

@@ -27,7 +27,38 @@ Pair canonical(const Particles& p, std::uint32_t a, std::uint32_t b, int s) {
   return {b, a, static_cast<std::int8_t>(-s)};
 }
 
-struct CellGrid {
+double max_radius(const Particles& p) {
+  double r = 0;
+  for (double x : p.radius) r = std::max(r, x);
+  return r;
+}
+
+/// Images 1..m this build needs (docs/physics.md §4.1), from the particles' smallest distance to the
+/// axis; throws where the wedge is too narrow for them, or where an id is not below kMaxIds.
+int images_for_build(const Particles& p, const Periodicity& per, double cut) {
+  double r2_min = std::numeric_limits<double>::infinity();
+  std::uint32_t id_max = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r2_min = std::min(r2_min, p.pos[i].x * p.pos[i].x + p.pos[i].y * p.pos[i].y);
+    id_max = std::max(id_max, p.id[i]);
+  }
+  if (p.size() > 0 && id_max >= kMaxIds)
+    throw std::length_error(fmt::format("neighbour list: particle id {} is beyond the list's limit (at most {} ids)",
+                                        id_max, kMaxIds));
+  const double r_min = std::sqrt(r2_min);
+  const int m = per.images_needed(r_min, cut);
+  if (m > per.max_images())
+    throw std::runtime_error(fmt::format(
+        "neighbour list: a {:.4g} deg periodic wedge needs images up to +-{} for a particle {:.4g} m from the axis "
+        "(cut {:.4g} m), but at most +-{} are valid (m Phi < 180 deg, §4.1); use a wider wedge or keep particles "
+        "further from the axis",
+        per.angle() * 180.0 / std::numbers::pi, m, r_min, cut, per.max_images()));
+  return m;
+}
+
+}  // namespace
+
+struct NeighbourList::CellGrid {
   Vec3 lo;
   std::array<double, 3> inv{0, 0, 0};  ///< cells per metre in each direction
   std::array<int, 3> n{1, 1, 1};
@@ -64,76 +95,98 @@ struct CellGrid {
     return static_cast<std::uint32_t>((c[2] * n[1] + c[1]) * n[0] + c[0]);
   }
   std::size_t count() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
+  bool inside(const std::array<int, 3>& c) const {
+    return c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < n[0] && c[1] < n[1] && c[2] < n[2];
+  }
+
+  /// Visit the particles of the 27 cells around point x (order[start[c] .. start[c+1]) lists
+  /// the particles of cell c).
+  template <class F>
+  void for_each_near(const Vec3& x, const std::vector<std::uint32_t>& start, const std::vector<std::uint32_t>& order,
+                     F&& visit) const {
+    const auto c = coords(x);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::array<int, 3> cc{c[0] + dx, c[1] + dy, c[2] + dz};
+          if (!inside(cc)) continue;
+          const std::uint32_t ci = index(cc);
+          for (std::uint32_t k = start[ci]; k < start[ci + 1]; ++k) visit(order[k]);
+        }
+  }
+  /// Visit the particles of a's cell from a on and of the 13 neighbouring cells with a larger
+  /// index (particles sorted by cell: every b > a near a), in index order.
+  template <class F>
+  void for_each_later(std::uint32_t a, const Vec3& xa, const std::vector<std::uint32_t>& start,
+                      const std::vector<std::uint32_t>& cell_of, F&& visit) const {
+    const auto c = coords(xa);
+    for (std::uint32_t k = a; k < start[cell_of[a] + 1]; ++k) visit(k);
+    for (int dz = 0; dz <= 1; ++dz)
+      for (int dy = dz == 0 ? 0 : -1; dy <= 1; ++dy)
+        for (int dx = dz == 0 && dy == 0 ? 1 : -1; dx <= 1; ++dx) {
+          const std::array<int, 3> cc{c[0] + dx, c[1] + dy, c[2] + dz};
+          if (!inside(cc)) continue;
+          const std::uint32_t ci = index(cc);
+          for (std::uint32_t k = start[ci]; k < start[ci + 1]; ++k) visit(k);
+        }
+  }
 };
 
-double max_radius(const Particles& p) {
-  double r = 0;
-  for (double x : p.radius) r = std::max(r, x);
-  return r;
-}
-
-/// Images 1..m this build needs (docs/physics.md §4.1), from the particles' smallest distance to the
-/// axis; throws where the wedge is too narrow for them, or where an id is not below kMaxIds.
-int images_for_build(const Particles& p, const Periodicity& per, double cut) {
-  double r2_min = std::numeric_limits<double>::infinity();
-  std::uint32_t id_max = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    r2_min = std::min(r2_min, p.pos[i].x * p.pos[i].x + p.pos[i].y * p.pos[i].y);
-    id_max = std::max(id_max, p.id[i]);
-  }
-  if (p.size() > 0 && id_max >= kMaxIds)
-    throw std::length_error(fmt::format("neighbour list: particle id {} is beyond the list's limit (at most {} ids)",
-                                        id_max, kMaxIds));
-  const double r_min = std::sqrt(r2_min);
-  const int m = per.images_needed(r_min, cut);
-  if (m > per.max_images())
-    throw std::runtime_error(fmt::format(
-        "neighbour list: a {:.4g} deg periodic wedge needs images up to +-{} for a particle {:.4g} m from the axis "
-        "(cut {:.4g} m), but at most +-{} are valid (m Phi < 180 deg, §4.1); use a wider wedge or keep particles "
-        "further from the axis",
-        per.angle() * 180.0 / std::numbers::pi, m, r_min, cut, per.max_images()));
-  return m;
-}
-
-}  // namespace
 
 void NeighbourList::build(Particles& p, const Periodicity& per) {
   const double t_start = omp_get_wtime();
   const std::size_t n = p.size();
   const bool par = n > kParallelMin;
-  // The last build's list, kept for the history carry-over (step 5): its pairs and gather
+  // The last build's list, kept for the history carry-over (step 4): its pairs and gather
   // index refer to the particles' indices before this build's re-sort.
   old_pairs_.swap(pairs);
   old_history_.swap(history);
   old_gather_start_.swap(gather_start);
   old_gather_entry_.swap(gather_entry);
   const bool carry = !old_pairs_.empty();
-  // 1. Wrap moving particles into the wedge; remember the rotation applied (t = -1, 0, 1).
-  wrap_.assign(n, 0);
-  if (per.periodic()) {
-#pragma omp parallel for schedule(static) if (par)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (p.kind[i] == Kind::Fixed) continue;
-      const int t = per.wrap_sign(p.pos[i]);
-      if (t == 0) continue;
-      const RotZ R = per.rotation(t);
-      p.pos[i] = R(p.pos[i]);
-      p.vel[i] = R(p.vel[i]);
-      p.omega[i] = R(p.omega[i]);
-      p.ref_pos[i] = R(p.ref_pos[i]);
-      wrap_[i] = static_cast<std::int8_t>(t);
-    }
-  }
+  wrap_into_wedge(p, per, par);  // 1.
   const double rmax = max_radius(p);
   const double reach = s_.range_max + s_.skin;  // beyond contact
   const double cut_max = 2.0 * rmax + reach;     // largest centre-to-centre cut
   const int m = images_for_build(p, per, cut_max);
   images_ = m;
-
-  // 2. Cell grid; re-sort particles by cell for locality. old_of_[k]: the index before
-  //    this build of the particle now at k.
-  CellGrid grid;
+  CellGrid grid;  // 2.
   grid.setup(p, cut_max);
+  sort_and_track(p, grid, par, carry);
+  find_pairs(p, per, grid, m, reach, cut_max, par);  // 3.
+  history.assign(pairs.size(), PairHistory{});  // 4.
+  if (carry) carry_history(per, par);
+  build_gather(n);
+  build_pos_ = p.pos;
+  old_ids_ = p.id;
+  ++builds;
+  build_seconds += omp_get_wtime() - t_start;
+}
+
+void NeighbourList::wrap_into_wedge(Particles& p, const Periodicity& per, bool par) {
+  // 1. Wrap moving particles into the wedge; remember the rotation applied (t = -1, 0, 1).
+  const std::size_t n = p.size();
+  wrap_.assign(n, 0);
+  if (!per.periodic()) return;
+#pragma omp parallel for schedule(static) if (par)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.kind[i] == Kind::Fixed) continue;
+    const int t = per.wrap_sign(p.pos[i]);
+    if (t == 0) continue;
+    const RotZ R = per.rotation(t);
+    p.pos[i] = R(p.pos[i]);
+    p.vel[i] = R(p.vel[i]);
+    p.omega[i] = R(p.omega[i]);
+    p.ref_pos[i] = R(p.ref_pos[i]);
+    wrap_[i] = static_cast<std::int8_t>(t);
+  }
+}
+
+void NeighbourList::sort_and_track(Particles& p, const CellGrid& grid, bool par, bool carry) {
+  // 2. Re-sort particles by cell for locality; pre_of_[k]: the index before this build's
+  //    re-sort of the particle now at k. order_[cell_start_[c] .. cell_start_[c+1]) lists
+  //    the particles of cell c.
+  const std::size_t n = p.size();
   cell_of_.resize(n);
 #pragma omp parallel for schedule(static) if (par)
   for (std::size_t i = 0; i < n; ++i) cell_of_[i] = grid.index(grid.coords(p.pos[i]));
@@ -154,57 +207,25 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   // old_of_[k]: the index at the last build of the particle now at k (by persistent id;
   // kNone for a particle the last build did not see).
   old_of_.assign(n, kNone);
-  if (carry) {
-    std::uint32_t id_max = 0;
-    for (std::uint32_t x : old_ids_) id_max = std::max(id_max, x);
-    index_of_id_.assign(static_cast<std::size_t>(id_max) + 1, kNone);
-    for (std::size_t i = 0; i < old_ids_.size(); ++i) index_of_id_[old_ids_[i]] = static_cast<std::uint32_t>(i);
+  if (!carry) return;
+  std::uint32_t id_max = 0;
+  for (std::uint32_t x : old_ids_) id_max = std::max(id_max, x);
+  index_of_id_.assign(static_cast<std::size_t>(id_max) + 1, kNone);
+  for (std::size_t i = 0; i < old_ids_.size(); ++i) index_of_id_[old_ids_[i]] = static_cast<std::uint32_t>(i);
 #pragma omp parallel for schedule(static) if (par)
-    for (std::size_t k = 0; k < n; ++k)
-      if (p.id[k] <= id_max) old_of_[k] = index_of_id_[p.id[k]];
-  }
-  // order_[cell_start_[c] .. cell_start_[c+1]) lists the particles of cell c.
+  for (std::size_t k = 0; k < n; ++k)
+    if (p.id[k] <= id_max) old_of_[k] = index_of_id_[p.id[k]];
+}
 
-  // 3. Pairs: direct neighbours, then images across the seam (b near a's image s = 1..m).
+void NeighbourList::find_pairs(const Particles& p, const Periodicity& per, const CellGrid& grid, int m, double reach,
+                               double cut_max, bool par) {
+  // 3. Pairs: direct neighbours, then images across the seam (b near a's image s = 1..m), in
+  //    the order of pair_order_key (its reasons at find_pairs in dem/neighbours.hpp).
+  const std::size_t n = p.size();
   auto within = [&](std::uint32_t a, const Vec3& xb, std::uint32_t b) {
     const double cut = p.radius[a] + p.radius[b] + reach;
     return norm2(p.pos[a] - xb) < cut * cut;
   };
-  // Visit the particles of the 27 cells around point x.
-  auto for_each_near = [&](const Vec3& x, auto&& visit) {
-    const auto c = grid.coords(x);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::array<int, 3> cc{c[0] + dx, c[1] + dy, c[2] + dz};
-          if (cc[0] < 0 || cc[1] < 0 || cc[2] < 0 || cc[0] >= grid.n[0] || cc[1] >= grid.n[1] || cc[2] >= grid.n[2])
-            continue;
-          const std::uint32_t ci = grid.index(cc);
-          for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) visit(order_[k]);
-        }
-  };
-  // Visit the particles of a's cell from a on and of the 13 neighbouring cells with a larger
-  // index (particles sorted by cell: every b > a near a), in index order.
-  auto for_each_later = [&](std::uint32_t a, auto&& visit) {
-    const auto c = grid.coords(p.pos[a]);
-    for (std::uint32_t k = a; k < cell_start_[cell_of_[a] + 1]; ++k) visit(k);
-    for (int dz = 0; dz <= 1; ++dz)
-      for (int dy = dz == 0 ? 0 : -1; dy <= 1; ++dy)
-        for (int dx = dz == 0 && dy == 0 ? 1 : -1; dx <= 1; ++dx) {
-          const std::array<int, 3> cc{c[0] + dx, c[1] + dy, c[2] + dz};
-          if (cc[0] < 0 || cc[1] < 0 || cc[2] < 0 || cc[0] >= grid.n[0] || cc[1] >= grid.n[1] || cc[2] >= grid.n[2])
-            continue;
-          const std::uint32_t ci = grid.index(cc);
-          for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) visit(k);
-        }
-  };
-  // Pairs are listed in the order of the key (earlier partner, later partner, image, a):
-  // a contiguous range of pairs then covers one region of the cell, seam pairs included,
-  // which the pair loop's threads need for balance and locality. The key is unique (a pair
-  // is (a, b, image)), so the order is defined and does not depend on the threads: each
-  // thread lists the direct pairs of a contiguous range of particles (all with the earlier
-  // partner a, sorted per particle), the ranges are joined in order, and the few seam pairs,
-  // sorted apart, are merged in.
   const int nthreads = par ? omp_get_max_threads() : 1;
   if (thread_pairs_.size() < static_cast<std::size_t>(nthreads)) thread_pairs_.resize(static_cast<std::size_t>(nthreads));
   if (thread_seam_.size() < static_cast<std::size_t>(nthreads)) thread_seam_.resize(static_cast<std::size_t>(nthreads));
@@ -233,8 +254,8 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
         if (b <= a || (!p.is_free(a) && !p.is_free(b))) return;
         if (within(a, p.pos[b], b)) mine.push_back(canonical(p, a, b, 0));
       };
-      if (s_.sort) for_each_later(a, direct);  // sorted by cell: b > a lies in a's cell or a later one
-      else for_each_near(p.pos[a], direct);
+      if (s_.sort) grid.for_each_later(a, p.pos[a], cell_start_, cell_of_, direct);  // b > a: a's cell or a later one
+      else grid.for_each_near(p.pos[a], cell_start_, order_, direct);
       std::sort(mine.begin() + static_cast<std::ptrdiff_t>(first), mine.end(), earlier);  // a handful
       // Every ordered (a, b) with s > 0 covers the images +-s of an unordered pair, and a's
       // own images once each (b == a).
@@ -246,7 +267,7 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
         const double gap = std::min(Periodicity::distance_to_face0(prev), Periodicity::distance_to_face0(y));
         prev = y;
         if (gap >= cut_max) continue;
-        for_each_near(y, [&](std::uint32_t b) {
+        grid.for_each_near(y, cell_start_, order_, [&](std::uint32_t b) {
           if (!p.is_free(a) && !p.is_free(b)) return;
           if (within(b, y, a)) seam.push_back(canonical(p, b, a, s));  // (b, a's image s Phi)
         });
@@ -273,39 +294,33 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   std::sort(seam_.begin(), seam_.end(), earlier);
   pairs.resize(direct_.size() + seam_.size());
   std::merge(direct_.begin(), direct_.end(), seam_.begin(), seam_.end(), pairs.begin(), earlier);
+}
 
+void NeighbourList::carry_history(const Periodicity& per, bool par) {
   // 4. History carried over from the last build by the particles' old indices: new pair
   //    (A, B, s) was old pair (old A, old B, s - t_A + t_B) of the last list (the images
   //    follow the wrap t; the orientation, by persistent ids, is the same), its spring
   //    rotated with a's frame. Each pair looks among its earlier partner's few old pairs.
-  history.assign(pairs.size(), PairHistory{});
-  if (carry) {
 #pragma omp parallel for schedule(static) if (par)
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const Pair& q = pairs[k];
-      const std::uint32_t oa = old_of_[q.a], ob = old_of_[q.b];
-      if (oa == kNone || ob == kNone) continue;
-      const int ta = wrap_[pre_of_[q.a]];
-      const int s_old = q.image - ta + wrap_[pre_of_[q.b]];
-      for (std::uint32_t e = old_gather_start_[oa]; e < old_gather_start_[oa + 1]; ++e) {
-        const std::uint32_t entry = old_gather_entry_[e];
-        if (entry & 2u) continue;  // oa is the old pair's b: not this orientation
-        const std::uint32_t ko = entry >> 2;
-        const Pair& o = old_pairs_[ko];
-        if (o.b != ob || o.image != s_old) continue;
-        if (old_history_[ko].empty()) break;
-        PairHistory h = old_history_[ko];
-        if (ta != 0) h.xi = per.rotation(ta)(h.xi);
-        history[k] = h;
-        break;
-      }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const Pair& q = pairs[k];
+    const std::uint32_t oa = old_of_[q.a], ob = old_of_[q.b];
+    if (oa == kNone || ob == kNone) continue;
+    const int ta = wrap_[pre_of_[q.a]];
+    const int s_old = q.image - ta + wrap_[pre_of_[q.b]];
+    for (std::uint32_t e = old_gather_start_[oa]; e < old_gather_start_[oa + 1]; ++e) {
+      const std::uint32_t entry = old_gather_entry_[e];
+      if (entry & 2u) continue;  // oa is the old pair's b: not this orientation
+      const std::uint32_t ko = entry >> 2;
+      const Pair& o = old_pairs_[ko];
+      if (o.b != ob || o.image != s_old) continue;
+      if (old_history_[ko].empty()) break;
+      PairHistory h = old_history_[ko];
+      if (ta != 0) h.xi = per.rotation(ta)(h.xi);
+      history[k] = h;
+      break;
     }
   }
-  build_gather(n);
-  build_pos_ = p.pos;
-  old_ids_ = p.id;
-  ++builds;
-  build_seconds += omp_get_wtime() - t_start;
 }
 
 void NeighbourList::sort_by_cell(std::size_t ncell) {

@@ -83,8 +83,25 @@ class NeighbourList {
   static std::vector<Pair> brute_force(const Particles& p, const LeesEdwards& box, double skin, double range_max);
 
  private:
+  struct CellGrid;  // dem/neighbours.cpp
   Settings s_;
   int images_ = 0;
+  // The steps of build(Particles&, const Periodicity&), in order (dem/neighbours.cpp).
+  void wrap_into_wedge(Particles& p, const Periodicity& per, bool par);
+  void sort_and_track(Particles& p, const CellGrid& grid, bool par, bool carry);
+  /// Pairs are listed in the order of the key (earlier partner, later partner, image, a):
+  /// a contiguous range of pairs then covers one region of the cell, seam pairs included,
+  /// which the pair loop's threads need for balance and locality. The key is unique (a pair
+  /// is (a, b, image)), so the order is defined and does not depend on the threads: each
+  /// thread lists the direct pairs of a contiguous range of particles (all with the earlier
+  /// partner a, sorted per particle), the ranges are joined in order, and the few seam pairs,
+  /// sorted apart, are merged in.
+  void find_pairs(const Particles& p, const Periodicity& per, const CellGrid& grid, int m, double reach,
+                  double cut_max, bool par);
+  void carry_history(const Periodicity& per, bool par);
+  // The steps of build(Particles&, LeesEdwards&) (dem/lees_edwards.cpp).
+  void find_box_pairs(const Particles& p, const LeesEdwards& box, double reach, double cut_max);
+  void carry_box_history(const Particles& p);
   void build_gather(std::size_t n);
   /// Counting sort of the particles by cell_of_ (ncell cells) into cell_start_ and order_.
   void sort_by_cell(std::size_t ncell);
