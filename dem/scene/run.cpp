@@ -110,12 +110,19 @@ void per_particle_counts(const Engine<Law>& e, std::vector<std::uint16_t>& coord
   }
 }
 
+/// What the outputs of a step reuse: the coarse-graining's views, the per-particle counts.
+struct OutputScratch {
+  std::vector<std::uint8_t> is_free;
+  std::vector<std::uint16_t> coord, bridges;
+  std::vector<cg::ContactView> contacts;
+};
+
 /// Hand one snapshot to the coarse-graining (§6): plain views, each pair once with
 /// a free particle as i, in i's frame.
 template <class Law>
-void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, std::vector<std::uint8_t>& is_free,
-                     std::vector<std::uint16_t>& coord, std::vector<std::uint16_t>& bridges,
-                     std::vector<cg::ContactView>& contacts, const std::optional<std::filesystem::path>& keep_dir) {
+void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, OutputScratch& scratch,
+                     const std::optional<std::filesystem::path>& keep_dir) {
+  auto& [is_free, coord, bridges, contacts] = scratch;
   const auto& p = e.particles();
   const auto& nl = e.neighbours();
   const auto& per = e.periodicity();
@@ -161,9 +168,10 @@ void add_cg_snapshot(const Engine<Law>& e, cg::Accumulator& acc, std::vector<std
 /// the contact network (.vtp), both listed in the .pvd series (parts 0 and 1).
 template <class Law>
 void write_vtk_snapshot(const Engine<Law>& e, const SceneParams& sp, const std::filesystem::path& dir,
-                        const std::string& stem, std::vector<std::uint16_t>& coord,
-                        std::vector<std::uint16_t>& bridges, std::vector<io::PvdEntry>& series,
+                        const std::string& stem, OutputScratch& scratch, std::vector<io::PvdEntry>& series,
                         const std::filesystem::path& pvd) {
+  std::vector<std::uint16_t>& coord = scratch.coord;
+  std::vector<std::uint16_t>& bridges = scratch.bridges;
   std::filesystem::create_directories(dir);
   per_particle_counts(e, coord, bridges);
   io::write_vtu(dir / (stem + ".vtu"), e.particles(), coord, bridges, e.time());
@@ -391,72 +399,168 @@ std::uint64_t shear_steps(const SceneParams& sp) {
   return static_cast<std::uint64_t>(std::ceil(sp.t_end / sp.dt - 1e-9));
 }
 
+/// Every how many steps a run records a time-series row, a coarse-graining snapshot and a VTK
+/// snapshot (snap 0: none), and its last step.
+struct ShearCadence {
+  std::uint64_t end, ts, cg, snap;
+  explicit ShearCadence(const SceneParams& sp)
+      : end(shear_steps(sp)), ts(steps_of(sp.ts_interval, sp.dt)), cg(steps_of(sp.cg_interval, sp.dt)),
+        snap(sp.snapshot_interval > 0 ? steps_of(sp.snapshot_interval, sp.dt) : 0) {}
+  static std::uint64_t steps_of(double interval, double dt) {
+    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+  }
+  bool vtk(std::uint64_t k) const { return snap && (k % snap == 0 || k == end); }
+  /// Step k writes some output (its pair results are kept).
+  bool output(std::uint64_t k) const { return k % ts == 0 || k % cg == 0 || vtk(k); }
+};
+
+/// The smooth safety walls behind the rough shells (walls.hpp).
+SmoothWalls shear_walls(const SceneParams& sp) { return {true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal()}; }
+
+/// What a split-bottom run carries through its time loop and into its checkpoints.
+template <class Law>
+struct ShearState {
+  explicit ShearState(const SceneParams& sp) : acc(cg_grid(sp), cg_options(sp)) {}
+  std::optional<Engine<Law>> engine;
+  TimeSeries ts;
+  cg::Accumulator acc;
+  Packing pk;
+  double wall_before = 0.0, cpu_before = 0.0;  ///< wall and CPU time of earlier attempts (resumed runs)
+};
+
+/// The engine and the rest of s from the checkpoint (written with the fingerprint fp, else
+/// InputError naming the keys that differ).
+template <class Law>
+void resume_shear(ShearState<Law>& s, const Law& law, const SceneParams& sp, const RunOptions& opts,
+                  const std::string& fp) {
+  const auto ckpt = checkpoint_path(opts.out);
+  h5::Reader r(ckpt);
+  const auto& root = r.root();
+  const std::string differ = fingerprint_difference(root.attr_string("fingerprint"), fp);
+  if (!differ.empty())
+    throw InputError(fmt::format("checkpoint {} was written with other settings: {}; resume with the settings it "
+                                 "was written with, or start afresh with --no-resume (keys a resume may change: "
+                                 "run.threads, output.checkpoint_interval)",
+                                 ckpt.string(), differ));
+  s.engine.emplace(law, io::read_state(root.open_group("state")), Periodicity(sp.geom.Phi), shear_walls(sp),
+                   engine_settings(sp, Stage::Shear));
+  s.ts.read(root.open_group("timeseries"));
+  s.acc = cg::Accumulator::load(root.open_group("cg"));
+  read_packing_info(root, s.pk);
+  s.wall_before = root.attr_real("wall_time");
+  s.cpu_before = root.has_attr("cpu_time") ? root.attr_real("cpu_time") : 0.0;
+  if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), s.engine->time());
+}
+
+/// The engine on the packing (--packing, else filled now), at rest, and the time series' first row.
+template <class Law>
+void start_shear(ShearState<Law>& s, const Law& law, const config::Config& cfg, const SceneParams& sp,
+                 const RunOptions& opts) {
+  io::Progress fill_progress("fill (settling, capped at fill.t_max)", opts.progress, "sim s/s");
+  s.pk = opts.packing ? load_packing(*opts.packing, cfg) : make_packing(sp, [&](const std::string&, double t) {
+    fill_progress.update(t, sp.fill_t_max, t);
+  });
+  if (opts.progress && s.pk.hit_cap)
+    std::cerr << fmt::format("warning: settling hit fill.t_max = {} s before the kinetic energy criterion\n",
+                             sp.fill_t_max);
+  Particles p = s.pk.particles;
+  for (auto& v : p.vel) v = Vec3{};
+  for (auto& w : p.omega) w = Vec3{};
+  validate_particles(p);  // radii, finite positions, no start overlaps beyond kMaxStartOverlap of d
+  s.engine.emplace(law, std::move(p), Periodicity(sp.geom.Phi), shear_walls(sp), engine_settings(sp, Stage::Shear));
+  record_row(*s.engine, sp, s.ts);
+}
+
+template <class Law>
+void write_shear_checkpoint(const ShearState<Law>& s, const std::filesystem::path& ckpt, const std::string& fp,
+                            const LoopClock& clock) {
+  h5::Writer w(ckpt);
+  auto& root = w.root();
+  root.attr("fingerprint", fp);
+  write_packing_info(root, s.pk);
+  root.attr("wall_time", clock.wall_total(), "s");
+  root.attr("cpu_time", clock.cpu_total(), "s");
+  auto sg = root.create_group("state");
+  io::write_state(sg, s.engine->state());
+  auto tg = root.create_group("timeseries");
+  s.ts.write(tg);
+  auto cgg = root.create_group("cg");
+  s.acc.save(cgg);
+  w.commit();
+}
+
+/// The run file: parameters, time series, fields, kept snapshots; completion mark last
+/// (h5::Writer). packing_sha: of the --packing file when the run started; wall, cpu: of all
+/// attempts [s]; rate: particle-steps per second of this one.
+template <class Law>
+void write_shear_run_file(const ShearState<Law>& s, const config::Config& cfg, const SceneParams& sp,
+                          const RunOptions& opts, const std::string& packing_sha,
+                          const std::optional<std::filesystem::path>& keep_dir, double wall, double cpu, double rate) {
+  const Engine<Law>& e = *s.engine;
+  h5::Writer w(opts.out);
+  auto& root = w.root();
+  write_run_attributes(root, cfg, "split-bottom", wall, cpu, rate);  // CPU: shear loop only
+  root.attr("packing", opts.packing ? opts.packing->string() : kNoPacking);  // the --packing file as given
+  root.attr("packing_sha256", packing_sha);
+  auto pg = root.create_group("parameters");
+  write_parameters(pg, cfg, sp, s.pk);
+  auto tg = root.create_group("timeseries");
+  s.ts.write(tg);
+  auto fin = root.create_group("final");
+  fin.attr("description", "particle state at the end of the run (SI; kind 0 free, 1 fixed, 2 rotating)");
+  fin.attr("t", e.time(), "s");
+  io::write_particles(fin, e.particles());
+  if (s.acc.n_snapshots() > 0) {
+    auto fg = root.create_group("fields");
+    cg::write_fields(fg, s.acc.finish());
+  } else if (opts.progress) {
+    std::cerr << "warning: no coarse-graining snapshot in [cg.t_start, time.t_end]; the run file has no /fields\n";
+  }
+  if (keep_dir) {
+    auto sg = root.create_group("snapshots");
+    for (long long k = 0; k < s.acc.n_snapshots(); ++k) {
+      const std::string name = cg::snapshot_name(static_cast<std::size_t>(k));
+      h5::Reader r(*keep_dir / (name + ".h5"));
+      const cg::Snapshot snap = cg::read_snapshot(r.root());
+      auto g = sg.create_group(name);
+      cg::write_snapshot(g, snap.view(), snap.contacts, snap.time);
+    }
+  }
+  w.commit();
+}
+
+/// The VTK snapshots a resumed run wrote before its interruption, listed again for the .pvd.
+void list_vtk_snapshots(const std::filesystem::path& vtu_dir, std::uint64_t every_snap, std::uint64_t steps, double dt,
+                        std::vector<io::PvdEntry>& snaps) {
+  for (std::uint64_t j = 0; j * every_snap <= steps; ++j)
+    for (const auto& [ext, part] : {std::pair{".vtu", 0}, std::pair{".vtp", 1}}) {
+      const std::string name = fmt::format("snap_{:07d}{}", j, ext);
+      if (std::filesystem::exists(vtu_dir / name))
+        snaps.push_back({static_cast<double>(j * every_snap) * dt, (vtu_dir.filename() / name).string(), part});
+    }
+}
+
 template <class Law>
 RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp, const RunOptions& opts) {
   const auto ckpt = checkpoint_path(opts.out);
-  // The packing: its path for the record, its checksum in the fingerprint (another file, or
-  // the same name with other content, is another run).
-  const std::string packing_path = opts.packing ? opts.packing->string() : kNoPacking;
+  // The packing's checksum in the fingerprint: another file, or the same name with other
+  // content, is another run.
   const std::string packing_sha = opts.packing ? sha256_file(*opts.packing) : kNoPacking;
   const std::string fp =
       fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); }) + "packing_sha256=" + packing_sha + "\n";
-  const Periodicity per(sp.geom.Phi);
-  const SmoothWalls walls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal()};
-  const EngineSettings es = engine_settings(sp, Stage::Shear);
-
-  const auto steps_of = [&](double interval) {
-    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / sp.dt)));
-  };
-  const std::uint64_t n_end = shear_steps(sp);
-  const std::uint64_t every_ts = steps_of(sp.ts_interval), every_cg = steps_of(sp.cg_interval);
-  const std::uint64_t every_snap = sp.snapshot_interval > 0 ? steps_of(sp.snapshot_interval) : 0;
-
-  std::optional<Engine<Law>> eng;
-  TimeSeries ts;
-  cg::Accumulator acc(cg_grid(sp), cg_options(sp));
-  Packing pk;
-  std::vector<io::PvdEntry> snaps;
-  double wall_before = 0.0, cpu_before = 0.0;  // wall and CPU time of earlier attempts (resumed runs)
-  if (opts.resume && std::filesystem::exists(ckpt)) {
-    h5::Reader r(ckpt);
-    const auto& root = r.root();
-    const std::string differ = fingerprint_difference(root.attr_string("fingerprint"), fp);
-    if (!differ.empty())
-      throw InputError(fmt::format("checkpoint {} was written with other settings: {}; resume with the settings it "
-                                   "was written with, or start afresh with --no-resume (keys a resume may change: "
-                                   "run.threads, output.checkpoint_interval)",
-                                   ckpt.string(), differ));
-    eng.emplace(law, io::read_state(root.open_group("state")), per, walls, es);
-    ts.read(root.open_group("timeseries"));
-    acc = cg::Accumulator::load(root.open_group("cg"));
-    read_packing_info(root, pk);
-    wall_before = root.attr_real("wall_time");
-    cpu_before = root.has_attr("cpu_time") ? root.attr_real("cpu_time") : 0.0;
-    if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), eng->time());
-  } else {
-    io::Progress fill_progress("fill (settling, capped at fill.t_max)", opts.progress, "sim s/s");
-    pk = opts.packing ? load_packing(*opts.packing, cfg) : make_packing(sp, [&](const std::string&, double t) {
-      fill_progress.update(t, sp.fill_t_max, t);
-    });
-    if (opts.progress && pk.hit_cap)
-      std::cerr << fmt::format("warning: settling hit fill.t_max = {} s before the kinetic energy criterion\n",
-                               sp.fill_t_max);
-    Particles p = pk.particles;
-    for (auto& v : p.vel) v = Vec3{};
-    for (auto& w : p.omega) w = Vec3{};
-    validate_particles(p);  // radii, finite positions, no start overlaps beyond kMaxStartOverlap of d
-    eng.emplace(law, std::move(p), per, walls, es);
-    record_row(*eng, sp, ts);
-  }
-  Engine<Law>& e = *eng;
+  const ShearCadence every(sp);
+  ShearState<Law> s(sp);
+  if (opts.resume && std::filesystem::exists(ckpt)) resume_shear(s, law, sp, opts, fp);
+  else start_shear(s, law, cfg, sp, opts);
+  Engine<Law>& e = *s.engine;
 
   const auto vtu_dir = std::filesystem::path(opts.out.string() + "_vtu");
+  const std::filesystem::path pvd = opts.out.string() + ".pvd";
   std::optional<std::filesystem::path> keep_dir;
   if (sp.keep_snapshots) keep_dir = opts.out.string() + "_snapshots";
-  FailedRunCleanup cleanup{opts.out, ckpt, opts.out.string() + ".pvd", vtu_dir, keep_dir};
-  const bool fresh = e.steps() == 0;
+  FailedRunCleanup cleanup{opts.out, ckpt, pvd, vtu_dir, keep_dir};
   std::error_code rm_ec;
-  if (fresh && keep_dir) std::filesystem::remove_all(*keep_dir, rm_ec);  // of a run killed before its checkpoint
+  if (e.steps() == 0 && keep_dir) std::filesystem::remove_all(*keep_dir, rm_ec);  // of a run killed before its checkpoint
   const SanityGuard guard(sp, e.particles());
   auto guarded = [&] {
     try {
@@ -466,118 +570,54 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
       throw;
     }
   };
-  std::vector<std::uint8_t> is_free;
-  std::vector<std::uint16_t> coord, bridges;
-  std::vector<cg::ContactView> contacts;
+  OutputScratch scratch;
+  std::vector<io::PvdEntry> snaps;
   io::Progress progress(opts.out.filename().string(), opts.progress);
-  const auto t0 = std::chrono::steady_clock::now();
-  const double cpu0 = io::process_cpu_seconds();
-  auto last_ckpt = t0;
-  auto write_checkpoint = [&]() {
-    h5::Writer w(ckpt);
-    auto& root = w.root();
-    root.attr("fingerprint", fp);
-    write_packing_info(root, pk);
-    root.attr("wall_time", wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), "s");
-    root.attr("cpu_time", cpu_before + io::process_cpu_seconds() - cpu0, "s");
-    auto sg = root.create_group("state");
-    io::write_state(sg, e.state());
-    auto tg = root.create_group("timeseries");
-    ts.write(tg);
-    auto cgg = root.create_group("cg");
-    acc.save(cgg);
-    w.commit();
-  };
-
+  LoopClock clock(opts, sp.checkpoint_wall, s.wall_before, s.cpu_before);
   const std::uint64_t start_steps = e.steps();
-  const std::filesystem::path pvd = opts.out.string() + ".pvd";
-  if (every_snap && e.steps() == 0) {  // t = 0 (the constructor's forces and pair results)
+  if (every.snap && e.steps() == 0) {  // t = 0 (the constructor's forces and pair results)
     cleanup.wrote_vtu = true;
-    write_vtk_snapshot(e, sp, vtu_dir, "snap_0000000", coord, bridges, snaps, pvd);
-  } else if (every_snap) {  // resumed: list the snapshots written before the interruption again
-    for (std::uint64_t j = 0; j * every_snap <= e.steps(); ++j)
-      for (const auto& [ext, part] : {std::pair{".vtu", 0}, std::pair{".vtp", 1}}) {
-        const std::string name = fmt::format("snap_{:07d}{}", j, ext);
-        if (std::filesystem::exists(vtu_dir / name))
-          snaps.push_back({static_cast<double>(j * every_snap) * sp.dt, (vtu_dir.filename() / name).string(), part});
-      }
+    write_vtk_snapshot(e, sp, vtu_dir, "snap_0000000", scratch, snaps, pvd);
+  } else if (every.snap) {  // resumed: list the snapshots written before the interruption again
+    list_vtk_snapshots(vtu_dir, every.snap, e.steps(), sp.dt, snaps);
   }
-  while (e.steps() < n_end) {
+  while (e.steps() < every.end) {
     if (const int sig = stop_requested()) {  // SIGTERM/SIGINT: keep everything up to this step
-      write_checkpoint();
-      std::cerr << fmt::format("{}: stopped by {} at t = {:.6g} s (step {} of {}); checkpoint {} written; the same "
-                               "command resumes (exit {})\n",
-                               opts.out.filename().string(), sig == SIGINT ? "SIGINT" : "SIGTERM", e.time(),
-                               e.steps(), n_end, ckpt.string(), kExitInterrupted);
-      return RunStatus::Interrupted;
+      write_shear_checkpoint(s, ckpt, fp, clock);
+      return report_stop(sig, opts, e.time(), e.steps(), every.end);
     }
-    const std::uint64_t next = e.steps() + 1;  // keep the pair results only where output reads them
-    e.step(next % every_ts == 0 || next % every_cg == 0 || (every_snap && (next % every_snap == 0 || next == n_end)));
+    e.step(every.output(e.steps() + 1));  // keep the pair results only where output reads them
     const std::uint64_t k = e.steps();
-    if (k % every_ts == 0) {
-      record_row(e, sp, ts);
+    if (k % every.ts == 0) {
+      record_row(e, sp, s.ts);
       guarded();
     }
-    if (k % every_cg == 0 && e.time() >= sp.cg_t_start) add_cg_snapshot(e, acc, is_free, coord, bridges, contacts, keep_dir);
-    if (every_snap && (k % every_snap == 0 || k == n_end)) {  // and t_end, also off the interval
+    if (k % every.cg == 0 && e.time() >= sp.cg_t_start)
+      add_cg_snapshot(e, s.acc, scratch, keep_dir);
+    if (every.vtk(k)) {  // and t_end, also off the interval
       cleanup.wrote_vtu = true;
-      write_vtk_snapshot(e, sp, vtu_dir, fmt::format("snap_{:07d}", (k + every_snap - 1) / every_snap), coord,
-                         bridges, snaps, pvd);
+      write_vtk_snapshot(e, sp, vtu_dir, fmt::format("snap_{:07d}", (k + every.snap - 1) / every.snap), scratch,
+                         snaps, pvd);
     }
-    if (opts.checkpoint_every_steps ? k % opts.checkpoint_every_steps == 0 : (k & 1023) == 0) {
-      const auto now = std::chrono::steady_clock::now();
-      if (opts.checkpoint_every_steps || std::chrono::duration<double>(now - last_ckpt).count() > sp.checkpoint_wall) {
+    if (clock.tick(k)) {
+      if (clock.checkpoint_due()) {
         guarded();  // never checkpoint a state past the guard
-        write_checkpoint();
-        last_ckpt = now;
+        write_shear_checkpoint(s, ckpt, fp, clock);
       }
-      progress.update(static_cast<double>(k), static_cast<double>(n_end), e.time());
+      progress.update(static_cast<double>(k), static_cast<double>(every.end), e.time());
     }
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu = io::process_cpu_seconds() - cpu0;
-  const double steps_done = static_cast<double>(e.steps() - start_steps);
+  const double wall = clock.wall(), cpu = clock.cpu();
+  const double rate = static_cast<double>(e.steps() - start_steps) * static_cast<double>(e.particles().size()) /
+                      std::max(wall, 1e-9);
   guarded();
-
-  // The run file: parameters, time series, fields; completion mark last (h5::Writer).
-  h5::Writer w(opts.out);
-  auto& root = w.root();
-  write_run_attributes(root, cfg, "split-bottom", wall_before + wall, cpu_before + cpu,  // CPU: shear loop only
-                       steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9));
-  root.attr("packing", packing_path);  // the --packing file as given
-  root.attr("packing_sha256", packing_sha);
-  auto pg = root.create_group("parameters");
-  write_parameters(pg, cfg, sp, pk);
-  auto tg = root.create_group("timeseries");
-  ts.write(tg);
-  auto fin = root.create_group("final");
-  fin.attr("description", "particle state at the end of the run (SI; kind 0 free, 1 fixed, 2 rotating)");
-  fin.attr("t", e.time(), "s");
-  io::write_particles(fin, e.particles());
-  if (acc.n_snapshots() > 0) {
-    auto fg = root.create_group("fields");
-    cg::write_fields(fg, acc.finish());
-  } else if (opts.progress) {
-    std::cerr << "warning: no coarse-graining snapshot in [cg.t_start, time.t_end]; the run file has no /fields\n";
-  }
-  if (keep_dir) {
-    auto sg = root.create_group("snapshots");
-    for (long long k = 0; k < acc.n_snapshots(); ++k) {
-      const std::string name = cg::snapshot_name(static_cast<std::size_t>(k));
-      h5::Reader r(*keep_dir / (name + ".h5"));
-      const cg::Snapshot snap = cg::read_snapshot(r.root());
-      auto g = sg.create_group(name);
-      cg::write_snapshot(g, snap.view(), snap.contacts, snap.time);
-    }
-  }
-  w.commit();
+  write_shear_run_file(s, cfg, sp, opts, packing_sha, keep_dir, s.wall_before + wall, s.cpu_before + cpu, rate);
   cleanup.done = true;
-  if (acc.n_snapshots() > 0) io::write_fields_xdmf(opts.out);  // RUN.h5.xmf: the fields for ParaView
+  if (s.acc.n_snapshots() > 0) io::write_fields_xdmf(opts.out);  // RUN.h5.xmf: the fields for ParaView
   std::error_code ec;
   std::filesystem::remove(ckpt, ec);
   if (keep_dir) std::filesystem::remove_all(*keep_dir, ec);
-  progress.finish(fmt::format("{} steps in {:.1f} s ({:.3g} particle-steps/s), wrote {}", e.steps(), wall,
-                              steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9),
+  progress.finish(fmt::format("{} steps in {:.1f} s ({:.3g} particle-steps/s), wrote {}", e.steps(), wall, rate,
                               opts.out.string()));
   return RunStatus::Complete;
 }
@@ -600,6 +640,27 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& out) { return
 std::vector<std::filesystem::path> run_sidecars(const std::filesystem::path& out) {
   const std::string o = out.string();
   return {checkpoint_path(out), io::xdmf_path(out), o + ".pvd", o + "_vtu", o + "_snapshots"};
+}
+
+LoopClock::LoopClock(const RunOptions& opts, double interval, double wall_before, double cpu_before)
+    : every_(opts.checkpoint_every_steps), interval_(interval), wall_before_(wall_before), cpu_before_(cpu_before),
+      cpu0_(io::process_cpu_seconds()), t0_(Clock::now()), last_(t0_) {}
+
+bool LoopClock::checkpoint_due() {
+  const auto now = Clock::now();
+  if (!every_ && !(std::chrono::duration<double>(now - last_).count() > interval_)) return false;
+  last_ = now;
+  return true;
+}
+
+double LoopClock::cpu() const { return io::process_cpu_seconds() - cpu0_; }
+
+RunStatus report_stop(int sig, const RunOptions& opts, double t, std::uint64_t step, std::uint64_t steps) {
+  std::cerr << fmt::format("{}: stopped by {} at t = {:.6g} s (step {} of {}); checkpoint {} written; the same "
+                           "command resumes (exit {})\n",
+                           opts.out.filename().string(), sig == SIGINT ? "SIGINT" : "SIGTERM", t, step, steps,
+                           checkpoint_path(opts.out).string(), kExitInterrupted);
+  return RunStatus::Interrupted;
 }
 
 RunStatus run_split_bottom(const config::Config& cfg, const RunOptions& opts) {

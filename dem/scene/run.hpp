@@ -3,6 +3,8 @@
 // The shear protocol of the split-bottom cell (docs/physics.md §4.3): start the rotation from a
 // settled packing, run to t_end, write the time series (E9 torques) and the coarse-grained
 // fields into one HDF5 run file. Checkpoints let a killed run resume bitwise identically.
+#include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -63,6 +65,34 @@ int stop_requested();
 /// Run the scene; writes opts.out atomically at the end and removes the checkpoint. On a stop
 /// request it writes the checkpoint instead and returns RunStatus::Interrupted.
 RunStatus run_split_bottom(const config::Config& cfg, const RunOptions& opts);
+
+/// The clocks of a scene's time loop (the split-bottom cell's and the shear box's): wall and
+/// CPU time since it started, with those of earlier attempts (a resumed run), and its
+/// checkpoint cadence: every RunOptions::checkpoint_every_steps steps (a testing aid), else
+/// every 1024 steps the wall time since the last checkpoint against output.checkpoint_interval.
+class LoopClock {
+ public:
+  using Clock = std::chrono::steady_clock;
+  /// wall_before, cpu_before: of the earlier attempts [s]; interval: output.checkpoint_interval [s].
+  LoopClock(const RunOptions& opts, double interval, double wall_before, double cpu_before);
+  /// Step k looks at the clock: a checkpoint may be due, the progress line is updated.
+  bool tick(std::uint64_t k) const { return every_ ? k % every_ == 0 : (k & 1023) == 0; }
+  /// At a tick: a checkpoint is due now (the interval restarts).
+  bool checkpoint_due();
+  double wall() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }  ///< this attempt's [s]
+  double cpu() const;  ///< this attempt's, all threads [s]
+  double wall_total() const { return wall_before_ + wall(); }
+  double cpu_total() const { return cpu_before_ + cpu(); }
+
+ private:
+  std::uint64_t every_;
+  double interval_, wall_before_, cpu_before_, cpu0_;
+  Clock::time_point t0_, last_;
+};
+
+/// A time loop stopped by signal `sig` at time t, step `step` of `steps`, its checkpoint
+/// written: says so on stderr (the same command resumes) and returns RunStatus::Interrupted.
+RunStatus report_stop(int sig, const RunOptions& opts, double t, std::uint64_t step, std::uint64_t steps);
 
 /// What a run or a fill will cost, for a scheduler's request (`wetshear-dem plan`,
 /// pipelines/slurm/): particle counts and steps, from the packing where one is given.

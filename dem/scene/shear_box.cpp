@@ -3,10 +3,8 @@
 
 #include <fmt/format.h>
 #include <omp.h>
-#include <signal.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -295,101 +293,73 @@ std::pair<double, double> write_steady(h5::Group& g, const BoxSeries& ts, const 
   return mu_p;
 }
 
+/// What a shear-box run carries through its time loop and into its checkpoints.
 template <class Law>
-RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams& sp, const BoxParams& bp,
-                    const RunOptions& opts) {
-  const auto ckpt = checkpoint_path(opts.out);
-  const std::string fp = fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); });
-  const EngineSettings es = engine_settings(sp, Stage::Box);
-  using E = Engine<Law, LeesEdwards>;
-  std::optional<E> eng;
+struct BoxState {
+  std::optional<Engine<Law, LeesEdwards>> engine;
   BoxSeries ts;
-  double wall_before = 0, cpu_before = 0, side = 0;
-  if (opts.resume && std::filesystem::exists(ckpt)) {
-    h5::Reader r(ckpt);
-    const auto& root = r.root();
-    if (root.attr_string("fingerprint") != fp)
-      throw InputError(fmt::format("checkpoint {} belongs to a run with other parameters; delete it to start afresh",
-                                   ckpt.string()));
-    const LeesEdwards box(read_box_state(root.open_group("box")));
-    eng.emplace(law, io::read_state(root.open_group("state")), box, SmoothWalls{}, es);
-    ts.read(root.open_group("timeseries"));
-    wall_before = root.attr_real("wall_time");
-    cpu_before = root.attr_real("cpu_time");
-    side = root.attr_real("side_start");
-    if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), eng->time());
-  } else {
-    LeesEdwards box;
-    Particles p = box_start(sp, bp, box);
-    side = box.lx();
-    validate_particles(p);
-    eng.emplace(law, std::move(p), box, SmoothWalls{}, es);
-    record_box_row(*eng, box_stress(*eng), sp, ts);
-  }
-  E& e = *eng;
-  const auto t0 = std::chrono::steady_clock::now();
-  const double cpu0 = io::process_cpu_seconds();
-  auto last_ckpt = t0;
-  auto write_checkpoint = [&] {
-    h5::Writer w(ckpt);
-    auto& root = w.root();
-    root.attr("fingerprint", fp);
-    root.attr("wall_time", wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), "s");
-    root.attr("cpu_time", cpu_before + io::process_cpu_seconds() - cpu0, "s");
-    root.attr("side_start", side, "m");
-    auto bg = root.create_group("box");
-    write_box_state(bg, e.periodicity().state());
-    auto sg = root.create_group("state");
-    io::write_state(sg, e.state());
-    auto tg = root.create_group("timeseries");
-    ts.write(tg);
-    w.commit();
-  };
-  // The sanity guard (docs/reliability.md): finite state, a box neither collapsed nor blown apart.
-  auto guarded = [&] {
-    const double ke = ts.kinetic_energy.back(), h = e.periodicity().lz();
-    if (!std::isfinite(ke) || !std::isfinite(ts.P.back()) || !(h > 0.1 * side && h < 100.0 * side))
-      throw UnphysicalState(fmt::format(
-          "at t = {:.6g} s the shear box has height {:.4g} m (start {:.4g} m), pressure {:.4g} Pa, kinetic energy {:.4g} "
-          "J: outside [0.1, 100] times the start or not finite; the time step or box.barostat_time is too small for "
-          "these forces", e.time(), h, side, ts.P.back(), ke));
-  };
-  io::Progress progress(opts.out.filename().string(), opts.progress);
-  const std::uint64_t start_steps = e.steps();
-  while (e.steps() < bp.steps) {
-    if (const int sig = stop_requested()) {
-      write_checkpoint();
-      std::cerr << fmt::format("{}: stopped by {} at t = {:.6g} s (step {} of {}); checkpoint {} written; the same "
-                               "command resumes (exit {})\n",
-                               opts.out.filename().string(), sig == SIGINT ? "SIGINT" : "SIGTERM", e.time(), e.steps(),
-                               bp.steps, ckpt.string(), kExitInterrupted);
-      return RunStatus::Interrupted;
-    }
-    e.step(true);  // the barostat reads the stress of every step
-    const BoxStress st = box_stress(e);
-    const std::uint64_t k = e.steps();
-    if (k % bp.every_ts == 0) {
-      record_box_row(e, st, sp, ts);
-      guarded();
-    }
-    barostat_step(e, mean_pressure(st.total()), bp);
-    if (opts.checkpoint_every_steps ? k % opts.checkpoint_every_steps == 0 : (k & 1023) == 0) {
-      const auto now = std::chrono::steady_clock::now();
-      if (opts.checkpoint_every_steps || std::chrono::duration<double>(now - last_ckpt).count() > sp.checkpoint_wall) {
-        write_checkpoint();
-        last_ckpt = now;
-      }
-      progress.update(static_cast<double>(k), static_cast<double>(bp.steps), e.time());
-    }
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double cpu = io::process_cpu_seconds() - cpu0;
-  const double steps_done = static_cast<double>(e.steps() - start_steps);
+  double wall_before = 0, cpu_before = 0;  ///< of earlier attempts (resumed runs) [s]
+  double side = 0;                         ///< the box side at the start [m]
+};
 
+/// From the checkpoint (written with the fingerprint fp, else InputError).
+template <class Law>
+void resume_box(BoxState<Law>& s, const Law& law, const SceneParams& sp, const RunOptions& opts, const std::string& fp) {
+  const auto ckpt = checkpoint_path(opts.out);
+  h5::Reader r(ckpt);
+  const auto& root = r.root();
+  if (root.attr_string("fingerprint") != fp)
+    throw InputError(fmt::format("checkpoint {} belongs to a run with other parameters; delete it to start afresh",
+                                 ckpt.string()));
+  const LeesEdwards box(read_box_state(root.open_group("box")));
+  s.engine.emplace(law, io::read_state(root.open_group("state")), box, SmoothWalls{}, engine_settings(sp, Stage::Box));
+  s.ts.read(root.open_group("timeseries"));
+  s.wall_before = root.attr_real("wall_time");
+  s.cpu_before = root.attr_real("cpu_time");
+  s.side = root.attr_real("side_start");
+  if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), s.engine->time());
+}
+
+/// A fresh box (random start on the linear profile) and the time series' first row.
+template <class Law>
+void start_box(BoxState<Law>& s, const Law& law, const SceneParams& sp, const BoxParams& bp) {
+  LeesEdwards box;
+  Particles p = box_start(sp, bp, box);
+  s.side = box.lx();
+  validate_particles(p);
+  s.engine.emplace(law, std::move(p), box, SmoothWalls{}, engine_settings(sp, Stage::Box));
+  record_box_row(*s.engine, box_stress(*s.engine), sp, s.ts);
+}
+
+template <class Law>
+void write_box_checkpoint(const BoxState<Law>& s, const std::filesystem::path& ckpt, const std::string& fp,
+                          const LoopClock& clock) {
+  const auto& e = *s.engine;
+  h5::Writer w(ckpt);
+  auto& root = w.root();
+  root.attr("fingerprint", fp);
+  root.attr("wall_time", clock.wall_total(), "s");
+  root.attr("cpu_time", clock.cpu_total(), "s");
+  root.attr("side_start", s.side, "m");
+  auto bg = root.create_group("box");
+  write_box_state(bg, e.periodicity().state());
+  auto sg = root.create_group("state");
+  io::write_state(sg, e.state());
+  auto tg = root.create_group("timeseries");
+  s.ts.write(tg);
+  w.commit();
+}
+
+/// The run file (docs/shear-box.md); returns the steady means of mu_eff and P. wall, cpu: of
+/// all attempts [s]; rate: particle-steps per second of this one.
+template <class Law>
+std::pair<double, double> write_box_run_file(const BoxState<Law>& s, const config::Config& cfg, const SceneParams& sp,
+                                             const BoxParams& bp, const RunOptions& opts, double wall, double cpu,
+                                             double rate) {
+  const auto& e = *s.engine;
   h5::Writer w(opts.out);
   auto& root = w.root();
-  write_run_attributes(root, cfg, "shear-box", wall_before + wall, cpu_before + cpu,
-                       steps_done * static_cast<double>(e.particles().size()) / std::max(wall, 1e-9));
+  write_run_attributes(root, cfg, "shear-box", wall, cpu, rate);
   auto pg = root.create_group("parameters");
   write_scene_keys(pg, cfg);
   pg.attr("d_p", sp.d_p, "m");
@@ -407,11 +377,11 @@ RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams
   pg.attr("barostat_time", bp.tau_p, "s");
   pg.attr("box_lx", e.periodicity().lx(), "m");
   pg.attr("box_ly", e.periodicity().ly(), "m");
-  pg.attr("box_side_start", side, "m");
+  pg.attr("box_side_start", s.side, "m");
   auto tg = root.create_group("timeseries");
-  ts.write(tg);
+  s.ts.write(tg);
   auto sg = root.create_group("steady");
-  const auto [mu_mean, p_mean] = write_steady(sg, ts, bp, sp);
+  const auto mu_p = write_steady(sg, s.ts, bp, sp);
   auto fin = root.create_group("final");
   fin.attr("description", "particle state at the end of the run (SI; all free)");
   fin.attr("t", e.time(), "s");
@@ -419,6 +389,52 @@ RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams
   fin.attr("offset", e.periodicity().offset(), "m");
   io::write_particles(fin, e.particles());
   w.commit();
+  return mu_p;
+}
+
+template <class Law>
+RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams& sp, const BoxParams& bp,
+                    const RunOptions& opts) {
+  const auto ckpt = checkpoint_path(opts.out);
+  const std::string fp = fingerprint(cfg, [](const std::string& k) { return !may_change_on_resume(k); });
+  BoxState<Law> s;
+  if (opts.resume && std::filesystem::exists(ckpt)) resume_box(s, law, sp, opts, fp);
+  else start_box(s, law, sp, bp);
+  auto& e = *s.engine;
+  LoopClock clock(opts, sp.checkpoint_wall, s.wall_before, s.cpu_before);
+  // The sanity guard (docs/reliability.md): finite state, a box neither collapsed nor blown apart.
+  auto guarded = [&] {
+    const double ke = s.ts.kinetic_energy.back(), h = e.periodicity().lz();
+    if (!std::isfinite(ke) || !std::isfinite(s.ts.P.back()) || !(h > 0.1 * s.side && h < 100.0 * s.side))
+      throw UnphysicalState(fmt::format(
+          "at t = {:.6g} s the shear box has height {:.4g} m (start {:.4g} m), pressure {:.4g} Pa, kinetic energy {:.4g} "
+          "J: outside [0.1, 100] times the start or not finite; the time step or box.barostat_time is too small for "
+          "these forces", e.time(), h, s.side, s.ts.P.back(), ke));
+  };
+  io::Progress progress(opts.out.filename().string(), opts.progress);
+  const std::uint64_t start_steps = e.steps();
+  while (e.steps() < bp.steps) {
+    if (const int sig = stop_requested()) {
+      write_box_checkpoint(s, ckpt, fp, clock);
+      return report_stop(sig, opts, e.time(), e.steps(), bp.steps);
+    }
+    e.step(true);  // the barostat reads the stress of every step
+    const BoxStress st = box_stress(e);
+    const std::uint64_t k = e.steps();
+    if (k % bp.every_ts == 0) {
+      record_box_row(e, st, sp, s.ts);
+      guarded();
+    }
+    barostat_step(e, mean_pressure(st.total()), bp);
+    if (clock.tick(k)) {
+      if (clock.checkpoint_due()) write_box_checkpoint(s, ckpt, fp, clock);
+      progress.update(static_cast<double>(k), static_cast<double>(bp.steps), e.time());
+    }
+  }
+  const double wall = clock.wall(), cpu = clock.cpu();
+  const double rate = static_cast<double>(e.steps() - start_steps) * static_cast<double>(e.particles().size()) /
+                      std::max(wall, 1e-9);
+  const auto [mu_mean, p_mean] = write_box_run_file(s, cfg, sp, bp, opts, s.wall_before + wall, s.cpu_before + cpu, rate);
   std::error_code ec;
   std::filesystem::remove(ckpt, ec);
   progress.finish(fmt::format("{} steps in {:.1f} s, steady mu_eff = {:.4g} at P = {:.4g} Pa; wrote {}", e.steps(), wall,
