@@ -97,6 +97,64 @@ Selection Selection::everything() {
   return s;
 }
 
+namespace {
+
+/// One key of a [laws.NAME] table into f; problems go to errors, named as `where` (the file
+/// and laws.NAME.KEY).
+void read_filter_key(LawFilter& f, const std::string& key, const toml::node& v, const std::string& where,
+                     std::vector<std::string>& errors) {
+  if (key == "models") {
+    const toml::array* a = v.as_array();
+    f.families.clear();
+    if (!a) {
+      errors.push_back(fmt::format("{}: expected a list of model families (e.g. [\"liquid\"])", where));
+      return;
+    }
+    if (a->empty())  // an empty list would read as every model: say so rather than guess
+      errors.push_back(fmt::format("{}: an empty list; name at least one of {} (leave the key out for every model)",
+                                   where, fmt::join(model_families(), ", ")));
+    for (const auto& e : *a) {
+      const auto m = e.value<std::string>();
+      if (!m || !model_families().count(*m))
+        errors.push_back(fmt::format("{}: {}: not a model family; allowed {}", where,
+                                     m ? "\"" + *m + "\"" : std::string("a value that is not a string"),
+                                     fmt::join(model_families(), ", ")));
+      else f.families.insert(*m);
+    }
+  } else if (key == "gamma_values" || key == "vb_nl_values") {
+    const toml::array* a = v.as_array();
+    std::set<double>& values = key == "gamma_values" ? f.gamma_values : f.vb_values;
+    values.clear();
+    bool ok = a && !a->empty();
+    if (a)
+      for (const auto& e : *a) {
+        const auto d = e.value<double>();
+        if (!d || !(*d >= 0.0)) ok = false;
+        else values.insert(*d);
+      }
+    if (!ok)
+      errors.push_back(fmt::format("{}: expected a non-empty list of values >= 0 ({})", where,
+                                   key == "gamma_values" ? "N/m" : "nl"));
+  } else if (key == "gamma" || key == "vb_nl") {
+    const toml::array* a = v.as_array();
+    std::vector<double> r;
+    if (a)
+      for (const auto& e : *a)
+        if (auto d = e.value<double>()) r.push_back(*d);
+    if (!a || r.size() != 2 || a->size() != 2 || !(r[0] >= 0.0) || !(r[1] >= r[0])) {
+      errors.push_back(fmt::format("{} = {}: expected [min, max] with 0 <= min <= max ({})", where,
+                                   a ? fmt::format("{}", fmt::join(r, ", ")) : "not a list", key == "gamma" ? "N/m" : "nl"));
+      return;
+    }
+    (key == "gamma" ? f.gamma_min : f.vb_min) = r[0];
+    (key == "gamma" ? f.gamma_max : f.vb_max) = r[1];
+  } else {
+    errors.push_back(fmt::format("{}: unknown key; allowed models, gamma, vb_nl, gamma_values, vb_nl_values", where));
+  }
+}
+
+}  // namespace
+
 Selection Selection::from_toml(const std::filesystem::path& path) {
   Selection s = study_defaults();
   s.source = path.string();
@@ -129,57 +187,8 @@ Selection Selection::from_toml(const std::filesystem::path& path) {
     }
     LawFilter& f = s.filters[name];
     for (const auto& [key_view, v] : *t) {
-      const std::string key(key_view.str()), full = name + "." + key;
-      if (key == "models") {
-        const toml::array* a = v.as_array();
-        f.families.clear();
-        if (!a) {
-          errors.push_back(fmt::format("{}: expected a list of model families (e.g. [\"liquid\"])", where(full)));
-          continue;
-        }
-        if (a->empty())  // an empty list would read as every model: say so rather than guess
-          errors.push_back(fmt::format("{}: an empty list; name at least one of {} (leave the key out for every model)",
-                                       where(full), fmt::join(model_families(), ", ")));
-        for (const auto& e : *a) {
-          const auto m = e.value<std::string>();
-          if (!m || !model_families().count(*m))
-            errors.push_back(fmt::format("{}: {}: not a model family; allowed {}", where(full),
-                                         m ? "\"" + *m + "\"" : std::string("a value that is not a string"),
-                                         fmt::join(model_families(), ", ")));
-          else f.families.insert(*m);
-        }
-      } else if (key == "gamma_values" || key == "vb_nl_values") {
-        const toml::array* a = v.as_array();
-        std::set<double>& values = key == "gamma_values" ? f.gamma_values : f.vb_values;
-        values.clear();
-        bool ok = a && !a->empty();
-        if (a)
-          for (const auto& e : *a) {
-            const auto d = e.value<double>();
-            if (!d || !(*d >= 0.0)) ok = false;
-            else values.insert(*d);
-          }
-        if (!ok)
-          errors.push_back(fmt::format("{}: expected a non-empty list of values >= 0 ({})", where(full),
-                                       key == "gamma_values" ? "N/m" : "nl"));
-      } else if (key == "gamma" || key == "vb_nl") {
-        const toml::array* a = v.as_array();
-        std::vector<double> r;
-        if (a)
-          for (const auto& e : *a)
-            if (auto d = e.value<double>()) r.push_back(*d);
-        if (!a || r.size() != 2 || a->size() != 2 || !(r[0] >= 0.0) || !(r[1] >= r[0])) {
-          errors.push_back(fmt::format("{} = {}: expected [min, max] with 0 <= min <= max ({})", where(full),
-                                       a ? fmt::format("{}", fmt::join(r, ", ")) : "not a list",
-                                       key == "gamma" ? "N/m" : "nl"));
-          continue;
-        }
-        (key == "gamma" ? f.gamma_min : f.vb_min) = r[0];
-        (key == "gamma" ? f.gamma_max : f.vb_max) = r[1];
-      } else {
-        errors.push_back(fmt::format("{}: unknown key; allowed models, gamma, vb_nl, gamma_values, vb_nl_values",
-                                     where(full)));
-      }
+      const std::string key(key_view.str());
+      read_filter_key(f, key, v, where(name + "." + key), errors);
     }
   }
   if (!errors.empty()) throw InputError(errors);

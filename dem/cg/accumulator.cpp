@@ -226,6 +226,85 @@ bool Accumulator::add(const ParticleView& p, std::span<const ContactView> contac
   return true;
 }
 
+namespace {
+
+/// Node i's velocity, momentum, kinetic stress and counts from its sums s (mass sum S > 0) at
+/// radius r; inv_vol = 1 / (Phi r n_snapshots), f.density[i] already set.
+void velocity_and_kinetic_stress(const double* s, double r, double inv_vol, std::size_t i, Fields& f) {
+  const double S = s[kMass];
+  // Velocity = time-averaged momentum / time-averaged density; v_phi = omega r with
+  // omega the mass-weighted angular velocity (exact for a rigid rotation).
+  const double vr = s[kMomR] / S, om = s[kMomOmega] / S, vz = s[kMomZ] / S, vphi = om * r;
+  f.v_r[i] = vr;
+  f.v_phi[i] = vphi;
+  f.v_z[i] = vz;
+  f.omega[i] = om;
+  f.momentum_r[i] = f.density[i] * vr;
+  f.momentum_phi[i] = f.density[i] * vphi;
+  f.momentum_z[i] = f.density[i] * vz;
+
+  // Kinetic stress: Σ m v' v' W / (Phi r) with v' the fluctuation about the node's mean
+  // velocity; the phi fluctuation is r (omega_k - omega) (docs/coarse-graining.md §4).
+  f.kinetic_stress_rr[i] = (s[kRR] - S * vr * vr) * inv_vol;
+  f.kinetic_stress_rphi[i] = r * (s[kROmega] - S * vr * om) * inv_vol;
+  f.kinetic_stress_rz[i] = (s[kRZ] - S * vr * vz) * inv_vol;
+  f.kinetic_stress_phiphi[i] = r * r * (s[kOmegaOmega] - S * om * om) * inv_vol;
+  f.kinetic_stress_phiz[i] = r * (s[kOmegaZ] - S * om * vz) * inv_vol;
+  f.kinetic_stress_zz[i] = (s[kZZ] - S * vz * vz) * inv_vol;
+
+  f.coordination[i] = s[kCount] > 0 ? s[kTouching] / s[kCount] : 0.0;
+  f.bridges_per_particle[i] = s[kCount] > 0 ? s[kBridges] / s[kCount] : 0.0;
+}
+
+/// Node i's strain rate from the analytic kernel gradients of its sums, its velocity set.
+void strain_rate(const double* s, double r, std::size_t i, Fields& f) {
+  const double S = s[kMass], vr = f.v_r[i], om = f.omega[i], vz = f.v_z[i];
+  // Gradients of the mass-weighted means: ∂(A/S) = (∂A - (A/S) ∂S) / S.
+  const double dvr_dr = (s[kGradMomRR] - vr * s[kGradMassR]) / S;
+  const double dvr_dz = (s[kGradMomRZ] - vr * s[kGradMassZ]) / S;
+  const double dom_dr = (s[kGradOmegaR] - om * s[kGradMassR]) / S;
+  const double dom_dz = (s[kGradOmegaZ] - om * s[kGradMassZ]) / S;
+  const double dvz_dr = (s[kGradMomZR] - vz * s[kGradMassR]) / S;
+  const double dvz_dz = (s[kGradMomZZ] - vz * s[kGradMassZ]) / S;
+  // Axisymmetric strain rate in cylindrical components (∂/∂phi = 0):
+  // D_rphi = ½ (∂v_phi/∂r - v_phi/r) = ½ r ∂omega/∂r, D_phiz = ½ ∂v_phi/∂z = ½ r ∂omega/∂z,
+  // D_phiphi = v_r / r (§6).
+  f.strain_rate_rr[i] = dvr_dr;
+  f.strain_rate_phiphi[i] = vr / r;
+  f.strain_rate_zz[i] = dvz_dz;
+  f.strain_rate_rz[i] = 0.5 * (dvr_dz + dvz_dr);
+  f.strain_rate_rphi[i] = 0.5 * r * dom_dr;
+  f.strain_rate_phiz[i] = 0.5 * r * dom_dz;
+}
+
+/// Node i's total stress (kinetic plus contact, symmetrised) and the invariants P, tau and
+/// gammadot (§6).
+void stress_and_invariants(const double* s, double inv_vol, std::size_t i, Fields& f) {
+  const double* c = s + kContact;  // rr rp rz / pr pp pz / zr zp zz
+  f.stress_rr[i] = f.kinetic_stress_rr[i] + c[0] * inv_vol;
+  f.stress_rphi[i] = f.kinetic_stress_rphi[i] + 0.5 * (c[1] + c[3]) * inv_vol;
+  f.stress_rz[i] = f.kinetic_stress_rz[i] + 0.5 * (c[2] + c[6]) * inv_vol;
+  f.stress_phiphi[i] = f.kinetic_stress_phiphi[i] + c[4] * inv_vol;
+  f.stress_phiz[i] = f.kinetic_stress_phiz[i] + 0.5 * (c[5] + c[7]) * inv_vol;
+  f.stress_zz[i] = f.kinetic_stress_zz[i] + c[8] * inv_vol;
+  // §6: P = tr(sigma)/3, tau = sqrt(J2), J2 = ½ s:s.
+  const double P = (f.stress_rr[i] + f.stress_phiphi[i] + f.stress_zz[i]) / 3.0;
+  const double srr = f.stress_rr[i] - P, spp = f.stress_phiphi[i] - P, szz = f.stress_zz[i] - P;
+  const double j2 = 0.5 * (srr * srr + spp * spp + szz * szz) +
+                    f.stress_rphi[i] * f.stress_rphi[i] + f.stress_rz[i] * f.stress_rz[i] +
+                    f.stress_phiz[i] * f.stress_phiz[i];
+  f.P[i] = P;
+  f.tau[i] = std::sqrt(j2);
+  // §6: gammadot = sqrt(½ D':D') of the deviatoric strain rate.
+  const double tr = (f.strain_rate_rr[i] + f.strain_rate_phiphi[i] + f.strain_rate_zz[i]) / 3.0;
+  const double drr = f.strain_rate_rr[i] - tr, dpp = f.strain_rate_phiphi[i] - tr, dzz = f.strain_rate_zz[i] - tr;
+  const double dd = 0.5 * (drr * drr + dpp * dpp + dzz * dzz) + f.strain_rate_rphi[i] * f.strain_rate_rphi[i] +
+                    f.strain_rate_rz[i] * f.strain_rate_rz[i] + f.strain_rate_phiz[i] * f.strain_rate_phiz[i];
+  f.gammadot[i] = std::sqrt(dd);
+}
+
+}  // namespace
+
 Fields Accumulator::finish() const {
   if (n_snapshots_ == 0)
     throw InputError(fmt::format("coarse-graining: no snapshot in the averaging window [{}, {}] s",
@@ -250,84 +329,15 @@ Fields Accumulator::finish() const {
     for (std::size_t b = 0; b < nz_; ++b) {
       const std::size_t i = f.index(a, b);
       const double* s = &sums_[i * kChannels];
-      const double S = s[kMass];
-      f.density[i] = S * inv_vol;
+      f.density[i] = s[kMass] * inv_vol;
       f.solid_fraction[i] = s[kVolume] * inv_vol;
-      if (!(S > s_min)) continue;  // no free particle reaches this node: the rest stays 0
-      // Velocity = time-averaged momentum / time-averaged density; v_phi = omega r with
-      // omega the mass-weighted angular velocity (exact for a rigid rotation).
-      const double vr = s[kMomR] / S, om = s[kMomOmega] / S, vz = s[kMomZ] / S, vphi = om * r;
-      f.v_r[i] = vr;
-      f.v_phi[i] = vphi;
-      f.v_z[i] = vz;
-      f.omega[i] = om;
-      f.momentum_r[i] = f.density[i] * vr;
-      f.momentum_phi[i] = f.density[i] * vphi;
-      f.momentum_z[i] = f.density[i] * vz;
-
-      // Kinetic stress: Σ m v' v' W / (Phi r) with v' the fluctuation about the node's mean
-      // velocity; the phi fluctuation is r (omega_k - omega) (docs/coarse-graining.md §4).
-      const double krr = (s[kRR] - S * vr * vr) * inv_vol;
-      const double krp = r * (s[kROmega] - S * vr * om) * inv_vol;
-      const double krz = (s[kRZ] - S * vr * vz) * inv_vol;
-      const double kpp = r * r * (s[kOmegaOmega] - S * om * om) * inv_vol;
-      const double kpz = r * (s[kOmegaZ] - S * om * vz) * inv_vol;
-      const double kzz = (s[kZZ] - S * vz * vz) * inv_vol;
-      f.kinetic_stress_rr[i] = krr;
-      f.kinetic_stress_rphi[i] = krp;
-      f.kinetic_stress_rz[i] = krz;
-      f.kinetic_stress_phiphi[i] = kpp;
-      f.kinetic_stress_phiz[i] = kpz;
-      f.kinetic_stress_zz[i] = kzz;
-
-      f.coordination[i] = s[kCount] > 0 ? s[kTouching] / s[kCount] : 0.0;
-      f.bridges_per_particle[i] = s[kCount] > 0 ? s[kBridges] / s[kCount] : 0.0;
-
-      // Gradients of the mass-weighted means from the analytic kernel gradients:
-      // ∂(A/S) = (∂A - (A/S) ∂S) / S.
-      const double dvr_dr = (s[kGradMomRR] - vr * s[kGradMassR]) / S;
-      const double dvr_dz = (s[kGradMomRZ] - vr * s[kGradMassZ]) / S;
-      const double dom_dr = (s[kGradOmegaR] - om * s[kGradMassR]) / S;
-      const double dom_dz = (s[kGradOmegaZ] - om * s[kGradMassZ]) / S;
-      const double dvz_dr = (s[kGradMomZR] - vz * s[kGradMassR]) / S;
-      const double dvz_dz = (s[kGradMomZZ] - vz * s[kGradMassZ]) / S;
-      // Axisymmetric strain rate in cylindrical components (∂/∂phi = 0):
-      // D_rphi = ½ (∂v_phi/∂r - v_phi/r) = ½ r ∂omega/∂r, D_phiz = ½ ∂v_phi/∂z = ½ r ∂omega/∂z,
-      // D_phiphi = v_r / r (§6).
-      f.strain_rate_rr[i] = dvr_dr;
-      f.strain_rate_phiphi[i] = vr / r;
-      f.strain_rate_zz[i] = dvz_dz;
-      f.strain_rate_rz[i] = 0.5 * (dvr_dz + dvz_dr);
-      f.strain_rate_rphi[i] = 0.5 * r * dom_dr;
-      f.strain_rate_phiz[i] = 0.5 * r * dom_dz;
+      if (!(s[kMass] > s_min)) continue;  // no free particle reaches this node: the rest stays 0
+      velocity_and_kinetic_stress(s, r, inv_vol, i, f);
+      strain_rate(s, r, i, f);
     }
   }
-
-  for (std::size_t i = 0; i < nr_ * nz_; ++i) {
-    const double* s = &sums_[i * kChannels];
-    const double inv_vol = 1.0 / (phi * f.r[i / nz_] * nsnap);
-    const double* c = s + kContact;  // rr rp rz / pr pp pz / zr zp zz
-    f.stress_rr[i] = f.kinetic_stress_rr[i] + c[0] * inv_vol;
-    f.stress_rphi[i] = f.kinetic_stress_rphi[i] + 0.5 * (c[1] + c[3]) * inv_vol;
-    f.stress_rz[i] = f.kinetic_stress_rz[i] + 0.5 * (c[2] + c[6]) * inv_vol;
-    f.stress_phiphi[i] = f.kinetic_stress_phiphi[i] + c[4] * inv_vol;
-    f.stress_phiz[i] = f.kinetic_stress_phiz[i] + 0.5 * (c[5] + c[7]) * inv_vol;
-    f.stress_zz[i] = f.kinetic_stress_zz[i] + c[8] * inv_vol;
-    // §6: P = tr(sigma)/3, tau = sqrt(J2), J2 = ½ s:s.
-    const double P = (f.stress_rr[i] + f.stress_phiphi[i] + f.stress_zz[i]) / 3.0;
-    const double srr = f.stress_rr[i] - P, spp = f.stress_phiphi[i] - P, szz = f.stress_zz[i] - P;
-    const double j2 = 0.5 * (srr * srr + spp * spp + szz * szz) +
-                      f.stress_rphi[i] * f.stress_rphi[i] + f.stress_rz[i] * f.stress_rz[i] +
-                      f.stress_phiz[i] * f.stress_phiz[i];
-    f.P[i] = P;
-    f.tau[i] = std::sqrt(j2);
-    // §6: gammadot = sqrt(½ D':D') of the deviatoric strain rate.
-    const double tr = (f.strain_rate_rr[i] + f.strain_rate_phiphi[i] + f.strain_rate_zz[i]) / 3.0;
-    const double drr = f.strain_rate_rr[i] - tr, dpp = f.strain_rate_phiphi[i] - tr, dzz = f.strain_rate_zz[i] - tr;
-    const double dd = 0.5 * (drr * drr + dpp * dpp + dzz * dzz) + f.strain_rate_rphi[i] * f.strain_rate_rphi[i] +
-                      f.strain_rate_rz[i] * f.strain_rate_rz[i] + f.strain_rate_phiz[i] * f.strain_rate_phiz[i];
-    f.gammadot[i] = std::sqrt(dd);
-  }
+  for (std::size_t i = 0; i < nr_ * nz_; ++i)
+    stress_and_invariants(&sums_[i * kChannels], 1.0 / (phi * f.r[i / nz_] * nsnap), i, f);
 
   f.n_snapshots = n_snapshots_;
   f.t_start = std::isfinite(options_.t_start) ? options_.t_start : t_first_;

@@ -178,97 +178,111 @@ std::size_t insert_count(const SceneParams& sp) {
   return static_cast<std::size_t>(std::ceil(1.10 * 0.60 * area * g.H / v_mean));
 }
 
+namespace {
+
+/// Insert `count` free particles without overlap into a loose region (solid fraction ~0.25)
+/// between z_lo and z_lo + height. Each diameter is drawn once and kept until a free spot is
+/// found, so the accepted sizes follow the distribution (retrying with a new diameter would
+/// favour small ones).
+void insert_free(const SceneParams& sp, const Periodicity& per, std::mt19937_64& rng, Particles& parts,
+                 std::size_t count, double z_lo) {
+  const auto& g = sp.geom;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
+  if (!std::isfinite(z_lo))
+    throw UnphysicalState(fmt::format("fill: the settled bed has no finite height (z = {}); the settling diverged", z_lo));
+  SpatialHash hash(sp.d_max, per, g.R_i);
+  for (std::size_t i = 0; i < parts.size(); ++i) hash.insert(parts.pos[i], parts.radius[i]);
+  double height = count * v_mean / (0.25 * area);
+  for (std::size_t k = 0; k < count; ++k) {
+    const double r = 0.5 * (sp.d_min + (sp.d_max - sp.d_min) * u(rng));
+    // Free spheres also clear their own copies in a narrow wedge (wall particles need not:
+    // no force acts between wall particles); params_from makes sure the largest fits.
+    const double r_lo = std::max(g.R_i + r, per.clear_of_own_images(r));
+    if (!(r_lo < g.R_o - r))
+      throw std::logic_error(fmt::format("fill: a sphere of radius {:.4g} m fits nowhere in the wedge", r));
+    for (long tries = 0;; ++tries) {
+      if (tries > 0 && tries % 20000 == 0) height *= 1.2;  // crowded: use a taller region
+      // The region grows 1.2x every 20000 tries, so a finite bed always leaves room: this
+      // many tries (a region 9000x taller) means the bed itself is broken (NaN heights).
+      if (tries >= kMaxInsertTries)
+        throw UnphysicalState(fmt::format("fill: no free place for particle {} of {} after {} tries above z = {} m",
+                                          k + 1, count, tries, z_lo));
+      const double rr = std::sqrt(std::pow(r_lo, 2) + u(rng) * (std::pow(g.R_o - r, 2) - std::pow(r_lo, 2)));
+      const double phi = g.Phi * u(rng);
+      const Vec3 x{rr * std::cos(phi), rr * std::sin(phi), z_lo + r + u(rng) * height};
+      if (!hash.free(x, r)) continue;
+      hash.insert(x, r);
+      parts.add(x, r, sp.rho, Kind::Free, kBulk);
+      break;
+    }
+  }
+}
+
+/// Settle with the dry law (packings are shared by runs that differ in adhesion) until the
+/// kinetic energy per particle is below fill.ke_threshold (after t_min at least) or fill.t_max;
+/// the time spent and a hit cap go into pk. Returns the particles at rest.
+Particles settle(const SceneParams& sp, const Periodicity& per, Particles parts, double t_min, const std::string& stage,
+                 const ProgressFn& progress, Packing& pk) {
+  const EngineSettings es = engine_settings(sp, Stage::Settle);
+  const SmoothWalls walls{true, sp.geom.R_i, sp.geom.R_o, 0.0, sp.normal()};
+  const double e_ref = sp.mass_mean() * kGravity * sp.d_p;
+  Engine<DryContact> e(DryContact{sp.normal(), sp.tangential(), {}}, std::move(parts), per, walls, es);
+  std::size_t nfree = 0;
+  for (auto k : e.particles().kind) nfree += k == Kind::Free;
+  for (;;) {
+    e.run(500);
+    const double ke = e.kinetic_energy() / static_cast<double>(std::max<std::size_t>(nfree, 1));
+    if (!std::isfinite(ke) || !std::isfinite(e.time()))
+      throw UnphysicalState(fmt::format("fill ({}): the kinetic energy per particle became {} J at t = {} s; the "
+                                        "parameters do not give a stable settling", stage, ke, e.time()));
+    if (progress) progress(stage, pk.settle_time + e.time());
+    if (e.time() >= t_min && ke < sp.ke_threshold * e_ref) break;
+    if (e.time() >= sp.fill_t_max) {
+      pk.hit_cap = true;
+      break;
+    }
+  }
+  pk.settle_time += e.time();
+  Particles out = e.particles();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out.vel[i] = out.kind[i] == Kind::Free ? Vec3{} : out.vel[i];
+    out.omega[i] = Vec3{};
+  }
+  return out;
+}
+
+}  // namespace
+
 Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   const auto& g = sp.geom;
   std::mt19937_64 rng(sp.seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   Particles p = build_walls(sp, sp.seed);
   const std::size_t n_wall = p.size();
   const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
   const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
   const std::size_t n_target = insert_count(sp);
-  // Insert without overlap into a loose region (solid fraction ~0.25) between z_lo and
-  // z_lo + height. Each diameter is drawn once and kept until a free spot is found, so the
-  // accepted sizes follow the distribution (retrying with a new diameter would favour small
-  // ones).
   const Periodicity per(g.Phi);
-  auto insert = [&](Particles& parts, std::size_t count, double z_lo) {
-    if (!std::isfinite(z_lo))
-      throw UnphysicalState(fmt::format("fill: the settled bed has no finite height (z = {}); the settling diverged", z_lo));
-    SpatialHash hash(sp.d_max, per, g.R_i);
-    for (std::size_t i = 0; i < parts.size(); ++i) hash.insert(parts.pos[i], parts.radius[i]);
-    double height = count * v_mean / (0.25 * area);
-    for (std::size_t k = 0; k < count; ++k) {
-      const double r = 0.5 * (sp.d_min + (sp.d_max - sp.d_min) * u(rng));
-      // Free spheres also clear their own copies in a narrow wedge (wall particles need not:
-      // no force acts between wall particles); params_from makes sure the largest fits.
-      const double r_lo = std::max(g.R_i + r, per.clear_of_own_images(r));
-      if (!(r_lo < g.R_o - r))
-        throw std::logic_error(fmt::format("fill: a sphere of radius {:.4g} m fits nowhere in the wedge", r));
-      for (long tries = 0;; ++tries) {
-        if (tries > 0 && tries % 20000 == 0) height *= 1.2;  // crowded: use a taller region
-        // The region grows 1.2x every 20000 tries, so a finite bed always leaves room: this
-        // many tries (a region 9000x taller) means the bed itself is broken (NaN heights).
-        if (tries >= kMaxInsertTries)
-          throw UnphysicalState(fmt::format("fill: no free place for particle {} of {} after {} tries above z = {} m",
-                                            k + 1, count, tries, z_lo));
-        const double rr = std::sqrt(std::pow(r_lo, 2) + u(rng) * (std::pow(g.R_o - r, 2) - std::pow(r_lo, 2)));
-        const double phi = g.Phi * u(rng);
-        const Vec3 x{rr * std::cos(phi), rr * std::sin(phi), z_lo + r + u(rng) * height};
-        if (!hash.free(x, r)) continue;
-        hash.insert(x, r);
-        parts.add(x, r, sp.rho, Kind::Free, kBulk);
-        break;
-      }
-    }
-  };
-  insert(p, n_target, sp.d_max);
+  insert_free(sp, per, rng, p, n_target, sp.d_max);
   const double z_top = sp.d_max + n_target * v_mean / (0.25 * area);
-  // Settle with the dry law (packings are shared by runs that differ in adhesion).
-  const EngineSettings es = engine_settings(sp, Stage::Settle);
-  SmoothWalls walls{true, g.R_i, g.R_o, 0.0, sp.normal()};
-  const double e_ref = sp.mass_mean() * kGravity * sp.d_p;
   Packing pk;
-  auto settle = [&](Particles parts, double t_min, const std::string& stage) {
-    Engine<DryContact> e(DryContact{sp.normal(), sp.tangential(), {}}, std::move(parts), per, walls, es);
-    std::size_t nfree = 0;
-    for (auto k : e.particles().kind) nfree += k == Kind::Free;
-    for (;;) {
-      e.run(500);
-      const double ke = e.kinetic_energy() / static_cast<double>(std::max<std::size_t>(nfree, 1));
-      if (!std::isfinite(ke) || !std::isfinite(e.time()))
-        throw UnphysicalState(fmt::format("fill ({}): the kinetic energy per particle became {} J at t = {} s; the "
-                                          "parameters do not give a stable settling", stage, ke, e.time()));
-      if (progress) progress(stage, pk.settle_time + e.time());
-      if (e.time() >= t_min && ke < sp.ke_threshold * e_ref) break;
-      if (e.time() >= sp.fill_t_max) {
-        pk.hit_cap = true;
-        break;
-      }
-    }
-    pk.settle_time += e.time();
-    Particles out = e.particles();
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      out.vel[i] = out.kind[i] == Kind::Free ? Vec3{} : out.vel[i];
-      out.omega[i] = Vec3{};
-    }
-    return out;
-  };
   const double t_fall = std::sqrt(2.0 * z_top / kGravity);
-  p = settle(std::move(p), t_fall, "settling");
+  p = settle(sp, per, std::move(p), t_fall, "settling", progress, pk);
   // Top up if the settled bed stays below H (denser packing than estimated).
   for (int round = 0; round < 3; ++round) {
     const double h = bed_height(p, sp);
     if (h >= g.H + 0.5 * sp.d_p) break;
     const auto extra = static_cast<std::size_t>(std::ceil(0.65 * area * (g.H + sp.d_p - h) / v_mean)) + 1;
-    insert(p, extra, h + sp.d_max);
-    p = settle(std::move(p), std::sqrt(2.0 * (extra * v_mean / (0.25 * area)) / kGravity), "settling (top-up)");
+    insert_free(sp, per, rng, p, extra, h + sp.d_max);
+    p = settle(sp, per, std::move(p), std::sqrt(2.0 * (extra * v_mean / (0.25 * area)) / kGravity),
+               "settling (top-up)", progress, pk);
   }
   // Trim: remove free particles reaching above H, then let the rest come to rest again.
   std::vector<bool> drop(p.size(), false);
   for (std::size_t i = 0; i < p.size(); ++i) drop[i] = p.is_free(i) && p.pos[i].z + p.radius[i] > g.H;
   p.remove_if(drop);
-  p = settle(std::move(p), 0.02, "settling after trim");
+  p = settle(sp, per, std::move(p), 0.02, "settling after trim", progress, pk);
   pk.bed_height = bed_height(p, sp);
   pk.solid_fraction = bulk_solid_fraction(p, sp);
   pk.n_wall = n_wall;

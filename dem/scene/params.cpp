@@ -82,10 +82,11 @@ double SceneParams::rupture() const {
   return std::visit([&](const auto& law) { return law.range(0.5 * d_p); }, contact);
 }
 
-SceneParams params_from(const config::Config& c) {
+namespace {
+
+/// The keys read into SI parameters, the law built; nothing derived from the time step yet.
+SceneParams read_keys(const config::Config& c) {
   SceneParams s;
-  std::vector<std::string> errors;
-  const double scale = c.real("geometry.scale");
   s.geom = scene_geometry(c);
   s.d_p = c.real("particles.d_mean");
   const double ratio = c.real("particles.size_ratio");
@@ -119,7 +120,11 @@ SceneParams params_from(const config::Config& c) {
   s.cg_spacing = c.real("cg.spacing") * s.d_p;
   s.cg_t_start = c.real("cg.t_start");
   s.cg_interval = c.real("cg.interval");
+  return s;
+}
 
+/// The cell's relations: radii in order, the gap and the height for the particles, the wedge.
+void check_cell(const SceneParams& s, double scale, std::vector<std::string>& errors) {
   const auto& g = s.geom;
   if (!(g.R_i < g.R_s && g.R_s < g.R_o))
     errors.push_back(fmt::format("geometry: need R_i < R_s < R_o, got R_i = {} m, R_s = {} m, R_o = {} m (after scale {})",
@@ -132,10 +137,16 @@ SceneParams params_from(const config::Config& c) {
                                  2.0 * s.d_p));
   // The neighbour list's largest centre-to-centre cut: 2 r_max + rupture distance + skin.
   if (const std::string w = wedge_problem(g, s.d_max + s.max_range() + s.skin, s.d_max); !w.empty()) errors.push_back(w);
+}
+
+/// t_col (E25), the steps of the shear and the settling and the stability limit (E26); throws
+/// (with the errors so far) where the masses or the damping leave no collision time.
+void derive_time_steps(SceneParams& s, const config::Config& c, std::vector<std::string>& errors) {
+  const law::NormalLinear& normal = s.normal();
   s.t_col = physics::collision_time(normal.k, normal.gamma0, 0.5 * s.mass_mean());  // E25, two mean particles
   s.dt = c.real("time.dt_over_tcol") * s.t_col;
   const double m_min = s.rho * std::numbers::pi / 6.0 * s.d_min * s.d_min * s.d_min;
-  s.dt_limit = physics::stability_limit(normal.k, tangential.kt, normal.gamma0, m_min);
+  s.dt_limit = physics::stability_limit(normal.k, s.tangential().kt, normal.gamma0, m_min);
   s.fill_dt = c.real("fill.dt_over_tcol") * s.t_col;
   // The derived quantities, each blamed on the keys it comes from (a NaN must not reach a
   // message about another key).
@@ -158,9 +169,12 @@ SceneParams params_from(const config::Config& c) {
           "{} = {}: the time step {:.4g} s is above the stability limit {:.4g} s of the stiffest, lightest "
           "pair (d_min = {:.4g} m); allowed {} <= {:.4g} (§5.5)",
           key, dt / s.t_col, dt, s.dt_limit, s.d_min, key, s.dt_limit / s.t_col));
-  if (std::holds_alternative<LinearContact>(s.contact) && !(fmax > 0))
+  if (const auto* linear = std::get_if<LinearContact>(&s.contact); linear && !(linear->adhesion.fmax > 0))
     errors.push_back("linear.fmax: the linear model needs f_max > 0 (set linear.fmax or liquid.gamma > 0)");
-  // Counts that must fit the integers and the memory they are kept in.
+}
+
+/// Counts that must fit the integers and the memory they are kept in; the settling's drag.
+void check_counts(const SceneParams& s, const config::Config& c, std::vector<std::string>& errors) {
   const double steps = s.t_end / s.dt, fill_steps = s.fill_t_max / s.fill_dt;
   if (!(steps <= kMaxSteps))
     errors.push_back(fmt::format("time.t_end = {} s with time.dt_over_tcol = {} (dt = {:.4g} s): {:.4g} steps; allowed "
@@ -181,36 +195,50 @@ SceneParams params_from(const config::Config& c) {
   if (!(s.fill_drag * s.fill_dt <= 1.0))
     errors.push_back(fmt::format("fill.drag = {} 1/s: with the settling step {:.4g} s the explicit drag is unstable; "
                                  "allowed fill.drag <= 1 / dt = {:.4g} 1/s", s.fill_drag, s.fill_dt, 1.0 / s.fill_dt));
-  {
-    const double v_mean = std::numbers::pi / 6.0 * s.d_p * s.d_p * s.d_p;
-    const double n = 0.66 * 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i) * g.H / v_mean;
-    if (!(n <= kMaxParticles))
-      errors.push_back(fmt::format("geometry and particles.d_mean = {} m: the cell would hold about {:.3g} particles; "
-                                   "allowed at most {:.0e} (memory)", s.d_p, n, kMaxParticles));
-    const double nodes = (g.R_o - g.R_i) / s.cg_spacing * (g.H + s.d_p) / s.cg_spacing;
-    if (!(nodes <= kMaxParticles))
-      errors.push_back(fmt::format("cg.spacing = {} d_p: the field grid would have {:.3g} nodes; allowed at most {:.0e}",
-                                   c.real("cg.spacing"), nodes, kMaxParticles));
-  }
-  {
-    // The bed's own weight compresses the bottom contacts: pressure rho g H on a contact
-    // area d_p^2 (the solid fraction ~0.6 lowers it, force chains raise it), overlap F / k. A run refuses start overlaps
-    // above kMaxStartOverlap of the smaller diameter (validate_particles), so a fill whose
-    // settled bed would exceed it is refused here, before the compute.
-    const double overlap = s.rho * kGravity * g.H * s.d_p * s.d_p / normal.k;
-    if (!(overlap <= kMaxStartOverlap * s.d_min))
-      errors.push_back(fmt::format(
-          "contact.k = {} N/m with particles.density = {} kg/m^3 and geometry.H = {:.4g} m (scaled): the settled bed "
-          "would overlap by about {:.3g} of the smallest diameter under its own weight, more than the {} a run "
-          "accepts at its start; allowed contact.k >= {:.4g} N/m (or a lighter or lower bed)",
-          normal.k, s.rho, g.H, overlap / s.d_min, kMaxStartOverlap, normal.k * overlap / (kMaxStartOverlap * s.d_min)));
-  }
+  const auto& g = s.geom;
+  const double v_mean = std::numbers::pi / 6.0 * s.d_p * s.d_p * s.d_p;
+  const double n = 0.66 * 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i) * g.H / v_mean;
+  if (!(n <= kMaxParticles))
+    errors.push_back(fmt::format("geometry and particles.d_mean = {} m: the cell would hold about {:.3g} particles; "
+                                 "allowed at most {:.0e} (memory)", s.d_p, n, kMaxParticles));
+  const double nodes = (g.R_o - g.R_i) / s.cg_spacing * (g.H + s.d_p) / s.cg_spacing;
+  if (!(nodes <= kMaxParticles))
+    errors.push_back(fmt::format("cg.spacing = {} d_p: the field grid would have {:.3g} nodes; allowed at most {:.0e}",
+                                 c.real("cg.spacing"), nodes, kMaxParticles));
+}
+
+/// The settled bed under its own weight, the scene's name, the averaging window.
+void check_bed_and_output(const SceneParams& s, const config::Config& c, std::vector<std::string>& errors) {
+  // The bed's own weight compresses the bottom contacts: pressure rho g H on a contact
+  // area d_p^2 (the solid fraction ~0.6 lowers it, force chains raise it), overlap F / k. A run refuses start overlaps
+  // above kMaxStartOverlap of the smaller diameter (validate_particles), so a fill whose
+  // settled bed would exceed it is refused here, before the compute.
+  const auto& g = s.geom;
+  const double k = s.normal().k;
+  const double overlap = s.rho * kGravity * g.H * s.d_p * s.d_p / k;
+  if (!(overlap <= kMaxStartOverlap * s.d_min))
+    errors.push_back(fmt::format(
+        "contact.k = {} N/m with particles.density = {} kg/m^3 and geometry.H = {:.4g} m (scaled): the settled bed "
+        "would overlap by about {:.3g} of the smallest diameter under its own weight, more than the {} a run "
+        "accepts at its start; allowed contact.k >= {:.4g} N/m (or a lighter or lower bed)",
+        k, s.rho, g.H, overlap / s.d_min, kMaxStartOverlap, k * overlap / (kMaxStartOverlap * s.d_min)));
   if (const std::string& name = c.str("scene.name"); name.size() > kMaxNameLength)
     errors.push_back(fmt::format("scene.name = \"{}...\": {} characters; allowed at most {} (stored as an attribute)",
                                  name.substr(0, 20), name.size(), kMaxNameLength));
   if (s.cg_t_start > s.t_end)
     errors.push_back(fmt::format("cg.t_start = {} s is after time.t_end = {} s: no averaging window", s.cg_t_start,
                                  s.t_end));
+}
+
+}  // namespace
+
+SceneParams params_from(const config::Config& c) {
+  SceneParams s = read_keys(c);
+  std::vector<std::string> errors;
+  check_cell(s, c.real("geometry.scale"), errors);
+  derive_time_steps(s, c, errors);
+  check_counts(s, c, errors);
+  check_bed_and_output(s, c, errors);
   if (!errors.empty()) throw InputError(errors);
   return s;
 }
