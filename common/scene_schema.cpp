@@ -5,6 +5,10 @@
 
 namespace ws {
 
+// Better whole: this is the one table of scene keys, in the order docs/config-reference.md and
+// `wetshear-dem run --help` list them (generated from it); each key is one call with its type,
+// unit, default, range and description, and cut into functions per table the same calls would
+// only be spread over more places.
 const config::Schema& scene_schema() {
   using config::Range;
   static const config::Schema schema = [] {

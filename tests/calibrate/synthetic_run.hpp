@@ -69,11 +69,104 @@ struct SyntheticRun {
   }
 };
 
-/// Write the run file; returns its path.
-inline std::filesystem::path write_run(const std::filesystem::path& path, const SyntheticRun& s) {
+/// The run file's /parameters of s.
+inline void write_parameters(h5::Group& p, const SyntheticRun& s) {
   namespace law = ws::dem::law;
   const Scales sc = s.scales();
   const double theta = s.theta_deg * std::numbers::pi / 180.0, omega_rot = 2.0 * std::numbers::pi * s.f_rot;
+  p.attr("contact.model", s.model);
+  if (!s.equivalence.empty()) p.attr("linear.equivalence", s.equivalence);
+  p.attr("liquid.gamma", s.gamma, "N/m");
+  p.attr("liquid.vb_nl", s.vb_nl, "nl");
+  p.attr("liquid.theta_deg", s.theta_deg, "deg");
+  p.attr("linear.kc", s.kc, "N/m");
+  p.attr("d_p", s.d_p, "m");
+  p.attr("rho", s.rho, "kg/m^3");
+  p.attr("g", sc.g, "m/s^2");
+  p.attr("f_g", sc.force(), "N");
+  p.attr("R_o", s.R_o, "m");
+  p.attr("R_i", s.R_i, "m");
+  p.attr("R_s", s.R_s, "m");
+  p.attr("H", s.H, "m");
+  p.attr("Phi", s.phi_deg * std::numbers::pi / 180.0, "rad");
+  p.attr("omega_rot", omega_rot, "rad/s");
+  p.attr("bed_height", s.H_bed, "m");
+  const double fmax = law::bridge_max_force(s.d_p, s.gamma, theta);
+  p.attr("f_max", fmax, "N");
+  p.attr("S_c", s.model == "linear" ? (std::isinf(s.kc) ? 0.0 : fmax / s.kc) : law::rupture_distance(s.vb_nl * kNanolitre, theta), "m");
+}
+
+/// The run file's /timeseries of s: the net torque an AR(1) series, draws from rng.
+inline void write_timeseries(h5::Group& ts, const SyntheticRun& s, std::mt19937_64& rng,
+                             std::normal_distribution<double>& N01) {
+  const Scales sc = s.scales();
+  std::vector<double> t(s.n_t), T(s.n_t), To(s.n_t), Ti(s.n_t);
+  double e = 0.0;
+  const double innov = s.torque_noise_star * std::sqrt(1.0 - s.torque_ar * s.torque_ar);
+  for (std::size_t i = 0; i < s.n_t; ++i) {
+    t[i] = s.t_start - 10.0 + s.dt_ts * static_cast<double>(i);
+    e = s.torque_ar * e + innov * N01(rng);
+    T[i] = (s.torque_star + e) * sc.torque();
+    // E9: net = outer - inner; outer + inner = the balance (a fluctuation of its own).
+    const double bal = (s.torque_balance_star + 0.5 * s.torque_noise_star * N01(rng)) * sc.torque();
+    To[i] = 0.5 * (T[i] + bal);
+    Ti[i] = 0.5 * (bal - T[i]);
+  }
+  ts.write("t", t, "s");
+  ts.write("torque_net", T, "N m");
+  ts.write("torque_outer", To, "N m");
+  ts.write("torque_inner", Ti, "N m");
+}
+
+/// The run file's /fields of s: the erf band profile and the yield law with noise, draws from rng.
+inline void write_fields(h5::Group& f, const SyntheticRun& s, std::mt19937_64& rng,
+                         std::normal_distribution<double>& N01) {
+  const Scales sc = s.scales();
+  const double omega_rot = 2.0 * std::numbers::pi * s.f_rot;
+  const auto r = s.r_grid(), z = s.z_grid();
+  const std::size_t n = s.nr * s.nz;
+  std::vector<double> om(n), vphi(n), gd(n), P(n), tau(n), phi(n, s.solid_fraction), s_rphi(n), s_phiz(n);
+  for (std::size_t i = 0; i < s.nr; ++i)
+    for (std::size_t k = 0; k < s.nz; ++k) {
+      const std::size_t q = i * s.nz + k;
+      const double W = s.band_width(z[k]), x = (r[i] - s.band_centre(z[k])) / W;
+      om[q] = 0.5 * omega_rot * (1.0 + std::erf(x));  // Fenistein & van Hecke profile
+      vphi[q] = om[q] * r[i];
+      gd[q] = 0.5 * r[i] * omega_rot / (W * std::sqrt(std::numbers::pi)) * std::exp(-x * x);  // 1/2 r d omega/dr
+      const double pstar = s.constant_p ? 8.0 : s.solid_fraction * s.rho * sc.g * (s.H - z[k]) / sc.stress();
+      P[q] = pstar * sc.stress();
+      tau[q] = (s.mu * pstar + s.c_star + s.tau_noise_star * N01(rng)) * sc.stress();
+      const double shear = (s.shear_mu * pstar + s.shear_c) * sc.stress();
+      s_rphi[q] = 0.6 * shear;
+      s_phiz[q] = -0.8 * shear;
+      if (s.wall_layer && k == 0) {
+        phi[q] = 0.3 * s.solid_fraction;
+        tau[q] = (3.0 * s.mu * pstar + 4.0 * s.c_star) * sc.stress();
+      }
+    }
+  if (s.nan_in_tau) tau[n / 2] = std::numeric_limits<double>::quiet_NaN();
+  f.write("r", r, "m");
+  f.write("z", z, "m");
+  const std::vector<std::size_t> dims{s.nr, s.nz};
+  f.write_nd("omega", om, dims, "rad/s");
+  f.write_nd("v_phi", vphi, dims, "m/s");
+  f.write_nd("gammadot", gd, dims, "1/s");
+  f.write_nd("P", P, dims, "Pa");
+  f.write_nd("tau", tau, dims, "Pa");
+  f.write_nd("solid_fraction", phi, dims, "1");
+  if (std::isfinite(s.shear_mu)) {
+    f.write_nd("stress_rphi", s_rphi, dims, "Pa");
+    f.write_nd("stress_phiz", s_phiz, dims, "Pa");
+  }
+  f.attr("t_start", s.t_start, "s");
+  f.attr("t_end", s.t_start + s.dt_ts * static_cast<double>(s.n_t), "s");
+  f.attr("n_snapshots", 100LL);
+  f.attr("kernel", "gaussian");
+  f.attr("width", s.d_p, "m");
+}
+
+/// Write the run file; returns its path.
+inline std::filesystem::path write_run(const std::filesystem::path& path, const SyntheticRun& s) {
   std::mt19937_64 rng(s.seed);
   std::normal_distribution<double> N01(0.0, 1.0);
   h5::Writer w(path);
@@ -81,91 +174,12 @@ inline std::filesystem::path write_run(const std::filesystem::path& path, const 
   root.attr("wetshear_version", "synthetic");
   root.attr("scene", "split-bottom");
   root.attr("seed", static_cast<long long>(s.seed));
-  {
-    auto p = root.create_group("parameters");
-    p.attr("contact.model", s.model);
-    if (!s.equivalence.empty()) p.attr("linear.equivalence", s.equivalence);
-    p.attr("liquid.gamma", s.gamma, "N/m");
-    p.attr("liquid.vb_nl", s.vb_nl, "nl");
-    p.attr("liquid.theta_deg", s.theta_deg, "deg");
-    p.attr("linear.kc", s.kc, "N/m");
-    p.attr("d_p", s.d_p, "m");
-    p.attr("rho", s.rho, "kg/m^3");
-    p.attr("g", sc.g, "m/s^2");
-    p.attr("f_g", sc.force(), "N");
-    p.attr("R_o", s.R_o, "m");
-    p.attr("R_i", s.R_i, "m");
-    p.attr("R_s", s.R_s, "m");
-    p.attr("H", s.H, "m");
-    p.attr("Phi", s.phi_deg * std::numbers::pi / 180.0, "rad");
-    p.attr("omega_rot", omega_rot, "rad/s");
-    p.attr("bed_height", s.H_bed, "m");
-    const double fmax = law::bridge_max_force(s.d_p, s.gamma, theta);
-    p.attr("f_max", fmax, "N");
-    p.attr("S_c", s.model == "linear" ? (std::isinf(s.kc) ? 0.0 : fmax / s.kc) : law::rupture_distance(s.vb_nl * kNanolitre, theta), "m");
-  }
-  {
-    auto ts = root.create_group("timeseries");
-    std::vector<double> t(s.n_t), T(s.n_t), To(s.n_t), Ti(s.n_t);
-    double e = 0.0;
-    const double innov = s.torque_noise_star * std::sqrt(1.0 - s.torque_ar * s.torque_ar);
-    for (std::size_t i = 0; i < s.n_t; ++i) {
-      t[i] = s.t_start - 10.0 + s.dt_ts * static_cast<double>(i);
-      e = s.torque_ar * e + innov * N01(rng);
-      T[i] = (s.torque_star + e) * sc.torque();
-      // E9: net = outer - inner; outer + inner = the balance (a fluctuation of its own).
-      const double bal = (s.torque_balance_star + 0.5 * s.torque_noise_star * N01(rng)) * sc.torque();
-      To[i] = 0.5 * (T[i] + bal);
-      Ti[i] = 0.5 * (bal - T[i]);
-    }
-    ts.write("t", t, "s");
-    ts.write("torque_net", T, "N m");
-    ts.write("torque_outer", To, "N m");
-    ts.write("torque_inner", Ti, "N m");
-  }
-  {
-    auto f = root.create_group("fields");
-    const auto r = s.r_grid(), z = s.z_grid();
-    const std::size_t n = s.nr * s.nz;
-    std::vector<double> om(n), vphi(n), gd(n), P(n), tau(n), phi(n, s.solid_fraction), s_rphi(n), s_phiz(n);
-    for (std::size_t i = 0; i < s.nr; ++i)
-      for (std::size_t k = 0; k < s.nz; ++k) {
-        const std::size_t q = i * s.nz + k;
-        const double W = s.band_width(z[k]), x = (r[i] - s.band_centre(z[k])) / W;
-        om[q] = 0.5 * omega_rot * (1.0 + std::erf(x));  // Fenistein & van Hecke profile
-        vphi[q] = om[q] * r[i];
-        gd[q] = 0.5 * r[i] * omega_rot / (W * std::sqrt(std::numbers::pi)) * std::exp(-x * x);  // 1/2 r d omega/dr
-        const double pstar = s.constant_p ? 8.0 : s.solid_fraction * s.rho * sc.g * (s.H - z[k]) / sc.stress();
-        P[q] = pstar * sc.stress();
-        tau[q] = (s.mu * pstar + s.c_star + s.tau_noise_star * N01(rng)) * sc.stress();
-        const double shear = (s.shear_mu * pstar + s.shear_c) * sc.stress();
-        s_rphi[q] = 0.6 * shear;
-        s_phiz[q] = -0.8 * shear;
-        if (s.wall_layer && k == 0) {
-          phi[q] = 0.3 * s.solid_fraction;
-          tau[q] = (3.0 * s.mu * pstar + 4.0 * s.c_star) * sc.stress();
-        }
-      }
-    if (s.nan_in_tau) tau[n / 2] = std::numeric_limits<double>::quiet_NaN();
-    f.write("r", r, "m");
-    f.write("z", z, "m");
-    const std::vector<std::size_t> dims{s.nr, s.nz};
-    f.write_nd("omega", om, dims, "rad/s");
-    f.write_nd("v_phi", vphi, dims, "m/s");
-    f.write_nd("gammadot", gd, dims, "1/s");
-    f.write_nd("P", P, dims, "Pa");
-    f.write_nd("tau", tau, dims, "Pa");
-    f.write_nd("solid_fraction", phi, dims, "1");
-    if (std::isfinite(s.shear_mu)) {
-      f.write_nd("stress_rphi", s_rphi, dims, "Pa");
-      f.write_nd("stress_phiz", s_phiz, dims, "Pa");
-    }
-    f.attr("t_start", s.t_start, "s");
-    f.attr("t_end", s.t_start + s.dt_ts * static_cast<double>(s.n_t), "s");
-    f.attr("n_snapshots", 100LL);
-    f.attr("kernel", "gaussian");
-    f.attr("width", s.d_p, "m");
-  }
+  auto p = root.create_group("parameters");
+  write_parameters(p, s);
+  auto ts = root.create_group("timeseries");
+  write_timeseries(ts, s, rng, N01);
+  auto f = root.create_group("fields");
+  write_fields(f, s, rng, N01);
   w.commit();
   return path;
 }

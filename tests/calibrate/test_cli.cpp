@@ -101,23 +101,10 @@ TEST(Cli, EquivalenceCsv) {
   EXPECT_EQ(run("equivalence --gamma 0.02 --vb-nl 1 --theta-deg 95").rc, 2);
 }
 
-TEST(Cli, RunAndLawsEndToEnd) {
-  const fs::path d = test::temp_dir("e2e");
-  std::vector<fs::path> runs, calib;
-  unsigned seed = 1;
-  for (double g : {0.02, 0.04, 0.06})
-    for (double vb : {0.0, 1.0, 4.2, 14.0, 75.0}) {
-      const fs::path p = d / ("run_g" + std::to_string(g) + "_v" + std::to_string(vb) + ".h5");
-      test::write_run(p, liquid(g, vb, seed++));
-      runs.push_back(p);
-      calib.push_back(fs::path(p).replace_extension(".calib.json"));
-    }
-  const Result r = run("run" + join(runs));
-  ASSERT_EQ(r.rc, 0) << r.err;
+namespace {
 
-  // One per-run document in detail.
-  const test::SyntheticRun s = liquid(0.04, 14.0, 9);
-  const json one = read_json(calib[8]);
+/// RunAndLawsEndToEnd: one per-run document in detail (liquid(0.04, 14.0, 9), the ninth run).
+void check_run_document(const json& one, const test::SyntheticRun& s) {
   EXPECT_EQ(one["schema"], "wetshear-calibrate/run/1");
   EXPECT_EQ(one["model"]["family"], "liquid");
   const double mu = one["yield"]["mu"]["value"], mu_se = one["yield"]["mu"]["stderr"];
@@ -153,7 +140,10 @@ TEST(Cli, RunAndLawsEndToEnd) {
   EXPECT_NEAR(one["torque"]["c_eq_star"].get<double>(), T / M_star - mu * P_avg, 1e-9 * std::abs(T / M_star));
   EXPECT_NEAR(M_star, geometry_factor({0.110, 0.0147, 0.085, s.H_bed}).M / std::pow(2.2e-3, 3), 1e-6);  // E15 at the bed height
 
-  // Across runs.
+}
+
+/// RunAndLawsEndToEnd: LAWS.json and LAWS.h5 across the runs, and a sweep file's selection.
+void check_laws(const fs::path& d, const std::vector<fs::path>& calib) {
   const fs::path laws = d / "LAWS.json";
   const Result l = run("laws" + join(calib) + " --out " + laws.string());
   ASSERT_EQ(l.rc, 0) << l.err;
@@ -197,7 +187,10 @@ TEST(Cli, RunAndLawsEndToEnd) {
   EXPECT_EQ(bad.rc, 2);
   EXPECT_NE(bad.err.find("laws.E12.gamma"), std::string::npos) << bad.err;
 
-  // Degenerate across-run input: different geometry; a missing V_b = 0 run.
+}
+
+/// RunAndLawsEndToEnd: across-run input the laws refuse: a different geometry, no V_b = 0 run.
+void check_degenerate_laws(const fs::path& d, const std::vector<fs::path>& calib) {
   test::SyntheticRun other = liquid(0.02, 0.0, 99);
   other.H = 0.03;
   const fs::path odd = test::write_run(d / "odd.h5", other);
@@ -214,6 +207,27 @@ TEST(Cli, RunAndLawsEndToEnd) {
   EXPECT_NE(z.err.find("no V_b = 0"), std::string::npos) << z.err;
   EXPECT_FALSE(fs::exists(d / "y.json"));
   EXPECT_EQ(run("laws" + join(no_zero) + " --allow-partial --out " + (d / "y.json").string()).rc, 0);
+}
+
+}  // namespace
+
+TEST(Cli, RunAndLawsEndToEnd) {
+  const fs::path d = test::temp_dir("e2e");
+  std::vector<fs::path> runs, calib;
+  unsigned seed = 1;
+  for (double g : {0.02, 0.04, 0.06})
+    for (double vb : {0.0, 1.0, 4.2, 14.0, 75.0}) {
+      const fs::path p = d / ("run_g" + std::to_string(g) + "_v" + std::to_string(vb) + ".h5");
+      test::write_run(p, liquid(g, vb, seed++));
+      runs.push_back(p);
+      calib.push_back(fs::path(p).replace_extension(".calib.json"));
+    }
+  const Result r = run("run" + join(runs));
+  ASSERT_EQ(r.rc, 0) << r.err;
+
+  check_run_document(read_json(calib[8]), liquid(0.04, 14.0, 9));
+  check_laws(d, calib);
+  check_degenerate_laws(d, calib);
 }
 
 TEST(Cli, DegenerateRunFilesExitTwo) {

@@ -29,7 +29,6 @@ const LiquidContact kLaw{{120.0, 0.5e-3}, {120.0, 0.5e-3, 0.3}, {0.05, 20 * kDeg
 Vec3 polar(double r, double angle, double z) { return {r * std::cos(angle), r * std::sin(angle), z}; }
 
 std::uint64_t key(const Particles& p, const Pair& q) { return pair_key(p.id[q.a], p.id[q.b], q.image); }
-
 }  // namespace
 
 TEST(PeriodicImages, RotationTableAndImagesNeeded) {
@@ -214,6 +213,39 @@ Particles repeat(const Sector& s, int copies) {
   }
   return p;
 }
+
+/// Every copy in q against the 10 deg wedge's particle (of n) turned by the copy's multiple of
+/// 10 deg, after `steps` steps.
+void expect_copies_match(const Particles& p10, std::uint64_t steps, std::size_t n, const Particles& q,
+                         const char* name) {
+  auto angle_of = [](const Vec3& x) { return std::atan2(x.y, x.x); };
+  std::vector<std::size_t> at(n);
+  double fscale = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    at[p10.id[i]] = i;
+    fscale = std::max(fscale, norm(p10.force[i]));
+  }
+  ASSERT_GT(fscale, 0.0);
+  double dx = 0, dv = 0, df = 0, dt = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const std::size_t i10 = at[q.id[i] % n];
+    // The copy's sector relative to the 10 deg particle (both may have wrapped).
+    const double a = angle_of(q.pos[i]) - angle_of(p10.pos[i10]);
+    const RotZ R = RotZ::angle(10 * kDeg * std::round(a / (10 * kDeg)));
+    dx = std::max(dx, norm(R(p10.pos[i10]) - q.pos[i]));
+    dv = std::max(dv, norm(R(p10.vel[i10]) - q.vel[i]));
+    df = std::max(df, norm(R(p10.force[i10]) - q.force[i]));
+    dt = std::max(dt, norm(R(p10.torque[i10]) - q.torque[i]));
+  }
+  std::printf("%s against the 10 deg wedge after %llu steps: |dx| %.2g m, |dv| %.2g m/s, |df| %.2g N (forces up to "
+              "%.2g N), |dtorque| %.2g N m\n",
+              name, static_cast<unsigned long long>(steps), dx, dv, df, fscale, dt);
+  EXPECT_LT(dx, 1e-13) << name << ": positions";
+  EXPECT_LT(dv, 1e-9) << name << ": velocities";
+  EXPECT_LT(df, 1e-10 * fscale) << name << ": forces";
+  EXPECT_LT(dt, 1e-10 * fscale * 1e-3) << name << ": torques";
+}
+
 }  // namespace
 
 TEST(PeriodicImages, SymmetricContentGivesTheSameMotionIn10And30DegreeWedgesAndTheFullRing) {
@@ -256,42 +288,13 @@ TEST(PeriodicImages, SymmetricContentGivesTheSameMotionIn10And30DegreeWedgesAndT
       }
     }
   };
-  // Every copy against the 10 deg particle turned by the copy's multiple of 10 deg.
-  auto compare = [&](const Particles& q, const char* name) {
-    const auto& p10 = w10.particles();
-    std::vector<std::size_t> at(n);
-    double fscale = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      at[p10.id[i]] = i;
-      fscale = std::max(fscale, norm(p10.force[i]));
-    }
-    ASSERT_GT(fscale, 0.0);
-    double dx = 0, dv = 0, df = 0, dt = 0;
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      const std::size_t i10 = at[q.id[i] % n];
-      // The copy's sector relative to the 10 deg particle (both may have wrapped).
-      const double a = angle_of(q.pos[i]) - angle_of(p10.pos[i10]);
-      const RotZ R = RotZ::angle(10 * kDeg * std::round(a / (10 * kDeg)));
-      dx = std::max(dx, norm(R(p10.pos[i10]) - q.pos[i]));
-      dv = std::max(dv, norm(R(p10.vel[i10]) - q.vel[i]));
-      df = std::max(df, norm(R(p10.force[i10]) - q.force[i]));
-      dt = std::max(dt, norm(R(p10.torque[i10]) - q.torque[i]));
-    }
-    std::printf("%s against the 10 deg wedge after %llu steps: |dx| %.2g m, |dv| %.2g m/s, |df| %.2g N (forces up to "
-                "%.2g N), |dtorque| %.2g N m\n",
-                name, static_cast<unsigned long long>(w10.steps()), dx, dv, df, fscale, dt);
-    EXPECT_LT(dx, 1e-13) << name << ": positions";
-    EXPECT_LT(dv, 1e-9) << name << ": velocities";
-    EXPECT_LT(df, 1e-10 * fscale) << name << ": forces";
-    EXPECT_LT(dt, 1e-10 * fscale * 1e-3) << name << ": torques";
-  };
   // The ring's own symmetry is unstable (its copies are free to drift apart from round-off,
   // about tenfold every 50 steps here): compare it early, the wedges later as well.
   run(200, true);
-  compare(ring.particles(), "full ring");
-  compare(w30.particles(), "30 deg wedge");
+  expect_copies_match(w10.particles(), w10.steps(), n, ring.particles(), "full ring");
+  expect_copies_match(w10.particles(), w10.steps(), n, w30.particles(), "30 deg wedge");
   run(300, false);
-  compare(w30.particles(), "30 deg wedge");
+  expect_copies_match(w10.particles(), w10.steps(), n, w30.particles(), "30 deg wedge");
   EXPECT_GT(far_pairs, 1000u) << "touching pair-steps with |image| >= 2";
   EXPECT_GT(self_pairs, 1000u) << "touching pair-steps of a particle with its own image";
   EXPECT_GT(wraps, 4u) << "particles crossed the seam of the 10 deg wedge";
