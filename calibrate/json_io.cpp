@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -30,6 +31,28 @@ nlohmann::json covariance_json(const std::vector<std::string>& names, const std:
   return {{"parameters", std::vector<std::string>(names.begin(), names.begin() + static_cast<long>(p))},
           {"matrix", m},
           {"correlation", r}};
+}
+
+nlohmann::json estimate_json(double value, double se) { return {{"value", number(value)}, {"stderr", number(se)}}; }
+
+nlohmann::json residual_json(const FitResult& f) {
+  const double chi2_red = f.dof > 0 ? f.rss / static_cast<double>(f.dof) : NAN;
+  return {{"rss", f.rss},
+          {"rms", f.rms},
+          {"dof", f.dof},
+          {"chi2_red", number(chi2_red)},
+          {"birge", number(std::isfinite(chi2_red) ? std::sqrt(std::max(1.0, chi2_red)) : NAN)}};
+}
+
+nlohmann::json yield_covariance_json(const FitResult& f) {
+  const auto& C = f.covariance;  // 2 x 2, row-major, parameters (mu, c)
+  if (C.size() != 4) return nullptr;
+  nlohmann::json j = covariance_json({"mu", "c_star"}, C);
+  j["mu_mu"] = number(C[0]);
+  j["mu_c_star"] = number(C[1]);
+  j["c_star_c_star"] = number(C[3]);
+  j["correlation_mu_c_star"] = number(C[1] / std::sqrt(C[0] * C[3]));
+  return j;
 }
 
 }  // namespace ws::calib

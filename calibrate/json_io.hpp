@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "calibrate/fit_result.hpp"
 #include "common/files.hpp"
 
 namespace ws::calib {
@@ -22,5 +23,17 @@ nlohmann::json number(double v);
 /// A fit's parameter covariance (p x p row-major, for the first p names) as
 /// {"parameters", "matrix", "correlation"}, null when the sizes do not match.
 nlohmann::json covariance_json(const std::vector<std::string>& names, const std::vector<double>& C);
+
+/// {"value", "stderr"}, each a number() (null when not finite).
+nlohmann::json estimate_json(double value, double se);
+
+/// rss, rms and dof of a fit, with the reduced chi-square chi2/dof of the weighted residuals and the
+/// Birge factor sqrt(max(1, chi2_red)) by which its standard errors are already inflated
+/// (calibrate/least_squares.hpp; docs/calibration-output.md).
+nlohmann::json residual_json(const FitResult& f);
+
+/// E8's parameter covariance (fit parameters "mu", "c"): covariance_json as (mu, c_star) plus mu_mu,
+/// mu_c_star, c_star_c_star and correlation_mu_c_star, which `laws` reads; null without a 2 x 2 matrix.
+nlohmann::json yield_covariance_json(const FitResult& f);
 
 }  // namespace ws::calib

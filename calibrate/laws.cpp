@@ -13,6 +13,7 @@
 #include "calibrate/least_squares.hpp"
 #include "calibrate/macro_torque.hpp"
 #include "calibrate/replicas.hpp"
+#include "calibrate/run_analysis.hpp"
 #include "common/cli.hpp"
 #include "common/error.hpp"
 #include "common/h5.hpp"
@@ -26,7 +27,8 @@ namespace {
 double get(const json& doc, const std::string& source, const std::string& pointer) {
   const json::json_pointer ptr(pointer);
   if (!doc.contains(ptr) || !doc.at(ptr).is_number())
-    throw InputError(fmt::format("{}: missing number {} (is it a `wetshear-calibrate run` result?)", source, pointer));
+    throw InputError(fmt::format("{}: missing number {} (is it a `wetshear-calibrate run` or `box` result?)", source,
+                                 pointer));
   return doc.at(ptr).get<double>();
 }
 
@@ -72,24 +74,13 @@ struct Points {
 
 bool is_fitted(const json& j) { return j.value("status", "") == "fitted"; }
 
-/// rss, rms and dof of a fit, with the reduced chi-square chi2/dof of the weighted residuals and the
-/// Birge factor sqrt(max(1, chi2_red)) by which its standard errors are already inflated
-/// (calibrate/least_squares.hpp; docs/calibration-output.md).
-json residual_json(const FitResult& f) {
-  const double chi2_red = f.dof > 0 ? f.rss / static_cast<double>(f.dof) : NAN;
-  return {{"rss", f.rss},
-          {"rms", f.rms},
-          {"dof", f.dof},
-          {"chi2_red", number(chi2_red)},
-          {"birge", number(std::isfinite(chi2_red) ? std::sqrt(std::max(1.0, chi2_red)) : NAN)}};
-}
-
 /// One law's outcome, typed: what later fits read from it (fitted(), value, se, reason) and what
 /// LAWS.json shows of it (to_json, once, where the document is assembled). A law is a weighted
-/// mean (E8's mu, c0*, ...), a fit (FitResult), or not fitted (no fit was possible or asked for).
+/// mean (E8's mu, c0*, ...), a fit (FitResult), or not fitted (no fit was possible or asked for), or not
+/// defined for the runs' instrument (a law of the ring's torque on shear-box points).
 struct Law {
   enum class Kind { none, mean, fit };
-  enum class Status { fitted, not_fitted, not_selected, error };
+  enum class Status { fitted, not_fitted, not_selected, error, not_defined };
   std::string law, relation;
   Kind kind = Kind::none;
   Status status = Status::not_fitted;
@@ -109,10 +100,19 @@ Law not_fitted(const std::string& law, const std::string& reason) {
   return l;
 }
 
+/// The laws of the ring's torque and band on shear-box points: status "not defined", with why.
+const char* const kNeedsTheRing =
+    "not defined for shear-box runs: it needs the ring's net torque (E9) and its band (E37, E15), which a box has not";
+Law not_defined(const std::string& law) {
+  Law l = not_fitted(law, kNeedsTheRing);
+  l.status = Law::Status::not_defined;
+  return l;
+}
+
 void to_json(json& j, const Law& l) {
   using S = Law::Status;
   if (l.kind == Law::Kind::none) {
-    j = {{"law", l.law}, {"status", "not fitted"}, {"reason", l.reason}};
+    j = {{"law", l.law}, {"status", l.status == S::not_defined ? "not defined" : "not fitted"}, {"reason", l.reason}};
   } else if (l.kind == Law::Kind::mean) {
     if (l.fitted())
       j = {{"law", l.law},          {"status", "fitted"},       {"method", "inverse-variance weighted mean"},
@@ -325,6 +325,7 @@ struct FamilyLaws {
   double mu_macro;
   const LawsOptions& opt;
   const Selection& sel = opt.selection;
+  const bool box = !runs.empty() && runs.front()->box;  ///< shear-box points: no torque, no E13, E16, E17
   std::map<std::string, std::vector<const RunSummary*>> by_gamma, by_sc;
   std::map<std::string, double> gamma_star_of;
   std::map<std::string, Law> c0;
@@ -370,7 +371,8 @@ struct FamilyLaws {
       } else {
         c0[g] = weighted("c0", "c0*", zero, [](const RunSummary& r) { return r.c; },
                          [](const RunSummary& r) { return r.c_se; }, sel["c0"]);
-        for (auto& v : e17) v.ceq0[g] = weighted("c_eq0", "c_eq0*", zero, v.c_eq, c_eq_se, sel["c0"]);
+        for (auto& v : e17)
+          v.ceq0[g] = box ? not_defined("c_eq0") : weighted("c_eq0", "c_eq0*", zero, v.c_eq, c_eq_se, sel["c0"]);
       }
       json c0g = c0[g];
       c0g["gamma_N_m"] = rs.front()->gamma;
@@ -401,10 +403,11 @@ struct FamilyLaws {
     for (const auto& [s, rs] : by_sc) {
       const std::string sl = "S_c_star=" + s;
       Points pl, pt;
-      for (const auto* r : dry) pt.offer_as(sel["E13"], *r, rs.front()->vb_nl, 0.0, r->torque, r->torque_se);
+      if (!box)
+        for (const auto* r : dry) pt.offer_as(sel["E13"], *r, rs.front()->vb_nl, 0.0, r->torque, r->torque_se);
       for (const auto* r : rs) {
         pl.offer(sel["E11"], *r, r->gamma_star, r->c, r->c_se);
-        pt.offer(sel["E13"], *r, r->gamma_star, r->torque, r->torque_se);
+        if (!box) pt.offer(sel["E13"], *r, r->gamma_star, r->torque, r->torque_se);
       }
       const json where = {{"vb_nl", rs.front()->vb_nl}, {"S_c_star", rs.front()->sc_star}};
       Law l11 = attempt("E11", "ln c* = alpha ln gamma* + k (c* = b gamma*^alpha, b = exp(k))", pl, [](const Points& q) {
@@ -412,13 +415,13 @@ struct FamilyLaws {
       });
       l11.extra = where;
       e11[sl] = l11;
-      Law l13 = line("E13", "T_z* = l gamma* + t", "l", "t", pt);
+      Law l13 = box ? not_defined("E13") : line("E13", "T_z* = l gamma* + t", "l", "t", pt);
       l13.extra = where;
       e13[sl] = l13;
     }
     fam["E11"] = e11;
     fam["E13"] = e13;
-    fam["E13_shared_t"] = e13_shared_t(by_sc, dry, sel["E13"]);
+    fam["E13_shared_t"] = box ? json(not_defined("E13")) : e13_shared_t(by_sc, dry, sel["E13"]);
   }
 
   /// c0*/gamma*: line through the origin of c0* against gamma*.
@@ -454,7 +457,7 @@ struct FamilyLaws {
           p18.shared.back().sensitivity.back() = -1.0 / gs;
         // E17: (c_eq* - c_eq0*) / gamma* = e S_c*
         for (auto& v : e17)
-          if (v.ceq0[g].fitted() &&
+          if (!box && v.ceq0[g].fitted() &&
               v.pts.offer(sel["E17"], *r, r->sc_star, (v.c_eq(*r) - v.ceq0[g].value) / gs, c_eq_se(*r) / gs))
             v.pts.shared.back().sensitivity.back() = -1.0 / gs;
         if (r->energy_star > 0.0 && ppow.offer(sel["energy"], *r, r->energy_star / gs, (r->c - c0v) / gs, r->c_se / gs))
@@ -466,9 +469,11 @@ struct FamilyLaws {
     fam["E18"] = p18.x.empty() ? not_fitted("E18", no_c0) : line("E18", "(c* - c0*) / gamma* = g S_c* + h", "g", "h", p18);
     // The variant the options choose is "E17"; the other is reported beside it.
     for (const auto& v : e17) {
-      Law j = v.pts.x.empty() ? not_fitted("E17", no_c0)
-                              : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", v.pts);
-      j.extra["P_avg"] = v.which == P_avg::one
+      Law j = box ? not_defined("E17")
+              : v.pts.x.empty() ? not_fitted("E17", no_c0)
+                                : proportional("E17", "(c_eq* - c_eq0*) / gamma* = e S_c*", "e", v.pts);
+      if (!box)
+        j.extra["P_avg"] = v.which == P_avg::one
                              ? json{{"value", number(one_p.value)}, {"stderr", number(one_p.se)}, {"n_points", one_p.n},
                                     {"definition", "one P_avg* for every run: the mean over the family's runs of the "
                                                    "band's mean pressure"}}
@@ -533,11 +538,17 @@ TorqueMu parse_torque_mu(const std::string& text) {
 const char* basis_name(CohesionBasis b) { return b == CohesionBasis::yield ? "yield" : "torque"; }
 
 RunSummary summary_from_json(const json& doc, const std::string& source, CohesionBasis basis) {
-  if (doc.value("schema", "") != "wetshear-calibrate/run/1")
-    throw InputError(fmt::format("{}: not a per-run result (schema '{}', expected wetshear-calibrate/run/1)", source,
-                                 doc.value("schema", "")));
+  const std::string schema = doc.value("schema", "");
+  const bool box = schema == "wetshear-calibrate/box/1";
+  if (!box && schema != "wetshear-calibrate/run/1")
+    throw InputError(fmt::format("{}: not a per-run result (schema '{}', expected wetshear-calibrate/run/1, or "
+                                 "wetshear-calibrate/box/1 of `wetshear-calibrate box`)", source, schema));
+  if (box && basis == CohesionBasis::torque)
+    throw InputError(fmt::format("{}: a shear-box document (wetshear-calibrate/box/1) has no torque: the torque basis "
+                                 "(c_T*, E52) is not defined for box runs; fit them on --basis yield", source));
   RunSummary r;
   r.source = source;
+  r.box = box;
   r.family = doc.at("model").value("family", "");
   if (r.family.empty())  // the laws are fitted per family; LAWS.h5 names a group after it
     throw InputError(fmt::format("{}: /model/family is missing or empty (expected dry, liquid or linear/...)", source));
@@ -548,6 +559,9 @@ RunSummary summary_from_json(const json& doc, const std::string& source, Cohesio
   r.vb_nl = G("/model/vb_nl");
   r.energy_star = G("/model/energy_star");
   r.f_max = G("/model/f_max_N");
+  r.scales.d_p = G("/scales/d_p_m");
+  r.scales.rho = G("/scales/rho_kg_m3");
+  r.scales.g = G("/scales/g_m_s2");
   r.mu = G("/yield/mu/value");
   r.mu_se = G("/yield/mu/stderr");
   if (basis == CohesionBasis::yield) {
@@ -572,17 +586,18 @@ RunSummary summary_from_json(const json& doc, const std::string& source, Cohesio
     r.cov_mu_c = N("/yield/covariance/mu_c_star");
     r.cov_c_c = N("/yield/covariance/c_star_c_star");
   }
+  r.solid_fraction = G("/solid_fraction/value");
+  if (box) {  // no torque, no band, no cell (docs/shear-box.md): the laws of those are not defined
+    r.torque = r.torque_se = r.p_avg = r.M_star = r.H_bed = NAN;
+    return r;
+  }
   r.torque = G("/torque/mean_star");
   r.torque_se = G("/torque/stderr_star");
   r.p_avg = G("/band/P_avg_star");
-  r.solid_fraction = G("/solid_fraction/value");
   r.geometry = {G("/geometry/R_o_m"), G("/geometry/R_i_m"), G("/geometry/R_s_m"), G("/geometry/H_m"),
                 G("/geometry/Phi_rad")};
   r.H_bed = G("/geometry/H_bed_m");
   r.M_star = G("/geometry/M_star");
-  r.scales.d_p = G("/scales/d_p_m");
-  r.scales.rho = G("/scales/rho_kg_m3");
-  r.scales.g = G("/scales/g_m_s2");
   return r;
 }
 
@@ -593,9 +608,15 @@ void check_one_cell(const std::vector<RunSummary>& runs) {
   const RunSummary& r0 = runs.front();
   std::vector<std::string> errors;
   for (const auto& r : runs) {
+    if (r.box != r0.box)  // one instrument per call: their laws are compared, never pooled
+      errors.push_back(fmt::format("{} is a {} document and {} a {} one: the shear box and the ring are fitted in "
+                                   "separate `laws` calls (their laws are compared, not pooled)", r.source,
+                                   r.box ? "shear-box" : "ring", r0.source, r0.box ? "shear-box" : "ring"));
     const auto& a = r0.geometry;
     const auto& b = r.geometry;
-    if (!nearly_equal(a.R_o, b.R_o) || !nearly_equal(a.R_i, b.R_i) || !nearly_equal(a.R_s, b.R_s) || !nearly_equal(a.H, b.H) || !nearly_equal(a.Phi, b.Phi))
+    const bool same_cell = nearly_equal(a.R_o, b.R_o) && nearly_equal(a.R_i, b.R_i) && nearly_equal(a.R_s, b.R_s) &&
+                           nearly_equal(a.H, b.H) && nearly_equal(a.Phi, b.Phi);
+    if (!r.box && !r0.box && !same_cell)  // a box has no cell
       errors.push_back(fmt::format(
           "{}: different geometry from {} (R_o, R_i, R_s, H, Phi = {:g}, {:g}, {:g}, {:g}, {:g} vs {:g}, {:g}, {:g}, "
           "{:g}, {:g}); runs with different geometry cannot be fitted together",
@@ -607,29 +628,41 @@ void check_one_cell(const std::vector<RunSummary>& runs) {
   if (!errors.empty()) throw InputError(errors);
 }
 
-/// The document's head: schema, version, inputs, scales, the cell (E15 at the mean bed height of
-/// the runs: each run's own M enters its E16; the nominal H must agree, the settled bed heights of
-/// different packings may differ), the selection and the cohesion basis.
-json document_head(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
+/// The cell of the laws: E15 at the mean bed height of the runs (each run's own M enters its E16;
+/// the nominal H must agree, the settled bed heights of different packings may differ).
+json cell_json(const std::vector<RunSummary>& runs) {
   const Scales& sc = runs.front().scales;
   const auto& g = runs.front().geometry;
   double H_bed = 0.0;
   for (const auto& r : runs) H_bed += r.H_bed / static_cast<double>(runs.size());
   const double M = geometry_factor(g.at_height(H_bed)).M;
   const double M_star = M / (sc.d_p * sc.d_p * sc.d_p);
+  return {{"R_o_m", g.R_o},   {"R_i_m", g.R_i},   {"R_s_m", g.R_s}, {"H_m", g.H},
+          {"H_bed_m", H_bed}, {"Phi_rad", g.Phi}, {"M_m3", M},      {"M_star", M_star},
+          {"M_definition", "E15 at H_bed, the mean settled bed height of the runs"}};
+}
+
+/// The document's head: schema, version, the instrument, inputs, scales, the cell (none for the
+/// shear box, and the laws it cannot define), the selection and the cohesion basis.
+json document_head(const std::vector<RunSummary>& runs, const LawsOptions& opt) {
+  const Scales& sc = runs.front().scales;
+  const bool box = runs.front().box;
   json doc;
   doc["schema"] = "wetshear-calibrate/laws/1";
   doc["version"] = cli::version_string("wetshear-calibrate");
+  doc["instrument"] = box ? "shear-box" : "split-bottom";
   std::vector<std::string> sources;
   for (const auto& r : runs) sources.push_back(r.source);
   doc["inputs"] = sources;
-  doc["scales"] = {{"d_p_m", sc.d_p},          {"rho_kg_m3", sc.rho},
-                   {"g_m_s2", sc.g},           {"f_g_N", sc.force()},
-                   {"stress_Pa", sc.stress()}, {"surface_tension_N_m", sc.surface_tension()},
-                   {"torque_N_m", sc.torque()}};
-  doc["geometry"] = {{"R_o_m", g.R_o},   {"R_i_m", g.R_i},     {"R_s_m", g.R_s},    {"H_m", g.H},
-                     {"H_bed_m", H_bed}, {"Phi_rad", g.Phi},   {"M_m3", M},         {"M_star", M_star},
-                     {"M_definition", "E15 at H_bed, the mean settled bed height of the runs"}};
+  doc["scales"] = scales_json(sc);
+  if (box) {
+    doc["geometry"] = {{"status", "not defined"}, {"reason", "shear-box runs: a periodic box, no cell (no E15)"}};
+    doc["not_defined"] = {
+        {"laws", {"E13", "E13_shared_t", "E14", "E16", "E17", "the torque basis (E52, E58)"}},
+        {"reason", kNeedsTheRing}};
+  } else {
+    doc["geometry"] = cell_json(runs);
+  }
   doc["selection"] = opt.selection.to_json();
   doc["cohesion_basis"] = {
       {"basis", basis_name(opt.basis)},
@@ -643,7 +676,9 @@ json document_head(const std::vector<RunSummary>& runs, const LawsOptions& opt) 
   const SampleMean phi = sample_mean(runs, [](const RunSummary& r) { return r.solid_fraction; });
   doc["density"] = {
       {"solid_fraction", {{"value", phi.value}, {"stderr", number(phi.se)}, {"n_points", runs.size()}, {"runs", sources},
-                          {"method", "mean over runs of the bulk solid fraction"}}},
+                          {"method", box ? "mean over the box points of their steady solid fraction (each the mean over "
+                                           "its pressures)"
+                                         : "mean over runs of the bulk solid fraction"}}},
       {"density_kg_m3", {{"value", phi.value * sc.rho}, {"stderr", number(phi.se * sc.rho)}}}};
   return doc;
 }

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
     std::string box_out;
     box->add_option("RUN.h5", box_files, "shear-box run files, one per prescribed pressure")->required()->check(
         CLI::ExistingFile);
-    box->add_option("--out", box_out, "output JSON")->required();
+    box->add_option("--out", box_out, "output JSON (schema wetshear-calibrate/box/1: a point of `laws`)")->required();
 
     if (const int rc = ws::cli::parse<CLI::ParseError>("wetshear-calibrate", app, argc, argv); rc >= 0) return rc;
 
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
       std::vector<ws::calib::BoxPoint> points;
       for (const auto& f : box_files) points.push_back(ws::calib::read_box_point(f));
       const auto y = ws::calib::fit_box_yield(std::move(points));
-      ws::write_json_atomic(box_out, ws::calib::to_json(y));
+      ws::write_json_atomic(box_out, ws::calib::box_document(y, box_out));
       if (!verb.quiet)
         std::cerr << fmt::format("box yield law: mu = {:.4g} +- {:.2g}, c* = {:.4g} +- {:.2g} ({} runs); wrote {}\n", y.mu,
                                  y.mu_se, y.c, y.c_se, y.fit.n_points, box_out);

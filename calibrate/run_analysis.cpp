@@ -19,15 +19,6 @@ namespace ws::calib {
 
 namespace {
 
-nlohmann::json estimate(double value, double se) { return {{"value", number(value)}, {"stderr", number(se)}}; }
-
-nlohmann::json scales_json(const Scales& s) {
-  return {{"d_p_m", s.d_p},          {"rho_kg_m3", s.rho},
-          {"g_m_s2", s.g},           {"f_g_N", s.force()},
-          {"stress_Pa", s.stress()}, {"surface_tension_N_m", s.surface_tension()},
-          {"torque_N_m", s.torque()}};
-}
-
 /// Median and range of the inertial number over the band (how far from quasi-static).
 nlohmann::json inertial_number_stats(const std::vector<double>& gammadot, const std::vector<double>& pressure,
                                      const Scales& sc) {
@@ -60,20 +51,6 @@ std::pair<double, std::size_t> bulk_solid_fraction(const RunData& run, double ma
   return {s / static_cast<double>(n), n};
 }
 
-/// The parameter covariance of the E8 fit (mu, c*), for propagating the error of
-/// tau* = mu P* + c* and for comparing c* with quantities that depend on mu.
-nlohmann::json yield_covariance(const YieldFit& y) {
-  const auto& C = y.fit.covariance;  // 2 x 2, row-major, parameters (mu, c)
-  if (C.size() != 4) return nullptr;
-  const double corr = C[1] / std::sqrt(C[0] * C[3]);
-  nlohmann::json j = covariance_json({"mu", "c_star"}, C);
-  j["mu_mu"] = number(C[0]);
-  j["mu_c_star"] = number(C[1]);
-  j["c_star_c_star"] = number(C[3]);
-  j["correlation_mu_c_star"] = number(corr);
-  return j;
-}
-
 /// A block-averaged steady-state mean of one torque series (E9) over the fields' window.
 nlohmann::json torque_estimate(const RunData& run, const std::vector<double>& series, double t0, const Scales& sc) {
   std::vector<double> T;
@@ -96,7 +73,12 @@ GridField shear_stress(const RunData& run, RunOptions::Stress which) {
 
 }  // namespace
 
-namespace {
+nlohmann::json scales_json(const Scales& s) {
+  return {{"d_p_m", s.d_p},          {"rho_kg_m3", s.rho},
+          {"g_m_s2", s.g},           {"f_g_N", s.force()},
+          {"stress_Pa", s.stress()}, {"surface_tension_N_m", s.surface_tension()},
+          {"torque_N_m", s.torque()}};
+}
 
 nlohmann::json model_json(const RunParameters& p) {
   const Scales& sc = p.scales;
@@ -116,6 +98,8 @@ nlohmann::json model_json(const RunParameters& p) {
           {"energy_J", p.energy},
           {"energy_star", p.energy / sc.energy()}};  // §2: E / (f_g d_p)
 }
+
+namespace {
 
 /// The cell, with E15 at the measured filling height (the settled bed), not the nominal H.
 nlohmann::json geometry_json(const RunParameters& p, double M) {
@@ -142,9 +126,9 @@ nlohmann::json band_heights_json(const RunData& run, const Band& band, const Sca
     const auto& bp = profiles[k];
     nlohmann::json erf = {{"fitted", bp.fitted}};
     if (bp.fitted) {
-      erf["centre_m"] = estimate(bp.centre, bp.centre_se);
-      erf["width_m"] = estimate(bp.width, bp.width_se);
-      erf["amplitude_rad_s"] = estimate(bp.amplitude, bp.amplitude_se);
+      erf["centre_m"] = estimate_json(bp.centre, bp.centre_se);
+      erf["width_m"] = estimate_json(bp.width, bp.width_se);
+      erf["amplitude_rad_s"] = estimate_json(bp.amplitude, bp.amplitude_se);
       erf["rms_rad_s"] = bp.rms;
     } else {
       erf["reason"] = bp.reason;
@@ -167,10 +151,10 @@ nlohmann::json yield_json(const YieldFit& y, const RunOptions& opt, const Scales
           {"stress_measure", opt.stress == RunOptions::Stress::shear ? "sqrt(sigma_rphi^2 + sigma_phiz^2)" : "sqrt(J2)"},
           {"loss", y.fit.loss},
           {"n_points", y.fit.n_points},
-          {"mu", estimate(y.mu, y.mu_se)},
-          {"c_star", estimate(y.c, y.c_se)},
-          {"c_Pa", estimate(y.c * sc.stress(), y.c_se * sc.stress())},
-          {"covariance", yield_covariance(y)},
+          {"mu", estimate_json(y.mu, y.mu_se)},
+          {"c_star", estimate_json(y.c, y.c_se)},
+          {"c_Pa", estimate_json(y.c * sc.stress(), y.c_se * sc.stress())},
+          {"covariance", yield_covariance_json(y.fit)},  // for the error of tau* = mu P* + c* at any P*
           {"residual", {{"rss", y.fit.rss}, {"rms", y.fit.rms}, {"dof", y.fit.dof}}}};
 }
 

@@ -23,6 +23,11 @@ struct RunOptions {
   enum class Stress { sqrt_j2, shear } stress = Stress::sqrt_j2;
 };
 
+/// The document sections every calibration of a run writes, from either scene (the ring's per-run
+/// JSON, the shear box's): `model` (the contact parameters, docs/calibration-output.md) and `scales` (§2).
+nlohmann::json model_json(const RunParameters& p);
+nlohmann::json scales_json(const Scales& s);
+
 /// The per-run JSON document (schema "wetshear-calibrate/run/1", docs/calibration-output.md).
 nlohmann::json analyse_run(const RunData& run, const RunOptions& opt = {});
 

@@ -58,19 +58,9 @@ std::vector<double> dataset(const Source& s, const h5::Group& g, const std::stri
 
 }  // namespace
 
-RunData read_run(const std::filesystem::path& path) {
+RunParameters read_contact_parameters(const std::filesystem::path& path, const h5::Group& par, bool g_from_f_g) {
   const Source s{path};
-  h5::Reader reader(path);  // throws h5::IncompleteFile for an unfinished file
-  const auto& root = reader.root();
-  if (root.has_attr("kind") && root.attr_string("kind") == "wetshear settled packing")
-    throw InputError(s.item("this is a settled packing (wetshear-dem fill), not a run file: calibrate the run file that "
-                            "`wetshear-dem run --packing` writes from it"));
-  for (const char* g : {"parameters", "timeseries", "fields"})
-    if (!root.has(g)) throw InputError(s.item(fmt::format("missing group /{}", g)));
-  RunData run;
-  run.path = path;
-  const h5::Group par = root.open_group("parameters");
-  RunParameters& p = run.par;
+  RunParameters p;
   try {
     p.model = par.attr_string("contact.model");
   } catch (const h5::Error&) {
@@ -84,10 +74,13 @@ RunData read_run(const std::filesystem::path& path) {
   const auto R = [&](const std::string& n) { return real_attr(s, par, "parameters", n); };
   p.scales.d_p = R("d_p");
   p.scales.rho = R("rho");
-  p.scales.g = R("g");
-  p.geometry = {R("R_o"), R("R_i"), R("R_s"), R("H"), R("Phi")};
-  p.H_bed = R("bed_height");
-  p.omega_rot = R("omega_rot");
+  if (g_from_f_g && !par.has_attr("g")) {
+    Scales at_unit_g = p.scales;
+    at_unit_g.g = 1.0;
+    p.scales.g = R("f_g") / at_unit_g.force();  // f_g = rho g (pi/6) d_p^3 (§2)
+  } else {
+    p.scales.g = R("g");
+  }
   const double theta_deg = R("liquid.theta_deg");
   p.vb_nl = p.model == "liquid" ? R("liquid.vb_nl") : (par.has_attr("liquid.vb_nl") ? R("liquid.vb_nl") : 0.0);
   const double gamma = p.model == "dry" ? 0.0 : R("liquid.gamma");
@@ -99,15 +92,38 @@ RunData read_run(const std::filesystem::path& path) {
     p.energy = physics::capillary_energy(0.5 * p.scales.d_p, p.liquid.vb, p.liquid.theta, p.f_max);
   else if (p.model == "linear")  // E6/E7: E_lin = f_max^2 / (2 k_c)
     p.energy = physics::linear_energy(p.f_max, p.kc);
-  for (double v : {p.scales.d_p, p.scales.rho, p.scales.g, p.geometry.R_o, p.geometry.H, p.geometry.Phi, p.H_bed})
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw InputError(s.item("parameters: d_p, rho, g, R_o, H, Phi and bed_height must be positive and finite"));
+  for (double v : {p.scales.d_p, p.scales.rho, p.scales.g})
+    if (!(v > 0.0) || !std::isfinite(v)) throw InputError(s.item("parameters: d_p, rho and g must be positive and finite"));
   if (par.has_attr("f_g")) {
     const double fg = par.attr_real("f_g");
     if (std::abs(fg - p.scales.force()) > 1e-6 * p.scales.force())
       throw InputError(s.item(fmt::format("parameters/f_g = {:g} N disagrees with rho g (pi/6) d_p^3 = {:g} N (§2)",
                                           fg, p.scales.force())));
   }
+  return p;
+}
+
+RunData read_run(const std::filesystem::path& path) {
+  const Source s{path};
+  h5::Reader reader(path);  // throws h5::IncompleteFile for an unfinished file
+  const auto& root = reader.root();
+  if (root.has_attr("kind") && root.attr_string("kind") == "wetshear settled packing")
+    throw InputError(s.item("this is a settled packing (wetshear-dem fill), not a run file: calibrate the run file that "
+                            "`wetshear-dem run --packing` writes from it"));
+  for (const char* g : {"parameters", "timeseries", "fields"})
+    if (!root.has(g)) throw InputError(s.item(fmt::format("missing group /{}", g)));
+  RunData run;
+  run.path = path;
+  const h5::Group par = root.open_group("parameters");
+  run.par = read_contact_parameters(path, par);
+  RunParameters& p = run.par;
+  const auto R = [&](const std::string& n) { return real_attr(s, par, "parameters", n); };
+  p.geometry = {R("R_o"), R("R_i"), R("R_s"), R("H"), R("Phi")};
+  p.H_bed = R("bed_height");
+  p.omega_rot = R("omega_rot");
+  for (double v : {p.geometry.R_o, p.geometry.H, p.geometry.Phi, p.H_bed})
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw InputError(s.item("parameters: R_o, H, Phi and bed_height must be positive and finite"));
 
   const h5::Group ts = root.open_group("timeseries");
   run.t = dataset(s, ts, "timeseries", "t");

@@ -12,6 +12,10 @@
 #include "common/physics/liquid.hpp"
 #include "common/physics/scaling.hpp"
 
+namespace ws::h5 {
+class Group;
+}
+
 namespace ws::calib {
 
 struct RunParameters {
@@ -42,5 +46,12 @@ struct RunData {
 };
 
 RunData read_run(const std::filesystem::path& path);
+
+/// The contact model and its parameters (model, family, V_b, gamma, theta, f_max, S_c, k_c, the
+/// adhesive energy of E7) and the scales of §2 from a run file's /parameters, as both scenes
+/// write them; InputError naming the file and the item. The cell's items (geometry, H_bed,
+/// omega_rot) are read_run's. The shear box has no gravity and records no g: with
+/// `g_from_f_g`, g is the one its force unit f_g = rho g (pi/6) d_p^3 was formed with.
+RunParameters read_contact_parameters(const std::filesystem::path& path, const h5::Group& par, bool g_from_f_g = false);
 
 }  // namespace ws::calib

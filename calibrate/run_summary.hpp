@@ -34,6 +34,9 @@ struct RunSummary {
   /// error sqrt(var(c*) - cov(mu, c*)^2 / var(mu)). Yield basis only (the torque basis moves c_T* itself).
   std::pair<double, double> c_star_at_mu(double mu0) const;
   bool torque_basis = false;
+  /// A shear-box point (schema wetshear-calibrate/box/1, docs/shear-box.md): E8 from the box's steady
+  /// (P*, tau*) at several pressures; no torque, band or cell (torque, p_avg, M_star, H_bed NaN).
+  bool box = false;
   physics::CellGeometry geometry;  ///< H the nominal fill height
   double H_bed = 0;                ///< the run's settled bed height [m]
   Scales scales;
@@ -49,7 +52,8 @@ enum class CohesionBasis { yield, torque };
 CohesionBasis parse_basis(const std::string& text);
 const char* basis_name(CohesionBasis b);
 
-/// Read the fields the laws use from a per-run document; InputError naming the file and key.
+/// Read the fields the laws use from a per-run document (`wetshear-calibrate run`, or `box` on the
+/// yield basis: the torque basis is refused for box documents); InputError naming the file and key.
 RunSummary summary_from_json(const nlohmann::json& doc, const std::string& source,
                              CohesionBasis basis = CohesionBasis::yield);
 

@@ -621,3 +621,101 @@ TEST(Laws, TorqueBasisAtTheDryRunsMuT) {
   EXPECT_NE(none["cohesion_basis"]["reference_mu"]["why"].get<std::string>().find("no dry run"), std::string::npos);
   EXPECT_THROW(ws::calib::parse_torque_mu("wet"), ws::InputError);
 }
+
+namespace {
+
+/// A `wetshear-calibrate box` document (schema wetshear-calibrate/box/1) of one parameter point: E8's
+/// mu and c* with their covariance (points at P* 4 ... 19: mu and c* anti-correlated).
+json box_document(const std::string& family, double gamma, double vb, double mu, double c, double se) {
+  const ws::Scales sc;
+  const double sc_star = gamma > 0.0 ? ws::dem::law::rupture_distance(vb * ws::kNanolitre, kTheta) / sc.d_p : 0.0;
+  const double f_max = gamma > 0.0 ? ws::dem::law::bridge_max_force(sc.d_p, gamma, kTheta) : 0.0;
+  const double energy =
+      gamma > 0.0 ? ws::dem::law::capillary_energy(0.5 * sc.d_p, vb * ws::kNanolitre, kTheta, f_max) / sc.energy() : 0.0;
+  const double var_mu = 1e-4, p_w = 11.0;  // c*(mu0) = c* + (mu - mu0) P_w*: cov(mu, c*) = -P_w* var(mu)
+  return {{"schema", "wetshear-calibrate/box/1"},
+          {"instrument", "shear-box"},
+          {"model", {{"family", family}, {"gamma_N_m", gamma}, {"gamma_star", gamma / sc.surface_tension()},
+                     {"S_c_star", sc_star}, {"vb_nl", vb}, {"energy_star", energy}, {"f_max_N", f_max}}},
+          {"scales", {{"d_p_m", sc.d_p}, {"rho_kg_m3", sc.rho}, {"g_m_s2", sc.g}, {"stress_Pa", sc.stress()}}},
+          {"yield", {{"mu", {{"value", mu}, {"stderr", std::sqrt(var_mu)}}},
+                     {"c_star", {{"value", c}, {"stderr", se}}},
+                     {"covariance", {{"mu_mu", var_mu}, {"mu_c_star", -p_w * var_mu}, {"c_star_c_star", se * se}}}}},
+          {"solid_fraction", {{"value", 0.6}}}};
+}
+
+}  // namespace
+
+// Box points feed the laws (issue 31): synthetic box documents with a known mu, c0/gamma and p give
+// them back in E8's mu, c0* per gamma (E43), E10 (a = gamma* p), E11, E12, E18; the laws of the
+// ring's torque and band are "not defined", not numbers.
+TEST(Laws, BoxDocumentsRecoverKnownLaws) {
+  const ws::Scales sc;
+  const double mu = 0.21, c0g = 0.8, p = 2.5;
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::vector<RunSummary> runs;
+  const double se = 0.003;
+  for (double g : {0.02, 0.04})
+    for (double vb : {0.0, 1.0, 4.2, 14.0, 75.0}) {
+      const double gs = g / sc.surface_tension();
+      const double sc_star = ws::dem::law::rupture_distance(vb * ws::kNanolitre, kTheta) / sc.d_p;
+      const json doc = box_document("liquid", g, vb, mu + 0.01 * N(rng), gs * (c0g + p * sc_star) + se * N(rng), se);
+      runs.push_back(summary_from_json(doc, fmt::format("liquid_g{}_v{}.box.json", g, vb)));
+    }
+  runs.push_back(summary_from_json(box_document("dry", 0.0, 0.0, mu, 0.02, se), "dry.box.json"));
+  EXPECT_TRUE(runs.front().box);
+  EXPECT_TRUE(std::isnan(runs.front().torque));
+  const json doc = fit_laws(runs, all_runs());
+  EXPECT_EQ(doc["instrument"], "shear-box");
+  const std::string L = "/families/liquid";
+  const std::vector<Check> truth = {{"/mu", mu},
+                                    {"/cohesion/p", p},
+                                    {"/cohesion/c0_over_gamma", c0g},
+                                    {L + "/E12", p},
+                                    {L + "/E18/parameters/g", p},
+                                    {L + "/E18/parameters/h", 0.0},
+                                    {L + "/c0/gamma=0.02", c0g * 0.02 / sc.surface_tension()},
+                                    {L + "/E10/gamma=0.02", 0.02 / sc.surface_tension() * p},
+                                    {L + "/E10/gamma=0.04", 0.04 / sc.surface_tension() * p},
+                                    {L + "/E11/S_c_star=" + key(ws::dem::law::rupture_distance(14e-12, kTheta) / sc.d_p) +
+                                         "/parameters/alpha", 1.0},
+                                    {"/families/dry/c_star", 0.02}};
+  for (const auto& c : truth) {
+    const auto [v, s] = estimate(doc, c.pointer);
+    EXPECT_NEAR(v, c.truth, 3.0 * s) << c.pointer;
+    EXPECT_NEAR(v, c.truth, 0.05 * std::abs(c.truth) + 0.01) << c.pointer;
+    EXPECT_GT(s, 0.0) << c.pointer;
+  }
+  for (const char* law : {"/E13_shared_t", "/E17", "/E17_per_run_P_avg"}) {
+    const json& j = doc.at(json::json_pointer(L + law));
+    EXPECT_EQ(j["status"], "not defined") << law;
+    EXPECT_NE(j["reason"].get<std::string>().find("shear-box"), std::string::npos) << law;
+    EXPECT_FALSE(j.contains("value")) << law;
+  }
+  for (const auto& [k, e13] : doc["families"]["liquid"]["E13"].items()) EXPECT_EQ(e13["status"], "not defined") << k;
+  EXPECT_EQ(doc["geometry"]["status"], "not defined");
+  EXPECT_NE(doc["not_defined"]["laws"].dump().find("E14"), std::string::npos);
+  EXPECT_NEAR(doc["density"]["solid_fraction"]["value"].get<double>(), 0.6, 1e-12);
+  // E8's intercept at the macroscopic mu from the box point's covariance (§7.2 after E42).
+  EXPECT_TRUE(doc["mu_by_run"][0]["c_star_at_mu_macro"]["value"].is_number());
+}
+
+TEST(Laws, BoxDocumentsRefuseTheTorqueBasisAndRingDocuments) {
+  const json box = box_document("liquid", 0.02, 14.0, 0.2, 0.5, 0.01);
+  try {
+    summary_from_json(box, "p.box.json", CohesionBasis::torque);
+    FAIL();
+  } catch (const ws::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("torque basis"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("p.box.json"), std::string::npos) << e.what();
+  }
+  auto runs = sweep(1, 0.01);
+  runs.push_back(summary_from_json(box, "p.box.json"));
+  try {
+    fit_laws(runs, all_runs(true));
+    FAIL();
+  } catch (const ws::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("separate `laws` calls"), std::string::npos) << e.what();
+  }
+}
