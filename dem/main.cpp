@@ -378,11 +378,13 @@ int main(int argc, char** argv) {
       if (!plan_preset.empty()) plan_config = ws::dem::preset_path(plan_preset, presets).string();
       const auto cfg = ws::scene_schema().load(
           plan_config.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_config), plan_sets);
-      if (cfg.str("scene.type") == "shear-box")
-        throw ws::InputError("scene.type = \"shear-box\": `plan` estimates the split-bottom cell only (the box's steps: "
-                             "box.strain over the shear rate of E57 and time.dt_over_tcol)");
-      const auto p = ws::dem::scene::plan_run(
-          cfg, plan_packing.empty() ? std::nullopt : std::optional<std::filesystem::path>(plan_packing));
+      const bool box = cfg.str("scene.type") == "shear-box";
+      if (box && (!plan_packing.empty() || plan_keys))
+        throw ws::InputError("scene.type = \"shear-box\": the box makes its own start; `plan --packing` and `--keys` "
+                             "are for the split-bottom cell");
+      const auto p = box ? ws::dem::scene::plan_shear_box(cfg)
+                         : ws::dem::scene::plan_run(cfg, plan_packing.empty() ? std::nullopt
+                                                                              : std::optional<std::filesystem::path>(plan_packing));
       std::string keys;
       if (plan_keys)
         keys = fmt::format(", \"keys\": {}, \"packing_sha256\": \"{}\", \"packing_keys\": {}",
@@ -390,10 +392,11 @@ int main(int argc, char** argv) {
                            plan_packing.empty() ? std::string(ws::dem::scene::kNoPacking) : ws::sha256_file(plan_packing),
                            nlohmann::json(ws::dem::scene::fingerprint(cfg, &ws::dem::scene::defines_packing)).dump());
       std::cout << fmt::format(
-          "{{\"free\": {}, \"wall\": {}, \"particles_from\": \"{}\", \"steps\": {}, \"fill_free\": {}, "
-          "\"fill_steps_max\": {}, \"threads\": {}, \"checkpoint_interval_s\": {}{}}}\n",
-          p.free, p.wall, p.from_packing ? "packing" : "estimate", p.steps, p.fill_free, p.fill_steps_max, p.threads,
-          p.checkpoint_interval, keys);
+          "{{\"scene\": \"{}\", \"free\": {}, \"wall\": {}, \"particles_from\": \"{}\", \"steps\": {}, "
+          "\"fill_free\": {}, \"fill_steps_max\": {}, \"threads\": {}, \"checkpoint_interval_s\": {}{}}}\n",
+          box ? "shear-box" : "split-bottom", p.free, p.wall,
+          box ? "box.n_particles" : p.from_packing ? "packing" : "estimate", p.steps, p.fill_free, p.fill_steps_max,
+          p.threads, p.checkpoint_interval, keys);
       return 0;
     }
     if (*fill_cmd) {

@@ -440,4 +440,15 @@ RunStatus run_shear_box(const config::Config& cfg, const RunOptions& opts) {
   return std::visit([&](const auto& law) { return shear_box(law, cfg, sp, bp, opts); }, sp.contact);
 }
 
+Plan plan_shear_box(const config::Config& cfg) {
+  const SceneParams sp = params_from(cfg);
+  const BoxParams bp = box_params(cfg, sp);
+  Plan p;
+  p.free = bp.n;
+  p.steps = bp.steps;
+  p.threads = sp.threads;
+  p.checkpoint_interval = sp.checkpoint_wall;
+  return p;
+}
+
 }  // namespace ws::dem::scene

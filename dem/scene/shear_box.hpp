@@ -94,6 +94,10 @@ double barostat_step(Engine<Law, LeesEdwards>& e, double p_measured, const BoxPa
 /// linear profile; the box with the imposed rate.
 Particles box_start(const SceneParams& sp, const BoxParams& bp, LeesEdwards& box);
 
+/// `wetshear-dem plan` for the box: box.n_particles free particles, no walls, the steps of
+/// box.strain at the imposed rate (E57); no fill.
+Plan plan_shear_box(const config::Config& cfg);
+
 /// `wetshear-dem run` for scene.type = "shear-box": time series, steady means, checkpoints
 /// and SIGTERM as the split-bottom run (RunOptions, RunStatus).
 RunStatus run_shear_box(const config::Config& cfg, const RunOptions& opts);

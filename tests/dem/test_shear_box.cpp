@@ -3,6 +3,7 @@
 // imposed profile (each particle's velocity about it changes by -gammadot_s v_z t exactly,
 // across the sliding boundary too), the virial of a static lattice and the barostat's fixed
 // point, the dry box's mu_eff as a regression, a stopped run resumed bitwise, bad keys.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -212,14 +213,14 @@ TEST(ShearBox, BadKeysAreRefusedWithTheirNames) {
   }
 }
 
-TEST(ShearBox, FillPlanAndPackingRefuseTheBoxWithExit2) {
-  // The box makes its own start: `fill`, `plan` and `run --packing` are the cell's.
+TEST(ShearBox, FillPlanPackingAndRunPackingRefuseTheBoxWithExit2) {
+  // The box makes its own start: `fill`, `plan --packing` and `run --packing` are the cell's.
   const fs::path dir = ws::dem::test::scratch_dir("box_cli");
   const std::string bin = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem";
   const std::string err = (dir / "err.txt").string();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"fill --config " + kBoxTiny + " --out " + (dir / "p.h5").string() + " --quiet", "fill is for the split-bottom"},
-      {"plan --config " + kBoxTiny, "estimates the split-bottom cell only"},
+      {"plan --config " + kBoxTiny + " --packing " + kBoxTiny, "`plan --packing` and `--keys` are for the split-bottom"},
       {"run --config " + kBoxTiny + " --packing " + kBoxTiny + " --out " + (dir / "r.h5").string() + " --quiet",
        "makes its own start; give no packing"},
   };
@@ -233,4 +234,23 @@ TEST(ShearBox, FillPlanAndPackingRefuseTheBoxWithExit2) {
   }
   EXPECT_FALSE(fs::exists(dir / "p.h5"));
   EXPECT_FALSE(fs::exists(dir / "r.h5"));
+}
+
+TEST(ShearBox, PlanCountsTheBoxsParticlesAndSteps) {
+  // `wetshear-dem plan` for the box (the sweep's estimate, the Slurm requests): box.n_particles, no
+  // walls, box_params' steps; no fill.
+  const fs::path dir = ws::dem::test::scratch_dir("box_plan");
+  const std::string bin = std::string(WS_BINARY_DIR) + "/bin/wetshear-dem";
+  const std::string out = (dir / "plan.json").string();
+  const int rc = std::system((bin + " plan --config " + kBoxTiny + " --set box.n_particles=300 > " + out).c_str());
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto cfg = box_cfg({"box.n_particles=300"});
+  const auto bp = scene::box_params(cfg, scene::params_from(cfg));
+  EXPECT_NE(text.find("\"scene\": \"shear-box\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"free\": 300, \"wall\": 0"), std::string::npos) << text;
+  EXPECT_NE(text.find(fmt::format("\"steps\": {},", bp.steps)), std::string::npos) << text;
+  EXPECT_NE(text.find("\"fill_free\": 0, \"fill_steps_max\": 0"), std::string::npos) << text;
+  EXPECT_GT(bp.steps, 1000u);
 }
