@@ -6,6 +6,10 @@ The generated results/NAME/sweep.mk holds explicit rules: the shared settled pac
 DEM run, its calibration, the laws across runs, a continuum prediction per run, the
 force-overlap loops and the report. Every run's parameters live in its own .args file,
 rewritten only when they change, so make redoes a run exactly when its inputs changed.
+
+On a shear-box scene (`[scene] type = "shear-box"`, docs/shear-box.md) a point of the grid is
+one box run per prescribed pressure (the sweep's `pressures`, P* in f_g/d_p^2) and their E8 fit
+(`wetshear-calibrate box`, runs/NAME.box.json); no fill, no packing, no continuum prediction.
 """
 import argparse
 import copy
@@ -151,7 +155,7 @@ def expand_group(k, g, runs, bin_dir):
                                   f"linear.kc={kc}", "linear.fmax=auto", f"linear.equivalence={kind}"]})
 
 
-def expand(sweep, bin_dir, scene_seed):
+def expand(sweep, bin_dir, scene_seed, box=False):
     runs = []
     allowed = {"model", "gamma", "vb_nl", "equivalence", "set", "tag", "seeds"}
     groups = sweep.get("group", [])
@@ -202,6 +206,8 @@ def expand(sweep, bin_dir, scene_seed):
                     r["seed"], r["packing"] = seed, f"packing_s{seed}"
                 else:
                     r["seed"], r["packing"] = scene_seed, "packing"
+                if box:  # the box's start is its own (run.seed): no packing
+                    del r["packing"]
                 runs.append(r)
     names = [r["name"] for r in runs]
     dup = {n for n in names if names.count(n) > 1}
@@ -229,12 +235,15 @@ def dem_recipes(launcher, name, share):
         return (lambda stem, args: f"{shared('fill', None, args)}$(BIN)/wetshear-dem fill --config $(SCENE) "
                                    f"{make_args(args + ['--out'])} $@",
                 lambda base, pack, args: f"{shared('run', pack, args)}$(BIN)/wetshear-dem run --config $(SCENE) "
-                                         f"--packing $(OUT)/{pack}.h5 {make_args(args + ['--out'])} $@")
+                                         f"{f'--packing $(OUT)/{pack}.h5 ' if pack else ''}"
+                                         f"{make_args(args + ['--out'])} $@")
     launch = "$(SLURM_LAUNCH) --scene $(SCENE) --out $@"
+    # A shear-box run (pack None) is a job of its own kind: no packing, the box's start and cost.
     return (lambda stem, args: f"{shared('fill', None, args)}{launch} --kind fill --name ws-{name}-{stem} "
                                f"--args $(OUT)/{stem}.args",
-            lambda base, pack, args: f"{shared('run', pack, args)}{launch} --kind run --name "
-                                     f"ws-{name}-$(basename $(notdir $@)) --packing $(OUT)/{pack}.h5 --args {base}.args")
+            lambda base, pack, args: f"{shared('run', pack, args)}{launch} --kind {'run' if pack else 'box'} --name "
+                                     f"ws-{name}-$(basename $(notdir $@)) "
+                                     f"{f'--packing $(OUT)/{pack}.h5 ' if pack else ''}--args {base}.args")
 
 
 def plan(bin_dir, scene, sets, extra=()):
@@ -249,16 +258,21 @@ def plan(bin_dir, scene, sets, extra=()):
     return json.loads(r.stdout)
 
 
-def scene_seed_of(scene):
-    """The scene's run.seed (the schema's default 1 when the scene leaves it out, common/scene_schema.cpp)."""
+def scene_facts(scene):
+    """The scene's run.seed (the schema's default 1 when the scene leaves it out, common/scene_schema.cpp)
+    and its scene.type (default split-bottom)."""
     try:
         with open(scene, "rb") as f:
-            seed = tomllib.load(f).get("run", {}).get("seed", 1)
+            text = tomllib.load(f)
+        seed = text.get("run", {}).get("seed", 1)
+        kind = text.get("scene", {}).get("type", "split-bottom")
     except (OSError, tomllib.TOMLDecodeError, AttributeError) as e:
         fail(f"{scene}: {e}")
     if isinstance(seed, bool) or not isinstance(seed, int):
         fail(f"{scene}: run.seed = {seed!r}: expected an integer")
-    return seed
+    if kind not in ("split-bottom", "shear-box"):
+        fail(f"{scene}: scene.type = {kind!r}: a sweep runs the split-bottom cell or the shear box")
+    return seed, kind
 
 
 def estimate(bin_dir, scene, runs, packings):
@@ -271,6 +285,22 @@ def estimate(bin_dir, scene, runs, packings):
     return (f"estimate: {len(runs)} runs x {run_s:.0f} CPU s ({p['free'] + p['wall']} particles, {p['steps']} steps"
             f" at {rate(1):.3g} particle-steps/s) = {total / 3600:.2f} CPU h, plus {len(packings)} fill(s) of at most"
             f" {fill_s:.0f} CPU s each (settling usually stops at a fraction of fill.t_max)")
+
+
+def box_estimate(bin_dir, scene, box_runs):
+    """The box sweep's DEM cost: particles x steps of every box run from `wetshear-dem plan` (the steps
+    depend on the pressure through the rate of E57) at the box's one-thread cost measured in
+    docs/shear-box.md (pipelines/slurm/launch.py's rate(box=True)); the calibrations are seconds."""
+    cpu, particles, steps = 0.0, set(), []
+    for b in box_runs:
+        p = plan(bin_dir, scene, b["sets"])
+        cpu += p["free"] * p["steps"] / rate(1, box=True)
+        particles.add(p["free"])
+        steps.append(p["steps"])
+    n = "/".join(str(x) for x in sorted(particles))
+    return (f"estimate: {len(box_runs)} box runs, {n} particles, {min(steps)} to {max(steps)} steps, at the box's "
+            f"measured {1 / rate(1, box=True):.2g} CPU s per particle-step (docs/shear-box.md; dry, one thread: "
+            f"liquid bridges cost more) = {cpu:.0f} CPU s ({cpu / 3600:.2f} CPU h, {cpu / 3600 / 2:.2f} h on 2 cores); no fill")
 
 
 SLURM_MK = [
@@ -311,7 +341,7 @@ def read_sweep(path):
             sweep = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
         fail(f"{path}: {e}")
-    unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops", "laws", "share"}
+    unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops", "laws", "share", "pressures"}
     if unknown:
         fail(f"{path}: unknown key(s) {sorted(unknown)}")
     return sweep
@@ -339,8 +369,10 @@ def scene_of(a, sweep):
     return scene
 
 
-def calibrate_settings(path, sweep):
-    """The sweep's [calibrate] table: wetshear-calibrate run's arguments (quoted) and the laws' basis."""
+def calibrate_settings(path, sweep, box=False):
+    """The sweep's [calibrate] table: wetshear-calibrate run's arguments (quoted) and the laws' basis.
+    A box sweep has neither: `wetshear-calibrate box` takes no options, and its laws are on the yield
+    basis (a box has no torque: the torque basis is not defined for it)."""
     cal = sweep.get("calibrate", {})
     if not isinstance(cal, dict):
         fail(f"{path}: calibrate = {cal!r}: expected a table [calibrate]")
@@ -354,10 +386,39 @@ def calibrate_settings(path, sweep):
              f"values (numbers or words of letters, digits and _ . , + -)")
     # The cohesion the laws are fitted on (wetshear-calibrate laws --basis): laws.json on this
     # basis, laws-OTHER.json on the other one, for the report's side-by-side plots.
-    basis = cal.get("laws_basis", "torque")
+    basis = cal.get("laws_basis", "yield" if box else "torque")
     if basis not in ("yield", "torque"):
         fail(f"{path}: [calibrate] laws_basis = {basis!r}; allowed yield, torque")
+    if box and cal_words:
+        fail(f"{path}: [calibrate] args = {cal_words!r}: options of `wetshear-calibrate run` (the ring's band and "
+             f"window); a shear-box scene's points are fitted by `wetshear-calibrate box`, which takes none")
+    if box and basis != "yield":
+        fail(f"{path}: [calibrate] laws_basis = {basis!r}: a shear box has no torque, so the torque basis (c_T*, E52) "
+             f"is not defined for box runs; allowed yield (the default for a shear-box scene)")
     return make_args(cal_words), basis
+
+
+def box_pressures(path, sweep, scene, box):
+    """The sweep's `pressures` (P* in f_g/d_p^2, one box run each per point): required for a shear-box
+    scene, refused for the ring's (whose pressure is the bed's weight)."""
+    if not box:
+        if "pressures" in sweep:
+            fail(f"{path}: pressures = {sweep['pressures']!r}: prescribed pressures are for a shear-box scene "
+                 f"([scene] type = \"shear-box\"); {scene} is a split-bottom cell, whose pressure is its bed's weight")
+        return None
+    if "pressures" not in sweep:
+        fail(f"{path}: the scene {scene} is a shear box: the sweep needs `pressures`, the prescribed P* of its box "
+             f"runs in f_g/d_p^2 (e.g. pressures = [4, 7, 10, 14, 19], docs/shear-box.md)")
+    ps = sweep["pressures"]
+    if not isinstance(ps, list) or not 2 <= len(ps) <= 64:
+        fail(f"{path}: pressures = {ps!r}: expected a list of 2 to 64 numbers (E8 is a line through them)")
+    ps = numbers("pressures", ps)
+    for i, x in enumerate(ps):
+        if not x > 0:
+            fail(f"pressures[{i}] = {x!r}: must be > 0 (a pressure P* in f_g/d_p^2)")
+    if len({fmt(x) for x in ps}) != len(ps):
+        fail(f"{path}: pressures = {ps!r} lists a pressure twice (run names NAME_pP use {{P:g}})")
+    return ps
 
 
 def contact_loops(path, sweep):
@@ -390,6 +451,32 @@ def packing_rules(out, runs, fill_recipe):
         write_if_changed(f"{out}/{stem}.args", shlex.join(args) + "\n")
         mk += [f"$(OUT)/{stem}.h5: $(SCENE) $(OUT)/{stem}.args", fill_recipe(stem, args)]
     return mk, packings
+
+
+def box_rules(out, points, pressures, run_recipe):
+    """Each point's box runs, one per pressure (runs/NAME_pP.h5, --set box.pressure=P, its .args file), and
+    their E8 fit (runs/NAME.box.json); the points carry their box runs for the manifest."""
+    mk, fits = [], []
+    for r in points:
+        r["pressures"], r["box_runs"] = pressures, []
+        h5s = []
+        for pressure in pressures:
+            name = f"{r['name']}_p{fmt(pressure)}"
+            base = f"$(OUT)/runs/{name}"
+            args = [w for x in r["sets"] + [f"box.pressure={pressure!r}"] for w in ("--set", x)]
+            write_if_changed(f"{out}/runs/{name}.args", shlex.join(args) + "\n")
+            mk += ["", f"{base}.h5: $(SCENE) {base}.args", run_recipe(base, None, args),
+                   "\t-@$(PY) pipelines/sweep_progress.py $(OUT)"]
+            h5s.append(f"{base}.h5")
+            r["box_runs"].append({"name": name, "pressure": pressure, "sets": r["sets"] + [f"box.pressure={pressure!r}"]})
+        fit = f"$(OUT)/runs/{r['name']}.box.json"
+        mk += [f"{fit}: {' '.join(h5s)}", f"\t$(BIN)/wetshear-calibrate box {' '.join(h5s)} --out $@"]
+        fits.append(fit)
+    names = [b["name"] for r in points for b in r["box_runs"]] + [r["name"] for r in points]
+    dup = {n for n in names if names.count(n) > 1}
+    if dup:
+        fail(f"box runs named twice: {sorted(dup)} (a point's name with _pP is another point's)")
+    return mk, fits
 
 
 def run_rules(out, runs, run_recipe, cal_args):
@@ -434,13 +521,64 @@ def contact_rules(bin_dir, loops):
     return mk, loop_files
 
 
+def makefile_head(a, out, scene, what=""):
+    """The generated makefile's variables (and the Slurm launcher's)."""
+    return ([f"# Generated by pipelines/sweep.py from {a.sweep}{what}: do not edit.",
+             f"BIN := {a.bin}", f"OUT := {out}", f"SCENE := {scene}", "PY := /usr/bin/python3",
+             ".DELETE_ON_ERROR:", ".PHONY: all", ""] + (SLURM_MK if a.launcher == "slurm" else []))
+
+
+def makefile_tail(report_inputs, csv_inputs):
+    """The report and runs.csv beside laws.json (one row per run, pipelines/wetshear_io.py), and `all`."""
+    return ["", "$(OUT)/report/report.md: pipelines/report.py $(OUT)/manifest.json " + " ".join(report_inputs),
+            "\t$(PY) pipelines/report.py $(OUT)",
+            "", "$(OUT)/runs.csv: pipelines/wetshear_io.py $(OUT)/manifest.json " + " ".join(csv_inputs),
+            "\t$(PY) pipelines/wetshear_io.py runs-csv $(OUT)",
+            "", "all: $(OUT)/report/report.md $(OUT)/runs.csv", ""]
+
+
+def box_main(a, sweep, scene, scene_seed, out):
+    """A sweep on a shear-box scene: per point one box run per pressure and their E8 fit; the laws on the
+    yield basis from the points' box documents; the report and runs.csv (no fill, no packing, no
+    continuum prediction: the continuum model is the ring's)."""
+    pressures = box_pressures(a.sweep, sweep, scene, True)
+    points = expand(sweep, a.bin, scene_seed, box=True)
+    calibrate_settings(a.sweep, sweep, box=True)
+    if sweep.get("share") or a.share:
+        fail(f"{a.sweep}: share: sharing identical runs (pipelines/share.py) compares the ring's packings; a "
+             f"shear-box sweep has none, so it shares nothing")
+    loops = contact_loops(a.sweep, sweep)
+    for d in ("runs", "contact", "report"):
+        os.makedirs(f"{out}/{d}", exist_ok=True)
+    mk = makefile_head(a, out, scene, " (a shear-box sweep)")
+    _, run_recipe = dem_recipes(a.launcher, os.path.basename(os.path.normpath(out)), [])
+    lines, fits = box_rules(out, points, pressures, run_recipe)
+    mk += lines
+    mk += ["", f"$(OUT)/laws.json: {a.sweep} " + " ".join(fits),
+           f"\t$(BIN)/wetshear-calibrate laws {' '.join(fits)} --select {a.sweep} --basis yield --out $@"]
+    lines, loop_files = contact_rules(a.bin, loops)
+    mk += lines
+    manifest = {"sweep": a.sweep, "scene": scene, "instrument": "shear-box", "pressures": pressures, "runs": points,
+                "contact_gamma": loops.get("gamma", 0.02), "laws_basis": "yield", "contact_vb_nl": loops.get("vb_nl", [14])}
+    write_if_changed(f"{out}/manifest.json", json.dumps(manifest, indent=1) + "\n")
+    mk += makefile_tail(["$(OUT)/laws.json"] + fits + loop_files, fits)
+    write_if_changed(f"{out}/sweep.mk", "\n".join(mk))
+    box_runs = [b for r in points for b in r["box_runs"]]
+    print(f"sweep: {len(points)} points x {len(pressures)} pressures = {len(box_runs)} shear-box runs of {a.sweep} "
+          f"on {scene} -> {out}/sweep.mk", file=sys.stderr)
+    print(box_estimate(a.bin, scene, box_runs), file=sys.stderr)
+
+
 def main():
     a = parse_args()
     sweep = read_sweep(a.sweep)
     scene = scene_of(a, sweep)
-    scene_seed = scene_seed_of(scene)
-    runs = expand(sweep, a.bin, scene_seed)
+    scene_seed, kind = scene_facts(scene)
     out = a.out
+    if kind == "shear-box":
+        return box_main(a, sweep, scene, scene_seed, out)
+    box_pressures(a.sweep, sweep, scene, False)
+    runs = expand(sweep, a.bin, scene_seed)
     cal_args, basis = calibrate_settings(a.sweep, sweep)
     loops = contact_loops(a.sweep, sweep)
     os.makedirs(f"{out}/runs", exist_ok=True)
@@ -448,12 +586,8 @@ def main():
     os.makedirs(f"{out}/report", exist_ok=True)
     other = "yield" if basis == "torque" else "torque"
 
-    mk = [f"# Generated by pipelines/sweep.py from {a.sweep}: do not edit.",
-          f"BIN := {a.bin}", f"OUT := {out}", f"SCENE := {scene}", "PY := /usr/bin/python3",
-          ".DELETE_ON_ERROR:", ".PHONY: all", ""]
+    mk = makefile_head(a, out, scene)
     fill_recipe, run_recipe = dem_recipes(a.launcher, os.path.basename(os.path.normpath(out)), share_folders(a, sweep))
-    if a.launcher == "slurm":
-        mk += SLURM_MK
     lines, packings = packing_rules(out, runs, fill_recipe)
     mk += lines
     lines, calibs, preds = run_rules(out, runs, run_recipe, cal_args)
@@ -469,13 +603,7 @@ def main():
     manifest = {"sweep": a.sweep, "scene": scene, "runs": runs, "contact_gamma": loops.get("gamma", 0.02),
                 "laws_basis": basis, "laws_other": f"laws-{other}.json", "contact_vb_nl": loops.get("vb_nl", [14])}
     write_if_changed(f"{out}/manifest.json", json.dumps(manifest, indent=1) + "\n")
-    mk += ["", f"$(OUT)/report/report.md: pipelines/report.py $(OUT)/manifest.json $(OUT)/laws.json "
-               f"$(OUT)/laws-{other}.json " + " ".join(preds + loop_files),
-           "\t$(PY) pipelines/report.py $(OUT)",
-           # runs.csv beside laws.json: one row per run (pipelines/wetshear_io.py)
-           "", "$(OUT)/runs.csv: pipelines/wetshear_io.py $(OUT)/manifest.json " + " ".join(preds),
-           "\t$(PY) pipelines/wetshear_io.py runs-csv $(OUT)",
-           "", "all: $(OUT)/report/report.md $(OUT)/runs.csv", ""]
+    mk += makefile_tail(["$(OUT)/laws.json", f"$(OUT)/laws-{other}.json"] + preds + loop_files, preds)
     write_if_changed(f"{out}/sweep.mk", "\n".join(mk))
     print(f"sweep: {len(runs)} DEM runs from {len(packings)} packing(s) of {a.sweep} on {scene} -> {out}/sweep.mk",
           file=sys.stderr)

@@ -5,7 +5,7 @@ in any log of make's output):
 
     sweep: 3 of 28 runs done (11 %), 312 CPU s spent; ETA 21 min at 104 CPU s per run, 2 at once
 
-Runs done: the manifest's runs whose run file is complete (wetshear_complete = 1); CPU time:
+Runs done: the manifest's DEM runs (a shear-box point's: one per pressure) whose run file is complete (wetshear_complete = 1); CPU time:
 their `cpu_time` attributes; ETA: the runs left times the mean CPU time per finished run,
 divided by the runs make runs at once (its -j, from MAKEFLAGS; 1 without).
 
@@ -17,6 +17,8 @@ import sys
 
 import h5py
 
+from wetshear_io import dem_run_names
+
 
 def parallel_jobs(makeflags):
     """make's -jN from MAKEFLAGS (1 when absent; a bare -j counts as 1)."""
@@ -26,10 +28,11 @@ def parallel_jobs(makeflags):
 
 def progress(results, jobs):
     man = json.load(open(os.path.join(results, "manifest.json")))
-    n, done, cpu = len(man["runs"]), 0, 0.0
-    for r in man["runs"]:
+    names = dem_run_names(man)  # a shear-box point: its box runs, one per pressure
+    n, done, cpu = len(names), 0, 0.0
+    for name in names:
         try:
-            with h5py.File(os.path.join(results, "runs", r["name"] + ".h5"), "r") as f:
+            with h5py.File(os.path.join(results, "runs", name + ".h5"), "r") as f:
                 if f.attrs.get("wetshear_complete") == 1:
                     done += 1
                     cpu += float(f.attrs.get("cpu_time", 0.0))

@@ -12,7 +12,8 @@ run file's description; `r`, `z` and `t` are coordinates. The scene parameters a
 `parameters/KEY`, the fields' averaging window `fields/t_start`, `fields/t_end`.
 
 As a program: `wetshear_io.py runs-csv RESULTS` writes RESULTS/runs.csv from the sweep's
-manifest, per-run calibrations and run files (the pipeline's last step beside laws.json).
+manifest, per-run calibrations and run files (the pipeline's last step beside laws.json); for a
+shear-box sweep one row per box run (one pressure of a point) with the point's E8 fit beside it.
 """
 import csv
 import json
@@ -74,6 +75,12 @@ def open_run(path):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+def dem_run_names(man):
+    """The DEM run files (runs/NAME.h5) of a sweep's manifest: one per ring run, or a shear-box
+    point's box runs, one per pressure (pipelines/sweep.py)."""
+    return [b["name"] for r in man["runs"] for b in r.get("box_runs", [r])]
+
+
 def load_runs(results):
     """RESULTS/runs.csv (or a runs.csv path) as a pandas.DataFrame indexed by run name."""
     import pandas as pd
@@ -119,6 +126,12 @@ def _get(d, *keys):
     return math.nan if d is None or isinstance(d, str) else d
 
 
+def _cost(f):
+    """A run file's cost (wall_time, cpu_time [s], particle_steps_per_s) and its free particles."""
+    cost = {k: float(f.attrs[k]) if k in f.attrs else math.nan for k in ("wall_time", "cpu_time", "particle_steps_per_s")}
+    return cost, (int(f["parameters"].attrs["n_free"]) if "n_free" in f["parameters"].attrs else "")
+
+
 def run_row(results, r):
     """One runs.csv row: the run's parameters, its calibration (μ, c*, c_T*, torques, the band at its
     highest fitted height), the steady-state mean contacts and bridges, and its cost."""
@@ -134,9 +147,7 @@ def run_row(results, r):
         steady = ts["t"][:] >= t["t_steady_s"]
         n_c = float(np.mean(ts["n_contacts"][:][steady])) if "n_contacts" in ts else math.nan
         n_b = float(np.mean(ts["n_bridges"][:][steady])) if "n_bridges" in ts else math.nan
-        cost = {k: float(f.attrs[k]) if k in f.attrs else math.nan
-                for k in ("wall_time", "cpu_time", "particle_steps_per_s")}
-        n_free = int(f["parameters"].attrs["n_free"]) if "n_free" in f["parameters"].attrs else ""
+        cost, n_free = _cost(f)
     return {"run": r["name"], "family": calib["model"]["family"], "model": r["model"],
             "equivalence": r.get("equivalence", ""), "gamma_N_m": r["gamma"], "vb_nl": r["vb_nl"],
             "seed": r.get("seed", ""), "packing": r.get("packing", ""),
@@ -159,19 +170,58 @@ def run_row(results, r):
             "particle_steps_per_s": cost["particle_steps_per_s"]}
 
 
+# The columns of a shear-box sweep's runs.csv: one row per box run, its point's E8 fit beside it.
+BOX_COLUMNS = (
+    ("run", ""), ("point", ""), ("family", ""), ("model", ""), ("equivalence", ""), ("gamma_N_m", "N/m"),
+    ("vb_nl", "nl"), ("seed", "1"), ("S_c_star", "1"), ("energy_star", "1"), ("P_set_star", "1"),
+    ("P_star", "1"), ("P_star_stderr", "1"), ("tau_star", "1"), ("tau_star_stderr", "1"), ("mu_eff", "1"),
+    ("mu_eff_stderr", "1"), ("inertial_number", "1"), ("solid_fraction", "1"), ("coordination", "1"),
+    ("n_bridges_mean", "1"), ("n_free", "1"), ("point_mu", "1"), ("point_mu_stderr", "1"), ("point_c_star", "1"),
+    ("point_c_star_stderr", "1"), ("wall_time_s", "s"), ("cpu_time_s", "s"), ("particle_steps_per_s", "1/s"))
+
+
+def box_rows(results, r):
+    """The runs.csv rows of a shear-box point: each box run's steady state (its row of the point's
+    runs/NAME.box.json), its cost, and the point's E8 fit."""
+    doc = json.load(open(os.path.join(results, "runs", r["name"] + ".box.json")))
+    m, y = doc["model"], doc["yield"]
+    rows = []
+    for b, pt in zip(r["box_runs"], doc["points"]):
+        with h5py.File(os.path.join(results, "runs", b["name"] + ".h5"), "r") as f:
+            cost, n_free = _cost(f)
+        rows.append({"run": b["name"], "point": r["name"], "family": m["family"], "model": r["model"],
+                     "equivalence": r.get("equivalence", ""), "gamma_N_m": r["gamma"], "vb_nl": r["vb_nl"],
+                     "seed": r.get("seed", ""), "S_c_star": _get(m, "S_c_star"), "energy_star": _get(m, "energy_star"),
+                     "P_set_star": b["pressure"], "P_star": pt["P_star"], "P_star_stderr": pt["P_star_se"],
+                     "tau_star": pt["tau_star"], "tau_star_stderr": pt["tau_star_se"], "mu_eff": pt["mu_eff"],
+                     "mu_eff_stderr": pt["mu_eff_se"], "inertial_number": pt["inertial_number"],
+                     "solid_fraction": _get(pt, "solid_fraction"), "coordination": _get(pt, "coordination"),
+                     "n_bridges_mean": _get(pt, "n_bridges"), "n_free": n_free,
+                     "point_mu": _get(y, "mu", "value"), "point_mu_stderr": _get(y, "mu", "stderr"),
+                     "point_c_star": _get(y, "c_star", "value"), "point_c_star_stderr": _get(y, "c_star", "stderr"),
+                     "wall_time_s": cost["wall_time"], "cpu_time_s": cost["cpu_time"],
+                     "particle_steps_per_s": cost["particle_steps_per_s"]})
+    return rows
+
+
 def write_runs_csv(results, path=None):
-    """RESULTS/runs.csv, one row per run of the manifest, written atomically."""
+    """RESULTS/runs.csv, one row per run of the manifest (per box run of a shear-box sweep), written atomically."""
     path = path or os.path.join(results, "runs.csv")
     man = json.load(open(os.path.join(results, "manifest.json")))
+    box = man.get("instrument") == "shear-box"
+    columns = BOX_COLUMNS if box else RUN_COLUMNS
     tmp = f"{path}.partial-{os.getpid()}"
     with open(tmp, "w", newline="") as f:
-        f.write(f"# wetshear runs table of {man['sweep']}: one row per DEM run (pipelines/wetshear_io.py)\n")
-        f.write("# units: " + ", ".join(f"{c} [{u}]" for c, u in RUN_COLUMNS if u) + "; * quantities scaled "
-                "(docs/physics.md §2); n_contacts_mean, n_bridges_mean over the torque's steady-state window\n")
-        w = csv.DictWriter(f, fieldnames=[c for c, _ in RUN_COLUMNS], lineterminator="\n")
+        f.write(f"# wetshear runs table of {man['sweep']}: one row per "
+                f"{'shear-box run (one pressure of a point)' if box else 'DEM run'} (pipelines/wetshear_io.py)\n")
+        f.write("# units: " + ", ".join(f"{c} [{u}]" for c, u in columns if u) + "; * quantities scaled "
+                "(docs/physics.md §2); " + ("steady means over strain >= box.strain_steady; point_*: E8 of the "
+                                            "point's box runs (runs/POINT.box.json)" if box else
+                                            "n_contacts_mean, n_bridges_mean over the torque's steady-state window")
+                + "\n")
+        w = csv.DictWriter(f, fieldnames=[c for c, _ in columns], lineterminator="\n")
         w.writeheader()
-        for r in man["runs"]:
-            row = run_row(results, r)
+        for row in (x for r in man["runs"] for x in (box_rows(results, r) if box else [run_row(results, r)])):
             w.writerow({k: (repr(v) if isinstance(v, float) and math.isfinite(v) else
                             ("" if isinstance(v, float) else v)) for k, v in row.items()})
     os.replace(tmp, path)

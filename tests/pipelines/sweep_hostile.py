@@ -6,7 +6,8 @@
 
 A corpus of hostile sweep files: shell and make payloads (`$(shell ...)`, `;`, backticks,
 `$$(...)`, quotes, a newline and tab, a trailing backslash, `#`) in every value that
-pipelines/sweep.py reads, and scene names that leave pipelines/scenes/. Each payload would
+pipelines/sweep.py reads (a shear-box sweep's pressures among them), and scene names that leave
+pipelines/scenes/. Each payload would
 create a canary file. For each sweep file pipelines/sweep.py either refuses it (exit 2, a
 `sweep:` message, no traceback) or writes a makefile that, under `make -n` (what `make
 pipeline DRY=1` runs) and under a real make with stand-in programs (BIN=fake: they log
@@ -61,9 +62,9 @@ def toml_str(s):
 
 
 def sweep_text(scene="\"tiny\"", cal_args='["--p-min", "0"]', basis="\"torque\"", group=None, loops=None,
-               laws=None):
+               laws=None, top=""):
     group = group or 'model = "liquid"\ngamma = [0.02]\nvb_nl = [14]'
-    text = f"scene = {scene}\n[calibrate]\nargs = {cal_args}\nlaws_basis = {basis}\n[[group]]\n{group}\n"
+    text = f"scene = {scene}\n{top}[calibrate]\nargs = {cal_args}\nlaws_basis = {basis}\n[[group]]\n{group}\n"
     if loops:
         text += f"[contact_loops]\n{loops}\n"
     if laws:
@@ -94,6 +95,13 @@ for i, p in enumerate(PAYLOADS):
         (f"loops-gamma-{i}", sweep_text(loops=f"gamma = {q}\nvb_nl = [14]"), None),
         (f"loops-vb-{i}", sweep_text(loops=f"gamma = 0.02\nvb_nl = [{q}]"), None),
         (f"laws-{i}", sweep_text(laws=f"cohesion = {{ runs = [{q}] }}"), None),
+        # A shear-box sweep (issue 31): its pressures, and a set value reaching every box run intact.
+        (f"box-pressures-{i}", sweep_text(scene='"box-tiny"', cal_args="[]", basis='"yield"',
+                                          top=f"pressures = [5, {q}]\n"), None),
+        (f"box-set-value-{i}", sweep_text(scene='"box-tiny"', cal_args="[]", basis='"yield"', top="pressures = [5, 10]\n",
+                                          group=f'model = "liquid"\ngamma = [0.02]\nvb_nl = [14]\n'
+                                                f'set = [{toml_str("scene.name=" + p)}]\ntag = "t"'),
+         "scene.name=" + p),
     ]
 corpus += [
     ("scene-up", sweep_text(scene='"../sweeps/tiny"'), None),

@@ -79,4 +79,20 @@ for want in ("#SBATCH --cpus-per-task=1", "#SBATCH --time=0-04:00:00", "#SBATCH 
 fill["kind"] = "fill"
 fs = launch.job_script("ws-p", ["/b/wetshear-dem", "fill"], fill, "/r/p.log", "/src")
 check("--requeue" not in fs and "scontrol requeue" not in fs, "a fill job has no checkpoint and does not requeue")
+
+# A shear-box run (wetshear-dem plan of box-tiny: 200 particles, no walls): the box's measured cost
+# per particle-step (docs/shear-box.md), a job without packing that checkpoints and requeues like a run.
+box_doc = open(os.path.join(src, "docs", "shear-box.md")).read()
+cost = re.search(r"([0-9.]+e-[0-9]+) s per\s+particle-step", box_doc)
+check(cost is not None and abs(1 / float(cost.group(1)) - launch.BOX_RATE_ONE_THREAD) < 1e-6 * launch.BOX_RATE_ONE_THREAD,
+      f"the box's one-thread rate {launch.BOX_RATE_ONE_THREAD:.4g} is docs/shear-box.md's ({cost and cost.group(1)})")
+box = {"scene": "shear-box", "free": 200, "wall": 0, "particles_from": "box.n_particles", "steps": 10**6,
+       "fill_free": 0, "fill_steps_max": 0, "threads": 1, "checkpoint_interval_s": 600}
+rb = launch.request(box, "box", 1.5, None, 2)
+check(abs(rb["compute_s"] - 200 * 10**6 * 3.9e-7) < 1e-6, f"box run: 200 x 1e6 particle-steps at 3.9e-7 s each "
+      f"({rb['compute_s']:.0f} s)")
+rb["kind"] = "box"
+bs = launch.job_script("ws-b", ["/b/wetshear-dem", "run", "--out", "/r/b.h5"], rb, "/r/b.log", "/src")
+check("--requeue" in bs and "scontrol requeue" in bs and "--packing" not in bs,
+      "a box job requeues from its checkpoint and has no packing")
 finish("slurm launcher")
