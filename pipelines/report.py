@@ -6,6 +6,11 @@ SVG beside it) and report.md with every fitted constant, its χ²_red and Birge 
 Usage: report.py results/NAME [--report-dir DIR]   (reads manifest.json, laws.json,
 laws-OTHER.json, runs/*.ct.json or *.calib.json, runs/*.pred.json, runs/*.h5, contact/*.csv;
 writes DIR/*.png, DIR/*.svg, DIR/curves.json and DIR/report.md; DIR defaults to results/NAME/report)
+
+A shear-box sweep's results (manifest instrument "shear-box", docs/shear-box.md) give the box's
+report: runs/*.box.json for each point's E8 fit, the laws on the yield basis, the plots that box
+data make (tau* against P* per point, mu_eff and the solid fraction against P*, the cohesion laws);
+the ring's torque, band and continuum parts are left out, with one line saying why.
 """
 import argparse
 import csv
@@ -47,12 +52,17 @@ def load(out):
     man = json.load(open(f"{out}/manifest.json"))
     laws = json.load(open(f"{out}/laws.json"))
     runs = man["runs"]
+    box = man.get("instrument") == "shear-box"
     for r in runs:
         base = f"{out}/runs/{r['name']}"
-        # RUN.ct.json is the calibration with the torque cohesion (E52) added; older sweeps have .calib.json only
-        r["calib"] = json.load(open(f"{base}.ct.json" if os.path.exists(f"{base}.ct.json") else f"{base}.calib.json"))
-        r["pred"] = json.load(open(f"{base}.pred.json")) if os.path.exists(f"{base}.pred.json") else None
-        r["h5"] = f"{base}.h5"
+        if box:  # a shear-box point: its E8 fit has the model and yield sections of a ring run's calibration
+            r["calib"], r["pred"] = json.load(open(f"{base}.box.json")), None
+            r["h5"] = f"{out}/runs/{r['box_runs'][0]['name']}.h5"
+        else:
+            # RUN.ct.json is the calibration with the torque cohesion (E52) added; older sweeps have .calib.json only
+            r["calib"] = json.load(open(f"{base}.ct.json" if os.path.exists(f"{base}.ct.json") else f"{base}.calib.json"))
+            r["pred"] = json.load(open(f"{base}.pred.json")) if os.path.exists(f"{base}.pred.json") else None
+            r["h5"] = f"{base}.h5"
         r["family"] = r["calib"]["model"]["family"]
     # laws.json is on the sweep's basis, laws-OTHER.json on the other one (E8's c* and E52's c_T*).
     basis = laws.get("cohesion_basis", {}).get("basis", "yield")
@@ -62,7 +72,7 @@ def load(out):
         o = json.load(open(other_path))
         laws_by_basis[o.get("cohesion_basis", {}).get("basis", "other")] = o
     return SimpleNamespace(out=out, man=man, laws=laws, runs=runs, basis=basis, laws_by_basis=laws_by_basis,
-                           sc=laws["scales"], by_name={r["name"]: r for r in runs})
+                           sc=laws["scales"], by_name={r["name"]: r for r in runs}, box=box)
 
 
 def run_of(ctx, path):
@@ -262,30 +272,75 @@ def fig01_force_overlap(ctx, F):
     F.save(fig, "01_force_overlap", "Force-overlap loops of the contact models (§5), arrows along approach and retract")
 
 
-def fig02_tau_vs_P(ctx, F):
-    """τ* against P* in the band, per run, with the E8 fit and its μ, c* with standard errors."""
-    runs = ctx.runs
-    n = len(runs)
+def yield_grid(ctx, F, name, title, draw_points, quality=False):
+    """A panel per run (a shear-box point) of τ* against P*: its points (draw_points(ax, r) draws them
+    and returns where the fit's line ends) and the line of E8 with μ and c* in the panel's title, and
+    the fit's χ²_red where its points have errors (quality)."""
+    n = len(ctx.runs)
     cols = min(4, n)
     rows_ = math.ceil(n / cols)
     fig, axs = plt.subplots(rows_, cols, figsize=(3.4 * cols, 2.9 * rows_ + 0.4), squeeze=False)
-    for ax, r in zip(axs.flat, runs):
+    for ax, r in zip(axs.flat, ctx.runs):
+        x_end = draw_points(ax, r)
+        y = r["calib"]["yield"]
+        mu, cs = y["mu"], y["c_star"]
+        xs = np.linspace(0, x_end, 50)
+        ax.plot(xs, val(mu) * xs + val(cs), "r-", lw=1)
+        chi2 = f", χ²_red {fmt_num(fit_quality(y)[0], '.2g')}" if quality else ""
+        ax.set_title(f"{r['name']}\nμ = {val(mu):.3f} ± {val(mu, 'stderr'):.2g}, "
+                     f"c* = {val(cs):.3f} ± {val(cs, 'stderr'):.2g}{chi2}", fontsize=8)
+        ax.set_xlabel("P*", fontsize=9)
+        ax.set_ylabel("τ*", fontsize=9)
+    for ax in list(axs.flat)[n:]:
+        ax.axis("off")
+    F.save(fig, name, title)
+
+
+def fig02_tau_vs_P(ctx, F):
+    """τ* against P* in the band, per run, with the E8 fit and its μ, c* with standard errors."""
+    def band_points(ax, r):
         c = r["calib"]
         pts = c["band"].get("points", {})
         P, T = np.array(pts.get("P_star", [])), np.array(pts.get("tau_star", []))
         pmin = c["yield"]["P_min_star"]
         ax.plot(P[P <= pmin], T[P <= pmin], "x", color="0.6", ms=4)
         ax.plot(P[P > pmin], T[P > pmin], "o", ms=3)
-        mu, cs = c["yield"]["mu"], c["yield"]["c_star"]
-        xs = np.linspace(0, max(P.max() if P.size else 1, 1), 50)
-        ax.plot(xs, val(mu) * xs + val(cs), "r-", lw=1)
-        ax.set_title(f"{r['name']}\nμ = {val(mu):.3f} ± {val(mu, 'stderr'):.2g}, "
-                     f"c* = {val(cs):.3f} ± {val(cs, 'stderr'):.2g}", fontsize=8)
-        ax.set_xlabel("P*", fontsize=9)
-        ax.set_ylabel("τ*", fontsize=9)
-    for ax in list(axs.flat)[n:]:
-        ax.axis("off")
-    F.save(fig, "02_tau_vs_P", "τ* against P* in the shear band with the fit τ* = μ P* + c* (E8); grey: P* ≤ P*_min")
+        return max(P.max() if P.size else 1, 1)
+    yield_grid(ctx, F, "02_tau_vs_P", "τ* against P* in the shear band with the fit τ* = μ P* + c* (E8); grey: "
+                                      "P* ≤ P*_min", band_points)
+
+
+def fig02_box_tau_vs_P(ctx, F):
+    """τ* against P* of each shear-box point, one box run per pressure with its block-averaged errors,
+    and the point's E8 fit with μ, c* and χ²_red (docs/shear-box.md)."""
+    def box_points(ax, r):
+        pts = r["calib"]["points"]
+        ax.errorbar([p["P_star"] for p in pts], [p["tau_star"] for p in pts], xerr=[p["P_star_se"] for p in pts],
+                    yerr=[p["tau_star_se"] for p in pts], fmt="o", ms=3, capsize=2)
+        return 1.1 * max(p["P_star"] for p in pts)
+    yield_grid(ctx, F, "02_box_tau_vs_P", "τ* against P* of the shear box, one run per prescribed pressure (steady "
+                                          "means ± block-averaged errors), with E8's τ* = μ P* + c* per point",
+               box_points, quality=True)
+
+
+def fig13_box_state(ctx, F):
+    """μ_eff = τ*/P* of every box run against P* with E8's μ + c*/P* of its point (a cohesion shows as
+    μ_eff falling with P*), and the steady solid fraction against P*."""
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.8))
+    for k, r in enumerate(ctx.runs):
+        b, color = r["calib"], f"C{k % 10}"
+        pts = b["points"]
+        P = np.array([p["P_star"] for p in pts])
+        axs[0].errorbar(P, [p["mu_eff"] for p in pts], yerr=[p["mu_eff_se"] for p in pts], fmt="o", ms=4, capsize=2,
+                        color=color, label=r["name"])
+        xs = np.linspace(P.min() * 0.9, P.max() * 1.1, 50)
+        axs[0].plot(xs, val(b["yield"]["mu"]) + val(b["yield"]["c_star"]) / xs, "-", lw=1, color=color)
+        axs[1].plot(P, [val(p, "solid_fraction") for p in pts], "o-", ms=4, color=color, label=r["name"])
+    axs[0].set(xlabel="P*", ylabel="μ_eff = τ*/P*", title="μ_eff of each box run; lines: μ + c*/P* (E8 of the point)")
+    axs[1].set(xlabel="P*", ylabel="steady solid fraction", title="solid fraction of the box at each pressure")
+    for ax in axs:
+        ax.legend(fontsize=7)
+    F.save(fig, "13_box_state", "The shear box's μ_eff and solid fraction against the prescribed pressure")
 
 
 def vb_axis(ax):
@@ -335,7 +390,7 @@ def fig04_E10(ctx, F):
         for r in (r for r in ctx.runs if r["family"] == "liquid" and r["vb_nl"] > 200):
             ax.annotate("outside pendular", (r["calib"]["model"]["S_c_star"], 0), fontsize=9, color="r")
         ax.set(xlabel="S_c* (rupture distance / d_p)", ylabel="c* − c0* (scaled by f_g/d_p²)", title=BASIS_LABEL.get(b, b))
-    F.save(fig, "04_E10", "c* − c0* = a S_c* (E10) per surface tension, on both cohesion bases")
+    F.save(fig, "04_E10", f"c* − c0* = a S_c* (E10) per surface tension, {bases_text(ctx)}")
 
 
 def fig05_E11(ctx, F):
@@ -361,7 +416,7 @@ def fig06_E12(ctx, F):
         color_by = ([r["gamma"] for r in gam], "γ [N/m]") if gam and all(gam) else None
         law_plot(F, ax, law, "prop", "liquid, all γ", "E12", color="k", color_by=color_by)
         ax.set(xlabel="S_c*", ylabel="(c* − c0*)/γ*", title=BASIS_LABEL.get(b, b))
-    F.save(fig, "06_E12", "(c* − c0*)/γ* = p S_c* (E12), all surface tensions (colour: γ), on both cohesion bases")
+    F.save(fig, "06_E12", f"(c* − c0*)/γ* = p S_c* (E12), all surface tensions (colour: γ), {bases_text(ctx)}")
 
 
 def fig07_torque(ctx, F):
@@ -499,6 +554,11 @@ def mode(values):
 
 FIGURES = (fig01_force_overlap, fig02_tau_vs_P, fig03_mu, fig04_E10, fig05_E11, fig06_E12, fig07_torque,
            fig08_E13, fig09_E17_E14, fig10_E18, fig11_energy, fig12_continuum)
+# A shear-box sweep: the same cohesion laws, the box's own τ*(P*) and state; no torque, band or cell.
+BOX_FIGURES = (fig01_force_overlap, fig02_box_tau_vs_P, fig03_mu, fig04_E10, fig05_E11, fig06_E12, fig10_E18,
+               fig11_energy, fig13_box_state)
+RING_ONLY = ("the torque table and the torque's evolution (07), E13 (08), E17 and E14 (09) and the continuum "
+             "comparison (12) are left out: a shear box has no torque, no band and no cell (laws.json `not_defined`)")
 
 
 # ---------------------------------------------------------------- tables
@@ -568,14 +628,24 @@ def constants_table(ctx, entries):
     return md
 
 
-def resolution_table(ctx, cpu_per_run):
+def defined(entries):
+    """The table entries of laws that exist for the runs' instrument (a shear box lists its "not
+    defined" laws, those of the ring's torque and band, apart in one line)."""
+    return [e for e in entries if not (isinstance(e["law"], dict) and e["law"].get("status") == "not defined")]
+
+
+def bases_text(ctx):
+    return "on both cohesion bases" if len(ctx.laws_by_basis) > 1 else f"on the {ctx.basis} basis"
+
+
+def resolution_table(ctx, cpu_per_run, unit="runs"):
     """Which constants are resolved (|value| > 3 standard errors, >= 4 points), per cohesion basis;
     for an unresolved one, what it would cost: the standard error falls as 1/sqrt(N) with N
     independent points, so 3 sigma needs (3 sigma / |value|)^2 times the law's points."""
     md = ["| constant | basis | value ± stderr | value / stderr | points | χ²_red | resolved | to resolve |",
           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for b, doc in sorted(ctx.laws_by_basis.items()):
-        for e in merge_unfitted(law_entries(doc, ("liquid",))):
+        for e in merge_unfitted(defined(law_entries(doc, ("liquid",)))):
             law = e["law"]
             if e["tag"] == "c0" or e["section"] == "continuum contract" or law.get("status") == "not selected":
                 continue  # c0*: one run per γ; the contract: the liquid laws again; not selected: no fit asked for
@@ -587,7 +657,7 @@ def resolution_table(ctx, cpu_per_run):
             need = "–"
             if 0 < ratio <= 3:
                 extra = max(0, math.ceil(n * ((3 / ratio) ** 2 - 1)))
-                need = f"≈ {extra} more runs ({extra * cpu_per_run / 3600:.1f} CPU h)"
+                need = f"≈ {extra} more {unit} ({extra * cpu_per_run / 3600:.1f} CPU h)"
             elif n < 4:
                 need = f"needs >= 4 points (has {n})"
             chi2, _ = fit_quality(law)
@@ -611,6 +681,37 @@ def runs_table(ctx):
                   f"{val(c['yield']['c_star'], 'stderr'):.2g} | {c['torque']['mean_N_m']:.4g} ± "
                   f"{val(c['torque'], 'stderr_N_m'):.2g} | {wall:.1f} | {rate:.3g} |")
     return md, total
+
+
+def box_tables(ctx):
+    """A shear-box sweep's points (E8 of each, its pressures, inertial number and cost summed over its box
+    runs) and its box runs (the steady state at each prescribed pressure)."""
+    pts = ["| point | family | γ [N/m] | V_b [nl] | P* range | μ | c* | χ²_red | I | wall time [s] | "
+           "particle-steps/s |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    runs = ["| box run | P*_set | P* | τ* | μ_eff | I | solid fraction | coordination | bridges |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    total = 0.0
+    for r in ctx.runs:
+        b, y = r["calib"], r["calib"]["yield"]
+        wall, rates = 0.0, []
+        for br, p in zip(r["box_runs"], b["points"]):
+            with h5py.File(f"{ctx.out}/runs/{br['name']}.h5") as f:
+                wall += float(f.attrs.get("wall_time", float("nan")))
+                rates.append(float(f.attrs.get("particle_steps_per_s", float("nan"))))
+            runs.append(f"| {br['name']} | {br['pressure']:g} | {p['P_star']:.3f} ± {p['P_star_se']:.2g} | "
+                        f"{p['tau_star']:.3f} ± {p['tau_star_se']:.2g} | {p['mu_eff']:.4f} ± {p['mu_eff_se']:.2g} | "
+                        f"{p['inertial_number']:.3g} | {val(p, 'solid_fraction'):.4f} | {val(p, 'coordination'):.2f} | "
+                        f"{val(p, 'n_bridges'):.0f} |")
+        total += wall
+        P = [p["P_star"] for p in b["points"]]
+        chi2, _ = fit_quality(y)
+        pts.append(f"| {r['name']} | {r['family']} | {r['gamma']} | {r['vb_nl']} | {min(P):.3g}–{max(P):.3g} | "
+                   f"{val(y['mu']):.4f} ± {val(y['mu'], 'stderr'):.2g} | {val(y['c_star']):.4f} ± "
+                   f"{val(y['c_star'], 'stderr'):.2g} | {fmt_num(chi2, '.3g')} | "
+                   f"{val(b['inertial_number'], 'min'):.3g}–{val(b['inertial_number'], 'max'):.3g} | {wall:.1f} | "
+                   f"{np.mean(rates):.3g} |")
+    return pts + ["", "Box runs (steady means over strain ≥ box.strain_steady with block-averaged errors, E41, E57):",
+                  ""] + runs, total
 
 
 def torque_table(ctx):
@@ -646,15 +747,22 @@ def torque_table(ctx):
 
 def markdown(ctx, F, prov):
     man, laws, sc = ctx.man, ctx.laws, ctx.sc
-    entries = law_entries(laws)
+    entries = defined(law_entries(laws))
+    if ctx.box:
+        n_box = sum(len(r["box_runs"]) for r in ctx.runs)
+        what = (f"{len(ctx.runs)} points x {len(man['pressures'])} prescribed pressures (P* = "
+                f"{', '.join(f'{p:g}' for p in man['pressures'])}) = {n_box} shear-box runs (docs/shear-box.md)")
+        torques = "."
+    else:
+        what = f"{len(ctx.runs)} DEM runs"
+        torques = f", torques T* = T / (f_g d_p) with f_g d_p = {sc['torque_N_m']:.4g} N m."
     md = [f"# wetshear report: {man['sweep']}", "",
           f"wetshear {prov['wetshear_version']}, DEM runs by git {prov['git']} ({prov['git_hash']}), report by git "
           f"{prov['report_git']}; made {prov['date']} from the sweep `{prov['sweep']}`. Reproduce: `{prov['command']}`. "
           "The same is in every PNG's and SVG's metadata. Made twice from the same results, two reports differ "
           "only in the date, the wall times and throughputs, and the CPU costs derived from them.", "",
-          f"Scene `{man['scene']}`, {len(ctx.runs)} DEM runs. Units (§2): * quantities are scaled by d_p = "
-          f"{sc['d_p_m']} m and f_g = {sc['f_g_N']:.5g} N: stresses by f_g/d_p² = {sc['stress_Pa']:.4g} Pa, torques "
-          f"T* = T / (f_g d_p) with f_g d_p = {sc['torque_N_m']:.4g} N m.", "",
+          f"Scene `{man['scene']}`, {what}. Units (§2): * quantities are scaled by d_p = "
+          f"{sc['d_p_m']} m and f_g = {sc['f_g_N']:.5g} N: stresses by f_g/d_p² = {sc['stress_Pa']:.4g} Pa{torques}", "",
           f"## Fitted constants ({BASIS_LABEL.get(ctx.basis, ctx.basis)}, laws.json)", "",
           "χ²_red = Σ((y − fit)/σ)² / (points − parameters); the Birge factor √max(1, χ²_red) is what the standard "
           "error would grow by if the scatter, not σ, set it. E11 is fitted as ln c* = α ln γ* + k: "
@@ -662,22 +770,30 @@ def markdown(ctx, F, prov):
     md += constants_table(ctx, entries)
     line = not_selected_line(entries)
     md += ["", line] if line else []
-    md += ["", f"Continuum contract: {laws.get('cohesion', {}).get('relation', '')}; bulk solid fraction "
-           f"{val(laws.get('density', {}).get('solid_fraction', {})):.4f}.", "", "## Runs", ""]
-    rows, total = runs_table(ctx)
+    if laws.get("not_defined"):
+        nd = laws["not_defined"]
+        md += ["", f"Not defined for shear-box runs: {', '.join(nd['laws'])} ({nd['reason']})."]
+    md += ["", f"Continuum contract: {laws.get('cohesion', {}).get('relation', '')}; "
+           f"{'mean steady solid fraction of the box points' if ctx.box else 'bulk solid fraction'} "
+           f"{val(laws.get('density', {}).get('solid_fraction', {})):.4f}.", "",
+           "## Points and box runs" if ctx.box else "## Runs", ""]
+    rows, total = box_tables(ctx) if ctx.box else runs_table(ctx)
     md += rows + ["", f"Total DEM wall time: {total:.0f} s ({total / 60:.1f} min of one core each).", ""]
     cpu_per_run = total / max(len(ctx.runs), 1)
     md += ["## Which laws are resolved", "",
            "Resolved: |value| > 3 standard errors from at least 4 points. For an unresolved constant, the cost to "
-           "resolve it assumes its standard error falls as 1/√N with more runs like its own (measured "
-           f"{cpu_per_run:.0f} CPU s per run here).", ""]
-    md += resolution_table(ctx, cpu_per_run) + [""]
-    md += ["## Torque: DEM against the continuum", "",
-           "Measured: block-averaged steady-state means ± standard errors (E9, net = outer − inner; balance = "
-           "outer + inner, zero in steady state). Predicted: E14 (laws) = M (μ P_avg + c) with the sweep's μ and "
-           "cohesion law, and 2 × the band integral, both for the net torque, with M at the run's bed height "
-           "(figure 09's right panel uses each run's own μ, c* instead).", ""]
-    md += torque_table(ctx)
+           f"resolve it assumes its standard error falls as 1/√N with more {'points' if ctx.box else 'runs'} like its "
+           f"own (measured {cpu_per_run:.0f} CPU s per {'point, all its pressures' if ctx.box else 'run'} here).", ""]
+    md += resolution_table(ctx, cpu_per_run, "points" if ctx.box else "runs") + [""]
+    if ctx.box:
+        md += ["## Left out for the shear box", "", f"The ring's parts of the report: {RING_ONLY}."]
+    else:
+        md += ["## Torque: DEM against the continuum", "",
+               "Measured: block-averaged steady-state means ± standard errors (E9, net = outer − inner; balance = "
+               "outer + inner, zero in steady state). Predicted: E14 (laws) = M (μ P_avg + c) with the sweep's μ and "
+               "cohesion law, and 2 × the band integral, both for the net torque, with M at the run's bed height "
+               "(figure 09's right panel uses each run's own μ, c* instead).", ""]
+        md += torque_table(ctx)
     md += ["", "## Plots", "", "Each plot as PNG (300 dpi) and SVG.", ""]
     md += [f"![{t}]({n}.png)  \n{t} ([SVG]({n}.svg))" for n, t in F.figs]
     return md
@@ -699,7 +815,7 @@ def main(argv=None):
     os.makedirs(rep, exist_ok=True)
     prov = provenance(ctx)
     F = Figures(rep, prov)
-    for draw in FIGURES:
+    for draw in BOX_FIGURES if ctx.box else FIGURES:
         draw(ctx, F)
     md = markdown(ctx, F, prov)
     write_atomic(f"{rep}/curves.json", json.dumps({"provenance": prov, "curves": F.curves}))

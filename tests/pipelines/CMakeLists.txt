@@ -6,6 +6,13 @@ add_test(NAME pipeline_smoke_tiny
                  ${CMAKE_CURRENT_BINARY_DIR}/smoke)
 set_tests_properties(pipeline_smoke_tiny PROPERTIES LABELS unit TIMEOUT 900)
 
+# The shear-box sweep end to end (issue 31): pipelines/sweeps/box-tiny.toml, its laws from the box
+# points, the box's report and runs.csv, make's bookkeeping, the sweep's refusals of the box's keys.
+add_test(NAME pipeline_smoke_box_tiny
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/box_smoke.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bin
+                 ${CMAKE_CURRENT_BINARY_DIR}/box-smoke)
+set_tests_properties(pipeline_smoke_box_tiny PROPERTIES LABELS unit TIMEOUT 900)
+
 # The speed/accuracy study (issue 9) in miniature: pipelines/accuracy/tiny.toml.
 add_test(NAME accuracy_smoke_tiny
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_smoke.py ${PROJECT_SOURCE_DIR}
@@ -93,7 +100,7 @@ add_test(NAME sweep_shares_identical_runs
                  ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/share-runs)
 set_tests_properties(sweep_shares_identical_runs PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
 # Their imports: the pipelines' modules and checks.py by name (WS_PYTHONPATH, tests/CMakeLists.txt).
-set_tests_properties(pipeline_smoke_tiny accuracy_smoke_tiny user_files_h5py_xdmf_vtk report_curves_match_laws
+set_tests_properties(pipeline_smoke_tiny pipeline_smoke_box_tiny accuracy_smoke_tiny user_files_h5py_xdmf_vtk report_curves_match_laws
                      readme_block_runs study_tools report_figures_and_tables wetshear_io_loads_results
                      install_runs_preset messages_and_sweep_progress sweep_hostile_files sweep_shares_identical_runs
                      PROPERTIES ENVIRONMENT "${WS_PYTHONPATH}")

@@ -15,7 +15,7 @@ import sys
 
 import h5py
 
-from checks import check, finish, fresh
+from checks import check, finish, fresh, make_sweep
 
 src, bindir, scratch = sys.argv[1], sys.argv[2], sys.argv[3]
 out = os.path.join(scratch, "results", "tiny")
@@ -23,8 +23,7 @@ fresh(scratch)
 
 
 def make(*extra):
-    cmd = ["make", "--no-print-directory", "-j2", "-f", os.path.join(out, "sweep.mk"), "all", *extra]
-    return subprocess.run(cmd, cwd=src, capture_output=True, text=True)
+    return make_sweep(src, out, *extra)
 
 
 gen = subprocess.run(["/usr/bin/python3", "pipelines/sweep.py", "pipelines/sweeps/tiny.toml", "--bin", bindir,
