@@ -222,13 +222,13 @@ Command box_command(CLI::App& app, const ws::cli::Verbosity& verb) {
       "box", "fit the yield law (E8) to the steady (P*, tau*) of shear-box runs, one point per run (docs/shear-box.md)");
   box->add_option("RUN.h5", a->files, "shear-box run files, one per prescribed pressure")->required()->check(
       CLI::ExistingFile);
-  box->add_option("--out", a->out, "output JSON")->required();
+  box->add_option("--out", a->out, "output JSON (schema wetshear-calibrate/box/1: a point of `laws`)")->required();
   return {box, [a, &verb] {
             const ws::OutputLock lock("--out", a->out, {a->files.begin(), a->files.end()});
             std::vector<ws::calib::BoxPoint> points;
             for (const auto& f : a->files) points.push_back(ws::calib::read_box_point(f));
             const auto y = ws::calib::fit_box_yield(std::move(points));
-            ws::write_json_atomic(a->out, ws::calib::to_json(y));
+            ws::write_json_atomic(a->out, ws::calib::box_document(y, a->out));
             if (!verb.quiet)
               std::cerr << fmt::format("box yield law: mu = {:.4g} +- {:.2g}, c* = {:.4g} +- {:.2g} ({} runs); wrote {}\n",
                                        y.mu, y.mu_se, y.c, y.c_se, y.fit.n_points, a->out);

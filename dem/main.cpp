@@ -210,10 +210,12 @@ Command plan_command(CLI::App& app, const Common& c) {
             SceneArgs& sc = a->scene;
             if (!sc.preset.empty()) sc.config = ws::dem::preset_path(sc.preset, c.presets).string();
             const auto cfg = ws::scene_schema().load(optional_path(sc.config), sc.sets);
-            if (cfg.str("scene.type") == "shear-box")
-              throw ws::InputError("scene.type = \"shear-box\": `plan` estimates the split-bottom cell only (the box's "
-                                   "steps: box.strain over the shear rate of E57 and time.dt_over_tcol)");
-            const auto p = ws::dem::scene::plan_run(cfg, optional_path(a->packing));
+            const bool box = cfg.str("scene.type") == "shear-box";
+            if (box && (!a->packing.empty() || a->keys))
+              throw ws::InputError("scene.type = \"shear-box\": the box makes its own start; `plan --packing` and "
+                                   "`--keys` are for the split-bottom cell");
+            const auto p = box ? ws::dem::scene::plan_shear_box(cfg)
+                               : ws::dem::scene::plan_run(cfg, optional_path(a->packing));
             std::string keys;
             if (a->keys)
               keys = fmt::format(
@@ -222,10 +224,11 @@ Command plan_command(CLI::App& app, const Common& c) {
                   a->packing.empty() ? std::string(ws::dem::scene::kNoPacking) : ws::sha256_file(a->packing),
                   nlohmann::json(ws::dem::scene::fingerprint(cfg, &ws::dem::scene::defines_packing)).dump());
             std::cout << fmt::format(
-                "{{\"free\": {}, \"wall\": {}, \"particles_from\": \"{}\", \"steps\": {}, \"fill_free\": {}, "
-                "\"fill_steps_max\": {}, \"threads\": {}, \"checkpoint_interval_s\": {}{}}}\n",
-                p.free, p.wall, p.from_packing ? "packing" : "estimate", p.steps, p.fill_free, p.fill_steps_max,
-                p.threads, p.checkpoint_interval, keys);
+                "{{\"scene\": \"{}\", \"free\": {}, \"wall\": {}, \"particles_from\": \"{}\", \"steps\": {}, "
+                "\"fill_free\": {}, \"fill_steps_max\": {}, \"threads\": {}, \"checkpoint_interval_s\": {}{}}}\n",
+                box ? "shear-box" : "split-bottom", p.free, p.wall,
+                box ? "box.n_particles" : p.from_packing ? "packing" : "estimate", p.steps, p.fill_free,
+                p.fill_steps_max, p.threads, p.checkpoint_interval, keys);
             return 0;
           }};
 }
