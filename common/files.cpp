@@ -189,10 +189,14 @@ FileGroup::~FileGroup() {
 }
 
 void FileGroup::add_text(const fs::path& path, const std::string& text) {
+  scratch_.emplace_back(temporary_for(path));  // before it exists: stage_text() may be where a signal lands
   members_.emplace_back(stage_text(path, text), path);
 }
 
-void FileGroup::add_staged(const fs::path& temporary, const fs::path& path) { members_.emplace_back(temporary, path); }
+void FileGroup::add_staged(const fs::path& temporary, const fs::path& path) {
+  scratch_.emplace_back(temporary);
+  members_.emplace_back(temporary, path);
+}
 
 void FileGroup::commit() {
   if (committed_) throw std::logic_error("FileGroup committed twice");
@@ -236,6 +240,7 @@ void FileGroup::commit() {
   for (const auto& b : backup)
     if (!b.empty()) fs::remove(b, ec);
   committed_ = true;
+  scratch_.clear();
 }
 
 namespace {
@@ -346,6 +351,7 @@ OutputLock::OutputLock(const std::string& option, const fs::path& path, const st
       throw InputError(fmt::format("{} {}: cannot take the lock {}: other processes keep replacing it", option,
                                    path.string(), lock_.string()));
   }
+  scratch_ = ScratchPath(lock_);  // held: exit_now() removes it as the destructor would
   // Under the lock, temporaries of this output and its sidecars are those of writers that died.
   std::vector<fs::path> mine{path};
   mine.insert(mine.end(), sidecars.begin(), sidecars.end());

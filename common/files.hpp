@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/scratch.hpp"
+
 namespace ws {
 
 /// Write `text` to a temporary file beside `path`, then rename it into place.
@@ -85,6 +87,7 @@ class FileGroup {
 
  private:
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> members_;  // temporary, final
+  std::vector<ScratchPath> scratch_;  // the temporaries, for exit_now()
   bool committed_ = false;
 };
 
@@ -111,12 +114,15 @@ class OutputLock {
              const std::vector<std::filesystem::path>& sidecars = {});
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
-  OutputLock(OutputLock&& o) noexcept : lock_(std::move(o.lock_)), fd_(o.fd_) { o.fd_ = -1; }
+  OutputLock(OutputLock&& o) noexcept : lock_(std::move(o.lock_)), fd_(o.fd_), scratch_(std::move(o.scratch_)) {
+    o.fd_ = -1;
+  }
   ~OutputLock();
 
  private:
   std::filesystem::path lock_;
   int fd_ = -1;
+  ScratchPath scratch_;  // the lock file, for exit_now()
 };
 
 /// Refuse (InputError, exit 2) two outputs of one command that are the same file under any

@@ -2,14 +2,19 @@
 #include "common/h5.hpp"
 
 #include <hdf5_hl.h>
+#include <signal.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <climits>
 #include <cstring>
 
 #include <fmt/format.h>
 
+#include "common/error.hpp"
 #include "common/files.hpp"
 
 namespace ws::h5 {
@@ -40,6 +45,92 @@ std::string file_name(hid_t obj) {
   s.resize(static_cast<std::size_t>(n));
   return s;
 }
+
+/// A limit on the CPU time of one small read of a file's metadata (an attribute, a name, a
+/// group, the visit of a file on opening it). libhdf5 loops for ever on some damage it has no
+/// checksum for: a zeroed object header in a global heap collection, where the variable-length
+/// strings live, has size 0, and the collection's decoder steps by it on the spot (H5HG, any
+/// file-format version). Once the calling thread has spent kReadDeadlineCpuS of CPU time in one
+/// such read, the process removes its locks and temporaries and exits 2 with "PROGRAM: FILE:
+/// cannot be read (a damaged file: reading hangs)" (ws::exit_now; the read cannot be abandoned:
+/// the library's state is not to be used again). CPU time of the thread, not wall time: a slow
+/// or busy disk, a loaded machine or a stopped process is no reason to refuse a file, and such
+/// a read takes well under a millisecond. Deadlines nest: an inner one restarts the outermost's
+/// clock (each small read has the whole limit) and ends nothing.
+constexpr int kReadDeadlineCpuS = 2;
+
+char g_deadline_message[PATH_MAX + 128];  // prepared before the timer starts, written by the handler
+std::size_t g_deadline_length = 0;
+std::atomic<bool> g_deadline_armed{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "read by a signal handler");
+
+void on_deadline(int sig, siginfo_t* info, void*) {
+  if (info->si_code != SI_TIMER) {  // not the deadline's: SIGALRM's default action
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+    return;
+  }
+  if (g_deadline_armed.load()) ws::exit_now(g_deadline_message, g_deadline_length, kExitBadInput);
+}
+
+class ReadDeadline {
+ public:
+  /// For a read of the file holding `obj` (named in the message).
+  explicit ReadDeadline(hid_t obj) { start([obj] { return file_name(obj); }); }
+  explicit ReadDeadline(const std::filesystem::path& file) { start([&file] { return file.string(); }); }
+  ReadDeadline(const ReadDeadline&) = delete;
+  ReadDeadline& operator=(const ReadDeadline&) = delete;
+  ~ReadDeadline() {
+    if (outer_ != this) return;
+    g_deadline_armed.store(false);
+    ::timer_delete(timer_);
+    outer_ = nullptr;
+  }
+  /// The whole limit again, for the next small read under the outermost deadline.
+  static void restart() {
+    if (outer_ == nullptr) return;
+    struct itimerspec limit {};
+    limit.it_value.tv_sec = kReadDeadlineCpuS;
+    ::timer_settime(outer_->timer_, 0, &limit, nullptr);
+  }
+
+ private:
+  /// Nested: restart the outermost; else arm a timer for the file `name()` names.
+  template <class Name>
+  void start(const Name& name) {
+    if (outer_ != nullptr) {
+      restart();
+    } else {
+      arm(name());
+    }
+  }
+  void arm(const std::string& file) {
+    static const bool installed = [] {
+      struct sigaction sa {};
+      sa.sa_sigaction = on_deadline;
+      sigemptyset(&sa.sa_mask);
+      sa.sa_flags = SA_SIGINFO | SA_RESTART;
+      return ::sigaction(SIGALRM, &sa, nullptr) == 0;
+    }();
+    struct sigevent ev {};
+    ev.sigev_notify = SIGEV_SIGNAL;
+    ev.sigev_signo = SIGALRM;
+    if (!installed || ::timer_create(CLOCK_THREAD_CPUTIME_ID, &ev, &timer_) != 0) return;  // then no limit
+    std::string m = fmt::format("{}: {}: cannot be read (a damaged file: reading hangs)", program_invocation_short_name,
+                                file);
+    m.resize(std::min(m.size(), sizeof g_deadline_message - 1));
+    m += '\n';
+    std::memcpy(g_deadline_message, m.data(), m.size());
+    g_deadline_length = m.size();
+    g_deadline_armed.store(true);
+    outer_ = this;
+    restart();
+  }
+
+  static thread_local ReadDeadline* outer_;
+  timer_t timer_{};
+};
+thread_local ReadDeadline* ReadDeadline::outer_ = nullptr;
 
 /// A failed write of `path`: the reason (errno, and whether the disk is full) and the file.
 void check_write(herr_t status, const std::string& what, const std::filesystem::path& path) {
@@ -109,6 +200,7 @@ Group Group::create_group(const std::string& name) {
 }
 
 Group Group::open_group(const std::string& name) const {
+  const ReadDeadline limit(id());
   if (!has(name))
     throw CorruptFile(fmt::format("{}: no group '{}' (not the kind of file expected here, or damaged)",
                                   file_name(id()), name));
@@ -117,8 +209,14 @@ Group Group::open_group(const std::string& name) const {
   return Group(Handle(g, H5Gclose, "open group " + name));
 }
 
-bool Group::has(const std::string& name) const { return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0; }
-bool Group::has_attr(const std::string& name) const { return H5Aexists(id(), name.c_str()) > 0; }
+bool Group::has(const std::string& name) const {
+  const ReadDeadline limit(id());
+  return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0;
+}
+bool Group::has_attr(const std::string& name) const {
+  const ReadDeadline limit(id());
+  return H5Aexists(id(), name.c_str()) > 0;
+}
 
 void Group::attr(const std::string& name, double value, const std::string& unit) {
   write_scalar_attr(id(), name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, &value);
@@ -144,6 +242,7 @@ void Group::attr(const std::string& name, bool value) {
 }
 
 double Group::attr_real(const std::string& name) const {
+  const ReadDeadline limit(id());
   if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
   Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
   double v = 0;
@@ -152,6 +251,7 @@ double Group::attr_real(const std::string& name) const {
 }
 
 long long Group::attr_int(const std::string& name) const {
+  const ReadDeadline limit(id());
   if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
   Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
   Handle ft(H5Aget_type(a.get()), H5Tclose, "attribute type " + name);
@@ -169,6 +269,7 @@ long long Group::attr_int(const std::string& name) const {
 bool Group::attr_bool(const std::string& name) const { return attr_int(name) != 0; }
 
 std::string Group::attr_string(const std::string& name) const {
+  const ReadDeadline limit(id());
   if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
   Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
   Handle ft(H5Aget_type(a.get()), H5Tclose, "attribute type " + name);
@@ -190,6 +291,7 @@ std::string Group::attr_string(const std::string& name) const {
 }
 
 std::vector<std::string> Group::attr_names() const {
+  const ReadDeadline limit(id());
   std::vector<std::string> names;
   H5O_info_t info;
   check(H5Oget_info2(id(), &info, H5O_INFO_NUM_ATTRS), "H5Oget_info");
@@ -294,6 +396,7 @@ std::string Group::dataset_unit(const std::string& name) const {
 }
 
 std::vector<std::string> Group::dataset_names() const {
+  const ReadDeadline limit(id());
   std::vector<std::string> names;
   H5G_info_t info;
   check(H5Gget_info(id(), &info), "H5Gget_info");
@@ -346,6 +449,7 @@ void Group::attach_scales(const std::vector<std::string>& axes) {
 }
 
 std::vector<std::string> Group::attached_scales(const std::string& name, unsigned dim) const {
+  const ReadDeadline limit(id());  // DIMENSION_LIST is variable-length: in the global heap
   Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
   std::vector<std::string> out;
   const auto visit = [](hid_t, unsigned, hid_t scale, void* data) -> herr_t {
@@ -364,6 +468,7 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   tmp_ = final_;
   tmp_ += fmt::format(".partial-{}", static_cast<long>(::getpid()));
   if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
+  scratch_ = ScratchPath(tmp_);
   // File format 1.10 or later: object headers (attributes included) and the chunk indexes
   // carry checksums too (with 1.8's B-tree index a damaged entry read as zeros, silently).
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
@@ -399,6 +504,7 @@ void Writer::commit() {
   std::filesystem::rename(tmp_, final_, ec);
   if (ec) throw Error(fmt::format("cannot rename {} to {}: {}", tmp_.string(), final_.string(), ec.message()));
   committed_ = true;
+  scratch_.release();
 }
 
 void Writer::stage() {
@@ -414,6 +520,7 @@ void Writer::stage() {
 
 Reader::Reader(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw Error("no such file: " + path.string());
+  const ReadDeadline limit(path);  // restarted for each object visited
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw IncompleteFile(path.string() + ": not a readable HDF5 file (incomplete or corrupt)");
   file_ = Handle(f, H5Fclose, "open file");
@@ -422,6 +529,7 @@ Reader::Reader(const std::filesystem::path& path) {
   // in its reader with HDF5's own text. Raw data are checked by H5Dread (Fletcher32).
   // The attributes too: many are stored apart from the header (dense storage, own checksums).
   const auto visit = [](hid_t file, const char* name, const H5O_info_t*, void*) -> herr_t {
+    ReadDeadline::restart();
     const auto each = [](hid_t, const char*, const H5A_info_t*, void*) -> herr_t { return 0; };
     return H5Aiterate_by_name(file, name, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, each, nullptr, H5P_DEFAULT) < 0 ? -1
                                                                                                                    : 0;

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "common/scratch.hpp"
+
 namespace ws::h5 {
 
 class Error : public std::runtime_error {
@@ -130,6 +132,7 @@ class Writer {
 
  private:
   std::filesystem::path final_, tmp_;
+  ScratchPath scratch_;  // tmp_, for ws::exit_now()
   Handle file_;
   std::unique_ptr<Group> root_;
   bool committed_ = false;

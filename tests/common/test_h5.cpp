@@ -6,8 +6,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 
 #include "common/h5.hpp"
@@ -166,4 +170,34 @@ TEST(H5, DimensionScalesAttachByShape) {
   EXPECT_EQ(g.attached_scales("f", 1), std::vector<std::string>{"z"});
   EXPECT_TRUE(g.attached_scales("square", 0).empty());
   EXPECT_EQ(g.dataset_names(), (std::vector<std::string>{"f", "r", "square", "z"}));
+}
+
+// A zeroed object header in a global heap collection (where variable-length strings live, no
+// checksum) made libhdf5 loop for ever in H5Aread (issue 32, second round): the read deadline
+// ends the process with exit 2 naming the file, and removes the files registered as scratch.
+TEST(H5, ReadOfAStringInADamagedGlobalHeapEndsWithExit2NamingTheFile) {
+  const fs::path p = temp_dir() / "heap.h5", lock = temp_dir() / "heap.lock";
+  {
+    ws::h5::Writer w(p);
+    w.root().attr("name", "a string in the global heap");
+    w.commit();
+  }
+  std::string bytes;
+  {
+    std::ifstream in(p, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto heap = bytes.find("GCOL");
+  ASSERT_NE(heap, std::string::npos);
+  EXPECT_EQ(ws::h5::Reader(p).root().attr_string("name"), "a string in the global heap");
+  std::fill_n(bytes.begin() + static_cast<std::ptrdiff_t>(heap + 16), 16, '\0');  // the first object's header
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+  std::ofstream(lock) << "";
+  EXPECT_EXIT(
+      {
+        const ws::ScratchPath held(lock);
+        (void)ws::h5::Reader(p).root().attr_string("name");
+      },
+      ::testing::ExitedWithCode(2), p.string() + ": cannot be read \\(a damaged file: reading hangs\\)");
+  EXPECT_FALSE(fs::exists(lock)) << "exit_now() removes the scratch files";
 }
