@@ -68,8 +68,9 @@ std::pair<double, double> parse_window(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // SIGTERM/SIGINT to a run are handled from the start (a signal while it parses, loads or
-  // locks makes it stop at step 0 with exit 75, like one later); other commands keep the default.
+  // SIGTERM/SIGINT to a run are handled from the start: while it parses, loads, locks and checks,
+  // the process ends at once with exit 75, nothing written; once it computes, it checkpoints and
+  // exits 75 (dem/scene/run.hpp). Other commands keep the default.
   for (int i = 1; i < argc; ++i)
     if (argv[i][0] != '-') {
       if (std::string_view(argv[i]) == "run") ws::dem::scene::install_stop_handlers();
@@ -112,8 +113,10 @@ int main(int argc, char** argv) {
     std::int64_t ckpt_steps = 0;
     run_cmd->add_option("--checkpoint-steps", ckpt_steps,
                         "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
-    run_cmd->footer(fmt::format("\nSIGTERM or SIGINT: the run writes OUT.ckpt at the step it has reached and exits with {}; "
-                                "the same command resumes, bitwise as if uninterrupted (docs/cluster.md).\n\n",
+    run_cmd->footer(fmt::format("\nSIGTERM or SIGINT: the run writes OUT.ckpt at the step it has reached and exits "
+                                "with {0}; the same command resumes, bitwise as if uninterrupted (docs/cluster.md). "
+                                "Before it computes (reading and checking its inputs) it exits with {0} at once, "
+                                "nothing written.\n\n",
                                 ws::dem::scene::kExitInterrupted) +
                     ws::scene_schema().help());
 

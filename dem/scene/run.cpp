@@ -15,11 +15,13 @@
 #include <iostream>
 #include <map>
 #include <numbers>
+#include <string_view>
 #include <vector>
 
 #include "common/checksum.hpp"
 #include "common/error.hpp"
 #include "common/h5.hpp"
+#include "common/scratch.hpp"
 #include "dem/cg/accumulator.hpp"
 #include "dem/cg/snapshot.hpp"
 #include "dem/engine.hpp"
@@ -38,6 +40,8 @@ namespace {
 
 std::atomic<int> g_stop_signal{0};  // set by request_stop() (signal handler), read once per step
 static_assert(std::atomic<int>::is_always_lock_free, "request_stop() runs in a signal handler");
+std::atomic<bool> g_computing{false};  // set by start_compute(); before it a signal ends the process
+static_assert(std::atomic<bool>::is_always_lock_free, "read by the signal handler");
 
 /// The run's time series (docs/physics.md §9), one row every output.ts_interval.
 struct TimeSeries {
@@ -435,6 +439,7 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
     if (opts.progress) std::cerr << fmt::format("resuming {} at t = {:.6g} s\n", opts.out.string(), eng->time());
   } else {
     io::Progress fill_progress("fill (settling, capped at fill.t_max)", opts.progress, "sim s/s");
+    if (!opts.packing) start_compute();  // the run's own fill: a signal keeps it, in a checkpoint at step 0
     pk = opts.packing ? load_packing(*opts.packing, cfg) : make_packing(sp, [&](const std::string&, double t) {
       fill_progress.update(t, sp.fill_t_max, t);
     });
@@ -449,6 +454,7 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
     record_row(*eng, sp, ts);
   }
   Engine<Law>& e = *eng;
+  start_compute();  // the inputs are read and checked; from here on a signal asks for a checkpoint
 
   const auto vtu_dir = std::filesystem::path(opts.out.string() + "_vtu");
   std::optional<std::filesystem::path> keep_dir;
@@ -587,9 +593,22 @@ RunStatus shear(const Law& law, const config::Config& cfg, const SceneParams& sp
 void request_stop(int sig) { g_stop_signal.store(sig, std::memory_order_relaxed); }
 int stop_requested() { return g_stop_signal.load(std::memory_order_relaxed); }
 
+void start_compute() { g_computing.store(true); }
+
 void install_stop_handlers() {
   struct sigaction sa {};
-  sa.sa_handler = [](int sig) { request_stop(sig); };
+  sa.sa_handler = [](int sig) {
+    if (g_computing.load()) return request_stop(sig);
+    // Still reading and checking the inputs: nothing to keep, so end now (a read that hangs
+    // must not hold the process), removing the output lock (async-signal-safe: ws::exit_now).
+    static constexpr std::string_view term = "wetshear-dem: stopped by SIGTERM before any compute; nothing written; "
+                                             "the same command starts the run (exit 75)\n";
+    static constexpr std::string_view intr = "wetshear-dem: stopped by SIGINT before any compute; nothing written; "
+                                             "the same command starts the run (exit 75)\n";
+    static_assert(kExitInterrupted == 75, "the messages above name the exit code");
+    const std::string_view m = sig == SIGINT ? intr : term;
+    exit_now(m.data(), m.size(), kExitInterrupted);
+  };
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = SA_RESETHAND;  // a second Ctrl-C ends the process at once (the last checkpoint stays valid)
   for (const int sig : {SIGTERM, SIGINT}) ::sigaction(sig, &sa, nullptr);

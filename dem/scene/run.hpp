@@ -51,9 +51,15 @@ inline constexpr int kExitInterrupted = 75;
 
 enum class RunStatus { Complete, Interrupted };
 
-/// Route SIGTERM (Slurm's time limit and preemption) and SIGINT (Ctrl-C) to request_stop().
-/// One-shot (SA_RESETHAND): a second signal of the same kind ends the process as before.
+/// SIGTERM (Slurm's time limit and preemption) and SIGINT (Ctrl-C): before start_compute(),
+/// while the program reads and checks its inputs, the process ends at once with
+/// kExitInterrupted, nothing written (the output lock removed, ws::exit_now); from then on they
+/// go to request_stop(). One-shot (SA_RESETHAND): a second signal of the same kind ends the
+/// process as before.
 void install_stop_handlers();
+/// The run starts computing (its own fill, or the time loop): from now on a SIGTERM or SIGINT
+/// asks for a checkpoint (request_stop()) instead of ending the process.
+void start_compute();
 /// Ask a running shear loop to write its checkpoint and return RunStatus::Interrupted before
 /// its next step; async-signal-safe (the handler's body). `sig` names the cause in messages.
 void request_stop(int sig);

@@ -332,6 +332,7 @@ RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams
     record_box_row(*eng, box_stress(*eng), sp, ts);
   }
   E& e = *eng;
+  start_compute();  // the inputs are read and checked; from here on a signal asks for a checkpoint
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = io::process_cpu_seconds();
   auto last_ckpt = t0;

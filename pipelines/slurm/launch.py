@@ -34,7 +34,7 @@ import time
 # model (docs/performance.md, "Against the targets of issue 8"), and the two-thread speed-up.
 RATE_ONE_THREAD = 5.67e6
 SPEEDUP_TWO_THREADS = 1.78
-EXIT_INTERRUPTED = 75   # wetshear-dem run after SIGTERM/SIGINT: checkpoint written (dem/scene/run.hpp)
+EXIT_INTERRUPTED = 75   # wetshear-dem run stopped by SIGTERM/SIGINT: the same command goes on (dem/scene/run.hpp)
 SIGNAL_MARGIN_S = 180   # --signal=TERM@: Slurm signals up to 60 s early; the checkpoint takes seconds
 STARTUP_S = 60          # per job: loading the packing, writing the run file
 MIN_WALL_S = 300
@@ -143,7 +143,7 @@ def job_script(name, cmd, req, log, src, partition="", account="", extra=""):
               "rc=$?"]
     if req["kind"] == "run":
         lines += [f"if [ $rc -eq {EXIT_INTERRUPTED} ] && [ \"${{SLURM_RESTART_COUNT:-0}}\" -lt {req['max_requeues']} ]; then",
-                  "  echo \"[$(date -u +%FT%TZ)] checkpoint written; requeueing job $SLURM_JOB_ID\"",
+                  "  echo \"[$(date -u +%FT%TZ)] stopped with exit 75 (resumable); requeueing job $SLURM_JOB_ID\"",
                   "  scontrol requeue \"$SLURM_JOB_ID\"",
                   "fi"]
     lines += ["exit $rc", ""]
