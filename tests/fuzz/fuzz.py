@@ -6,7 +6,8 @@ Drives the real binaries with hostile input and faults and classifies every invo
 
   config    one schema key per case set to a boundary or hostile value (fill or run)
   garbage   whole-file garbage as a scene file, packing, run file, laws or calibration JSON
-  h5        truncated, bit-flipped and zeroed HDF5 inputs (packing, run file with snapshots)
+  h5        truncated, bit-flipped and zeroed HDF5 inputs (packing, run file with snapshots), zeroed
+            blocks aimed at the metadata (global heap objects, object headers, heaps, B-trees)
   json      mutated JSON documents (calibrate laws, continuum predict)
   same-out  --out naming one of the inputs (same path, ./path, symlink, hard link)
   stdout    standard output on /dev/full
@@ -52,6 +53,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "pipelines"))
 import json_checksum  # noqa: E402  (the content checksum of the programs' JSON, issue 32 item 9)
+import faults  # noqa: E402  (tests/fuzz: damaged HDF5 metadata, a SIGTERM in the time loop)
 
 TINY = os.path.join(ROOT, "pipelines", "scenes", "tiny.toml")
 DATA = os.path.join(ROOT, "tests", "continuum", "data")
@@ -83,6 +85,19 @@ SWEEP_PAYLOADS = ["$(shell touch {c})", "; touch {c}", "`touch {c}`", "$$(touch 
 
 OUTCOMES = ["exit 0", "exit 2", "exit 1", "exit 3", "signal", "timeout", "NaN in output",
             "complete after failure", "unexpected"]
+
+
+def wait_all(*procs):
+    """The exit statuses of `procs`; if one outlives TIMEOUT, all still running are killed and
+    subprocess.TimeoutExpired is raised (the case is a timeout, like a hang in run_case)."""
+    try:
+        return [p.wait(TIMEOUT) for p in procs]
+    except subprocess.TimeoutExpired:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        raise
 
 
 def sha(path):
@@ -334,12 +349,7 @@ class Suite:
         """The undamaged inputs and the outputs the damaged ones are compared with."""
         b = self.base
         dem = self.exe("dem")
-        self.packing = f"{b}/packing.h5"
-        subprocess.run([dem, "fill", "--config", TINY, "--out", self.packing, "--quiet"], check=True)
-        self.runfile = f"{b}/run.h5"
-        subprocess.run([dem, "run", "--config", TINY, "--packing", self.packing, "--out", self.runfile, "--quiet",
-                        "--set", "output.keep_snapshots=true", "--set", "time.t_end=0.3", "--set", "cg.t_start=0.1",
-                        "--set", "cg.interval=0.05"], check=True)
+        self.packing, self.runfile = faults.base_inputs(dem, TINY, b)
         self.calib = f"{b}/run.calib.json"
         subprocess.run([self.exe("calibrate"), "run", self.runfile, "--out", self.calib, "--p-min", "0"], check=True,
                        stdout=subprocess.DEVNULL)
@@ -448,18 +458,27 @@ class Suite:
         src = self.packing if which == "run" else self.runfile
         data = bytearray(open(src, "rb").read())
         r = self.rng.random()
-        if r < 0.25:
+        heap = faults.global_heap_objects(bytes(data))
+        if r < 0.2:
             data = data[: self.rng.randrange(len(data))]
             how = "truncated"
-        elif r < 0.85:
+        elif r < 0.65:
             for _ in range(self.rng.choice([1, 1, 2, 8])):
                 i = self.rng.randrange(len(data))
                 data[i] ^= 1 << self.rng.randrange(8)
             how = "bit flip"
-        else:
+        elif r < 0.8:
             i = self.rng.randrange(len(data))
             data[i:i + 64] = bytes(len(data[i:i + 64]))
             how = "zeroed block"
+        else:  # aimed at the metadata: an object header of a global heap collection, or a structure
+            if heap and self.rng.random() < 0.5:
+                i, n = self.rng.choice(heap), self.rng.choice([16, 64])
+                how = f"zeroed global heap object at {i} ({n} bytes)"
+            else:
+                i, n = self.rng.choice(faults.metadata_offsets(bytes(data))) + self.rng.randrange(64), 64
+                how = f"zeroed metadata at {i} ({n} bytes)"
+            data = bytearray(faults.zero(bytes(data), i, n))
         bad = f"{d}/{os.path.basename(src)}"
         with open(bad, "wb") as f:
             f.write(data)
@@ -748,9 +767,9 @@ class Suite:
         first = subprocess.run(base + short, stderr=subprocess.PIPE, timeout=TIMEOUT)
         # the third holds the lock until the delayed one has finished (then SIGTERM: exit 75)
         third = subprocess.Popen(base + ["--set", "time.t_end=5"], stderr=subprocess.PIPE)
-        rl = late.wait(TIMEOUT)
+        rl, = wait_all(late)
         third.send_signal(signal.SIGTERM)
-        rt = third.wait(TIMEOUT)
+        rt, = wait_all(third)
         ok = first.returncode == 0 and rl == 2 and rt == 75
         outcome = "exit 2" if ok else ("signal" if min(rl, rt) < 0 else "unexpected")
         return outcome, [] if ok else ["unexpected"], f"lock race: rc {first.returncode} {rl} {rt}"
@@ -761,10 +780,7 @@ class Suite:
         out = f"{d}/r.h5"
         argv = [dem, "run", "--config", TINY, "--packing", self.packing, "--out", out, "--quiet",
                 "--set", "time.t_end=1.0"]
-        p = subprocess.Popen(argv, stderr=subprocess.DEVNULL)
-        time.sleep(self.rng.uniform(0.3, 0.8))
-        p.send_signal(signal.SIGTERM)
-        rc0 = p.wait(TIMEOUT)
+        rc0, _ = faults.stop_in_loop(argv, out + ".ckpt", self.rng.uniform(0.3, 0.8), TIMEOUT)
         if rc0 != 75 or not os.path.exists(out + ".ckpt"):
             return "unexpected", ["unexpected"], f"resume: SIGTERM gave rc {rc0} without a checkpoint"
         ck = sha(out + ".ckpt")
@@ -892,7 +908,7 @@ class Suite:
                 "--set", "time.t_end=0.1", "--set", "cg.t_start=0"]
         a = subprocess.Popen(argv, stderr=subprocess.PIPE)
         b = subprocess.Popen(argv, stderr=subprocess.PIPE)
-        ra, rb = a.wait(TIMEOUT), b.wait(TIMEOUT)
+        ra, rb = wait_all(a, b)
         ea, eb = a.stderr.read().decode(), b.stderr.read().decode()
         ok = sorted([ra, rb]) == [0, 2] and h5_complete(out)
         outcome = "exit 2" if ok else ("signal" if min(ra, rb) < 0 else "unexpected")
@@ -908,12 +924,15 @@ class Suite:
         if not os.path.exists(ref):
             subprocess.run(argv[:argv.index("--out") + 1] + [ref] + argv[argv.index("--out") + 2:], check=True)
         # SIGKILL at any moment, or SIGTERM (the handlers are installed first thing: from the
-        # start of main on, a SIGTERM gives exit 75 with a checkpoint, issue 32 item 6)
+        # start of main on, a SIGTERM gives exit 75, with a checkpoint once the run computes,
+        # issue 32 item 6; the clock starts when they are, faults.catching)
         sig = self.rng.choice([signal.SIGKILL, signal.SIGTERM])
         p = subprocess.Popen(argv, stderr=subprocess.DEVNULL)
-        time.sleep(self.rng.uniform(0.02, 0.6) if sig == signal.SIGKILL else self.rng.uniform(0.02, 0.2))
+        if sig == signal.SIGTERM:
+            faults.catching(p)
+        time.sleep(self.rng.uniform(0.02, 0.6) if sig == signal.SIGKILL else self.rng.uniform(0, 0.2))
         p.send_signal(sig)
-        rc0 = p.wait()
+        rc0, = wait_all(p)
         q = subprocess.run(argv, stderr=subprocess.PIPE, timeout=TIMEOUT)
         flags = []
         detail = f"{signal.Signals(sig).name} (rc {rc0}) then resume rc {q.returncode}: {q.stderr.decode()[-300:]}"
@@ -995,18 +1014,16 @@ def run_parallel(s, n, jobs, tally):
 
 def run_serial(s, n_serial, tally):
     """The cases that must run alone: writers, lock races, resumes, kills."""
-    for i in range(n_serial["writers"]):
-        d = f"{s.work}/w{i:04d}"
-        os.makedirs(d)
-        tally.record("writers", *s.case_writers(d))
-        shutil.rmtree(d, ignore_errors=True)
-    for cls, prefix in (("lock-race", "lock-race"), ("resume", "resume"), ("kill", "k")):
+    for cls, prefix in (("writers", "w"), ("lock-race", "lock-race"), ("resume", "resume"), ("kill", "k")):
         for i in range(n_serial[cls]):
             d = f"{s.work}/{prefix}{i:04d}"
             os.makedirs(d)
-            outcome, flags, detail = getattr(s, "case_" + cls.replace("-", "_"))(d)
+            try:
+                outcome, flags, detail = getattr(s, "case_" + cls.replace("-", "_"))(d)
+            except subprocess.TimeoutExpired as e:  # a process that did not end: killed (wait_all)
+                outcome, flags, detail = "timeout", [], f"timeout after {TIMEOUT} s: {e.cmd}"
             tally.record(cls, outcome, flags, detail)
-            if not flags:
+            if not flags and outcome != "timeout":
                 shutil.rmtree(d, ignore_errors=True)
 
 

@@ -23,6 +23,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "pipelines"))
 import json_checksum  # noqa: E402  (the checksum of the documents, issue 32 item 9)
+import faults  # noqa: E402  (tests/fuzz: a SIGTERM in the time loop, after the handlers)
 TINY = os.path.join(ROOT, "pipelines", "scenes", "tiny.toml")
 DATA = os.path.join(ROOT, "tests", "continuum", "data")
 BIN, S = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
@@ -58,10 +59,7 @@ def leftovers(d):
 
 shutil.rmtree(S, ignore_errors=True)
 os.makedirs(S)
-P, R = f"{S}/packing.h5", f"{S}/run.h5"
-subprocess.run([DEM, "fill", "--config", TINY, "--out", P, "--quiet"], check=True)
-subprocess.run([DEM, "run", "--config", TINY, "--packing", P, "--out", R, "--quiet", "--set", "time.t_end=0.3",
-                "--set", "cg.t_start=0.1", "--set", "cg.interval=0.05", "--set", "output.keep_snapshots=true"], check=True)
+P, R = faults.base_inputs(DEM, TINY, S)
 C = f"{S}/run.calib.json"
 subprocess.run([CAL, "run", R, "--out", C, "--p-min", "0"], check=True, stdout=subprocess.DEVNULL)
 
@@ -366,10 +364,7 @@ with h5py.File(P2, "a") as f:
     f.attrs["note"] = "another packing"
 out = f"{d}/res.h5"
 argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--set", "time.t_end=1.0"]
-p = subprocess.Popen(argv, stderr=subprocess.PIPE)
-time.sleep(0.6)
-p.send_signal(signal.SIGTERM)
-rc = p.wait(60)
+rc, _ = faults.stop_in_loop(argv, out + ".ckpt", 0.6)
 check(rc == 75 and os.path.exists(out + ".ckpt"), f"32.4 setup: SIGTERM leaves a checkpoint (rc {rc})")
 ck = sha(out + ".ckpt")
 for what, extra, word in [("output.ts_interval", ["--set", "output.ts_interval=0.05"], "output.ts_interval"),
@@ -499,19 +494,21 @@ check(rc1 == 0 and rc_late == 2 and rc_third == 75,
       f"(first {rc1}, delayed {rc_late}, third {rc_third})")
 
 # 32.6 A signal during start-up (before the handlers used to be installed) stops the run with
-# exit 75 and a checkpoint; the same command then completes. Temporaries of dead writers of
+# exit 75 (with a checkpoint once it computes, with nothing written before: hang_regressions.py);
+# the same command then completes. Temporaries of dead writers of
 # the XDMF sidecar, the PVD series and the VTU folder are removed.
 d = fresh("i32-6")
-for delay in (0.03, 0.06, 0.1, 0.15):
+for delay in (0, 0.01, 0.03, 0.06, 0.1, 0.15):  # after main installed the handlers (faults.catching)
     out = f"{d}/sig.h5"
     argv = [DEM, "run", "--config", TINY, "--packing", P, "--out", out, "--quiet", "--set", "time.t_end=0.3"]
     p = subprocess.Popen(argv, stderr=subprocess.PIPE)
+    faults.catching(p)
     time.sleep(delay)
     p.send_signal(signal.SIGTERM)
     rc = p.wait(60)
     rc2, err2, _ = run(argv)
-    check(rc == 75 and rc2 == 0 and h5py.is_hdf5(out), f"32.6 SIGTERM {delay} s after the start: exit 75, then the "
-                                                       f"resume completes (rc {rc}, {rc2})")
+    check(rc == 75 and rc2 == 0 and h5py.is_hdf5(out), f"32.6 SIGTERM {delay} s after the handlers: exit 75, then "
+                                                       f"the resume completes (rc {rc}, {rc2})")
     os.remove(out)
 out = f"{d}/lit.h5"
 os.makedirs(f"{out}_vtu")
