@@ -46,22 +46,35 @@ std::string file_name(hid_t obj) {
   return s;
 }
 
-/// A limit on the CPU time of one small read of a file's metadata (an attribute, a name, a
-/// group, the visit of a file on opening it). libhdf5 loops for ever on some damage it has no
-/// checksum for: a zeroed object header in a global heap collection, where the variable-length
-/// strings live, has size 0, and the collection's decoder steps by it on the spot (H5HG, any
-/// file-format version). Once the calling thread has spent kReadDeadlineCpuS of CPU time in one
-/// such read, the process removes its locks and temporaries and exits 2 with "PROGRAM: FILE:
-/// cannot be read (a damaged file: reading hangs)" (ws::exit_now; the read cannot be abandoned:
-/// the library's state is not to be used again). CPU time of the thread, not wall time: a slow
-/// or busy disk, a loaded machine or a stopped process is no reason to refuse a file, and such
-/// a read takes well under a millisecond. Deadlines nest: an inner one restarts the outermost's
-/// clock (each small read has the whole limit) and ends nothing.
-constexpr int kReadDeadlineCpuS = 2;
+/// A guard on one small read of a file's metadata (an attribute, a name, a group, the visit of
+/// a file on opening it): libhdf5 trusts structures it has no checksum for, the global heap
+/// collections where the variable-length strings live (any file-format version). A zeroed
+/// object header there has size 0, and the collection's decoder steps by it on the spot, for
+/// ever; a flipped bit in an object's size makes H5HG_read copy past the collection (SIGSEGV).
+/// So, while a guard is armed: once the calling thread has spent kReadGuardCpuS of CPU time
+/// in one such read, or if the library faults (SIGSEGV, SIGBUS), the process removes its locks
+/// and temporaries and exits 2 with "PROGRAM: FILE: cannot be read (a damaged file: reading
+/// hangs)" or "(... reading it crashed the HDF5 library)" (ws::exit_now; the read cannot be
+/// abandoned: the library's state is not to be used again). A fault outside a guard keeps its
+/// default action. CPU time of the thread, not wall time: a slow or busy disk, a loaded machine
+/// or a stopped process is no reason to refuse a file, and such a read takes well under a
+/// millisecond. Guards nest: an inner one restarts the outermost's clock (each small read has
+/// the whole limit) and ends nothing.
+constexpr int kReadGuardCpuS = 2;
 
-char g_deadline_message[PATH_MAX + 128];  // prepared before the timer starts, written by the handler
-std::size_t g_deadline_length = 0;
-std::atomic<bool> g_deadline_armed{false};
+struct GuardMessage {  // prepared before the guard is armed, written by the handlers
+  char text[PATH_MAX + 128];
+  std::size_t length = 0;
+  void set(const std::string& file, const char* why) {
+    std::string m = fmt::format("{}: {}: cannot be read (a damaged file: {})", program_invocation_short_name, file, why);
+    m.resize(std::min(m.size(), sizeof text - 1));
+    m += '\n';
+    std::memcpy(text, m.data(), m.size());
+    length = m.size();
+  }
+};
+GuardMessage g_hangs, g_crashed;
+std::atomic<bool> g_guard_armed{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "read by a signal handler");
 
 void on_deadline(int sig, siginfo_t* info, void*) {
@@ -70,19 +83,28 @@ void on_deadline(int sig, siginfo_t* info, void*) {
     ::raise(sig);
     return;
   }
-  if (g_deadline_armed.load()) ws::exit_now(g_deadline_message, g_deadline_length, kExitBadInput);
+  if (g_guard_armed.load()) ws::exit_now(g_hangs.text, g_hangs.length, kExitBadInput);
 }
 
-class ReadDeadline {
+struct sigaction g_previous_segv {}, g_previous_bus {};  // what a fault outside a guarded read gets
+
+void on_fault(int sig, siginfo_t*, void*) {
+  if (g_guard_armed.load()) ws::exit_now(g_crashed.text, g_crashed.length, kExitBadInput);
+  // Not in a guarded read: the handler there was before (the default action, or a sanitizer's),
+  // which gets the fault when the faulting instruction runs again.
+  ::sigaction(sig, sig == SIGSEGV ? &g_previous_segv : &g_previous_bus, nullptr);
+}
+
+class ReadGuard {
  public:
   /// For a read of the file holding `obj` (named in the message).
-  explicit ReadDeadline(hid_t obj) { start([obj] { return file_name(obj); }); }
-  explicit ReadDeadline(const std::filesystem::path& file) { start([&file] { return file.string(); }); }
-  ReadDeadline(const ReadDeadline&) = delete;
-  ReadDeadline& operator=(const ReadDeadline&) = delete;
-  ~ReadDeadline() {
+  explicit ReadGuard(hid_t obj) { start([obj] { return file_name(obj); }); }
+  explicit ReadGuard(const std::filesystem::path& file) { start([&file] { return file.string(); }); }
+  ReadGuard(const ReadGuard&) = delete;
+  ReadGuard& operator=(const ReadGuard&) = delete;
+  ~ReadGuard() {
     if (outer_ != this) return;
-    g_deadline_armed.store(false);
+    g_guard_armed.store(false);
     ::timer_delete(timer_);
     outer_ = nullptr;
   }
@@ -90,7 +112,7 @@ class ReadDeadline {
   static void restart() {
     if (outer_ == nullptr) return;
     struct itimerspec limit {};
-    limit.it_value.tv_sec = kReadDeadlineCpuS;
+    limit.it_value.tv_sec = kReadGuardCpuS;
     ::timer_settime(outer_->timer_, 0, &limit, nullptr);
   }
 
@@ -106,31 +128,31 @@ class ReadDeadline {
   }
   void arm(const std::string& file) {
     static const bool installed = [] {
-      struct sigaction sa {};
-      sa.sa_sigaction = on_deadline;
-      sigemptyset(&sa.sa_mask);
-      sa.sa_flags = SA_SIGINFO | SA_RESTART;
-      return ::sigaction(SIGALRM, &sa, nullptr) == 0;
+      const auto handle = [](int sig, void (*handler)(int, siginfo_t*, void*), struct sigaction* previous) {
+        struct sigaction sa {};
+        sa.sa_sigaction = handler;
+        sigemptyset(&sa.sa_mask);
+        sa.sa_flags = SA_SIGINFO | SA_RESTART;
+        return ::sigaction(sig, &sa, previous) == 0;
+      };
+      return handle(SIGALRM, on_deadline, nullptr) && handle(SIGSEGV, on_fault, &g_previous_segv) &&
+             handle(SIGBUS, on_fault, &g_previous_bus);
     }();
     struct sigevent ev {};
     ev.sigev_notify = SIGEV_SIGNAL;
     ev.sigev_signo = SIGALRM;
     if (!installed || ::timer_create(CLOCK_THREAD_CPUTIME_ID, &ev, &timer_) != 0) return;  // then no limit
-    std::string m = fmt::format("{}: {}: cannot be read (a damaged file: reading hangs)", program_invocation_short_name,
-                                file);
-    m.resize(std::min(m.size(), sizeof g_deadline_message - 1));
-    m += '\n';
-    std::memcpy(g_deadline_message, m.data(), m.size());
-    g_deadline_length = m.size();
-    g_deadline_armed.store(true);
+    g_hangs.set(file, "reading hangs");
+    g_crashed.set(file, "reading it crashed the HDF5 library");
+    g_guard_armed.store(true);
     outer_ = this;
     restart();
   }
 
-  static thread_local ReadDeadline* outer_;
+  static thread_local ReadGuard* outer_;
   timer_t timer_{};
 };
-thread_local ReadDeadline* ReadDeadline::outer_ = nullptr;
+thread_local ReadGuard* ReadGuard::outer_ = nullptr;
 
 /// A failed write of `path`: the reason (errno, and whether the disk is full) and the file.
 void check_write(herr_t status, const std::string& what, const std::filesystem::path& path) {
@@ -200,7 +222,7 @@ Group Group::create_group(const std::string& name) {
 }
 
 Group Group::open_group(const std::string& name) const {
-  const ReadDeadline limit(id());
+  const ReadGuard limit(id());
   if (!has(name))
     throw CorruptFile(fmt::format("{}: no group '{}' (not the kind of file expected here, or damaged)",
                                   file_name(id()), name));
@@ -210,11 +232,11 @@ Group Group::open_group(const std::string& name) const {
 }
 
 bool Group::has(const std::string& name) const {
-  const ReadDeadline limit(id());
+  const ReadGuard limit(id());
   return H5Lexists(id(), name.c_str(), H5P_DEFAULT) > 0;
 }
 bool Group::has_attr(const std::string& name) const {
-  const ReadDeadline limit(id());
+  const ReadGuard limit(id());
   return H5Aexists(id(), name.c_str()) > 0;
 }
 
@@ -242,7 +264,7 @@ void Group::attr(const std::string& name, bool value) {
 }
 
 double Group::attr_real(const std::string& name) const {
-  const ReadDeadline limit(id());
+  const ReadGuard limit(id());
   if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
   Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
   double v = 0;
@@ -251,7 +273,7 @@ double Group::attr_real(const std::string& name) const {
 }
 
 long long Group::attr_int(const std::string& name) const {
-  const ReadDeadline limit(id());
+  const ReadGuard limit(id());
   if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
   Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
   Handle ft(H5Aget_type(a.get()), H5Tclose, "attribute type " + name);
@@ -269,7 +291,7 @@ long long Group::attr_int(const std::string& name) const {
 bool Group::attr_bool(const std::string& name) const { return attr_int(name) != 0; }
 
 std::string Group::attr_string(const std::string& name) const {
-  const ReadDeadline limit(id());
+  const ReadGuard limit(id());
   if (!has_attr(name)) throw Error("HDF5: no attribute '" + name + "'");
   Handle a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
   Handle ft(H5Aget_type(a.get()), H5Tclose, "attribute type " + name);
@@ -291,7 +313,7 @@ std::string Group::attr_string(const std::string& name) const {
 }
 
 std::vector<std::string> Group::attr_names() const {
-  const ReadDeadline limit(id());
+  const ReadGuard limit(id());
   std::vector<std::string> names;
   H5O_info_t info;
   check(H5Oget_info2(id(), &info, H5O_INFO_NUM_ATTRS), "H5Oget_info");
@@ -396,7 +418,7 @@ std::string Group::dataset_unit(const std::string& name) const {
 }
 
 std::vector<std::string> Group::dataset_names() const {
-  const ReadDeadline limit(id());
+  const ReadGuard limit(id());
   std::vector<std::string> names;
   H5G_info_t info;
   check(H5Gget_info(id(), &info), "H5Gget_info");
@@ -449,7 +471,7 @@ void Group::attach_scales(const std::vector<std::string>& axes) {
 }
 
 std::vector<std::string> Group::attached_scales(const std::string& name, unsigned dim) const {
-  const ReadDeadline limit(id());  // DIMENSION_LIST is variable-length: in the global heap
+  const ReadGuard limit(id());  // DIMENSION_LIST is variable-length: in the global heap
   Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
   std::vector<std::string> out;
   const auto visit = [](hid_t, unsigned, hid_t scale, void* data) -> herr_t {
@@ -520,7 +542,7 @@ void Writer::stage() {
 
 Reader::Reader(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw Error("no such file: " + path.string());
-  const ReadDeadline limit(path);  // restarted for each object visited
+  const ReadGuard limit(path);  // restarted for each object visited
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw IncompleteFile(path.string() + ": not a readable HDF5 file (incomplete or corrupt)");
   file_ = Handle(f, H5Fclose, "open file");
@@ -529,7 +551,7 @@ Reader::Reader(const std::filesystem::path& path) {
   // in its reader with HDF5's own text. Raw data are checked by H5Dread (Fletcher32).
   // The attributes too: many are stored apart from the header (dense storage, own checksums).
   const auto visit = [](hid_t file, const char* name, const H5O_info_t*, void*) -> herr_t {
-    ReadDeadline::restart();
+    ReadGuard::restart();
     const auto each = [](hid_t, const char*, const H5A_info_t*, void*) -> herr_t { return 0; };
     return H5Aiterate_by_name(file, name, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, each, nullptr, H5P_DEFAULT) < 0 ? -1
                                                                                                                    : 0;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Files a process must remove when it ends at once from a signal handler (a read that hangs
-// in a damaged file, a stop before any compute; docs/reliability.md): its output locks and
+// or crashes in a damaged file, a stop before any compute; docs/reliability.md): its output locks and
 // its writers' temporaries, registered while they exist, and exit_now(), which removes them.
 #include <cstddef>
 #include <filesystem>
@@ -30,8 +30,8 @@ class ScratchPath {
 
 /// End the process at once from a signal handler: remove every registered ScratchPath, write
 /// `message` (`length` bytes) to standard error and _exit(code), without destructors or exit
-/// handlers. Async-signal-safe (unlink, write, _exit): for a read that hangs in a damaged
-/// file (common/h5.cpp) and a stop before any compute (dem/scene/run.cpp; docs/reliability.md).
+/// handlers. Async-signal-safe (unlink, write, _exit): for a read that hangs or crashes in a
+/// damaged file (common/h5.cpp) and a stop before any compute (dem/scene/run.cpp; docs/reliability.md).
 [[noreturn]] void exit_now(const char* message, std::size_t length, int code) noexcept;
 
 }  // namespace ws

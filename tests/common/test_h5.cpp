@@ -172,32 +172,52 @@ TEST(H5, DimensionScalesAttachByShape) {
   EXPECT_EQ(g.dataset_names(), (std::vector<std::string>{"f", "r", "square", "z"}));
 }
 
-// A zeroed object header in a global heap collection (where variable-length strings live, no
-// checksum) made libhdf5 loop for ever in H5Aread (issue 32, second round): the read deadline
-// ends the process with exit 2 naming the file, and removes the files registered as scratch.
-TEST(H5, ReadOfAStringInADamagedGlobalHeapEndsWithExit2NamingTheFile) {
-  const fs::path p = temp_dir() / "heap.h5", lock = temp_dir() / "heap.lock";
+// The global heap collections (where variable-length strings live) have no checksum: a zeroed
+// object header made libhdf5 loop for ever in H5Aread, a high bit flipped in an object's size
+// made it copy past the collection, SIGSEGV (issue 32, second round). The read guard ends the
+// process with exit 2 naming the file, and removes the files registered as scratch.
+namespace {
+/// A file whose one string attribute "name" is the first object of its global heap, read back,
+/// then `damage`d at the object's header (16 bytes, the size in its last 8).
+fs::path damaged_heap_file(const std::string& name, void (*damage)(char* header)) {
+  const fs::path p = temp_dir() / name;
   {
     ws::h5::Writer w(p);
     w.root().attr("name", "a string in the global heap");
     w.commit();
   }
+  EXPECT_EQ(ws::h5::Reader(p).root().attr_string("name"), "a string in the global heap");
   std::string bytes;
   {
     std::ifstream in(p, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
   const auto heap = bytes.find("GCOL");
-  ASSERT_NE(heap, std::string::npos);
-  EXPECT_EQ(ws::h5::Reader(p).root().attr_string("name"), "a string in the global heap");
-  std::fill_n(bytes.begin() + static_cast<std::ptrdiff_t>(heap + 16), 16, '\0');  // the first object's header
+  EXPECT_NE(heap, std::string::npos);
+  if (heap != std::string::npos) damage(bytes.data() + heap + 16);
   std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+  return p;
+}
+
+/// Reading "name" of `p` in a child exits 2 saying `why`, and the child's scratch file goes.
+void expect_refused(const fs::path& p, const std::string& why) {
+  const fs::path lock = p.string() + ".lock";
   std::ofstream(lock) << "";
   EXPECT_EXIT(
       {
         const ws::ScratchPath held(lock);
         (void)ws::h5::Reader(p).root().attr_string("name");
       },
-      ::testing::ExitedWithCode(2), p.string() + ": cannot be read \\(a damaged file: reading hangs\\)");
+      ::testing::ExitedWithCode(2), p.string() + ": cannot be read \\(a damaged file: " + why + "\\)");
   EXPECT_FALSE(fs::exists(lock)) << "exit_now() removes the scratch files";
+}
+}  // namespace
+
+TEST(H5, ReadOfAStringInAZeroedGlobalHeapObjectEndsWithExit2NamingTheFile) {
+  expect_refused(damaged_heap_file("zeroed.h5", [](char* header) { std::fill_n(header, 16, '\0'); }), "reading hangs");
+}
+
+TEST(H5, ReadOfAStringOfAHugeSizeInTheGlobalHeapEndsWithExit2NamingTheFile) {
+  expect_refused(damaged_heap_file("huge.h5", [](char* header) { header[15] ^= 0x20; }),
+                 "reading it crashed the HDF5 library");
 }

@@ -6,8 +6,9 @@ undamaged inputs they start from.
 Where to damage an HDF5 file's metadata: the structures the library reads before any dataset.
 
 The global heap collections ("GCOL", format version 1) hold the variable-length strings; they
-carry no checksum, and an object header zeroed inside one (index 0, size 0) made libhdf5 1.10
-loop for ever on reading any string of the collection (docs/reliability.md). The other
+carry no checksum: an object header zeroed inside one (index 0, size 0) made libhdf5 1.10
+loop for ever on reading any string of the collection, and a high bit flipped in an object's
+size (its header's last byte) made it copy past the collection, SIGSEGV (docs/reliability.md). The other
 structures are found by their signatures: object headers and their continuation chunks,
 fractal heaps (dense attributes and links), v2 B-trees, fixed and extensible arrays (chunk
 indexes), and 1.8's symbol tables, local heaps and v1 B-trees. File offsets and lengths are
@@ -47,6 +48,13 @@ def global_heap_objects(data):
 def metadata_offsets(data):
     """The offsets of the signatures of SIGNATURES in `data` (the start of each structure)."""
     return sorted(m.start() for sig in SIGNATURES for m in re.finditer(re.escape(sig), data))
+
+
+def flip(data, offset, bit):
+    """`data` (bytes) with bit `bit` of the byte at `offset` flipped."""
+    out = bytearray(data)
+    out[offset] ^= 1 << bit
+    return bytes(out)
 
 
 def zero(data, offset, length):

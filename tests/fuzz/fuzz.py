@@ -472,13 +472,17 @@ class Suite:
             data[i:i + 64] = bytes(len(data[i:i + 64]))
             how = "zeroed block"
         else:  # aimed at the metadata: an object header of a global heap collection, or a structure
-            if heap and self.rng.random() < 0.5:
+            r = self.rng.random()
+            if heap and r < 0.35:
                 i, n = self.rng.choice(heap), self.rng.choice([16, 64])
-                how = f"zeroed global heap object at {i} ({n} bytes)"
+                data, how = faults.zero(bytes(data), i, n), f"zeroed global heap object at {i} ({n} bytes)"
+            elif heap and r < 0.5:  # a high bit of the object's size (the header's last byte)
+                i, bit = self.rng.choice(heap) + 15, self.rng.randrange(8)
+                data, how = faults.flip(bytes(data), i, bit), f"global heap object size: bit {bit} of byte {i} flipped"
             else:
-                i, n = self.rng.choice(faults.metadata_offsets(bytes(data))) + self.rng.randrange(64), 64
-                how = f"zeroed metadata at {i} ({n} bytes)"
-            data = bytearray(faults.zero(bytes(data), i, n))
+                i = self.rng.choice(faults.metadata_offsets(bytes(data))) + self.rng.randrange(64)
+                data, how = faults.zero(bytes(data), i, 64), f"zeroed metadata at {i} (64 bytes)"
+            data = bytearray(data)
         bad = f"{d}/{os.path.basename(src)}"
         with open(bad, "wb") as f:
             f.write(data)
