@@ -158,8 +158,9 @@ Command run_command(CLI::App& app, const Common& c) {
   a->resources.add_options(cmd);
   cmd->add_option("--checkpoint-steps", a->checkpoint_steps,
                   "testing aid: checkpoint every N steps instead of every output.checkpoint_interval seconds");
-  cmd->footer(fmt::format("\nSIGTERM or SIGINT: the run writes OUT.ckpt at the step it has reached and exits with {}; "
-                          "the same command resumes, bitwise as if uninterrupted (docs/cluster.md).\n\n",
+  cmd->footer(fmt::format("\nSIGTERM or SIGINT: the run writes OUT.ckpt at the step it has reached and exits with {0}; "
+                          "the same command resumes, bitwise as if uninterrupted (docs/cluster.md). Before it "
+                          "computes (reading and checking its inputs) it exits with {0} at once, nothing written.\n\n",
                           ws::dem::scene::kExitInterrupted) +
               ws::scene_schema().help());
   return {cmd, [a, &c] {
@@ -462,8 +463,9 @@ Command bench_command(CLI::App& app, const Common& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // SIGTERM/SIGINT to a run are handled from the start (a signal while it parses, loads or
-  // locks makes it stop at step 0 with exit 75, like one later); other commands keep the default.
+  // SIGTERM/SIGINT to a run are handled from the start: while it parses, loads, locks and checks,
+  // the process ends at once with exit 75, nothing written; once it computes, it checkpoints and
+  // exits 75 (dem/scene/run.hpp). Other commands keep the default.
   for (int i = 1; i < argc; ++i)
     if (argv[i][0] != '-') {
       if (std::string_view(argv[i]) == "run") ws::dem::scene::install_stop_handlers();

@@ -401,6 +401,7 @@ RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams
   if (opts.resume && std::filesystem::exists(ckpt)) resume_box(s, law, sp, opts, fp);
   else start_box(s, law, sp, bp);
   auto& e = *s.engine;
+  start_compute();  // the inputs are read and checked; from here on a signal asks for a checkpoint
   LoopClock clock(opts, sp.checkpoint_wall, s.wall_before, s.cpu_before);
   // The sanity guard (docs/reliability.md): finite state, a box neither collapsed nor blown apart.
   auto guarded = [&] {
