@@ -11,7 +11,7 @@ ifneq ($(CI),)
   CMAKE_ARGS += -DWETSHEAR_WERROR=ON
 endif
 
-.PHONY: all deps slurm-deps build install test test-fuzz test-sanitize test-slow test-slurm pipeline bench bench-peers accuracy docs clean help
+.PHONY: all deps slurm-deps build install test test-fuzz test-sanitize test-slow test-slurm pipeline box-vs-ring bench bench-peers accuracy docs clean help
 
 all: build
 
@@ -28,6 +28,7 @@ help:
 	@echo "make test-slurm the tiny sweep through a private Slurm cluster started here (root; docs/cluster.md)"
 	@echo "make bench      DEM throughput benchmarks into results/bench/ (paper and quick settings)"
 	@echo "make bench-peers  wetshear against LAMMPS on one settled bed (installs Debian's lammps)"
+	@echo "make box-vs-ring  the shear box against the ring at the default sweep's points (both sweeps, then docs/box-vs-ring.md)"
 	@echo "make accuracy   speed/accuracy study into results/accuracy/ (hours; docs/speed-accuracy.md)"
 	@echo "make clean      remove build directories"
 
@@ -88,6 +89,13 @@ else
 	@$(MAKE) --no-print-directory -j $(PIPELINE_JOBS) -f $(RESULTS)/$(SWEEP)/sweep.mk $(if $(DRY),-n) all
 	@echo "report: $(RESULTS)/$(SWEEP)/report/report.md"
 endif
+
+# Both sweeps are make-resumable: a finished one costs nothing here.
+box-vs-ring: build
+	@$(MAKE) --no-print-directory pipeline SWEEP=default
+	@$(MAKE) --no-print-directory pipeline SWEEP=box-default
+	/usr/bin/python3 pipelines/box_ring.py --box $(RESULTS)/box-default --ring $(RESULTS)/default --bin $(abspath $(BUILD))/bin \
+	  --scene pipelines/scenes/quick.toml --out docs/box-vs-ring --page docs/box-vs-ring.md
 
 accuracy: build
 	@/usr/bin/python3 pipelines/accuracy/study.py generate pipelines/accuracy/study.toml --bin $(abspath $(BUILD))/bin --out results/accuracy

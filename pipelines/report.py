@@ -710,8 +710,22 @@ def box_tables(ctx):
                    f"{val(y['c_star'], 'stderr'):.2g} | {fmt_num(chi2, '.3g')} | "
                    f"{val(b['inertial_number'], 'min'):.3g}–{val(b['inertial_number'], 'max'):.3g} | {wall:.1f} | "
                    f"{np.mean(rates):.3g} |")
-    return pts + ["", "Box runs (steady means over strain ≥ box.strain_steady with block-averaged errors, E41, E57):",
-                  ""] + runs, total
+    return pts + [""] + dry_box_cohesion(ctx) + ["Box runs (steady means over strain ≥ box.strain_steady with "
+                                                 "block-averaged errors, E41, E57):", ""] + runs, total
+
+
+def dry_box_cohesion(ctx):
+    """The dry box's E8 intercept against zero (a cohesionless bed: c* = 0 expected, issue 31)."""
+    out = []
+    for r in ctx.runs:
+        if r["family"] != "dry":
+            continue
+        c = r["calib"]["yield"]["c_star"]
+        v, e = val(c), val(c, "stderr")
+        n = abs(v) / e if e > 0 else float("nan")
+        verdict = "zero within two errors" if n <= 2 else f"{n:.1f} errors from zero: an offset of the box's E8 fit"
+        out += [f"The dry box ({r['name']}): c* = {v:.4f} ± {e:.2g}, {verdict} (a cohesionless bed: zero expected).", ""]
+    return out
 
 
 def torque_table(ctx):

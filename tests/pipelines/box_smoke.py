@@ -104,6 +104,11 @@ for label, law in (("μ (E8, macroscopic friction)", laws["mu"]), ("p (E12)", la
           and report.fmt_num(birge, ".3g") in row,
           f"report.md: {label} with its value, χ²_red and Birge factor: {row}")
 check("| dry_p10 | 10 |" in md and "| liquid_g0.02_v14 | liquid |" in md, "report.md tables the points and the box runs")
+dry_c = json.load(open(os.path.join(out, "runs", "dry.box.json")))["yield"]["c_star"]
+n_err = abs(dry_c["value"]) / dry_c["stderr"]
+check(f"The dry box (dry): c* = {dry_c['value']:.4f} ± {dry_c['stderr']:.2g}, " in md
+      and (("zero within two errors" in md) == (n_err <= 2)) and (n_err <= 2 or f"{n_err:.1f} errors from zero" in md),
+      f"report.md states the dry box's cohesion against zero ({dry_c['value']:.4f} ± {dry_c['stderr']:.2g})")
 pngs = sorted(f[:-4] for f in os.listdir(rep) if f.endswith(".png"))
 check(len(pngs) == len(report.BOX_FIGURES) and "02_box_tau_vs_P" in pngs and "13_box_state" in pngs
       and not any(p.startswith(("07", "08", "09", "12")) for p in pngs),
