@@ -26,6 +26,7 @@
 
 #include "dem/contact/dispatch.hpp"
 #include "dem/contact/pair.hpp"
+#include "dem/lees_edwards.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/particles.hpp"
 #include "dem/periodicity.hpp"
@@ -210,6 +211,12 @@ class Engine {
   void forces(bool keep_results, bool kick) {
     const std::size_t npairs = nl_.pairs.size();
     const int threads = npairs > kParallelMin ? omp_get_max_threads() : 1;
+    if constexpr (std::is_same_v<Boundary, LeesEdwards>) {
+      if (kernel_ != nullptr) {  // the sliding images where they are now (lane_images())
+        shifts_ = per_.shifts();
+        jumps_ = per_.velocity_jumps();
+      }
+    }
     if (threads > 1 && !s_.deterministic) {
       keep_results ? buffered_scatter<true>(threads, kick) : buffered_scatter<false>(threads, kick);
     } else {
@@ -245,9 +252,8 @@ class Engine {
     const double dt = s_.dt;
     std::size_t k = k0;
     if (kernel_ != nullptr) {
-      const simd::PairArrays arrays{p_.pos.data(),   p_.vel.data(),         p_.omega.data(),
-                                    p_.radius.data(), nl_.pairs.data(),      nl_.history.data(),
-                                    rotations_.data() + Periodicity::kMaxImage};
+      const simd::PairArrays arrays{p_.pos.data(),    p_.vel.data(),    p_.omega.data(), p_.radius.data(),
+                                    nl_.pairs.data(), nl_.history.data(), lane_images()};
       static const PairResult kApart{};  // what the scalar path gives a pair that is apart
       std::array<PairResult, kBlock> res;
       std::array<std::uint32_t, kBlock> live;
@@ -270,19 +276,20 @@ class Engine {
     }
   }
 
-  /// settings().simd resolved, its lane kernel (none for the scalar path) and the seam
-  /// rotations it reads.
+  /// settings().simd resolved and its lane kernel (none for the scalar path).
   void choose_kernel() {
     level_ = simd::resolve(s_.simd);
+    kernel_ = simd::block_kernel<Law>(level_);
+  }
+
+  /// The image maps the lane kernel reads, as the boundary's map_image: the wedge's rotation
+  /// table, or the box's translations and velocity jumps at its offset and height now (they
+  /// move every step; refilled before every pair loop, see forces()).
+  simd::ImageMaps lane_images() const {
     if constexpr (std::is_same_v<Boundary, Periodicity>) {
-      kernel_ = simd::block_kernel<Law>(level_);
-      for (int s = -Periodicity::kMaxImage; s <= Periodicity::kMaxImage; ++s)
-        rotations_[static_cast<std::size_t>(s + Periodicity::kMaxImage)] = per_.rotation(s);
+      return {per_.rotations(), nullptr, nullptr};
     } else {
-      // The lane kernel maps images by the wedge's rotations only: a sliding (Lees-Edwards)
-      // boundary runs the scalar path, which maps every image through the boundary.
-      level_ = simd::Level::Scalar;
-      kernel_ = nullptr;
+      return {nullptr, shifts_.data() + LeesEdwards::kMaxCode, jumps_.data() + LeesEdwards::kMaxCode};
     }
   }
 
@@ -547,7 +554,7 @@ class Engine {
   EngineSettings s_;
   simd::Level level_ = simd::Level::Scalar;
   simd::BlockFn<Law> kernel_ = nullptr;
-  std::array<RotZ, 2 * Periodicity::kMaxImage + 1> rotations_{};
+  LeesEdwards::Table shifts_{}, jumps_{};  ///< LeesEdwards: its images for the lane kernel (lane_images())
   NeighbourList nl_;
   std::vector<PairResult> results_;
   bool results_valid_ = false;

@@ -12,6 +12,7 @@
 // integer ix + 3 iy + 9 iz in [-13, 13]: the code of -T is minus the code, as the pair
 // list's canonical orientation needs. delta is wrapped into [-Lx/2, Lx/2) only at a
 // neighbour build (between builds the pairs' codes keep their meaning).
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -61,6 +62,19 @@ class LeesEdwards {
     int ix = 0, iy = 0, iz = 0;
     digits(c, ix, iy, iz);
     return {iz * s_.rate * s_.lz, 0.0, 0.0};
+  }
+  /// shift(c) and velocity_jump(c) of every code c at index c + kMaxCode (the same numbers:
+  /// look-up tables for the lane kernels and the neighbour search).
+  using Table = std::array<Vec3, 2 * kMaxCode + 1>;
+  Table shifts() const {
+    Table t;
+    for (int c = -kMaxCode; c <= kMaxCode; ++c) t[static_cast<std::size_t>(c + kMaxCode)] = shift(c);
+    return t;
+  }
+  Table velocity_jumps() const {
+    Table t;
+    for (int c = -kMaxCode; c <= kMaxCode; ++c) t[static_cast<std::size_t>(c + kMaxCode)] = velocity_jump(c);
+    return t;
   }
   /// The imposed streaming velocity at x (E54).
   Vec3 profile(const Vec3& x) const { return {s_.rate * x.z, 0.0, 0.0}; }

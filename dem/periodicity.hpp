@@ -34,6 +34,8 @@ class Periodicity {
   double angle() const { return phi_; }
   /// Rotation by s * Phi, s in [-kMaxImage, kMaxImage] (a table look-up).
   RotZ rotation(int s) const { return rot_[static_cast<std::size_t>(s + kMaxImage)]; }
+  /// The table itself, centred: rotations()[s] is rotation(s) (the lane kernels' look-up).
+  const RotZ* rotations() const { return rot_.data() + kMaxImage; }
 
   // The engine's boundary interface (LeesEdwards, dem/lees_edwards.hpp, has the same): image
   // s of a point, b's state as image s in a's frame, a vector of a's frame as it acts on b,

@@ -43,6 +43,16 @@ Level resolve(Level requested);
 /// Parse a level name (WETSHEAR_SIMD, --simd); InputError naming `key` on anything else.
 Level parse(const std::string& text, const std::string& key);
 
+/// How a lane kernel maps b to its image in a's frame (pairs with Pair::image != 0), as the
+/// boundary's map_image does: rotated by the wedge's table (Periodicity: position, velocity
+/// and spin), or translated with the sliding images' velocity jump (LeesEdwards: the spin
+/// unchanged). rotation is set, or shift and velocity are.
+struct ImageMaps {
+  const RotZ* rotation = nullptr;  ///< rotation[s]: by s Phi, s in [-Periodicity::kMaxImage, kMaxImage]
+  const Vec3* shift = nullptr;     ///< shift[c]: LeesEdwards::shift(c), c in [-LeesEdwards::kMaxCode, kMaxCode]
+  const Vec3* velocity = nullptr;  ///< velocity[c]: LeesEdwards::velocity_jump(c)
+};
+
 /// The particle and pair arrays a lane kernel reads (and the histories it updates).
 struct PairArrays {
   const Vec3* pos;
@@ -51,7 +61,7 @@ struct PairArrays {
   const double* radius;
   const Pair* pairs;
   PairHistory* history;
-  const RotZ* rotation;  ///< rotation[s]: by s Phi, s in [-Periodicity::kMaxImage, kMaxImage]
+  ImageMaps images;
 };
 
 /// Pairs [j0, j1) in two passes. Pass 1 classifies them N at a time: a pair that is apart

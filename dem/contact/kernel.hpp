@@ -65,23 +65,55 @@ struct LaneIndices {
   WS_HOT_INLINE LaneMask<N> bridges() const { return LaneMask<N>(__builtin_convertvector(bridge != 0, Wide)); }
 };
 
-/// The rotation of the lanes whose pair is a seam image (Pair::image != 0), the others
-/// unchanged (bit for bit: not multiplied by the identity).
+/// b's image in a's frame on the lanes whose pair has one (Pair::image != 0), as the
+/// boundary's map_image (ImageMaps): rotated by the wedge's table, or translated with the
+/// sliding images' velocity jump (the spin unchanged). The other lanes are left bit for bit
+/// (neither multiplied by the identity nor added a zero).
 template <int N>
-struct LaneRotation {
-  LaneMask<N> seam;
-  Lanes<N> c, s;
-  WS_HOT_INLINE LaneRotation(const RotZ* rot, const LaneIndices<N>& ix)
-      : seam(__builtin_convertvector(ix.image != 0, typename LaneIndices<N>::Wide)) {
-    const double* p = reinterpret_cast<const double*>(rot);
-    const typename Lanes<N>::Index two = ix.image * 2;
-    c = Lanes<N>::gather(p, two);
-    s = Lanes<N>::gather(p + 1, two);
+class LaneImage {
+ public:
+  WS_HOT_INLINE LaneImage(const ImageMaps& maps, const LaneIndices<N>& ix)
+      : maps_(maps), image_(ix.image), seam_(__builtin_convertvector(ix.image != 0, typename LaneIndices<N>::Wide)) {}
+  /// b's position.
+  WS_HOT_INLINE Vec3L<N> position(const Vec3L<N>& x) const {
+    if (maps_.rotation != nullptr) return Rotation(maps_.rotation, image_)(seam_, x);
+    return translated(maps_.shift, x);
   }
-  /// RotZ::operator() on the seam lanes.
-  WS_HOT_INLINE Vec3L<N> operator()(const Vec3L<N>& v) const {
-    return select(seam, Vec3L<N>{c * v.x - s * v.y, s * v.x + c * v.y, v.z}, v);
+  /// b's position, velocity and spin.
+  WS_HOT_INLINE void state(Vec3L<N>& x, Vec3L<N>& v, Vec3L<N>& w) const {
+    if (maps_.rotation != nullptr) {
+      const Rotation R(maps_.rotation, image_);
+      x = R(seam_, x);
+      v = R(seam_, v);
+      w = R(seam_, w);
+    } else {
+      x = translated(maps_.shift, x);
+      v = translated(maps_.velocity, v);
+    }
   }
+
+ private:
+  using Index = typename Lanes<N>::Index;
+  /// RotZ::operator() on the lanes of `seam`.
+  struct Rotation {
+    Lanes<N> c, s;
+    WS_HOT_INLINE Rotation(const RotZ* rot, const Index& image) {
+      const double* p = reinterpret_cast<const double*>(rot);
+      const Index two = image * 2;
+      c = Lanes<N>::gather(p, two);
+      s = Lanes<N>::gather(p + 1, two);
+    }
+    WS_HOT_INLINE Vec3L<N> operator()(const LaneMask<N>& seam, const Vec3L<N>& v) const {
+      return select(seam, Vec3L<N>{c * v.x - s * v.y, s * v.x + c * v.y, v.z}, v);
+    }
+  };
+  /// Vec3's operator+ with table[image] on the seam lanes.
+  WS_HOT_INLINE Vec3L<N> translated(const Vec3* table, const Vec3L<N>& x) const {
+    return select(seam_, x + gather3<N>(&table->x, image_), x);
+  }
+  const ImageMaps& maps_;
+  Index image_;
+  LaneMask<N> seam_;
 };
 
 template <class Law, int N>
@@ -97,7 +129,7 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
     const LaneIndices<N> ix(a, ks);
     const Vec3L<N> xa = gather3<N>(&a.pos->x, ix.a);
     Vec3L<N> xb = gather3<N>(&a.pos->x, ix.b);
-    if (ix.any_seam()) xb = LaneRotation<N>(a.rotation, ix)(xb);
+    if (ix.any_seam()) xb = LaneImage<N>(a.images, ix).position(xb);
     const L rsum = L::gather(a.radius, ix.a) + L::gather(a.radius, ix.b);
     LaneMask<N> apart = norm2(xa - xb) > rsum * rsum;
     if constexpr (Law::AdhesionLaw::kActive) apart = apart && !ix.bridges();
@@ -119,12 +151,7 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
     PairStateT<L> st{gather3<N>(&a.pos->x, ix.a),   gather3<N>(&a.vel->x, ix.a), gather3<N>(&a.omega->x, ix.a),
                      L::gather(a.radius, ix.a), gather3<N>(&a.pos->x, ix.b), gather3<N>(&a.vel->x, ix.b),
                      gather3<N>(&a.omega->x, ix.b), L::gather(a.radius, ix.b)};
-    if (ix.any_seam()) {  // b's image in a's frame
-      const LaneRotation<N> R(a.rotation, ix);
-      st.xb = R(st.xb);
-      st.vb = R(st.vb);
-      st.wb = R(st.wb);
-    }
+    if (ix.any_seam()) LaneImage<N>(a.images, ix).state(st.xb, st.vb, st.wb);  // b's image in a's frame
     Vec3L<N> xi = gather3<N, 4>(hist, ix.k);
     LaneMask<N> bridge = ix.bridges();
     PairResultT<L> r;

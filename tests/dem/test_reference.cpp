@@ -14,6 +14,7 @@
 #include <random>
 
 #include "dem/engine.hpp"
+#include "dem/lees_edwards.hpp"
 
 using namespace ws::dem;
 
@@ -346,56 +347,98 @@ void expect_bitwise_equal(const std::vector<PairResult>& a, const std::vector<Pa
   }
 }
 
-/// Every vector level against the scalar reference path over `steps` steps, bitwise:
-/// positions, velocities, spins, the force and torque sums, the pair histories and (every
-/// 100th step) the pair results. Also checks that the run was not trivial.
-template <class Law>
-void expect_levels_bitwise(const Law& law, const Particles& start, const Periodicity& per, int steps,
-                           bool seam = false, const SmoothWalls& walls = kFloor) {
-  EngineSettings s = settings(), reference = settings();
+/// Pair q uses an image across the wedge's seam, or across the box's sliding boundary (iz != 0).
+bool across(const Pair& q, const Periodicity& /*wedge*/) { return q.image != 0; }
+bool across(const Pair& q, const LeesEdwards& /*box*/) {
+  int ix = 0, iy = 0, iz = 0;
+  LeesEdwards::digits(q.image, ix, iy, iz);
+  return iz != 0;
+}
+
+/// What a scene does between steps (the box's barostat): here nothing.
+struct Unchanged {
+  template <class E>
+  void operator()(E& /*engine*/) const {}
+};
+
+/// The run expect_levels_bitwise makes of each level, besides the law, start and boundary.
+struct LevelRun {
+  int steps = 1000;
+  bool seam = false;  ///< pairs across the seam (or the box's sliding boundary) must interact
+  SmoothWalls walls = kFloor;
+  EngineSettings engine = settings();
+  int threads = 1;  ///< of the runs on each level (the scalar reference runs on one); > 1: scalar and widest only
+};
+
+/// Both engines' particles (with the force and torque sums) and pair histories bit for bit.
+template <class E>
+void expect_same_state(const E& ref, const E& other) {
+  expect_bitwise_equal(ref.particles(), other.particles());
+  const Particles& x = ref.particles();
+  const Particles& y = other.particles();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ASSERT_EQ(std::memcmp(&x.force[i], &y.force[i], sizeof(Vec3)), 0) << i;
+    ASSERT_EQ(std::memcmp(&x.torque[i], &y.torque[i], sizeof(Vec3)), 0) << i;
+  }
+  const auto& hx = ref.neighbours().history;
+  const auto& hy = other.neighbours().history;
+  ASSERT_EQ(hx.size(), hy.size());
+  for (std::size_t q = 0; q < hx.size(); ++q) {
+    ASSERT_EQ(std::memcmp(&hx[q].xi, &hy[q].xi, sizeof(Vec3)), 0) << q;
+    ASSERT_EQ(hx[q].bridge, hy[q].bridge) << q;
+  }
+}
+
+/// Every vector level (on o.threads threads; on several, the scalar and the widest) against the scalar reference path (one thread)
+/// over o.steps steps, bitwise: positions, velocities, spins, the force and torque sums, the
+/// pair histories and (every 100th step) the pair results; between(engine) after each step
+/// of both. Also checks that the run was not trivial.
+template <class Law, class Boundary = Periodicity, class Between = Unchanged>
+void expect_levels_bitwise(const Law& law, const Particles& start, const Boundary& per, const LevelRun& o = {},
+                           Between between = {}) {
+  EngineSettings s = o.engine, reference = o.engine;
   reference.simd = simd::Level::Scalar;
-  for (simd::Level level : vector_levels()) {
+  std::vector<simd::Level> levels = vector_levels();
+  if (o.threads > 1) levels = {simd::Level::Scalar, simd::widest()};  // the threads' part is the levels' own
+  for (simd::Level level : levels) {
     SCOPED_TRACE(simd::name(level));
     s.simd = level;
-    Engine<Law> vector(law, start, per, walls, s);
-    ASSERT_EQ(vector.simd_level(), level);
-    Engine<Law> ref(law, start, per, walls, reference);
+    omp_set_num_threads(o.threads);
+    Engine<Law, Boundary> other(law, start, per, o.walls, s);
+    ASSERT_EQ(other.simd_level(), level);
+    omp_set_num_threads(1);
+    Engine<Law, Boundary> ref(law, start, per, o.walls, reference);
     ASSERT_EQ(ref.simd_level(), simd::Level::Scalar);
     std::size_t touching = 0, bridged = 0, seam_pairs = 0;  // summed over every 100th step
-    for (int k = 1; k <= steps; ++k) {
+    for (int k = 1; k <= o.steps; ++k) {
       const bool keep = k % 100 == 0;
+      omp_set_num_threads(1);
       ref.step(keep);
-      vector.step(keep);
+      between(ref);
+      omp_set_num_threads(o.threads);
+      other.step(keep);
+      between(other);
       if (!keep) continue;
-      expect_bitwise_equal(ref.results(), vector.results());
-      for (std::size_t q = 0; q < vector.results().size(); ++q) {
-        touching += vector.results()[q].touching;
-        bridged += vector.neighbours().history[q].bridge;
-        seam_pairs += vector.neighbours().pairs[q].image != 0 && vector.results()[q].interacting;
+      expect_bitwise_equal(ref.results(), other.results());
+      for (std::size_t q = 0; q < other.results().size(); ++q) {
+        touching += other.results()[q].touching;
+        bridged += other.neighbours().history[q].bridge;
+        seam_pairs += across(other.neighbours().pairs[q], per) && other.results()[q].interacting;
       }
     }
+    omp_set_num_threads(1);
     EXPECT_GT(touching, start.size() / 10) << "the particles touch";
     if (Law::AdhesionLaw::kActive) {
       EXPECT_GT(bridged, start.size() / 10) << "bridges formed";
     }
-    if (seam) {
+    if (o.seam) {
       EXPECT_GT(seam_pairs, 10u) << "pairs across the seam interact";
     }
-    EXPECT_GT(vector.neighbours().builds, 2u) << "the list was rebuilt during the run";
-    expect_bitwise_equal(ref.particles(), vector.particles());
-    const Particles& x = ref.particles();
-    const Particles& y = vector.particles();
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      ASSERT_EQ(std::memcmp(&x.force[i], &y.force[i], sizeof(Vec3)), 0) << i;
-      ASSERT_EQ(std::memcmp(&x.torque[i], &y.torque[i], sizeof(Vec3)), 0) << i;
+    if (o.threads > 1) {
+      EXPECT_GT(other.neighbours().pairs.size(), (Engine<Law, Boundary>::kParallelMin)) << "several threads ran";
     }
-    const auto& hx = ref.neighbours().history;
-    const auto& hy = vector.neighbours().history;
-    ASSERT_EQ(hx.size(), hy.size());
-    for (std::size_t q = 0; q < hx.size(); ++q) {
-      ASSERT_EQ(std::memcmp(&hx[q].xi, &hy[q].xi, sizeof(Vec3)), 0) << q;
-      ASSERT_EQ(hx[q].bridge, hy[q].bridge) << q;
-    }
+    EXPECT_GT(other.neighbours().builds, 2u) << "the list was rebuilt during the run";
+    expect_same_state(ref, other);
   }
 }
 }  // namespace
@@ -413,32 +456,96 @@ TEST(Reference, EveryVectorLevelIsBitwiseTheScalarPathOver1000Steps) {
   scaled.adhesion.size_scaled = true;
   {
     SCOPED_TRACE("liquid block");
-    expect_levels_bitwise(kLaw, block, Periodicity(), 1000);
+    expect_levels_bitwise(kLaw, block, Periodicity());
   }
   {
     SCOPED_TRACE("dry block");
-    expect_levels_bitwise(kDry, block, Periodicity(), 1000);
+    expect_levels_bitwise(kDry, block, Periodicity());
   }
   {
     SCOPED_TRACE("linear block");
-    expect_levels_bitwise(kLinear, block, Periodicity(), 1000);
+    expect_levels_bitwise(kLinear, block, Periodicity());
   }
   {
     SCOPED_TRACE("linear size-scaled block");
-    expect_levels_bitwise(scaled, block, Periodicity(), 1000);
+    expect_levels_bitwise(scaled, block, Periodicity());
   }
   {
     SCOPED_TRACE("liquid column");
-    expect_levels_bitwise(kLaw, col, Periodicity(), 1000);
+    expect_levels_bitwise(kLaw, col, Periodicity());
   }
   {
     SCOPED_TRACE("liquid wedge");
-    expect_levels_bitwise(kLaw, in_wedge, wedge, 1000, true, around);
+    expect_levels_bitwise(kLaw, in_wedge, wedge, {.seam = true, .walls = around});
   }
   {
     SCOPED_TRACE("dry wedge");
-    expect_levels_bitwise(kDry, in_wedge, wedge, 1000, true, around);
+    expect_levels_bitwise(kDry, in_wedge, wedge, {.seam = true, .walls = around});
   }
+}
+
+namespace {
+/// A sheared box of 1331 particles: the dense block's jittered lattice (about 2 pairs per
+/// particle dry, 3 liquid: the pair loop runs on two threads) centred in a periodic cube, on
+/// the profile u_x = 10/s z with the block's random velocities about it. Pairs cross every
+/// face, the sliding one included, whose images move at 0.24 m/s and drift by half the skin
+/// in 21 steps.
+Particles sheared_box(unsigned seed, LeesEdwards& box) {
+  const std::size_t row = 11;
+  const double cell = 2.2e-3, side = static_cast<double>(row) * cell;
+  box = LeesEdwards(side, side, side, 10.0);
+  Particles p = lattice(row * row * row, seed, {cell, 0.05e-3, 0.9e-3, 0.15e-3, 0.5, row});
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.pos[i] -= Vec3{0.5 * side, 0.5 * side, 0.5 * side};
+    p.vel[i] += box.profile(p.pos[i]);
+  }
+  return p;
+}
+
+/// The box's barostat step (scene::barostat_step, E56) at a fixed rate: the height and
+/// every particle's z scaled by 1 - 2e-6 (the images' shifts change every step).
+struct Compress {
+  template <class E>
+  void operator()(E& e) const {
+    const double f = 1.0 - 2e-6;
+    e.boundary().set_height(e.periodicity().lz() * f);
+    for (auto& x : e.particles().pos) x.z *= f;
+  }
+};
+
+/// Each law in the sheared box, every level on `threads` threads against the scalar path.
+void expect_box_levels_bitwise(int threads) {
+  LeesEdwards box;
+  const Particles start = sheared_box(12, box);
+  EngineSettings s = settings();
+  s.gravity = {};
+  s.sort = false;  // as the shear box runs (engine_settings)
+  const LevelRun run{.seam = true, .walls = {}, .engine = s, .threads = threads};
+  {
+    SCOPED_TRACE("liquid box");
+    expect_levels_bitwise(kLaw, start, box, run, Compress{});
+  }
+  {
+    SCOPED_TRACE("dry box");
+    expect_levels_bitwise(kDry, start, box, run, Compress{});
+  }
+  {
+    SCOPED_TRACE("linear box");
+    expect_levels_bitwise(kLinear, start, box, run, Compress{});
+  }
+}
+}  // namespace
+
+TEST(Reference, EveryVectorLevelIsBitwiseTheScalarPathInTheShearBox) {
+  // The Lees-Edwards images are translations with a velocity jump (no rotation): the lane
+  // kernels' image maps for them, on one thread, 1000 steps.
+  expect_box_levels_bitwise(1);
+}
+
+TEST(Reference, ShearBoxOnTwoThreadsIsBitwiseTheScalarPathOnOne) {
+  // The same on two threads (the ordered scatter's deferred shares): the scalar path and the
+  // widest level.
+  expect_box_levels_bitwise(2);
 }
 
 TEST(Reference, VectorPathThreadCountDoesNotMatterBitwise) {
