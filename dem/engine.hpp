@@ -123,11 +123,23 @@ class Engine {
   double time() const { return t_; }
   std::uint64_t steps() const { return steps_; }
   EngineSettings& settings() { return s_; }
+  /// step()'s visitor: nothing.
+  struct NoVisit {
+    void operator()(const Pair& /*q*/, const PairResult& /*r*/) const {}
+  };
+
   /// One velocity-Verlet step; keep_results: store the per-pair results (for results(),
   /// stats(); costs time, so the time loop asks only on output steps). Two passes over the
   /// particles: half kick, drift, walls placed, rebuild check and force sums cleared in the
   /// first; the force sums finished and the second half kick in the second.
-  void step(bool keep_results = true) {
+  void step(bool keep_results = true) { step(keep_results, NoVisit{}); }
+
+  /// The same, and visit(pair, result) for every interacting pair, in pair order: on one
+  /// thread as the pairs are evaluated (their results need not be stored), on several from
+  /// the stored results after the pair loop. A sum that visit forms is therefore the same
+  /// bits for any thread count and level, and those of a pass over results() after the step.
+  template <class Visit>
+  void step(bool keep_results, Visit&& visit) {
     const double dt = s_.dt;
     const std::size_t n = p_.size();
     t_ += dt;
@@ -151,7 +163,7 @@ class Engine {
       if (kind != Kind::Fixed && tracked && nl_.moved_too_far(i, p_.pos[i])) moved = 1;
     }
     if (!tracked || moved || per_.stale(s_.skin)) rebuild();
-    forces(keep_results, true);
+    forces(keep_results, true, visit);
   }
 
   /// nsteps steps; the pair results are kept for the last one.
@@ -202,13 +214,15 @@ class Engine {
   void compute_forces(bool keep_results = true) {
     std::fill(p_.force.begin(), p_.force.end(), Vec3{});
     std::fill(p_.torque.begin(), p_.torque.end(), Vec3{});
-    forces(keep_results, false);
+    NoVisit none;
+    forces(keep_results, false, none);
   }
 
  private:
   /// Pair forces summed onto the particles, whose force and torque sums must be zero on
-  /// entry; kick: the second half kick of velocity Verlet in the same pass.
-  void forces(bool keep_results, bool kick) {
+  /// entry; kick: the second half kick of velocity Verlet in the same pass; visit: step()'s.
+  template <class Visit>
+  void forces(bool keep_results, bool kick, Visit& visit) {
     const std::size_t npairs = nl_.pairs.size();
     const int threads = npairs > kParallelMin ? omp_get_max_threads() : 1;
     if constexpr (std::is_same_v<Boundary, LeesEdwards>) {
@@ -217,13 +231,21 @@ class Engine {
         jumps_ = per_.velocity_jumps();
       }
     }
-    if (threads > 1 && !s_.deterministic) {
-      keep_results ? buffered_scatter<true>(threads, kick) : buffered_scatter<false>(threads, kick);
-    } else {
-      const auto parts = static_cast<std::size_t>(threads);
-      keep_results ? ordered_scatter<true>(parts, kick) : ordered_scatter<false>(parts, kick);
+    if (threads == 1) {
+      keep_results ? scatter_all<true>(kick, visit) : scatter_all<false>(kick, visit);
+      results_valid_ = keep_results;
+      return;
     }
-    results_valid_ = keep_results;
+    constexpr bool visits = !std::is_same_v<std::remove_cvref_t<Visit>, NoVisit>;
+    const bool keep = keep_results || visits;  // several threads: the visits read the stored results
+    const auto parts = static_cast<std::size_t>(threads);
+    if (!s_.deterministic) keep ? buffered_scatter<true>(threads, kick) : buffered_scatter<false>(threads, kick);
+    else keep ? ordered_scatter<true>(parts, kick) : ordered_scatter<false>(parts, kick);
+    if constexpr (visits) {
+      for (std::size_t k = 0; k < npairs; ++k)
+        if (results_[k].interacting) visit(nl_.pairs[k], results_[k]);
+    }
+    results_valid_ = keep;
   }
 
   /// Pair k's force, torques and flags into `out` (b's image mapped into a's frame). law
@@ -417,12 +439,6 @@ class Engine {
   /// seam pairs, which join the two faces of the wedge) defer anything.
   template <bool Keep>
   void ordered_scatter(std::size_t parts, bool kick) {
-    const std::size_t n = p_.size();
-    if (parts == 1) {  // one range owns every particle: a plain scatter, nothing deferred
-      scatter_range<Keep>(0, nl_.pairs.size(), p_.force.data(), p_.torque.data());
-      for (std::size_t i = 0; i < n; ++i) finish_particle(i, p_.force[i], p_.torque[i], kick);
-      return;
-    }
     if (partition_parts_ != parts || !partition_balanced_) partition(parts, true);
 #pragma omp parallel num_threads(static_cast<int>(parts))
     {
@@ -481,16 +497,25 @@ class Engine {
     }
   }
 
-  /// Pairs [k0, k1) evaluated and both shares added to f, t as they go (Keep: the results
-  /// stored too).
-  template <bool Keep>
-  void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t) {
+  /// One thread (the one range owns every particle: a plain scatter, nothing deferred): every
+  /// pair evaluated, its shares added and visited, then every particle finished.
+  template <bool Keep, class Visit>
+  void scatter_all(bool kick, Visit& visit) {
+    scatter_range<Keep>(0, nl_.pairs.size(), p_.force.data(), p_.torque.data(), visit);
+    for (std::size_t i = 0; i < p_.size(); ++i) finish_particle(i, p_.force[i], p_.torque[i], kick);
+  }
+
+  /// Pairs [k0, k1) evaluated and both shares added to f, t as they go, visit(pair, result)
+  /// called for each interacting one (Keep: the results stored too).
+  template <bool Keep, class Visit = NoVisit>
+  void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t, Visit&& visit = {}) {
     evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
       if constexpr (Keep) results_[k] = res;
       if (!res.interacting) return;
       const Pair& q = nl_.pairs[k];
       add_a(res, f[q.a], t[q.a]);
       add_b(res, q.image, f[q.b], t[q.b]);
+      visit(q, res);
     });
   }
 

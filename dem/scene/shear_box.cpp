@@ -419,10 +419,14 @@ RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams
       write_box_checkpoint(s, ckpt, fp, clock);
       return report_stop(sig, opts, e.time(), e.steps(), bp.steps);
     }
-    e.step(true);  // the barostat reads the stress of every step
-    const BoxStress st = box_stress(e);
+    // The barostat reads the stress of every step, summed as the pairs are evaluated; the pair
+    // results are kept for the time series' rows only.
+    const bool row = (e.steps() + 1) % bp.every_ts == 0;
+    ContactStress contact(e.particles(), e.periodicity());
+    e.step(row, contact);
+    const BoxStress st = box_stress(e, contact);
     const std::uint64_t k = e.steps();
-    if (k % bp.every_ts == 0) {
+    if (row) {
       record_box_row(e, st, sp, s.ts);
       guarded();
     }

@@ -43,31 +43,53 @@ struct BoxStress {
 double mean_pressure(const Sym3& s);
 double shear_invariant(const Sym3& s);
 
-/// E55: contact part sum f_a (x) (x_a - image of x_b) over interacting pairs (the branch
-/// across the sliding images), kinetic part sum m v' (x) v' about the profile, over V.
+/// w a (x) b, symmetrised, added to s.
+inline void add_outer(Sym3& s, const Vec3& a, const Vec3& b, double w) {
+  s[0] += w * a.x * b.x;
+  s[1] += w * a.y * b.y;
+  s[2] += w * a.z * b.z;
+  s[3] += w * 0.5 * (a.x * b.y + a.y * b.x);
+  s[4] += w * 0.5 * (a.x * b.z + a.z * b.x);
+  s[5] += w * 0.5 * (a.y * b.z + a.z * b.y);
+}
+
+/// E55's contact part before the division by V: sum f_a (x) (x_a - image of x_b) over the
+/// interacting pairs in pair order (the branch across the sliding images), one pair per
+/// call. A visitor of Engine::step (the sum formed in the pair loop) or of the stored
+/// results (box_stress(e)): the same bits. The images' shifts are read at the first pair
+/// (the boundary moves at the start of a step and at a rebuild, never during the pair loop).
+class ContactStress {
+ public:
+  ContactStress(const Particles& p, const LeesEdwards& box) : p_(p), box_(box) {}
+  WS_HOT_INLINE void operator()(const Pair& q, const PairResult& r) {
+    if (!ready_) {
+      shifts_ = box_.shifts();
+      ready_ = true;
+    }
+    const Vec3 image = p_.pos[q.b] + shifts_[static_cast<std::size_t>(q.image + LeesEdwards::kMaxCode)];
+    add_outer(sum_, r.force, p_.pos[q.a] - image, 1.0);  // image_point(q.image, x_b)
+  }
+  const Sym3& sum() const { return sum_; }
+
+ private:
+  const Particles& p_;
+  const LeesEdwards& box_;
+  LeesEdwards::Table shifts_{};
+  bool ready_ = false;
+  Sym3 sum_{};
+};
+
+/// E55 of the last step: the contact part summed by `contact` over its pairs, the kinetic part
+/// sum m v' (x) v' about the profile, both over V.
 template <class Law>
-BoxStress box_stress(const Engine<Law, LeesEdwards>& e) {
+BoxStress box_stress(const Engine<Law, LeesEdwards>& e, const ContactStress& contact) {
   BoxStress st;
   const auto& p = e.particles();
-  const auto& nl = e.neighbours();
-  const auto& res = e.results();
   const LeesEdwards& box = e.periodicity();
-  auto add = [](Sym3& s, const Vec3& a, const Vec3& b, double w) {
-    s[0] += w * a.x * b.x;
-    s[1] += w * a.y * b.y;
-    s[2] += w * a.z * b.z;
-    s[3] += w * 0.5 * (a.x * b.y + a.y * b.x);
-    s[4] += w * 0.5 * (a.x * b.z + a.z * b.x);
-    s[5] += w * 0.5 * (a.y * b.z + a.z * b.y);
-  };
-  for (std::size_t k = 0; k < nl.pairs.size(); ++k) {
-    if (!res[k].interacting) continue;
-    const Pair& q = nl.pairs[k];
-    add(st.contact, res[k].force, p.pos[q.a] - box.image_point(q.image, p.pos[q.b]), 1.0);
-  }
+  st.contact = contact.sum();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3 v = p.vel[i] - box.profile(p.pos[i]);
-    add(st.kinetic, v, v, p.mass[i]);
+    add_outer(st.kinetic, v, v, p.mass[i]);
   }
   const double inv_v = 1.0 / box.volume();
   for (std::size_t i = 0; i < 6; ++i) {
@@ -75,6 +97,17 @@ BoxStress box_stress(const Engine<Law, LeesEdwards>& e) {
     st.kinetic[i] *= inv_v;
   }
   return st;
+}
+
+/// E55 of the last step from its stored pair results (a step that kept them).
+template <class Law>
+BoxStress box_stress(const Engine<Law, LeesEdwards>& e) {
+  ContactStress contact(e.particles(), e.periodicity());
+  const auto& res = e.results();
+  const auto& pairs = e.neighbours().pairs;
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (res[k].interacting) contact(pairs[k], res[k]);
+  return box_stress(e, contact);
 }
 
 /// E56: one barostat step of length dt: the height scaled by 1 + rate dt about z = 0, with

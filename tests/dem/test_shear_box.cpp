@@ -5,6 +5,7 @@
 // point, the dry box's mu_eff as a regression, a stopped run resumed bitwise, bad keys.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include "common/error.hpp"
 #include "common/h5.hpp"
 #include "common/scene_schema.hpp"
+#include "dem/contact/dispatch.hpp"
 #include "dem/scene/shear_box.hpp"
 #include "scene_fixture.hpp"
 
@@ -197,6 +199,113 @@ TEST(ShearBox, StoppedRunResumesBitwise) {
         ASSERT_EQ(std::memcmp(&va[i], &vb[i], sizeof(double)), 0) << group << "/" << name << "[" << i << "]";
     }
   }
+}
+
+namespace {
+/// Two box run files bit for bit: every dataset of the time series and the final state, every
+/// attribute of the steady means.
+void expect_same_box_bits(const fs::path& a, const fs::path& b) {
+  ws::h5::Reader ra(a), rb(b);
+  for (const char* group : {"timeseries", "final"}) {
+    const auto ga = ra.root().open_group(group), gb = rb.root().open_group(group);
+    ASSERT_EQ(ga.dataset_names(), gb.dataset_names()) << group;
+    for (const std::string& name : ga.dataset_names()) {
+      const auto va = ga.read(name), vb = gb.read(name);
+      ASSERT_EQ(va.size(), vb.size()) << group << "/" << name;
+      ASSERT_EQ(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)), 0) << group << "/" << name;
+    }
+  }
+  const auto sa = ra.root().open_group("steady"), sb = rb.root().open_group("steady");
+  ASSERT_EQ(sa.attr_names(), sb.attr_names());
+  for (const std::string& name : sa.attr_names()) {
+    if (name == "description" || name.ends_with("_unit")) continue;
+    if (name.ends_with("_plateau")) {
+      EXPECT_EQ(sa.attr_bool(name), sb.attr_bool(name)) << name;
+    } else if (name == "n_rows") {
+      EXPECT_EQ(sa.attr_int(name), sb.attr_int(name));
+    } else {
+      const double x = sa.attr_real(name), y = sb.attr_real(name);
+      EXPECT_EQ(std::memcmp(&x, &y, sizeof(double)), 0) << name << ": " << x << " " << y;
+    }
+  }
+}
+
+/// A pair-loop level for the scenes (WETSHEAR_SIMD) while it lives.
+struct SimdLevel {
+  explicit SimdLevel(ws::dem::simd::Level l) { ::setenv("WETSHEAR_SIMD", ws::dem::simd::name(l), 1); }
+  ~SimdLevel() { ::unsetenv("WETSHEAR_SIMD"); }
+  SimdLevel(const SimdLevel&) = delete;
+  SimdLevel& operator=(const SimdLevel&) = delete;
+};
+}  // namespace
+
+TEST(ShearBox, EveryLevelAndTwoThreadsGiveTheScalarRunBitwise) {
+  // 1000 liquid-bridged particles compressed fast (about 3 pairs per particle: above the
+  // engine's threading threshold): the run file of the scalar path on one thread, and of
+  // every vector level on one thread and the widest on two (the barostat reads the stress
+  // summed in the pair loop on one thread, from the stored pair results on two). The
+  // engine's tests (Reference.*ShearBox*) check each law.
+  const fs::path dir = ws::dem::test::scratch_dir("box_levels");
+  using ws::dem::simd::Level;
+  for (const char* model : {"liquid"}) {
+    SCOPED_TRACE(model);
+    const std::vector<std::string> keys = {"box.n_particles=1000",    "box.barostat_time=5",
+                                           "box.solid_fraction_start=0.4", "box.strain=0.4",
+                                           "box.strain_steady=0.2",   std::string("contact.model=") + model};
+    scene::RunOptions ro;
+    ro.progress = false;
+    auto run = [&](Level level, int threads, const std::string& name) {
+      const SimdLevel env(level);
+      std::vector<std::string> k = keys;
+      k.push_back("run.threads=" + std::to_string(threads));
+      ro.out = dir / (std::string(model) + "_" + name + ".h5");
+      EXPECT_EQ(scene::run_shear_box(box_cfg(k), ro), scene::RunStatus::Complete);
+      return ro.out;
+    };
+    const fs::path ref = run(Level::Scalar, 1, "scalar");
+    ws::h5::Reader r(ref);
+    EXPECT_GT(r.root().open_group("steady").attr_real("coordination"), 1.0) << "a dense, sheared box";
+    for (Level level : {Level::SSE2, Level::AVX2, Level::AVX512}) {
+      if (!ws::dem::simd::supported(level)) continue;
+      SCOPED_TRACE(ws::dem::simd::name(level));
+      expect_same_box_bits(ref, run(level, 1, ws::dem::simd::name(level)));
+    }
+    SCOPED_TRACE("two threads");
+    expect_same_box_bits(ref, run(ws::dem::simd::widest(), 2, "two_threads"));
+  }
+}
+
+TEST(ShearBox, StressSummedInThePairLoopIsTheStoredResultsSum) {
+  // box_stress(e, contact) with the contact part visited during the step, against
+  // box_stress(e) over the stored results, bit for bit, on one and two threads.
+  const double d = 2e-3, k = 120.0, a = 0.97 * d, dt = 1e-6;
+  const int m = 12;  // 1728 particles, 5184 pairs: two threads run the pair loop
+  const double side = m * a;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  LeesEdwards box(LeesEdwards::State{side, side, side, 50.0, 0.0, 0.0, side});
+  Particles p;
+  for (int iz = 0; iz < m; ++iz)
+    for (int iy = 0; iy < m; ++iy)
+      for (int ix = 0; ix < m; ++ix) {
+        const Vec3 x{(ix + 0.5) * a - 0.5 * side, (iy + 0.5) * a - 0.5 * side, (iz + 0.5) * a - 0.5 * side};
+        const std::size_t i = p.add(x + Vec3{0.02 * d * u(rng), 0.02 * d * u(rng), 0.02 * d * u(rng)}, 0.5 * d, kRho);
+        p.vel[i] = box.profile(p.pos[i]) + Vec3{0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng)};
+      }
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    omp_set_num_threads(threads);
+    Engine<DryContact, LeesEdwards> e(DryContact{{k, 1e-4}, {k, 1e-4, 0.3}, {}}, p, box, {}, settings(dt, 0.05 * d));
+    ASSERT_GT(e.neighbours().pairs.size(), (Engine<DryContact, LeesEdwards>::kParallelMin));
+    for (int step = 0; step < 50; ++step) {
+      scene::ContactStress contact(e.particles(), e.periodicity());
+      e.step(true, contact);
+      const scene::BoxStress visited = scene::box_stress(e, contact), stored = scene::box_stress(e);
+      ASSERT_EQ(std::memcmp(&visited, &stored, sizeof(scene::BoxStress)), 0) << step;
+      ASSERT_NE(visited.contact[4], 0.0);
+    }
+  }
+  omp_set_num_threads(1);
 }
 
 TEST(ShearBox, BadKeysAreRefusedWithTheirNames) {
