@@ -66,57 +66,101 @@ void NeighbourList::build(Particles& p, LeesEdwards& box) {
   build_seconds += omp_get_wtime() - t_start;
 }
 
+namespace {
+/// The box's cells for the neighbour search: at least cut_max / kSpan wide, periodic in x and
+/// y; z is crossed by the images iz, not by the cells.
+struct BoxCells {
+  /// Cells per cut: the (2 kSpan + 1)^3 cells around a point cover every particle within
+  /// cut_max of it. 2: about half the volume (and candidates) of 3^3 cells at least cut_max wide.
+  static constexpr int kSpan = 2;
+  std::array<double, 3> len{};
+  std::array<int, 3> n{};
+  BoxCells(const LeesEdwards& box, double cut_max) : len{box.lx(), box.ly(), box.lz()} {
+    for (std::size_t d = 0; d < 3; ++d) n[d] = std::max(1, static_cast<int>(std::floor(len[d] * kSpan / cut_max)));
+  }
+  int coord(double v, std::size_t d) const {
+    return std::clamp(static_cast<int>(std::floor((v / len[d] + 0.5) * n[d])), 0, n[d] - 1);
+  }
+  std::uint32_t index(int cx, int cy, int cz) const { return static_cast<std::uint32_t>((cz * n[1] + cy) * n[0] + cx); }
+  std::size_t count() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
+  /// The cells c - kSpan .. c + kSpan modulo n[d], each once, as at most two runs of
+  /// consecutive cells [lo, hi] (a run along x is one range of the sorted particles); returns how many.
+  using Runs = std::array<std::array<int, 2>, 2>;
+  int runs(int c, std::size_t d, Runs& out) const {
+    const int nn = n[d], lo = c - kSpan, hi = c + kSpan;
+    if (nn <= 2 * kSpan + 1) {  // the whole row
+      out[0] = {0, nn - 1};
+      return 1;
+    }
+    if (lo < 0 || hi >= nn) {
+      out[0] = {std::max(lo, 0), std::min(hi, nn - 1)};
+      out[1] = lo < 0 ? std::array<int, 2>{lo + nn, nn - 1} : std::array<int, 2>{0, hi - nn};
+      return 2;
+    }
+    out[0] = {lo, hi};
+    return 1;
+  }
+};
+}  // namespace
+
 void NeighbourList::find_box_pairs(const Particles& p, const LeesEdwards& box, double reach, double cut_max) {
-  // 2. Cells at least cut_max wide, periodic in x and y; z is crossed by the images iz.
+  // 2. The particles sorted by cell (BoxCells).
   const std::size_t n = p.size();
-  const std::array<double, 3> len{box.lx(), box.ly(), box.lz()};
-  std::array<int, 3> nc{};
-  for (std::size_t d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>(std::floor(len[d] / cut_max)));
-  auto coord = [&](double v, std::size_t d) {
-    return std::clamp(static_cast<int>(std::floor((v / len[d] + 0.5) * nc[d])), 0, nc[d] - 1);
-  };
-  auto cell_index = [&](int cx, int cy, int cz) { return static_cast<std::uint32_t>((cz * nc[1] + cy) * nc[0] + cx); };
+  const BoxCells cells(box, cut_max);
+  const auto& len = cells.len;
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    cell_of_[i] = cell_index(coord(p.pos[i].x, 0), coord(p.pos[i].y, 1), coord(p.pos[i].z, 2));
-  sort_by_cell(static_cast<std::size_t>(nc[0]) * nc[1] * nc[2]);
+    cell_of_[i] = cells.index(cells.coord(p.pos[i].x, 0), cells.coord(p.pos[i].y, 1), cells.coord(p.pos[i].z, 2));
+  sort_by_cell(cells.count());
 
   // 3. Pairs: for each a and each iz, the point q = x_a - (iz delta, 0, iz Lz) is searched
   //    among the particles of the box; b near q means b's image (ix, iy, iz) near a. Each
-  //    pair is found from both partners and kept from the one with the smaller index.
+  //    pair is found from both partners and kept from the one with the smaller index. The
+  //    test of a candidate b is norm2(x_a - image_point(c, x_b)) < cut^2, c's shift from a
+  //    table; before it, the branch's z and y components alone (those of image c, whatever
+  //    ix): norm2 is at least each one's square (rounding is monotone), so a square at or
+  //    above cut^2 rejects exactly the pairs the whole test would, before the divisions.
   pairs.clear();
-  auto wrapped_range = [&](int c, int nn, std::array<int, 3>& out) {  // distinct cells c-1..c+1 mod nn
-    int m = 0;
-    for (int dc = -1; dc <= 1; ++dc) {
-      const int cc = ((c + dc) % nn + nn) % nn;
-      if (std::find(out.begin(), out.begin() + m, cc) == out.begin() + m) out[static_cast<std::size_t>(m++)] = cc;
-    }
-    return m;
-  };
+  const LeesEdwards::Table shift = box.shifts();
+  constexpr int span = BoxCells::kSpan;
   for (std::uint32_t a = 0; a < n; ++a) {
+    const Vec3 xa = p.pos[a];
+    const bool a_free = p.is_free(a);
     for (int iz = -1; iz <= 1; ++iz) {
-      Vec3 q = p.pos[a];
+      Vec3 q = xa;
       q.x -= iz * box.offset();
       q.z -= iz * box.lz();
       if (q.z < -0.5 * len[2] - cut_max || q.z >= 0.5 * len[2] + cut_max) continue;
       const double qx = q.x - len[0] * std::floor(q.x / len[0] + 0.5);
-      std::array<int, 3> xs{}, ys{};
-      const int mx = wrapped_range(coord(qx, 0), nc[0], xs), my = wrapped_range(coord(q.y, 1), nc[1], ys);
-      const int cz = coord(q.z, 2);
-      for (int z = std::max(0, cz - 1); z <= std::min(nc[2] - 1, cz + 1); ++z)
+      BoxCells::Runs xs{}, ys{};
+      const int mx = cells.runs(cells.coord(qx, 0), 0, xs), my = cells.runs(cells.coord(q.y, 1), 1, ys);
+      const int cz = cells.coord(q.z, 2);
+      const double sz = shift[static_cast<std::size_t>(LeesEdwards::code(0, 0, iz) + LeesEdwards::kMaxCode)].z;
+      for (int z = std::max(0, cz - span); z <= std::min(cells.n[2] - 1, cz + span); ++z)
         for (int j = 0; j < my; ++j)
-          for (int i = 0; i < mx; ++i) {
-            const std::uint32_t ci = cell_index(xs[static_cast<std::size_t>(i)], ys[static_cast<std::size_t>(j)], z);
-            for (std::uint32_t k = cell_start_[ci]; k < cell_start_[ci + 1]; ++k) {
-              const std::uint32_t b = order_[k];
-              if (b <= a || (!p.is_free(a) && !p.is_free(b))) continue;
-              const double kx = std::round((q.x - p.pos[b].x) / len[0]), ky = std::round((q.y - p.pos[b].y) / len[1]);
-              if (std::abs(kx) > 1.0 || std::abs(ky) > 1.0) continue;
-              const int c = LeesEdwards::code(static_cast<int>(kx), static_cast<int>(ky), iz);
-              const double cut = p.radius[a] + p.radius[b] + reach;
-              if (norm2(p.pos[a] - box.image_point(c, p.pos[b])) < cut * cut) pairs.push_back(oriented(p, a, b, c));
+          for (int y = ys[static_cast<std::size_t>(j)][0]; y <= ys[static_cast<std::size_t>(j)][1]; ++y)
+            for (int i = 0; i < mx; ++i) {
+              const auto& run = xs[static_cast<std::size_t>(i)];
+              const std::uint32_t end = cell_start_[cells.index(run[1], y, z) + 1];
+              for (std::uint32_t k = cell_start_[cells.index(run[0], y, z)]; k < end; ++k) {
+                const std::uint32_t b = order_[k];
+                if (b <= a || (!a_free && !p.is_free(b))) continue;
+                const Vec3 xb = p.pos[b];
+                const double cut = p.radius[a] + p.radius[b] + reach, cut2 = cut * cut;
+                const double dz = xa.z - (xb.z + sz);
+                if (dz * dz >= cut2) continue;
+                const double ky = std::round((q.y - xb.y) / len[1]);
+                if (std::abs(ky) > 1.0) continue;
+                const int c0 = LeesEdwards::code(0, static_cast<int>(ky), iz);
+                const double dy = xa.y - (xb.y + shift[static_cast<std::size_t>(c0 + LeesEdwards::kMaxCode)].y);
+                if (dy * dy >= cut2) continue;
+                const double kx = std::round((q.x - xb.x) / len[0]);
+                if (std::abs(kx) > 1.0) continue;
+                const int c = c0 + static_cast<int>(kx);
+                if (norm2(xa - (xb + shift[static_cast<std::size_t>(c + LeesEdwards::kMaxCode)])) < cut2)
+                  pairs.push_back(oriented(p, a, b, c));
+              }
             }
-          }
     }
   }
   std::sort(pairs.begin(), pairs.end(),
