@@ -430,7 +430,7 @@ class Engine {
     partition_balanced_ = balance;
   }
 
-  /// Deterministic, any number of threads: the pairs are cut into `parts` contiguous
+  /// Deterministic, several threads (one: scatter_all): the pairs are cut into `parts` contiguous
   /// ranges, one per thread. A range adds each pair's shares straight into the sums of the
   /// particles it owns, in pair order; a share for a particle owned by an earlier range is
   /// left in results_ and added after the barrier, in pair order. Every particle's sum is

@@ -367,7 +367,9 @@ struct LevelRun {
   bool seam = false;  ///< pairs across the seam (or the box's sliding boundary) must interact
   SmoothWalls walls = kFloor;
   EngineSettings engine = settings();
-  int threads = 1;  ///< of the runs on each level (the scalar reference runs on one); > 1: scalar and widest only
+  /// Of the runs on each level (the scalar reference runs on one); above one, the scalar and
+  /// the widest level only.
+  int threads = 1;
 };
 
 /// Both engines' particles (with the force and torque sums) and pair histories bit for bit.
@@ -389,10 +391,11 @@ void expect_same_state(const E& ref, const E& other) {
   }
 }
 
-/// Every vector level (on o.threads threads; on several, the scalar and the widest) against the scalar reference path (one thread)
-/// over o.steps steps, bitwise: positions, velocities, spins, the force and torque sums, the
-/// pair histories and (every 100th step) the pair results; between(engine) after each step
-/// of both. Also checks that the run was not trivial.
+/// Every vector level on o.threads threads (on several: the scalar and the widest level)
+/// against the scalar reference path on one, over o.steps steps, bitwise: positions,
+/// velocities, spins, the force and torque sums, the pair histories and (every 100th step)
+/// the pair results; between(engine) after each step of both. Also checks that the run was
+/// not trivial.
 template <class Law, class Boundary = Periodicity, class Between = Unchanged>
 void expect_levels_bitwise(const Law& law, const Particles& start, const Boundary& per, const LevelRun& o = {},
                            Between between = {}) {
