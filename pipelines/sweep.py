@@ -299,8 +299,8 @@ def box_estimate(bin_dir, scene, box_runs):
         steps.append(p["steps"])
     n = "/".join(str(x) for x in sorted(particles))
     return (f"estimate: {len(box_runs)} box runs, {n} particles, {min(steps)} to {max(steps)} steps, at the box's "
-            f"measured {1 / rate(1, box=True):.2g} CPU s per particle-step (docs/shear-box.md; dry, one thread: "
-            f"liquid bridges cost more) = {cpu:.0f} CPU s ({cpu / 3600:.2f} CPU h, {cpu / 3600 / 2:.2f} h on 2 cores); no fill")
+            f"measured {1 / rate(1, box=True):.2g} CPU s per particle-step (docs/shear-box.md; liquid, one thread: "
+            f"the dry box costs less) = {cpu:.0f} CPU s ({cpu / 3600:.2f} CPU h, {cpu / 3600 / 2:.2f} h on 2 cores); no fill")
 
 
 SLURM_MK = [

@@ -34,10 +34,10 @@ import time
 # model (docs/performance.md, "Against the targets of issue 8"), and the two-thread speed-up.
 RATE_ONE_THREAD = 5.67e6
 SPEEDUP_TWO_THREADS = 1.78
-# The shear box (docs/shear-box.md, "Cost"): 3.9e-7 CPU s per particle-step on one thread, dry, at
-# 1000 and 4000 particles (the barostat reads the stress every step, so every step keeps its pair
-# results); the two-thread speed-up is taken from the ring's, not measured for the box.
-BOX_RATE_ONE_THREAD = 1 / 3.9e-7
+# The shear box (docs/shear-box.md, "Cost"): 3.4e-7 CPU s per particle-step on one thread with liquid
+# bridges, the slower model (dry 2.3e-7), 1000 particles on box-default; the two-thread speed-up is
+# taken from the ring's, not measured for the box.
+BOX_RATE_ONE_THREAD = 1 / 3.4e-7
 EXIT_INTERRUPTED = 75   # wetshear-dem run stopped by SIGTERM/SIGINT: the same command goes on (dem/scene/run.hpp)
 SIGNAL_MARGIN_S = 180   # --signal=TERM@: Slurm signals up to 60 s early; the checkpoint takes seconds
 STARTUP_S = 60          # per job: loading the packing, writing the run file

@@ -89,7 +89,7 @@ check(cost is not None and abs(1 / float(cost.group(1)) - launch.BOX_RATE_ONE_TH
 box = {"scene": "shear-box", "free": 200, "wall": 0, "particles_from": "box.n_particles", "steps": 10**6,
        "fill_free": 0, "fill_steps_max": 0, "threads": 1, "checkpoint_interval_s": 600}
 rb = launch.request(box, "box", 1.5, None, 2)
-check(abs(rb["compute_s"] - 200 * 10**6 * 3.9e-7) < 1e-6, f"box run: 200 x 1e6 particle-steps at 3.9e-7 s each "
+check(abs(rb["compute_s"] - 200 * 10**6 * 3.4e-7) < 1e-6, f"box run: 200 x 1e6 particle-steps at 3.4e-7 s each "
       f"({rb['compute_s']:.0f} s)")
 rb["kind"] = "box"
 bs = launch.job_script("ws-b", ["/b/wetshear-dem", "run", "--out", "/r/b.h5"], rb, "/r/b.log", "/src")
