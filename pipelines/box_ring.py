@@ -95,14 +95,14 @@ def point(box_dir, ring_dir, r):
 
 def predict(a, laws, ring_dir, p, tag):
     """The ring's measured net torque against the continuum prediction from LAWS (the ring run's
-    own density profile); cached in OUT/pred."""
-    os.makedirs(os.path.join(a.out, "pred"), exist_ok=True)
-    out = os.path.join(a.out, "pred", f"{p['name']}.{tag}.json")
-    if not os.path.exists(out) or os.path.getmtime(out) < os.path.getmtime(laws):
+    own density profile); kept in BOX/box-vs-ring/ and made again when an input is newer."""
+    os.makedirs(os.path.join(a.box, "box-vs-ring"), exist_ok=True)
+    out = os.path.join(a.box, "box-vs-ring", f"{p['name']}.{tag}.pred.json")
+    run_h5, ct = (os.path.join(ring_dir, "runs", f"{p['name']}{x}") for x in (".h5", ".ct.json"))
+    if not os.path.exists(out) or os.path.getmtime(out) < max(os.path.getmtime(f) for f in (laws, run_h5, ct, a.scene)):
         cmd = [os.path.join(a.bin, "wetshear-continuum"), "-q", "predict", "--laws", laws, "--config", a.scene,
                "--vb-nl", str(p["vb_nl"]), "--gamma", str(p["gamma_N_m"]),
-               "--density-from", os.path.join(ring_dir, "runs", f"{p['name']}.h5"),
-               "--runs", os.path.join(ring_dir, "runs", f"{p['name']}.ct.json"), "--out", out]
+               "--density-from", run_h5, "--runs", ct, "--out", out]
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             return {"status": f"failed: {r.stderr.strip().splitlines()[-1] if r.stderr.strip() else r.returncode}"}
@@ -157,15 +157,18 @@ def laws_table(box_laws, ring_laws):
     """Every fitted parameter of the box's laws beside the ring's (yield basis) of the same name."""
     b = wetshear_io.load_laws(box_laws)
     r = wetshear_io.load_laws(ring_laws)
-    key = ["section", "law", "group", "parameter"]
+    key = ["section", "law", "group", "parameter", "symbol"]
     m = b.merge(r, on=key, how="left", suffixes=("_box", "_ring"))
-    lines = ["| law | group | parameter | box | ring (yield basis) | Δ [σ] |", "| --- | --- | --- | --- | --- | --- |"]
+    lines = ["| section | law | group | parameter | box | ring (yield basis) | Δ [σ] |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    m = m.drop_duplicates(subset=key)  # one row per parameter (a key the ring lacks stays, its side empty)
     out = []
     for _, x in m.iterrows():
         if x["status_box"] != "fitted":
             continue
         s = sigmas(x["value_box"], x["stderr_box"], x["value_ring"], x["stderr_ring"])
-        lines.append(f"| {x['law']} | {x['group']} | {x['parameter']} | {f(x['value_box'], x['stderr_box'], 4)} | "
+        par = x["symbol"] if x["parameter"] == "value" else x["parameter"]
+        lines.append(f"| {x['section']} | {x['law']} | {x['group']} | {par} | {f(x['value_box'], x['stderr_box'], 4)} | "
                      f"{f(x['value_ring'], x['stderr_ring'], 4)} | {'–' if math.isnan(s) else f'{s:+.1f}'} |")
         out.append({k: (None if isinstance(x[k], float) and math.isnan(x[k]) else x[k])
                     for k in key + ["value_box", "stderr_box", "value_ring", "stderr_ring"]})
@@ -220,7 +223,7 @@ def main(argv=None):
     ap.add_argument("--ring", required=True, help="the ring sweep's results folder at the same points (results/default)")
     ap.add_argument("--bin", default="build/bin")
     ap.add_argument("--scene", required=True, help="the ring sweep's scene (pipelines/scenes/quick.toml)")
-    ap.add_argument("--out", required=True, help="folder for box-vs-ring.json, the plot and the predictions")
+    ap.add_argument("--out", required=True, help="folder for box-vs-ring.json and the plot (the predictions stay in BOX/box-vs-ring/)")
     ap.add_argument("--page", help="a page with the markers box-ring-points, box-ring-torque, box-ring-laws")
     a = ap.parse_args(argv)
     man = read(os.path.join(a.box, "manifest.json"))

@@ -12,7 +12,6 @@ f_g/d_p^2 over E52's dc/dT (sign and factor).
 Usage: box_ring_check.py SOURCE_DIR BIN_DIR RING_RESULTS BOX_RESULTS SCRATCH"""
 import json
 import os
-import shutil
 import subprocess
 import sys
 
@@ -85,5 +84,4 @@ check(v14["c_sigmas_torque"] > 0 and abs(v14["c_sigmas_torque"] - 0.1 / ((0.01 *
       f"the cohesion's difference in combined errors: {v14['c_sigmas_torque']:.4f}")
 check(doc["laws"] == [] and "no laws yet" in open(os.path.join(scratch, "synthetic-out.md")).read(),
       "a box sweep without laws.json: the laws table says what is missing")
-shutil.rmtree(os.path.join(scratch, "synthetic-out", "pred"), ignore_errors=True)
 finish("box_ring_check")
