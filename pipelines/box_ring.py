@@ -175,7 +175,7 @@ def laws_table(box_laws, ring_laws):
     return lines, out
 
 
-def figures(rows, out):
+def figures(rows, out, suffix=""):
     liquid = [p for p in rows if p["model"] == "liquid"]
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.4))
     for g, mk in ((0.02, "o"), (0.04, "s")):
@@ -211,7 +211,7 @@ def figures(rows, out):
     ax[2].set_title("the ring's torque predicted")
     ax[2].legend(fontsize=7)
     fig.tight_layout()
-    path = os.path.join(out, "box_vs_ring.png")
+    path = os.path.join(out, f"box_vs_ring{suffix}.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -224,7 +224,8 @@ def main(argv=None):
     ap.add_argument("--bin", default="build/bin")
     ap.add_argument("--scene", required=True, help="the ring sweep's scene (pipelines/scenes/quick.toml)")
     ap.add_argument("--out", required=True, help="folder for box-vs-ring.json and the plot (the predictions stay in BOX/box-vs-ring/)")
-    ap.add_argument("--page", help="a page with the markers box-ring-points, box-ring-torque, box-ring-laws")
+    ap.add_argument("--page", help="a page with the markers box-ring-points, box-ring-torque, box-ring-laws (each + TAG)")
+    ap.add_argument("--tag", default="", help="appended to the markers' and the output files' names (a second set of points)")
     a = ap.parse_args(argv)
     man = read(os.path.join(a.box, "manifest.json"))
     rows = [p for p in (point(a.box, a.ring, r) for r in man["runs"]) if p]
@@ -245,11 +246,12 @@ def main(argv=None):
                            "torque_box_point": "E52's first order: T_net + (c*_box - c_T*(mu_box)) / (dc/dT)",
                            "predict": "wetshear-continuum predict with each laws.json and the ring run's density profile"},
            "points": rows, "laws": lrows}
-    json_checksum.write_json(os.path.join(a.out, "box-vs-ring.json"), doc)
-    fig = figures(rows, a.out)
-    tables = {"box-ring-points": points_table(rows), "box-ring-torque": torque_table(rows), "box-ring-laws": lt}
+    json_checksum.write_json(os.path.join(a.out, f"box-vs-ring{a.tag}.json"), doc)
+    fig = figures(rows, a.out, a.tag)
+    tables = {f"box-ring-points{a.tag}": points_table(rows), f"box-ring-torque{a.tag}": torque_table(rows),
+              f"box-ring-laws{a.tag}": lt}
     if a.page:
-        page.fill_markers(a.page, tables)
+        page.fill_markers(a.page, tables, optional=(f"box-ring-laws{a.tag}",))  # few points: no laws table
     for k, v in tables.items():
         print(f"## {k}\n" + "\n".join(v) + "\n")
     print(f"box_ring: {len(rows)} points; {fig}")

@@ -24,15 +24,15 @@ POINTS = ("liquid_g0.02_v0", "liquid_g0.02_v14")
 MARKERS = ("box-ring-points", "box-ring-torque", "box-ring-laws")
 
 
-def compare(box_dir, out):
+def compare(box_dir, out, tag="", markers=MARKERS):
     pg = os.path.join(out + ".md")
     with open(pg, "w") as f:
-        f.write("# page\n" + "".join(f"<!-- {m} -->\nold\n<!-- /{m} -->\n" for m in MARKERS))
+        f.write("# page\n" + "".join(f"<!-- {m}{tag} -->\nold\n<!-- /{m}{tag} -->\n" for m in markers))
     r = subprocess.run(["/usr/bin/python3", "pipelines/box_ring.py", "--box", box_dir, "--ring", ring, "--bin", bindir,
-                        "--scene", "pipelines/scenes/tiny.toml", "--out", out, "--page", pg],
+                        "--scene", "pipelines/scenes/tiny.toml", "--out", out, "--page", pg, f"--tag={tag}"],
                        cwd=src, capture_output=True, text=True)
-    check(r.returncode == 0, f"box_ring.py on {box_dir}: " + r.stderr[-1500:])
-    with open(os.path.join(out, "box-vs-ring.json")) as f:
+    check(r.returncode == 0, f"box_ring.py on {box_dir} (tag {tag!r}): " + r.stderr[-1500:])
+    with open(os.path.join(out, f"box-vs-ring{tag}.json")) as f:
         text = f.read()
     check(json_checksum.problem(text) is None, "box-vs-ring.json carries its checksum")
     return json.loads(text), open(pg).read()
@@ -50,6 +50,12 @@ for p in doc["points"]:
     check(set(pred) == {"box", "ring_yield", "ring_torque"} and all("status" in q for q in pred.values()),
           f"{p['name']}: a prediction from each of the three laws, or why not ({pred})")
     check(p["ring"]["torque_net_N_m"] > 0 and p["box"]["mu"] > 0, f"{p['name']}: torque and mu read")
+
+# A second set of points on the same page: the tag names its markers and files; the laws' table
+# is optional there.
+_, tagged = compare(box, os.path.join(scratch, "tagged"), "-ref", MARKERS[:2])
+check(os.path.isfile(os.path.join(scratch, "tagged", "box_vs_ring-ref.png")) and "old" not in tagged
+      and "<!-- box-ring-torque-ref -->" in tagged, "--tag: its markers filled, its figure named, no laws markers needed")
 
 # Known answers: box documents with the ring's own figures.
 syn = os.path.join(scratch, "synthetic")
