@@ -48,6 +48,9 @@ struct EngineSettings {
   /// simd::default_level() (AVX2 where the CPU has it, else the scalar reference path);
   /// Scalar is one pair at a time, SSE2, AVX2, AVX512 the law on 2, 4, 8 lanes. Every level gives bitwise the same result, for any thread count.
   simd::Level simd = simd::Level::Auto;
+  /// Several threads, deterministic: the pair loops between two measured rebalances of the
+  /// threads' ranges when no rebuild rebalances first (any value >= 1 gives the same bits).
+  std::size_t rebalance_steps = 200;
 };
 
 /// Everything needed to continue a run bitwise identically (checkpoint restart).
@@ -118,6 +121,8 @@ class Engine {
   /// The boundary, for a scene that moves it between steps (the shear box's barostat).
   Boundary& boundary() { return per_; }
   const EngineSettings& settings() const { return s_; }
+  /// How often the pairs and particles were cut into the threads' ranges (several threads).
+  std::size_t partitions() const { return partitions_; }
   /// The pair loop this engine runs (settings().simd resolved on this CPU).
   simd::Level simd_level() const { return level_; }
   double time() const { return t_; }
@@ -149,8 +154,7 @@ class Engine {
     const RotZ R = wall_rotation();
     const bool tracked = nl_.tracks(n);
     int moved = 0;
-#pragma omp parallel for schedule(static) if (n > kParallelMin) reduction(| : moved)
-    for (std::size_t i = 0; i < n; ++i) {
+    auto first_pass = [&](std::size_t i) __attribute__((always_inline)) {
       const Kind kind = p_.kind[i];
       if (kind == Kind::Free) {
         half_kick(i, p_.force[i], p_.torque[i]);
@@ -160,7 +164,23 @@ class Engine {
       }
       p_.force[i] = Vec3{};  // the pair loop's sums start here
       p_.torque[i] = Vec3{};
-      if (kind != Kind::Fixed && tracked && nl_.moved_too_far(i, p_.pos[i])) moved = 1;
+      return kind != Kind::Fixed && tracked && nl_.moved_too_far(i, p_.pos[i]);
+    };
+    const auto parts = partition_parts_;
+    if (parts > 1 && parts == static_cast<std::size_t>(omp_get_max_threads())) {
+      // Each thread takes the particles it finished in the last pair loop (the particle cuts
+      // of the pairs' work-balanced ranges), so that they stay in its core's cache from the
+      // second half kick through this pass into its pair range. Per-particle work: the same
+      // bits for any split.
+#pragma omp parallel num_threads(static_cast<int>(parts)) reduction(| : moved)
+      {
+        const auto nt = static_cast<std::size_t>(omp_get_num_threads());  // fewer if the runtime says so
+        for (auto r = static_cast<std::size_t>(omp_get_thread_num()); r < parts; r += nt)
+          for (std::size_t i = pcuts_[r]; i < pcuts_[r + 1]; ++i) moved |= first_pass(i) ? 1 : 0;
+      }
+    } else {
+#pragma omp parallel for schedule(static) if (n > kParallelMin) reduction(| : moved)
+      for (std::size_t i = 0; i < n; ++i) moved |= first_pass(i) ? 1 : 0;
     }
     if (!tracked || moved || per_.stale(s_.skin)) rebuild();
     forces(keep_results, true, visit);
@@ -370,22 +390,21 @@ class Engine {
 
   /// Cut the pairs into `parts` contiguous ranges [cuts_[r], cuts_[r + 1]), range r getting
   /// the fraction share_[r] of the estimated work, pairs with a history (touching or
-  /// bridged at the last build) counting kInteractingCost. balance (ordered scatter only,
-  /// whose result does not depend on the cuts): first move the shares towards equal
-  /// measured times of the ranges since the last partition; else equal shares. For the
-  /// ordered scatter: each particle's owner is the range of its first pair (pair order);
-  /// pairs of later ranges defer their share for it, and its deferred entries are the tail
-  /// of its gather list from defer_from_[i].
+  /// bridged at the last build) counting kInteractingCost, and the particles into the ranges
+  /// [pcuts_[r], pcuts_[r + 1]) of the second pass. balance (ordered scatter only, whose
+  /// result depends on neither cut): move the pair shares towards equal measured times of
+  /// the pair ranges since the last partition, and the particle shares towards equal times
+  /// of the second pass, each on its own: a barrier parts the two, so a thread that is
+  /// early in one and late in the other waits twice. Else equal pair shares. Without
+  /// measured particle times the particle cuts follow the pair cuts (the earlier partner of
+  /// each range's first pair: a thread then finishes mostly the particles whose pairs it
+  /// evaluated). For the ordered scatter: each particle's owner is the range of its first
+  /// pair (pair order); pairs of later ranges defer their share for it, and its deferred
+  /// entries are the tail of its gather list from defer_from_[i].
   void partition(std::size_t parts, bool balance) {
     const std::size_t n = p_.size(), npairs = nl_.pairs.size();
     if (!balance || share_.size() != parts) share_.assign(parts, 1.0 / static_cast<double>(parts));
-    if (balance && range_time_.size() == parts &&
-        std::all_of(range_time_.begin(), range_time_.end(), [](double x) { return x > 0.0; })) {
-      double mean = 0, norm = 0;
-      for (double x : range_time_) mean += x / static_cast<double>(parts);
-      for (std::size_t r = 0; r < parts; ++r) norm += share_[r] *= std::sqrt(mean / range_time_[r]);  // damped
-      for (double& x : share_) x /= norm;
-    }
+    if (balance) rebalance(share_, range_time_);
     range_time_.assign(parts, 0.0);
     auto weight = [&](std::size_t k) { return nl_.history[k].empty() ? 1.0 : kInteractingCost; };
     double total = 0;
@@ -401,15 +420,29 @@ class Engine {
       }
       sum += weight(k);
     }
-    // Particle cuts for the second pass: the earlier partner of each range's first pair
-    // (pairs are in that order), so that a thread finishes mostly the particles whose pairs
-    // it evaluated. Kept monotonic whatever the pair order, so every particle is finished once.
     pcuts_.assign(parts + 1, n);
     pcuts_[0] = 0;
-    for (std::size_t q = 1; q < parts; ++q) {
-      const std::size_t first = cuts_[q] < npairs ? std::min(nl_.pairs[cuts_[q]].a, nl_.pairs[cuts_[q]].b) : n;
-      pcuts_[q] = std::clamp(first, pcuts_[q - 1], n);
+    if (balance && pshare_.size() == parts && rebalance(pshare_, finish_time_)) {
+      double cum = 0;
+      for (std::size_t q = 1; q < parts; ++q) {
+        cum += pshare_[q - 1];
+        pcuts_[q] = std::clamp(static_cast<std::size_t>(std::lround(cum * static_cast<double>(n))), pcuts_[q - 1], n);
+      }
+    } else {
+      // Kept monotonic whatever the pair order, so every particle is finished once.
+      for (std::size_t q = 1; q < parts; ++q) {
+        const std::size_t first = cuts_[q] < npairs ? std::min(nl_.pairs[cuts_[q]].a, nl_.pairs[cuts_[q]].b) : n;
+        pcuts_[q] = std::clamp(first, pcuts_[q - 1], n);
+      }
+      pshare_.resize(parts);  // where the measured balance starts (no share at zero: it would stay there)
+      double norm = 0;
+      for (std::size_t q = 0; q < parts; ++q)
+        norm += pshare_[q] = std::max(static_cast<double>(pcuts_[q + 1] - pcuts_[q]), 1.0);
+      for (double& x : pshare_) x /= norm;
     }
+    finish_time_.assign(parts, 0.0);
+    since_partition_ = 0;
+    ++partitions_;
     first_pair_.resize(n);
     defer_from_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -430,6 +463,19 @@ class Engine {
     partition_balanced_ = balance;
   }
 
+  /// Shares moved towards equal measured times (damped: a range's share scaled by the square
+  /// root of mean time over its time, then normalised). Returns false, leaving the shares,
+  /// when the times are not one positive time per share.
+  static bool rebalance(std::vector<double>& share, const std::vector<double>& time) {
+    if (time.size() != share.size() || share.empty() || !std::all_of(time.begin(), time.end(), [](double x) { return x > 0.0; }))
+      return false;
+    double mean = 0, norm = 0;
+    for (double x : time) mean += x / static_cast<double>(time.size());
+    for (std::size_t r = 0; r < share.size(); ++r) norm += share[r] *= std::sqrt(mean / time[r]);
+    for (double& x : share) x /= norm;
+    return true;
+  }
+
   /// Deterministic, several threads (one: scatter_all): the pairs are cut into `parts` contiguous
   /// ranges, one per thread. A range adds each pair's shares straight into the sums of the
   /// particles it owns, in pair order; a share for a particle owned by an earlier range is
@@ -439,7 +485,10 @@ class Engine {
   /// seam pairs, which join the two faces of the wedge) defer anything.
   template <bool Keep>
   void ordered_scatter(std::size_t parts, bool kick) {
-    if (partition_parts_ != parts || !partition_balanced_) partition(parts, true);
+    // Partitioned again after a rebuild and every rebalance_steps pair loops (a bed that is
+    // not rebuilt for long still follows its measured times).
+    if (partition_parts_ != parts || !partition_balanced_ || ++since_partition_ >= s_.rebalance_steps)
+      partition(parts, true);
 #pragma omp parallel num_threads(static_cast<int>(parts))
     {
 #pragma omp for schedule(static)
@@ -452,7 +501,7 @@ class Engine {
       for (std::size_t r = 0; r < parts; ++r) {
         const double t0 = omp_get_wtime();
         finish_range(pcuts_[r], pcuts_[r + 1], kick);
-        range_time_[r] += omp_get_wtime() - t0;
+        finish_time_[r] += omp_get_wtime() - t0;
       }
     }
   }
@@ -589,7 +638,10 @@ class Engine {
   std::size_t partition_parts_ = 0;
   bool partition_balanced_ = false;  ///< the cuts follow measured times (ordered scatter only)
   std::vector<std::size_t> cuts_, pcuts_;  ///< pair and particle cuts
-  std::vector<double> share_, range_time_;  ///< work fraction and measured seconds per range
+  std::vector<double> share_, range_time_;     ///< pair ranges: work fraction and measured seconds
+  std::vector<double> pshare_, finish_time_;  ///< particle ranges (second pass): the same
+  std::size_t since_partition_ = 0;           ///< pair loops since the last partition
+  std::size_t partitions_ = 0;
   std::vector<std::uint32_t> first_pair_, defer_from_;
   double t_ = 0.0, t_ref_ = 0.0;
   std::uint64_t steps_ = 0;

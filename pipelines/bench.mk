@@ -15,7 +15,7 @@ all: $(OUT)/bench.csv
 # make bench-peers: LAMMPS settles a bed, both programs integrate it (pipelines/bench/peers.py);
 # always re-measured (the bed itself is kept while its inputs are unchanged).
 peers: $(OUT)/paper_pack.h5
-	$(PY) pipelines/bench/peers.py --bin $(BIN) --packing $(OUT)/paper_pack.h5 --out $(OUT)
+	$(PY) pipelines/bench/peers.py --bin $(BIN) --packing $(OUT)/paper_pack.h5 --out $(OUT) --scalar
 
 $(OUT)/paper_pack.h5: pipelines/scenes/paper.toml
 	@mkdir -p $(OUT)

@@ -29,6 +29,8 @@ ap.add_argument("--steps", type=int, default=2000, help="timed steps per run")
 ap.add_argument("--cores", type=int, default=os.cpu_count(), help="'all cores': threads of wetshear, ranks of LAMMPS")
 ap.add_argument("--height", type=float, default=0.040, help="bed height aimed at [m] (the paper cell's H)")
 ap.add_argument("--overlap-tol", type=float, default=0.01, help="allowed relative difference of the mean overlap")
+ap.add_argument("--scalar", action="store_true",
+                help="also time wetshear's scalar reference path (--simd scalar) on the dry bed in every round")
 ap.add_argument("--ke-tol", type=float, default=0.10, help="allowed relative difference of the kinetic energy")
 a = ap.parse_args()
 dem = os.path.join(a.bin, "wetshear-dem")
@@ -105,10 +107,11 @@ def lammps_run(procs, tag):
             "rebuilds": builds, "final": final}
 
 
-def wetshear_run(model, threads):
+def wetshear_run(model, threads, simd=None):
     kv = keyvals(run([dem, "bench", "--preset", "paper", "--bed", bed, "--model", model, "--steps", str(a.steps),
-                      "--threads", str(threads)]))
-    return {"program": "wetshear", "model": model, "threads": threads, "particles": int(kv["particles"]),
+                      "--threads", str(threads)] + (["--simd", simd] if simd else [])))
+    return {"program": "wetshear" if simd is None else f"wetshear-{simd}", "kernel": kv.get("kernel", "?"),
+            "model": model, "threads": threads, "particles": int(kv["particles"]),
             "steps": int(kv["steps"]), "seconds": float(kv["seconds"]),
             "particle_steps_per_s": float(kv["particle_steps_per_s"]),
             "contact_updates_per_s": float(kv["contact_updates_per_s"]),
@@ -125,11 +128,16 @@ for rnd in range(a.rounds):
         pair = [("wetshear", "dry", t), ("lammps", "dry", t)]
         jobs += pair if rnd % 2 == 0 else pair[::-1]  # alternate which program goes first
         jobs += [("wetshear", "liquid", t), ("wetshear", "linear", t)]
+        if a.scalar:
+            jobs.append(("wetshear-scalar", "dry", t))
     for prog, model, t in jobs:
-        r = wetshear_run(model, t) if prog == "wetshear" else lammps_run(t, f"np{t}")
+        if prog == "lammps":
+            r = lammps_run(t, f"np{t}")
+        else:
+            r = wetshear_run(model, t, "scalar" if prog == "wetshear-scalar" else None)
         r["round"] = rnd + 1
         runs.append(r)
-        print(f"round {rnd + 1}/{a.rounds}  {prog:8s} {model:6s} {t} {'thread(s)' if prog == 'wetshear' else 'rank(s)  '}: "
+        print(f"round {rnd + 1}/{a.rounds}  {prog:15s} {model:6s} {t} {'rank(s)  ' if prog == 'lammps' else 'thread(s)'}: "
               f"{r['particle_steps_per_s']:.3g} particle-steps/s, {r['contact_updates_per_s']:.3g} contact updates/s, "
               f"{r['pairs_per_particle']:.2f} pairs/particle, {r['rebuilds']} rebuilds", flush=True)
 
@@ -147,6 +155,13 @@ for t in threads:
     for q in ("particle_steps_per_s", "contact_updates_per_s"):
         ratios = [pick("wetshear", "dry", t, k)[0][q] / pick("lammps", "dry", t, k)[0][q] for k in range(1, a.rounds + 1)]
         rows.append({"quantity": f"wetshear/LAMMPS {q}", "threads": t, **dict(zip(("min", "median", "max"), spread(ratios)))})
+    if a.scalar:  # the pair loop's levels against each other and the scalar path against LAMMPS, same rounds
+        for num, den, label in (("wetshear", "wetshear-scalar", "wetshear default/scalar path"),
+                                ("wetshear-scalar", "lammps", "wetshear scalar path/LAMMPS")):
+            ratios = [pick(num, "dry", t, k)[0]["particle_steps_per_s"] / pick(den, "dry", t, k)[0]["particle_steps_per_s"]
+                      for k in range(1, a.rounds + 1)]
+            rows.append({"quantity": f"{label} particle_steps_per_s", "threads": t,
+                         **dict(zip(("min", "median", "max"), spread(ratios)))})
     for model in ("liquid", "linear"):  # cost of adhesion on the same bed, same rounds
         ratios = [pick("wetshear", "dry", t, k)[0]["particle_steps_per_s"] /
                   pick("wetshear", model, t, k)[0]["particle_steps_per_s"] for k in range(1, a.rounds + 1)]
@@ -179,7 +194,7 @@ check = (f"agreement after {a.steps} steps (start: kinetic energy {ws_end['ke_st
 rows.append({"quantity": "agreement kinetic energy (relative difference)", "threads": 1, "min": d_ke, "median": d_ke, "max": d_ke})
 rows.append({"quantity": "agreement mean overlap (relative difference)", "threads": 1, "min": d_ov, "median": d_ov, "max": d_ov})
 
-keys = ["round", "program", "model", "threads", "particles", "steps", "seconds", "particle_steps_per_s",
+keys = ["round", "program", "kernel", "model", "threads", "particles", "steps", "seconds", "particle_steps_per_s",
         "contact_updates_per_s", "pairs_per_particle", "rebuilds"]
 with open(os.path.join(a.out, "peers_runs.csv.partial"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
@@ -189,8 +204,9 @@ with open(os.path.join(a.out, "peers.csv.partial"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=["quantity", "threads", "min", "median", "max"])
     w.writeheader()
     w.writerows([{k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()} for r in rows])
+kernel = pick("wetshear", "dry", 1, 1)[0]["kernel"]
 lines = [f"Bed: {N} grains, d uniform in [{d0 * 1e3:.3f}, {d1 * 1e3:.3f}] mm, cylinder radius {R * 1e3:.1f} mm, "
-         f"{a.steps} steps of {P['dt']:.4g} s, {a.rounds} rounds, {a.cores} cores.", "",
+         f"{a.steps} steps of {P['dt']:.4g} s, {a.rounds} rounds, {a.cores} cores; wetshear's pair loop: {kernel}.", "",
          "| quantity | threads / ranks | min | median | max |", "| --- | --- | --- | --- | --- |"]
 lines += [f"| {r['quantity']} | {r['threads']} | {r['min']:.3g} | {r['median']:.3g} | {r['max']:.3g} |" for r in rows]
 lines += ["", check]

@@ -551,6 +551,33 @@ TEST(Reference, ShearBoxOnTwoThreadsIsBitwiseTheScalarPathOnOne) {
   expect_box_levels_bitwise(2);
 }
 
+TEST(Reference, RebalancingTheThreadsEveryStepDoesNotChangeABit) {
+  // The ordered scatter's cuts follow measured times (noise): moved at every step here, the
+  // pair and particle cuts land somewhere else each time, and the result must not move.
+  const Particles start = dense_block(3000, 8);
+  for (const simd::Level level : {simd::Level::Scalar, simd::widest()}) {
+    EngineSettings s = settings();
+    s.simd = level;
+    auto run = [&](int threads, std::size_t every) {
+      omp_set_num_threads(threads);
+      s.rebalance_steps = every;
+      Engine<LiquidContact> e(kLaw, start, Periodicity(), kFloor, s);
+      e.run(300);
+      if (threads > 1) {
+        EXPECT_GT(e.neighbours().pairs.size(), Engine<LiquidContact>::kParallelMin) << "several threads really ran";
+        if (every == 1) {
+          EXPECT_GE(e.partitions(), 300u) << "cut again at every pair loop";
+        }
+      }
+      return e.particles();
+    };
+    const Particles one = run(1, 200), two = run(2, 1), three = run(3, 1);
+    omp_set_num_threads(1);
+    expect_bitwise_equal(one, two);
+    expect_bitwise_equal(one, three);
+  }
+}
+
 TEST(Reference, VectorPathThreadCountDoesNotMatterBitwise) {
   const Particles start = dense_block(3000, 8);
   EngineSettings s = settings();
