@@ -211,15 +211,21 @@ struct Root {
   double r_c = 0.0;
   double torque = 0.0;
   long iterations = 0;
+  bool bisected = false;  ///< Newton stalled; the root is the bisected bracket's midpoint
 };
 
-/// Tighten a bracket by bisection, then converge with KINSOL (Newton) from its midpoint.
-Root refine(Shooter& shooter, ShootingNewton& newton, double R_s, double a, double b) {
+/// Halve the bracket [a, b] of a sign change of r(0) - R_s up to `steps` times, or until it is
+/// no wider than `width`; false when a trial shot fails (why: its reason; the bracket is then
+/// the last one whose ends integrated).
+bool bisect(Shooter& shooter, double R_s, double& a, double& b, int steps, double width, std::string* why = nullptr) {
   double Fa = shooter.shoot(a).r_bottom - R_s;
-  for (int k = 0; k < 12; ++k) {
+  for (int k = 0; k < steps && b - a > width; ++k) {
     const double m = 0.5 * (a + b);
     const Shot s = shooter.shoot(m);
-    if (!s.ok) break;
+    if (!s.ok) {
+      if (why) *why = fmt::format("the shot from r = {:.9g} m failed: {}", m, s.why);
+      return false;
+    }
     const double Fm = s.r_bottom - R_s;
     if ((Fm < 0.0) == (Fa < 0.0)) {
       a = m;
@@ -228,10 +234,28 @@ Root refine(Shooter& shooter, ShootingNewton& newton, double R_s, double a, doub
       b = m;
     }
   }
+  return true;
+}
+
+/// Tighten a bracket by bisection, then converge with KINSOL (Newton) from its midpoint. Where
+/// Newton stalls (KINSOL's line search finds no better iterate: a measured, tabulated pressure
+/// makes the residual rough at the integration's tolerance), the bracket still holds the root:
+/// it is bisected on to Newton's own tolerance, newton_tol R_s.
+Root refine(Shooter& shooter, ShootingNewton& newton, double R_s, double a, double b, double tol) {
+  bisect(shooter, R_s, a, b, 12, 0.0);
   std::string why;
   Root root;
-  const auto r = newton.solve(0.5 * (a + b), why, root.iterations);
-  if (!r) throw NumericalError("band solver: Newton (KINSOL) on the shooting residual failed: " + why);
+  auto r = newton.solve(0.5 * (a + b), why, root.iterations);
+  if (!r) {
+    double lo = a, hi = b;
+    std::string bwhy = "the bracket did not shrink to newton_tol";
+    if (!bisect(shooter, R_s, lo, hi, 200, tol * R_s, &bwhy) || hi - lo > tol * R_s)
+      throw NumericalError(fmt::format("band solver: Newton (KINSOL) on the shooting residual failed ({}), and so "
+                                       "did bisecting its bracket [{:.9g}, {:.9g}] m: {}", why, lo, hi, bwhy));
+    r = 0.5 * (lo + hi);
+    root.iterations = 0;
+    root.bisected = true;
+  }
   const double width = b - a;
   if (*r < a - width || *r > b + width)
     throw NumericalError(fmt::format("band solver: Newton left the bracket [{:.9g}, {:.9g}] m (got {:.9g} m)", a, b, *r));
@@ -370,13 +394,14 @@ BandSolution solve_band(const YieldProfile& yield, const CellGeometry& geometry,
         R_s, geometry.H, aspect));
   }
   std::vector<Root> roots;
-  for (const auto& [a, b] : found) roots.push_back(refine(shooter, newton, R_s, a, b));
+  for (const auto& [a, b] : found) roots.push_back(refine(shooter, newton, R_s, a, b, options.newton_tol));
   std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) { return x.torque < y.torque; });
 
   BandSolution sol;
   sol.n_stationary = static_cast<int>(roots.size());
   sol.r_surface = roots.front().r_c;
   sol.newton_iterations = roots.front().iterations;
+  sol.bisected = roots.front().bisected;
   if (roots.size() > 1) {
     sol.other_r_surface = roots[1].r_c;
     sol.other_torque = roots[1].torque;

@@ -62,6 +62,7 @@ struct BandSolution {
   double other_r_surface = 0.0;    ///< the other stationary surface (saddle), 0 if none
   double other_torque = 0.0;       ///< its torque [N m], 0 if none
   long newton_iterations = 0;      ///< KINSOL iterations of the accepted root
+  bool bisected = false;           ///< Newton stalled and the root was bisected to newton_tol instead
   // A-posteriori checks (against exact or independent results), all relative:
   double bc_residual = 0.0;        ///< |r(0) - R_s| / R_s
   double integral_residual = 0.0;  ///< E-L first integral: tau r^2 w |_bottom = int 2 tau r / sqrt(1-w^2) dzeta

@@ -109,7 +109,7 @@ int run_predict(const PredictArgs& a) {
   for (const auto& path : a.runs) {
     const auto run =
         read_document(path, [&] { return wc::parse_run_calibration(wc::read_json_file(path, a.json_inputs), path); });
-    runs.push_back(wc::compare_with_run(laws, run));
+    runs.push_back(wc::compare_with_run(laws, run, {}, {in.density, in.density_source}));
     // the run file as the per-run document recorded it, now relative to this document's folder
     runs.back()["run"] = ws::path_in_document(ws::path_from_document(runs.back()["run"], path), a.out);
     if (runs.back()["predicted"]["band"]["status"] != "solved")
@@ -170,7 +170,8 @@ Command predict_command(CLI::App& app, const ws::cli::Verbosity& verb) {
   pr->add_option("--out", pa->out, "write the JSON here (atomically) instead of stdout");
   pr->add_option("--csv", pa->csv, "write PREFIX.band.csv: z, r_c(z), r_c'(z), P(z), tau_y(z)");
   pr->add_option("--density-from", pa->density_from,
-                 "DEM run file (HDF5): pressure from its measured density profile /fields/density")
+                 "DEM run file (HDF5): pressure from its measured density profile /fields/density, "
+                 "for the prediction and for each comparison with --runs (at that run's bed height)")
       ->check(CLI::ExistingFile);
   pr->add_option("--runs", pa->runs, "per-run calibration JSON (wetshear-calibrate run): compare side by side")
       ->check(CLI::ExistingFile);

@@ -93,6 +93,7 @@ nlohmann::json to_json(const Prediction& p, const Laws& laws) {
                  {"c_eq_E16", quantity(p.c_eq_band, "Pa")},
                  {"c_eq_E16_star", p.c_eq_band / sc.stress()},
                  {"n_stationary", b.n_stationary},
+                 {"root", b.bisected ? "bisection to newton_tol (Newton stalled on a rough residual)" : "Newton"},
                  {"checks", {{"bc_residual", b.bc_residual},
                              {"first_integral_residual", b.integral_residual},
                              {"exact_solution_residual", b.exact_residual < 0 ? nlohmann::json(nullptr)

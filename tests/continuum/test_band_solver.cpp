@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "continuum/band_solver.hpp"
+#include "continuum/density_profile.hpp"
 #include "discrete_band.hpp"
 
 namespace wc = ws::continuum;
@@ -125,4 +126,31 @@ TEST(BandSolver, TabulatedHydrostaticProfileGivesTheSameBand) {
   const auto b = wc::solve_band(wc::YieldProfile::tabulated(zeta, P, 0.4, 5.0), kReference);
   EXPECT_NEAR(a.r_surface, b.r_surface, 1e-9 * kReference.R_s);
   EXPECT_NEAR(a.torque, b.torque, 1e-8 * a.torque);
+}
+
+TEST(BandSolver, WhereNewtonStallsOnAMeasuredProfileTheBracketIsBisected) {
+  // A measured density column (the default sweep's 75 nl ring run, radially averaged as
+  // read_density_column does; 15 bins of 2.2 mm, the top two in the loose surface layer) at the
+  // quick cell's nominal H: its kinks make the shooting residual rough at the integration's
+  // tolerance, KINSOL's line search finds no better iterate (flag -5), and the sign change the
+  // scan bracketed is bisected to newton_tol R_s instead. The band agrees with the one found
+  // at ten times tighter CVODE tolerances (whichever way that one converges).
+  wc::DensityColumn col;
+  for (int j = 0; j < 15; ++j) col.z.push_back(0.0022 * j);
+  col.rho = {447.8049307472167,  976.54201639639143, 1241.214236681772,  1276.8296743570938, 1278.0863549736143,
+             1277.0117924698513, 1275.0420834305874, 1274.1340269437262, 1272.662990519492,  1268.6115924903575,
+             1267.6971109927231, 1263.9152923652434, 1142.3406204584176, 724.54484498896306, 233.82473276719691};
+  const wc::CellGeometry g{0.0825, 0.011025, 0.06375, 0.030};
+  const auto yield = wc::measured_yield_profile(col, g.H, 9.81, 0.17979748730617764, 6.735840659892074);
+  const auto a = wc::solve_band(yield, g);
+  wc::BandOptions tight;
+  tight.rtol = 1e-11;
+  const auto b = wc::solve_band(yield, g, tight);
+  std::printf("measured profile: r_c %.12g (bisected %d), rtol 1e-11: r_c %.12g (bisected %d)\n", a.r_surface, a.bisected,
+              b.r_surface, b.bisected);
+  EXPECT_TRUE(a.bisected) << "Newton stalled: the bisection fallback ran";
+  EXPECT_EQ(a.newton_iterations, 0);
+  EXPECT_NEAR(a.r_surface, b.r_surface, 1e-6 * g.R_s);
+  EXPECT_NEAR(a.torque, b.torque, 1e-6 * b.torque);
+  EXPECT_LT(a.bc_residual, 1e-6) << "the bisected surface meets the split";
 }

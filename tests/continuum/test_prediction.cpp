@@ -149,6 +149,33 @@ TEST(RunComparison, ReadsCalibrationOutputAndComparesSideBySide) {
   EXPECT_NEAR(j["fill_height"]["H_nominal_m"].get<double>(), 0.040, 1e-15);
 }
 
+TEST(RunComparison, TheMeasuredDensityProfileSetsTheComparisonsPressure) {
+  // predict --density-from: each comparison with --runs takes the measured profile (at the
+  // run's bed height, 0.039 m), not the hydrostatic pressure of the laws' solid fraction.
+  const wc::Laws laws = wc::read_laws(kData / "laws.json");
+  const auto run = wc::parse_run_calibration(wc::read_json_file(kData / "run.calib.json"), "run.calib.json");
+  wc::DensityColumn col;
+  for (int j = 0; j < 45; ++j) {  // 700 kg/m^3 up to 0.039 m, nothing above
+    col.z.push_back((j + 0.5) * 1e-3);
+    col.rho.push_back(col.z.back() < 0.039 ? 700.0 : 0.0);
+  }
+  const auto hydro = wc::compare_with_run(laws, run);
+  const auto meas = wc::compare_with_run(laws, run, {}, {col, "ring.h5"});
+  const double g = run.scales.g;
+  const double expected = wc::measured_yield_profile(col, 0.039, g, laws.mu, 0.0).pressure_mean();
+  const double P_meas = meas["predicted"]["pressure"]["P_avg"]["value"];
+  const double P_hydro = hydro["predicted"]["pressure"]["P_avg"]["value"];
+  EXPECT_NEAR(P_meas, expected, 1e-9 * expected);
+  EXPECT_NEAR(P_meas, 700.0 * g * 0.039 / 2.0, 0.03 * P_meas) << "about rho g H_bed / 2";
+  EXPECT_NEAR(P_hydro, laws.solid_fraction * run.scales.rho * g * 0.039 / 2.0, 1e-9 * P_hydro);
+  EXPECT_EQ(meas["predicted"]["pressure"]["source"], "ring.h5");
+  EXPECT_EQ(hydro["predicted"]["pressure"]["source"], "");
+  // The lower pressure lowers the predicted band torque.
+  const double T_meas = meas["predicted"]["band"]["torque_net"]["value"];
+  const double T_hydro = hydro["predicted"]["band"]["torque_net"]["value"];
+  EXPECT_LT(T_meas, T_hydro);
+}
+
 TEST(RunComparison, GeometricFactorFollowsTheRunsBedHeight) {
   const wc::Laws laws = wc::read_laws(kData / "laws.json");
   auto doc = wc::read_json_file(kData / "run.calib.json");
