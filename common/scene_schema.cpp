@@ -70,6 +70,10 @@ const config::Schema& scene_schema() {
     s.real("fill.dt_over_tcol", "t_col", "0.02", Range::open_closed(0, 0.5),
            "time step of the settling, in collision times (§5.5); the shear's own step is time.dt_over_tcol");
     s.real("fill.t_max", "s", "5", Range::positive(), "cap on simulated settling time (reported if hit)");
+    s.choice("fill.walls", {"rsa", "shells"}, "rsa",
+             "how the rough walls and bottom are built (§4.1): rsa, random sequential addition of fixed "
+             "particles on the shells (about 55 % covered); shells, the layer one diameter thick cut from a bed "
+             "settled in a cell larger by half a diameter (a jammed layer; one more settling)");
     s.real("fill.drag", "1/s", "20", Range::non_negative(),
            "background viscous drag rate on free particles while settling (speeds up the fill; none during shear)");
     s.real("neighbours.skin", "d_p", "0.1", Range::open_closed(0, 2), "Verlet skin in units of d_p");

@@ -12,6 +12,8 @@
         runs of one protocol each (their own coarse-graining): per group and run kind the mean over
         the replicas (different packings) with the standard error of that mean from their scatter
         (the fit's own error for one run), and each group's difference from the first in per cent.
+    protocol.py walls --bin build/bin --out DIR --group "RSA walls" dry=... --group "shell walls" dry=...
+        the same for the wall build (`fill.walls`): a packing and its runs per replica.
 
 Per run: E8's mu and c*, c_T* (E52) at the run's own mu, mu_T (E58: the friction at which the
 band model gives the run's torque with c = 0), c_T* at the dry runs' mu_T of the same window or
@@ -148,10 +150,14 @@ def window(a):
     finish(a, "window", doc, table(groups, "window"))
 
 
-def rate(a):
+GROUPED = {"rate": "rotation rate", "walls": "wall build"}  # kinds compared as groups of replicas
+
+
+def grouped(a):
+    """rate, walls: one group per protocol variant, each with its replicas."""
     if len(a.group) < 1:
-        sys.exit("protocol rate: give at least one --group LABEL NAME=RUNS...")
-    groups, doc = [], {"schema": "wetshear/protocol-rate/1", "result": {}}
+        sys.exit(f"protocol {a.kind}: give at least one --group LABEL NAME=RUNS...")
+    groups, doc = [], {"schema": f"wetshear/protocol-{a.kind}/1", "result": {}}
     for g in a.group:
         label, specs = g[0], spec_runs(g[1:])
         kinds = {}
@@ -162,13 +168,13 @@ def rate(a):
             at_dry_mu_t([r for rs in kinds.values() for r in rs], mt)
         groups.append((label, kinds))
         doc["result"][label] = {"runs": specs, "rows": kinds}
-    finish(a, "rate", doc, table(groups, "rotation rate"))
+    finish(a, a.kind, doc, table(groups, GROUPED[a.kind]))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="kind", required=True)
-    for name in ("window", "rate"):
+    for name in ("window", *GROUPED):
         p = sub.add_parser(name)
         p.add_argument("--bin", required=True)
         p.add_argument("--out", required=True)
@@ -177,11 +183,12 @@ def main():
                        "(e.g. '--p-min 0' for the shallow tiny cell)")
     sub.choices["window"].add_argument("--windows", required=True, help="t0,t1[:t0,t1...] [s]")
     sub.choices["window"].add_argument("runs", nargs="+", help="NAME=RUN.h5 (kept snapshots)")
-    sub.choices["rate"].add_argument("--group", nargs="+", action="append", required=True,
-                                     metavar="LABEL NAME=RUNS", help="a label, then NAME=A.h5,B.h5 ...")
+    for name in GROUPED:
+        sub.choices[name].add_argument("--group", nargs="+", action="append", required=True,
+                                       metavar="LABEL NAME=RUNS", help="a label, then NAME=A.h5,B.h5 ...")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    {"window": window, "rate": rate}[a.kind](a)
+    (window if a.kind == "window" else grouped)(a)
 
 
 if __name__ == "__main__":

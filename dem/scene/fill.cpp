@@ -169,6 +169,14 @@ double bulk_solid_fraction(const Particles& p, const SceneParams& sp) {
   return vol / (0.5 * g.Phi * (r1 * r1 - r0 * r0) * (z1 - z0));
 }
 
+std::size_t shell_wall_estimate(const SceneParams& sp) {
+  const auto& g = sp.geom;
+  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double z_top = g.H + 2.0 * sp.d_max;
+  const double shells = g.Phi * (g.R_o + g.R_i) * z_top * sp.d_p + 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i) * sp.d_p;
+  return static_cast<std::size_t>(std::ceil(0.60 * shells / v_mean));
+}
+
 std::size_t insert_count(const SceneParams& sp) {
   // A settled bed of solid fraction ~0.6 up to H, plus 10 % that the trim removes again so the
   // surface is flat at H.
@@ -253,12 +261,52 @@ Particles settle(const SceneParams& sp, const Periodicity& per, Particles parts,
   return out;
 }
 
+/// fill.walls = "shells" (§4.1's other way): a bed settled with smooth walls only in a cell
+/// larger by half a mean diameter at each boundary (R_o + d_p/2, R_i - d_p/2, the floor d_p/2
+/// lower) up to the shells' top H + 2 d_max; the particles whose centre lies within one mean
+/// diameter of those boundaries are kept as the fixed shells (outer cylinder: rotating; inner:
+/// static; bottom: split at R_s), the rest deleted. The shells' centres then straddle R_o, R_i
+/// and the floor as the RSA walls' do, one jammed layer thick instead of one RSA layer.
+Particles build_shell_walls(const SceneParams& sp, const ProgressFn& progress, Packing& pk) {
+  const auto& g = sp.geom;
+  const double h = 0.5 * sp.d_p;
+  const double z_top = g.H + 2.0 * sp.d_max;  // as the RSA shells
+  SceneParams big = sp;
+  big.geom.R_o = g.R_o + h;
+  big.geom.R_i = g.R_i > 0.0 ? std::max(0.0, g.R_i - h) : 0.0;
+  big.geom.H = z_top + h;  // in the big cell's frame, whose floor is h below this cell's
+  std::mt19937_64 rng(sp.seed ^ 0x5be11c0de5ULL);  // not the bulk's stream: the RSA path is unchanged
+  const Periodicity per(g.Phi);
+  Particles bed;
+  insert_free(big, per, rng, bed, insert_count(big), sp.d_max);
+  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double area = 0.5 * g.Phi * (big.geom.R_o * big.geom.R_o - big.geom.R_i * big.geom.R_i);
+  bed = settle(big, per, std::move(bed), std::sqrt(2.0 * (insert_count(big) * v_mean / (0.25 * area)) / kGravity),
+               "settling the wall shells", progress, pk);
+  Particles walls;
+  for (std::size_t i = 0; i < bed.size(); ++i) {
+    const Vec3 x{bed.pos[i].x, bed.pos[i].y, bed.pos[i].z - h};  // into this cell's frame
+    if (x.z > z_top) continue;
+    const double r = std::hypot(x.x, x.y);
+    if (big.geom.R_o - r < sp.d_p) {
+      walls.add(x, bed.radius[i], sp.rho, Kind::Rotating, kOuter);
+    } else if (g.R_i > 0.0 && r - big.geom.R_i < sp.d_p) {
+      walls.add(x, bed.radius[i], sp.rho, Kind::Fixed, kInner);
+    } else if (x.z + h < sp.d_p) {
+      const bool outer = r > g.R_s;
+      walls.add(x, bed.radius[i], sp.rho, outer ? Kind::Rotating : Kind::Fixed, outer ? kOuter : kInner);
+    }
+  }
+  return walls;
+}
+
 }  // namespace
 
 Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   const auto& g = sp.geom;
   std::mt19937_64 rng(sp.seed);
-  Particles p = build_walls(sp, sp.seed);
+  Packing pk;
+  Particles p = sp.fill_walls == "shells" ? build_shell_walls(sp, progress, pk) : build_walls(sp, sp.seed);
   const std::size_t n_wall = p.size();
   const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
   const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
@@ -266,7 +314,6 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   const Periodicity per(g.Phi);
   insert_free(sp, per, rng, p, n_target, sp.d_max);
   const double z_top = sp.d_max + n_target * v_mean / (0.25 * area);
-  Packing pk;
   const double t_fall = std::sqrt(2.0 * z_top / kGravity);
   p = settle(sp, per, std::move(p), t_fall, "settling", progress, pk);
   // Top up if the settled bed stays below H (denser packing than estimated).

@@ -28,6 +28,10 @@ using ProgressFn = std::function<void(const std::string&, double)>;
 /// distribution) on the cylinder shells and the bottom; static inside R_s, rotating outside.
 Particles build_walls(const SceneParams& sp, std::uint64_t seed);
 
+/// fill.walls = "shells": about how many wall particles the shells hold (a layer one mean
+/// diameter thick at solid fraction 0.6 on the cylinders up to H + 2 d_max and on the bottom).
+std::size_t shell_wall_estimate(const SceneParams& sp);
+
 /// Free particles the fill inserts before settling (10 % more than the settled bed keeps).
 std::size_t insert_count(const SceneParams& sp);
 

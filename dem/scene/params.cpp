@@ -110,6 +110,7 @@ SceneParams read_keys(const config::Config& c) {
   s.ke_threshold = c.real("fill.ke_threshold");
   s.fill_t_max = c.real("fill.t_max");
   s.fill_drag = c.real("fill.drag");
+  s.fill_walls = c.str("fill.walls");
   s.seed = static_cast<std::uint64_t>(c.integer("run.seed"));
   s.threads = static_cast<int>(c.integer("run.threads"));
   s.deterministic = c.boolean("run.deterministic");
@@ -284,10 +285,14 @@ bool may_change_on_resume(const std::string& key) {
   return key == "run.threads" || key == "output.checkpoint_interval";
 }
 
+bool unrecorded_default(const config::Config& cfg, const std::string& key) {
+  return key == "fill.walls" && cfg.str(key) == "rsa";  // twelfth session; the walls built before it
+}
+
 std::string fingerprint(const config::Config& cfg, bool (*pick)(const std::string&)) {
   std::string s;
   for (const auto& [key, value] : cfg.values())
-    if (pick(key)) s += key + "=" + cfg.text(key) + "\n";
+    if (pick(key) && !unrecorded_default(cfg, key)) s += key + "=" + cfg.text(key) + "\n";
   return s;
 }
 

@@ -39,6 +39,7 @@ struct SceneParams {
   double skin = 0;                      ///< [m]
   double t_end = 0, ts_interval = 0, snapshot_interval = 0, checkpoint_wall = 0;  ///< [s]
   double ke_threshold = 0, fill_t_max = 0, fill_drag = 0, fill_dt = 0;  ///< fill_dt: settling step [s]
+  std::string fill_walls = "rsa";  ///< fill.walls: "rsa" (random sequential addition) or "shells" (cut from a bed)
   std::uint64_t seed = 1;
   int threads = 1;
   bool deterministic = true;  ///< run.deterministic
@@ -73,7 +74,12 @@ bool defines_packing(const std::string& key);
 /// of threads: run.deterministic gives the same bits for any; the wall time between
 /// checkpoints). Every other key is in the checkpoint's fingerprint (docs/reliability.md).
 bool may_change_on_resume(const std::string& key);
-/// "key=value" lines of the keys selected by `pick`: fingerprints for packings and checkpoints.
+/// A key added after packings and run files were written, at the value those files were made
+/// with (fill.walls = "rsa"): left out of fingerprints, run files' keys and `plan --keys`, so
+/// that the earlier packings, checkpoints and runs stay valid and shareable.
+bool unrecorded_default(const config::Config& cfg, const std::string& key);
+/// "key=value" lines of the keys selected by `pick` (not the unrecorded defaults): fingerprints
+/// for packings and checkpoints.
 std::string fingerprint(const config::Config& cfg, bool (*pick)(const std::string&));
 
 }  // namespace ws::dem::scene

@@ -231,6 +231,7 @@ template <class Real, class Integer, class Boolean, class Text>
 void for_each_scene_key(const config::Config& cfg, Real real, Integer integer, Boolean boolean, Text text) {
   const config::Schema& schema = scene_schema();
   for (const auto& [key, value] : cfg.values()) {
+    if (unrecorded_default(cfg, key)) continue;  // as the files written before the key
     const config::Key* k = schema.find(key);
     if (k && k->type == config::Type::Real && !value.is_auto) real(key, cfg.real(key), k->unit);
     else if (k && k->type == config::Type::Integer && !value.is_auto)
@@ -703,7 +704,8 @@ Plan plan_run(const config::Config& cfg, const std::optional<std::filesystem::pa
     p.from_packing = true;
   } else {
     p.free = p.fill_free;
-    p.wall = build_walls(sp, sp.seed).size();  // random sequential addition: quick, and exact
+    // random sequential addition: quick, and exact; shells cut from a bed: estimated
+    p.wall = sp.fill_walls == "shells" ? shell_wall_estimate(sp) : build_walls(sp, sp.seed).size();
   }
   return p;
 }

@@ -189,6 +189,57 @@ TEST(Packing, SettledBedReachesHAndHasADensePackingFraction) {
   }
 }
 
+TEST(Packing, ShellWallsCutFromASettledBedStraddleTheBoundariesDenserThanRsa) {
+  // fill.walls = "shells" (§4.1): the layer one mean diameter thick of a bed settled in a cell
+  // half a diameter larger on each boundary, kept as the fixed shells.
+  const std::size_t rsa_walls = scene::build_walls(scene::params_from(tiny()), 1).size();
+  const auto cfg = tiny({"fill.walls=shells"});
+  const auto sp = scene::params_from(cfg);
+  const auto pk = scene::make_packing(sp);
+  std::printf("tiny with shell walls: %zu free + %zu wall particles (RSA walls: %zu), bed height %.5f m, phi %.3f\n",
+              pk.n_free, pk.n_wall, rsa_walls, pk.bed_height, pk.solid_fraction);
+  EXPECT_GT(pk.n_wall, rsa_walls * 6 / 5) << "a jammed layer holds more than an RSA layer";
+  EXPECT_NEAR(pk.bed_height, sp.geom.H, sp.d_p);
+  const auto& g = sp.geom;
+  const double h = 0.5 * sp.d_p, z_top = g.H + 2 * sp.d_max;
+  std::size_t outer = 0, inner = 0, bottom_out = 0, bottom_in = 0;
+  for (std::size_t i = 0; i < pk.particles.size(); ++i) {
+    const auto& p = pk.particles;
+    const double r = std::hypot(p.pos[i].x, p.pos[i].y), z = p.pos[i].z;
+    if (p.is_free(i)) {
+      EXPECT_GT(r, g.R_i);
+      EXPECT_LT(r, g.R_o);
+      EXPECT_GT(z, 0.0);
+      continue;
+    }
+    EXPECT_LE(z, z_top);
+    EXPECT_GE(z, -h);
+    if (g.R_o + h - r < sp.d_p) {  // the outer shell rotates with the outer part
+      ++outer;
+      EXPECT_EQ(p.kind[i], Kind::Rotating);
+      EXPECT_EQ(p.group[i], kOuter);
+      EXPECT_GT(r, g.R_o - h - 1e-12);
+    } else if (r - (g.R_i - h) < sp.d_p) {  // the inner one is static
+      ++inner;
+      EXPECT_EQ(p.kind[i], Kind::Fixed);
+      EXPECT_EQ(p.group[i], kInner);
+    } else {  // the bottom, split at R_s
+      EXPECT_LT(z, h + 1e-12);
+      const bool out = r > g.R_s;
+      (out ? bottom_out : bottom_in)++;
+      EXPECT_EQ(p.kind[i], out ? Kind::Rotating : Kind::Fixed);
+      EXPECT_EQ(p.group[i], out ? kOuter : kInner);
+    }
+  }
+  EXPECT_GT(outer, 10u);
+  EXPECT_GT(inner, 3u);
+  EXPECT_GT(bottom_out, 5u);
+  EXPECT_GT(bottom_in, 5u);
+  // The default (rsa) is left out of the packing's keys, so packings made before the key exist load.
+  EXPECT_EQ(scene::fingerprint(tiny(), &scene::defines_packing).find("fill.walls"), std::string::npos);
+  EXPECT_NE(scene::fingerprint(cfg, &scene::defines_packing).find("fill.walls=shells"), std::string::npos);
+}
+
 namespace {
 /// Every free particle of the run's final state is finite and inside the cell and the wedge
 /// (up to the skin: particles wrap at the next rebuild), and none is lost.

@@ -75,6 +75,10 @@ out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "rate", "--bin", b
 line = next(ln for ln in out.splitlines() if ln.startswith("| B | dry | 2 |"))
 check("(+0.0 ± " in line and "(Δ +0.000 ± " in line,
       "the same run twice: 0 % from the first group, an unresolved base as an absolute difference")
+out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "walls", "--bin", bins, "--out", "p",
+          "--calibrate-args=--p-min 0", "--group", "RSA", "dry=dry.h5", "--group", "shells", "dry=dry.h5")
+check("| wall build | runs | n |" in out and "| shells | dry | 1 |" in out
+      and os.path.exists(os.path.join(work, "p", "protocol-walls.json")), "the wall-build table, its own file")
 
 # study_compare on the committed reference sweep: E12's p is 2.725 +- 0.187 against 2.1977 (+24 %,
 # +2.8 sigma); E17 there used each run's own P_avg (not the study's definition); mu 0.1447 +- 0.0015 is
