@@ -608,9 +608,7 @@ class Engine {
   }
 
   double max_range() const {
-    double r = 0;
-    for (double x : p_.radius) r = std::max(r, x);
-    return law_.range(r);  // ranges grow with the pair's effective radius
+    return law_.range(p_.max_radius());  // ranges grow with the pair's effective radius
   }
 
   /// Every rotating particle placed at the current wall angle (at construction).

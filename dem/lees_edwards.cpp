@@ -23,11 +23,6 @@ Pair oriented(const Particles& p, std::uint32_t a, std::uint32_t b, int c) {
   return {b, a, static_cast<std::int8_t>(-c)};
 }
 
-double max_radius(const Particles& p) {
-  double r = 0;
-  for (double x : p.radius) r = std::max(r, x);
-  return r;
-}
 
 /// The reach beyond contact of the box's list: interaction range, skin, image drift.
 double box_reach(double skin, double range_max) { return range_max + skin + LeesEdwards::drift_allowance(skin); }
@@ -47,7 +42,7 @@ void NeighbourList::build(Particles& p, LeesEdwards& box) {
   for (std::size_t i = 0; i < n; ++i)
     if (p.kind[i] != Kind::Fixed) box.wrap(p.pos[i], p.vel[i]);
   const double reach = box_reach(s_.skin, s_.range_max);
-  const double cut_max = 2.0 * max_radius(p) + reach;
+  const double cut_max = 2.0 * p.max_radius() + reach;
   const std::array<double, 3> len{box.lx(), box.ly(), box.lz()};
   for (int d = 0; d < 3; ++d)
     if (len[static_cast<std::size_t>(d)] <= 2.0 * cut_max)

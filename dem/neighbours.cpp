@@ -27,11 +27,6 @@ Pair canonical(const Particles& p, std::uint32_t a, std::uint32_t b, int s) {
   return {b, a, static_cast<std::int8_t>(-s)};
 }
 
-double max_radius(const Particles& p) {
-  double r = 0;
-  for (double x : p.radius) r = std::max(r, x);
-  return r;
-}
 
 /// Images 1..m this build needs (docs/physics.md §4.1), from the particles' smallest distance to the
 /// axis; throws where the wedge is too narrow for them, or where an id is not below kMaxIds.
@@ -145,7 +140,7 @@ void NeighbourList::build(Particles& p, const Periodicity& per) {
   old_gather_entry_.swap(gather_entry);
   const bool carry = !old_pairs_.empty();
   wrap_into_wedge(p, per, par);  // 1.
-  const double rmax = max_radius(p);
+  const double rmax = p.max_radius();
   const double reach = s_.range_max + s_.skin;  // beyond contact
   const double cut_max = 2.0 * rmax + reach;     // largest centre-to-centre cut
   const int m = images_for_build(p, per, cut_max);

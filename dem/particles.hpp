@@ -36,6 +36,12 @@ struct Particles {
   std::vector<std::uint32_t> id;
 
   std::size_t size() const { return pos.size(); }
+  /// The largest radius [m] (0 with no particles).
+  double max_radius() const {
+    double r = 0;
+    for (double x : radius) r = std::max(r, x);
+    return r;
+  }
   bool is_free(std::size_t i) const { return kind[i] == Kind::Free; }
 
   /// Append a solid sphere of density rho.

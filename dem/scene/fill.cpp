@@ -81,9 +81,6 @@ class SpatialHash {
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
 };
 
-double mean_cube(double a, double b) {  // <d^3> of the uniform distribution on [a, b]
-  return b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a;
-}
 
 }  // namespace
 
@@ -171,7 +168,7 @@ double bulk_solid_fraction(const Particles& p, const SceneParams& sp) {
 
 std::size_t shell_wall_estimate(const SceneParams& sp) {
   const auto& g = sp.geom;
-  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double v_mean = sp.mean_volume();
   const double z_top = g.H + 2.0 * sp.d_max;
   const double shells = g.Phi * (g.R_o + g.R_i) * z_top * sp.d_p + 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i) * sp.d_p;
   return static_cast<std::size_t>(std::ceil(0.60 * shells / v_mean));
@@ -181,7 +178,7 @@ std::size_t insert_count(const SceneParams& sp) {
   // A settled bed of solid fraction ~0.6 up to H, plus 10 % that the trim removes again so the
   // surface is flat at H.
   const auto& g = sp.geom;
-  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double v_mean = sp.mean_volume();
   const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
   return static_cast<std::size_t>(std::ceil(1.10 * 0.60 * area * g.H / v_mean));
 }
@@ -196,7 +193,7 @@ void insert_free(const SceneParams& sp, const Periodicity& per, std::mt19937_64&
                  std::size_t count, double z_lo) {
   const auto& g = sp.geom;
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double v_mean = sp.mean_volume();
   const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
   if (!std::isfinite(z_lo))
     throw UnphysicalState(fmt::format("fill: the settled bed has no finite height (z = {}); the settling diverged", z_lo));
@@ -279,7 +276,7 @@ Particles build_shell_walls(const SceneParams& sp, const ProgressFn& progress, P
   const Periodicity per(g.Phi);
   Particles bed;
   insert_free(big, per, rng, bed, insert_count(big), sp.d_max);
-  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double v_mean = sp.mean_volume();
   const double area = 0.5 * g.Phi * (big.geom.R_o * big.geom.R_o - big.geom.R_i * big.geom.R_i);
   bed = settle(big, per, std::move(bed), std::sqrt(2.0 * (insert_count(big) * v_mean / (0.25 * area)) / kGravity),
                "settling the wall shells", progress, pk);
@@ -308,7 +305,7 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   Packing pk;
   Particles p = sp.fill_walls == "shells" ? build_shell_walls(sp, progress, pk) : build_walls(sp, sp.seed);
   const std::size_t n_wall = p.size();
-  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double v_mean = sp.mean_volume();
   const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
   const std::size_t n_target = insert_count(sp);
   const Periodicity per(g.Phi);

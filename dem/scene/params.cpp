@@ -61,6 +61,12 @@ std::string wedge_problem(const CellGeometry& g, double reach, double d_max) {
 
 double SceneParams::mass_mean() const { return rho * std::numbers::pi / 6.0 * d_p * d_p * d_p; }
 
+double SceneParams::mean_volume() const {
+  const double a = d_min, b = d_max;  // <d^3> of the uniform distribution on [a, b]
+  const double cube = b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a;
+  return std::numbers::pi / 6.0 * cube;
+}
+
 const law::NormalLinear& SceneParams::normal() const {
   return std::visit([](const auto& law) -> const law::NormalLinear& { return law.normal; }, contact);
 }

@@ -52,6 +52,8 @@ struct SceneParams {
   const law::NormalLinear& normal() const;          ///< of the chosen law (every law has the same)
   const law::TangentialSpring& tangential() const;  ///< of the chosen law
   double mass_mean() const;  ///< mass of a sphere of diameter d_p [kg]
+  /// Mean particle volume [m^3]: pi/6 <d^3> of the uniform diameter distribution on [d_min, d_max].
+  double mean_volume() const;
   double max_range() const;  ///< largest adhesive range of any pair [m]
   double f_max() const;      ///< adhesive force at contact of two mean particles [N]
   double rupture() const;    ///< rupture distance of two mean particles [m]

@@ -35,8 +35,6 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kMaxSteps = 1e12;
 constexpr double kMaxRows = 1e7;
 
-/// <d^3> of the uniform diameter distribution on [a, b].
-double mean_cube(double a, double b) { return b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a; }
 
 /// The largest centre-to-centre cut of the box's neighbour list (build(Particles&, LeesEdwards&)).
 double largest_cut(const SceneParams& sp) {
@@ -75,7 +73,7 @@ BoxParams box_params(const config::Config& c, const SceneParams& sp) {
         b.strain_steady, b.strain_end, b.ts_strain, std::max(window_rows, 0.0),
         b.strain_end - 16.0 * b.ts_strain));
   // The densest box (random close packing, 0.64) must keep every side above twice the cut.
-  const double v_mean = kPi / 6.0 * mean_cube(sp.d_min, sp.d_max);
+  const double v_mean = sp.mean_volume();
   const double side_min = std::cbrt(static_cast<double>(b.n) * v_mean / 0.64), cut = largest_cut(sp);
   if (!(side_min > 2.0 * cut))
     errors.push_back(fmt::format(
