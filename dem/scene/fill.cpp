@@ -81,7 +81,6 @@ class SpatialHash {
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
 };
 
-
 }  // namespace
 
 Particles build_walls(const SceneParams& sp, std::uint64_t seed) {
