@@ -85,8 +85,7 @@ int run_predict(const PredictArgs& a) {
                                              dry && !a.gamma ? 0.0 : a.gamma.value_or(scene.real("liquid.gamma")),
                                              scene.real("liquid.theta_deg"));
   if (!a.density_from.empty()) {
-    in.density = wc::read_density_column(a.density_from);
-    in.density_source = a.density_from;
+    in.density = wc::MeasuredDensity{wc::read_density_column(a.density_from), a.density_from};
   }
   const wc::Prediction p = wc::predict(laws, in);
   nlohmann::json doc;
@@ -109,7 +108,7 @@ int run_predict(const PredictArgs& a) {
   for (const auto& path : a.runs) {
     const auto run =
         read_document(path, [&] { return wc::parse_run_calibration(wc::read_json_file(path, a.json_inputs), path); });
-    runs.push_back(wc::compare_with_run(laws, run, {}, {in.density, in.density_source}));
+    runs.push_back(wc::compare_with_run(laws, run, {}, in.density));
     // the run file as the per-run document recorded it, now relative to this document's folder
     runs.back()["run"] = ws::path_in_document(ws::path_from_document(runs.back()["run"], path), a.out);
     if (runs.back()["predicted"]["band"]["status"] != "solved")

@@ -15,7 +15,7 @@ namespace ws::continuum {
 
 YieldProfile yield_profile(const Laws& laws, const PredictionCase& in, const Cohesion& c) {
   const double g = in.scales.g;
-  if (in.density) return measured_yield_profile(*in.density, in.geometry.H, g, laws.mu, c.c);
+  if (in.density) return measured_yield_profile(in.density->column, in.geometry.H, g, laws.mu, c.c);
   const double rho_bulk = laws.solid_fraction * in.scales.rho;  // docs/physics.md §8: bulk density
   return YieldProfile::hydrostatic(rho_bulk, g, in.geometry.H, laws.mu, c.c);  // §8: P = rho_bulk g (H - z)
 }
@@ -60,7 +60,7 @@ nlohmann::json to_json(const Prediction& p, const Laws& laws) {
                    {"c_star", p.cohesion.c_star},
                    {"c", quantity(p.cohesion.c, "Pa")}};
   j["pressure"] = {{"model", p.input.density ? "measured density profile" : "hydrostatic, rho_bulk g (H - z)"},
-                   {"source", p.input.density ? p.input.density_source : ""},
+                   {"source", p.input.density ? p.input.density->source : ""},
                    {"rho_bulk", quantity(p.rho_bulk, "kg/m^3")},
                    {"P_avg", quantity(p.P_avg, "Pa")},
                    {"P_avg_star", p.P_avg / sc.stress()},

@@ -14,12 +14,17 @@
 
 namespace ws::continuum {
 
+/// A measured density profile (docs/physics.md §8 option) and the run file it was read from.
+struct MeasuredDensity {
+  DensityColumn column;
+  std::string source;
+};
+
 struct PredictionCase {
   CellGeometry geometry;
   Scales scales;   ///< of the cell's particles (d_p, rho) and g
   Liquid liquid;
-  std::optional<DensityColumn> density;  ///< measured profile; hydrostatic when empty
-  std::string density_source;            ///< file of the measured profile
+  std::optional<MeasuredDensity> density;  ///< measured profile; hydrostatic when empty
 };
 
 struct Prediction {

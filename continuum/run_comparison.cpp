@@ -78,13 +78,12 @@ double band_radius_at(const BandSolution& b, double z) {
 }  // namespace
 
 nlohmann::json compare_with_run(const Laws& laws, const MeasuredRun& run, const BandOptions& options,
-                                const ComparisonPressure& pressure) {
+                                const std::optional<MeasuredDensity>& density) {
   PredictionCase in;
   in.geometry = run.geometry;
   in.scales = run.scales;
   in.liquid = run.liquid;
-  in.density = pressure.density;  // §8: the measured profile where one is given, at the bed height
-  in.density_source = pressure.source;
+  in.density = density;  // §8: the measured profile where one is given, at the bed height
   const Prediction p = predict(laws, in, options);
   nlohmann::json j;
   j["run"] = run.name;

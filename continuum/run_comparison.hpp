@@ -34,18 +34,12 @@ struct MeasuredRun {
 /// /band/heights[]/{z_m, erf/{fitted, centre_m/value}}.
 MeasuredRun parse_run_calibration(const nlohmann::json& doc, const std::string& source);
 
-/// Where the comparison's pressure comes from (docs/physics.md §8): hydrostatic with the laws'
-/// solid fraction when `density` is empty, else the measured density profile (of the run
-/// file `source`, `wetshear-continuum predict --density-from`) integrated down from the top.
-struct ComparisonPressure {
-  std::optional<DensityColumn> density;
-  std::string source;
-};
-
 /// Predict the run's cell with its own geometry (at its bed height), particles and liquid, and
 /// compare like with like (docs/physics.md §8): E14 and twice the band integral with the net
-/// torque, the band integral with the outer wall's torque.
+/// torque, the band integral with the outer wall's torque. The pressure: hydrostatic with the
+/// laws' solid fraction when `density` is empty, else that measured profile (`wetshear-continuum
+/// predict --density-from`) integrated down from the top.
 nlohmann::json compare_with_run(const Laws& laws, const MeasuredRun& run, const BandOptions& options = {},
-                                const ComparisonPressure& pressure = {});
+                                const std::optional<MeasuredDensity>& density = {});
 
 }  // namespace ws::continuum

@@ -167,7 +167,7 @@ class Engine {
       return kind != Kind::Fixed && tracked && nl_.moved_too_far(i, p_.pos[i]);
     };
     const auto parts = partition_parts_;
-    if (parts > 1 && parts == static_cast<std::size_t>(omp_get_max_threads())) {
+    if (parts > 1 && parts == static_cast<std::size_t>(omp_get_max_threads()) && pcuts_.back() == n) {
       // Each thread takes the particles it finished in the last pair loop (the particle cuts
       // of the pairs' work-balanced ranges), so that they stay in its core's cache from the
       // second half kick through this pass into its pair range. Per-particle work: the same

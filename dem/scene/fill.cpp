@@ -21,6 +21,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr long kMaxInsertTries = 1000000;
 
+/// The wedge's floor area [m^2].
+double floor_area(const CellGeometry& g) { return 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i); }
+
 /// Spatial hash for random sequential addition (cells of the largest diameter, which is
 /// also the largest centre distance of an overlap).
 class SpatialHash {
@@ -115,7 +118,7 @@ Particles build_walls(const SceneParams& sp, std::uint64_t seed) {
       return std::tuple{Vec3{g.R_i * std::cos(phi), g.R_i * std::sin(phi), z}, Kind::Fixed, std::uint8_t{kInner}};
     });
   // Bottom: split at R_s.
-  place(0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i), [&](double) {
+  place(floor_area(g), [&](double) {
     const double r = std::sqrt(g.R_i * g.R_i + u(rng) * (g.R_o * g.R_o - g.R_i * g.R_i));
     const double phi = g.Phi * u(rng);
     const bool outer = r > g.R_s;
@@ -169,7 +172,7 @@ std::size_t shell_wall_estimate(const SceneParams& sp) {
   const auto& g = sp.geom;
   const double v_mean = sp.mean_volume();
   const double z_top = g.H + 2.0 * sp.d_max;
-  const double shells = g.Phi * (g.R_o + g.R_i) * z_top * sp.d_p + 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i) * sp.d_p;
+  const double shells = g.Phi * (g.R_o + g.R_i) * z_top * sp.d_p + floor_area(g) * sp.d_p;
   return static_cast<std::size_t>(std::ceil(0.60 * shells / v_mean));
 }
 
@@ -177,12 +180,19 @@ std::size_t insert_count(const SceneParams& sp) {
   // A settled bed of solid fraction ~0.6 up to H, plus 10 % that the trim removes again so the
   // surface is flat at H.
   const auto& g = sp.geom;
-  const double v_mean = sp.mean_volume();
-  const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
-  return static_cast<std::size_t>(std::ceil(1.10 * 0.60 * area * g.H / v_mean));
+  return static_cast<std::size_t>(std::ceil(1.10 * 0.60 * floor_area(g) * g.H / sp.mean_volume()));
 }
 
 namespace {
+
+/// Height [m] of `count` particles inserted loosely (solid fraction 0.25) over the floor.
+double loose_height(const SceneParams& sp, std::size_t count) {
+  return count * sp.mean_volume() / (0.25 * floor_area(sp.geom));
+}
+/// Free-fall time [s] from the top of such a column inserted from z0 up: the least settling time.
+double fall_time(const SceneParams& sp, std::size_t count, double z0) {
+  return std::sqrt(2.0 * (z0 + loose_height(sp, count)) / kGravity);
+}
 
 /// Insert `count` free particles without overlap into a loose region (solid fraction ~0.25)
 /// between z_lo and z_lo + height. Each diameter is drawn once and kept until a free spot is
@@ -192,13 +202,11 @@ void insert_free(const SceneParams& sp, const Periodicity& per, std::mt19937_64&
                  std::size_t count, double z_lo) {
   const auto& g = sp.geom;
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double v_mean = sp.mean_volume();
-  const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
   if (!std::isfinite(z_lo))
     throw UnphysicalState(fmt::format("fill: the settled bed has no finite height (z = {}); the settling diverged", z_lo));
   SpatialHash hash(sp.d_max, per, g.R_i);
   for (std::size_t i = 0; i < parts.size(); ++i) hash.insert(parts.pos[i], parts.radius[i]);
-  double height = count * v_mean / (0.25 * area);
+  double height = loose_height(sp, count);
   for (std::size_t k = 0; k < count; ++k) {
     const double r = 0.5 * (sp.d_min + (sp.d_max - sp.d_min) * u(rng));
     // Free spheres also clear their own copies in a narrow wedge (wall particles need not:
@@ -274,11 +282,9 @@ Particles build_shell_walls(const SceneParams& sp, const ProgressFn& progress, P
   std::mt19937_64 rng(sp.seed ^ 0x5be11c0de5ULL);  // not the bulk's stream: the RSA path is unchanged
   const Periodicity per(g.Phi);
   Particles bed;
-  insert_free(big, per, rng, bed, insert_count(big), sp.d_max);
-  const double v_mean = sp.mean_volume();
-  const double area = 0.5 * g.Phi * (big.geom.R_o * big.geom.R_o - big.geom.R_i * big.geom.R_i);
-  bed = settle(big, per, std::move(bed), std::sqrt(2.0 * (insert_count(big) * v_mean / (0.25 * area)) / kGravity),
-               "settling the wall shells", progress, pk);
+  const std::size_t count = insert_count(big);
+  insert_free(big, per, rng, bed, count, sp.d_max);
+  bed = settle(big, per, std::move(bed), fall_time(big, count, 0.0), "settling the wall shells", progress, pk);
   Particles walls;
   for (std::size_t i = 0; i < bed.size(); ++i) {
     const Vec3 x{bed.pos[i].x, bed.pos[i].y, bed.pos[i].z - h};  // into this cell's frame
@@ -305,21 +311,18 @@ Packing make_packing(const SceneParams& sp, const ProgressFn& progress) {
   Particles p = sp.fill_walls == "shells" ? build_shell_walls(sp, progress, pk) : build_walls(sp, sp.seed);
   const std::size_t n_wall = p.size();
   const double v_mean = sp.mean_volume();
-  const double area = 0.5 * g.Phi * (g.R_o * g.R_o - g.R_i * g.R_i);
+  const double area = floor_area(g);
   const std::size_t n_target = insert_count(sp);
   const Periodicity per(g.Phi);
   insert_free(sp, per, rng, p, n_target, sp.d_max);
-  const double z_top = sp.d_max + n_target * v_mean / (0.25 * area);
-  const double t_fall = std::sqrt(2.0 * z_top / kGravity);
-  p = settle(sp, per, std::move(p), t_fall, "settling", progress, pk);
+  p = settle(sp, per, std::move(p), fall_time(sp, n_target, sp.d_max), "settling", progress, pk);
   // Top up if the settled bed stays below H (denser packing than estimated).
   for (int round = 0; round < 3; ++round) {
     const double h = bed_height(p, sp);
     if (h >= g.H + 0.5 * sp.d_p) break;
     const auto extra = static_cast<std::size_t>(std::ceil(0.65 * area * (g.H + sp.d_p - h) / v_mean)) + 1;
     insert_free(sp, per, rng, p, extra, h + sp.d_max);
-    p = settle(sp, per, std::move(p), std::sqrt(2.0 * (extra * v_mean / (0.25 * area)) / kGravity),
-               "settling (top-up)", progress, pk);
+    p = settle(sp, per, std::move(p), fall_time(sp, extra, 0.0), "settling (top-up)", progress, pk);
   }
   // Trim: remove free particles reaching above H, then let the rest come to rest again.
   std::vector<bool> drop(p.size(), false);

@@ -160,7 +160,7 @@ TEST(RunComparison, TheMeasuredDensityProfileSetsTheComparisonsPressure) {
     col.rho.push_back(col.z.back() < 0.039 ? 700.0 : 0.0);
   }
   const auto hydro = wc::compare_with_run(laws, run);
-  const auto meas = wc::compare_with_run(laws, run, {}, {col, "ring.h5"});
+  const auto meas = wc::compare_with_run(laws, run, {}, wc::MeasuredDensity{col, "ring.h5"});
   const double g = run.scales.g;
   const double expected = wc::measured_yield_profile(col, 0.039, g, laws.mu, 0.0).pressure_mean();
   const double P_meas = meas["predicted"]["pressure"]["P_avg"]["value"];
