@@ -26,14 +26,13 @@ import os
 import shutil
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 import page  # noqa: E402
-import run_stats  # noqa: E402
+from wetshear_io import run_digest  # noqa: E402
 
 
 def fail(msg):
@@ -108,13 +107,11 @@ def run_table(ref, manifest):
     for r in manifest["runs"]:
         base = f"{ref}/runs/{r['name']}"
         cal, ct, pred = load(f"{base}.calib.json"), load(f"{base}.ct.json"), load(f"{base}.pred.json")
-        with h5py.File(f"{base}.h5") as f:
-            cpu, wall = float(f.attrs["cpu_time"]), float(f.attrs["wall_time"])
-            rate = float(f.attrs["particle_steps_per_s"])
-            # the study's C_L and the contacts over the fields' averaging window; the bed's height profile
-            fa = f["fields"].attrs
-            counts = run_stats.window_counts(f, float(fa["t_start"]), float(fa["t_end"]))
-            profile = run_stats.height_profile(f, float(f["parameters"].attrs["d_p"]))
+        # the run's digest (pipelines/run_stats.py): its cost, the study's C_L and the contacts over the
+        # fields' averaging window, the bed's height profile
+        dg = run_digest(base)
+        cpu, wall, rate = (dg["cost"][k] for k in ("cpu_time", "wall_time", "particle_steps_per_s"))
+        counts, profile = dg["counts_window"], dg["height_profile"]
         p = (pred.get("runs") or [{}])[0]
         rel, pr, me = p.get("relative_difference", {}), p.get("predicted", {}), p.get("measured", {})
         band = pr.get("band", {})

@@ -31,6 +31,7 @@ import numpy as np  # noqa: E402
 
 from report_laws import (SYMBOL, curve, estimate_of, fit_quality, fitted, group_label,  # noqa: E402
                          label_of, law_entries, line_parameters, power_parameters, resolved, val)
+from wetshear_io import run_digest  # noqa: E402
 
 plt.rcParams.update({"font.size": 11, "axes.titlesize": 11, "axes.labelsize": 11, "legend.fontsize": 9,
                      "svg.fonttype": "none", "svg.hashsalt": "wetshear"})
@@ -57,12 +58,15 @@ def load(out):
         base = f"{out}/runs/{r['name']}"
         if box:  # a shear-box point: its E8 fit has the model and yield sections of a ring run's calibration
             r["calib"], r["pred"] = json.load(open(f"{base}.box.json")), None
-            r["h5"] = f"{out}/runs/{r['box_runs'][0]['name']}.h5"
+            with h5py.File(f"{out}/runs/{r['box_runs'][0]['name']}.h5") as f:
+                r["writer"] = {k: str(f.attrs[k]) for k in ("wetshear_version", "git", "git_hash") if k in f.attrs}
         else:
             # RUN.ct.json is the calibration with the torque cohesion (E52) added; older sweeps have .calib.json only
             r["calib"] = json.load(open(f"{base}.ct.json" if os.path.exists(f"{base}.ct.json") else f"{base}.calib.json"))
             r["pred"] = json.load(open(f"{base}.pred.json")) if os.path.exists(f"{base}.pred.json") else None
-            r["h5"] = f"{base}.h5"
+            # what the report reads of the run file, also for a kept run whose run file is not here
+            r["digest"] = run_digest(base)
+            r["writer"] = r["digest"]["writer"]
         r["family"] = r["calib"]["model"]["family"]
     # laws.json is on the sweep's basis, laws-OTHER.json on the other one (E8's c* and E52's c_T*).
     basis = laws.get("cohesion_basis", {}).get("basis", "yield")
@@ -82,8 +86,7 @@ def run_of(ctx, path):
 
 def provenance(ctx):
     """Who made the report from what: the DEM runs' writer, this checkout, date, command."""
-    with h5py.File(ctx.runs[0]["h5"]) as f:
-        dem = {k: str(f.attrs[k]) for k in ("wetshear_version", "git", "git_hash") if k in f.attrs}
+    dem = ctx.runs[0]["writer"]
     here = os.path.dirname(os.path.abspath(__file__))
     git = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"], cwd=here, capture_output=True, text=True)
     name = os.path.splitext(os.path.basename(ctx.man["sweep"]))[0]
@@ -427,11 +430,10 @@ def fig07_torque(ctx, F):
     wet = sorted((r for r in ctx.runs if r["family"] == "liquid" and r["gamma"] == g_fixed), key=lambda r: r["vb_nl"])
     for r in ([wet[0], wet[-1]] if len(wet) > 1 else wet):
         t = r["calib"]["torque"]
-        with h5py.File(r["h5"]) as f:
-            ts = f["timeseries"]
-            time, turns = ts["t"][:], ts["rotation_angle"][:] / (2 * np.pi)
-            line, = ax.plot(turns, ts["torque_net"][:] / sc["torque_N_m"], lw=0.8, label=f"V_b = {r['vb_nl']} nl")
-            t_end = float(f["fields"].attrs["t_end"]) if "fields" in f and "t_end" in f["fields"].attrs else time[-1]
+        ts = r["digest"]["timeseries"]  # block means of the run's /timeseries (pipelines/run_stats.py)
+        time, turns = np.asarray(ts["t"]), np.asarray(ts["rotation_angle"]) / (2 * np.pi)
+        line, = ax.plot(turns, np.asarray(ts["torque_net"]) / sc["torque_N_m"], lw=0.8, label=f"V_b = {r['vb_nl']} nl")
+        t_end = r["digest"]["fields_window_s"][1]
         a0, a1 = np.interp([t["t_steady_s"], t_end], time, turns)
         ax.axvspan(a0, a1, color=line.get_color(), alpha=0.08)
         ax.hlines(t["mean_star"], a0, a1, color=line.get_color(), ls="--", lw=1.2,
@@ -440,7 +442,8 @@ def fig07_torque(ctx, F):
     ax.set(xlabel="θ_rot (turns of the rotating walls)",
            ylabel="net torque T_z* = (T_outer − T_inner)/(f_g d_p)")
     ax.legend(fontsize=8)
-    F.save(fig, "07_torque_evolution", f"Net torque on the material (E9) against rotation, γ = {g_fixed} N/m; "
+    F.save(fig, "07_torque_evolution", f"Net torque on the material (E9) against rotation, γ = {g_fixed} N/m, in "
+                                       f"block means of the time series (the runs' digests); "
                                        f"f_g d_p = {sc['torque_N_m']:.4g} N m")
 
 
@@ -671,9 +674,8 @@ def runs_table(ctx):
           "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     total = 0.0
     for r in ctx.runs:
-        with h5py.File(r["h5"]) as f:
-            wall = float(f.attrs.get("wall_time", float("nan")))
-            rate = float(f.attrs.get("particle_steps_per_s", float("nan")))
+        cost = r["digest"]["cost"]
+        wall, rate = (math.nan if cost[k] is None else cost[k] for k in ("wall_time", "particle_steps_per_s"))
         total += wall
         c = r["calib"]
         md.append(f"| {r['name']} | {r['family']} | {r['gamma']} | {r['vb_nl']} | {c['yield']['mu']['value']:.4f} ± "

@@ -1,16 +1,35 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Per-run numbers the study reports beside its fits (issue 28), read from a run file with h5py.
+"""Per-run numbers the study reports beside its fits (issue 28), read from a run file with h5py,
+and the run's digest: everything the sweep's pages need from a run file, in a small JSON.
 
 - window_counts(f, t0, t1): the mean number of touching contacts and of liquid bridges (the study's
   C_L) over the averaging window, from /timeseries, with the means per free particle;
 - height_profile(f, d_p): the bed's free-surface height against r at the end of the run (/final):
   the free particles in bins of 2 d_p in r and 8 sectors in phi, the top of each cell
   max(z + radius), averaged over the sectors that hold particles. A hump over the shear band
-  shows as h(r) rising above the profile's ends.
-"""
-import math
+  shows as h(r) rising above the profile's ends;
+- digest(run, calib, packing): the run's digest (RUN.digest.json, schema wetshear/run-digest/1):
+  the scene keys it ran with and its packing (for pipelines/share.py's kept runs), its cost and
+  writer, the counts over the fields' window and over the calibration's steady state, the height
+  profile, and the torque time series in block means for the report's figure. The report,
+  runs.csv and the reference-study page read the digest, not the run file, so that a sweep's
+  kept runs (docs/run-file.md, "Kept runs") serve them without their HDF5.
 
+    run_stats.py digest RUN.h5 --calib RUN.calib.json [--packing P.h5] --out RUN.digest.json
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import h5py
 import numpy as np
+
+DIGEST_SCHEMA = "wetshear/run-digest/1"
+SERIES_BLOCKS = 400  # the torque series' block means: enough for the figure, 20-30 KB of JSON
+WRITER_KEYS = ("wetshear_version", "git", "git_hash")
+COST_KEYS = ("wall_time", "cpu_time", "particle_steps_per_s")
 
 
 def window_counts(f, t0, t1):
@@ -51,3 +70,82 @@ def height_profile(f, d_p, sectors=8):
     return {"r_m": prof_r, "h_m": prof_h, "n_sectors": prof_n, "t_s": float(fin.attrs["t"]),
             "definition": f"free-surface height: max(z + radius) per cell of 2 d_p in r and 1/{sectors} of the "
                           "wedge in phi, averaged over the cells of each r bin, at the end of the run (/final)"}
+
+
+def value(v):
+    """An HDF5 attribute as plain Python (bytes as text, numpy scalars as numbers)."""
+    if isinstance(v, bytes):
+        return v.decode()
+    return v.item() if hasattr(v, "item") else v
+
+
+def run_keys(f):
+    """The scene keys a run file ran with (/parameters) and its packing's SHA-256 (docs/run-file.md)."""
+    return {k: value(v) for k, v in sorted(f["parameters"].attrs.items())}, value(f.attrs.get("packing_sha256", ""))
+
+
+def block_means(x, blocks):
+    """x in `blocks` consecutive blocks of (nearly) equal length, each replaced by its mean, to 7
+    significant digits (a figure's resolution; the means and errors are the calibration's)."""
+    x = np.asarray(x, dtype=float)
+    means = x if len(x) <= blocks else np.array([b.mean() for b in np.array_split(x, blocks)])
+    return [float(f"{m:.7g}") for m in means]
+
+
+def digest(run_path, calib, packing_path=None):
+    with h5py.File(run_path, "r") as f:
+        if int(value(f.attrs.get("wetshear_complete", 0))) != 1:
+            raise ValueError(f"{run_path}: not a complete run file (wetshear_complete != 1)")
+        keys, sha = run_keys(f)
+        ts = f["timeseries"]
+        t = ts["t"][:]
+        fa = f["fields"].attrs
+        t_steady = float(calib["torque"]["t_steady_s"])
+        out = {
+            "schema": DIGEST_SCHEMA, "run": os.path.basename(run_path),
+            "keys": keys, "packing_sha256": sha,
+            "writer": {k: value(f.attrs[k]) for k in WRITER_KEYS if k in f.attrs},
+            "cost": {k: float(f.attrs[k]) if k in f.attrs else None for k in COST_KEYS},
+            "n_free": int(f["parameters"].attrs["n_free"]), "d_p_m": float(f["parameters"].attrs["d_p"]),
+            "fields_window_s": [float(fa["t_start"]), float(fa["t_end"])],
+            "counts_window": window_counts(f, float(fa["t_start"]), float(fa["t_end"])),
+            "counts_steady": window_counts(f, t_steady, float(t[-1])),
+            "height_profile": height_profile(f, float(f["parameters"].attrs["d_p"])),
+            "timeseries": {"definition": f"block means of the run's /timeseries in at most {SERIES_BLOCKS} blocks",
+                           "units": {"t": "s", "rotation_angle": "rad", "torque_net": "N m"},
+                           **{k: block_means(ts[k][:], SERIES_BLOCKS) for k in ("t", "rotation_angle", "torque_net")}},
+        }
+    if packing_path:
+        with h5py.File(packing_path, "r") as p:
+            out["packing_keys"] = value(p.attrs.get("packing_keys", ""))
+    return out
+
+
+def write_json_atomic(path, doc):
+    tmp = f"{path}.partial-{os.getpid()}"
+    with open(tmp, "w") as f:
+        json.dump(doc, f, indent=1)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description="A run's digest (RUN.digest.json): what the sweep's pages read of a run file.")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    d = sub.add_parser("digest")
+    d.add_argument("run", help="RUN.h5, a complete run file")
+    d.add_argument("--calib", required=True, help="RUN.calib.json (its steady-state start)")
+    d.add_argument("--packing", help="the packing the run started from (its packing_keys go into the digest)")
+    d.add_argument("--out", required=True)
+    a = ap.parse_args(argv)
+    try:
+        doc = digest(a.run, json.load(open(a.calib)), a.packing)
+    except (OSError, KeyError, ValueError) as e:
+        print(f"run_stats: digest: {e}", file=sys.stderr)
+        return 1
+    write_json_atomic(a.out, doc)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -20,6 +20,14 @@ folder (and its runs/) for a complete file that is that run:
 The first match is hard-linked to OUT (copied where the folders are on different file systems;
 either way atomically) and the script exits 0 with one line naming the source; exit 1: nothing
 matches (the caller then computes it); exit 2: bad arguments or `plan` failed.
+
+Kept runs (a sweep's `keep` folder, docs/run-file.md "Kept runs"): a run's calibration and digest
+(RUN.calib.json, RUN.digest.json, pipelines/run_stats.py) outlive its run file, e.g. committed
+while a long sweep spans several machines. `kept_run` says whether a kept digest is the run a
+sweep asks for (the same comparison as a run file's); the sweep then restores the two files and
+computes neither the run nor its calibration.
+
+    share.py keep RUN_STEM --to DIR   (RUN_STEM.calib.json and RUN_STEM.digest.json into DIR)
 """
 import argparse
 import glob
@@ -31,6 +39,7 @@ import sys
 import h5py
 
 import sweep
+from run_stats import value
 
 IGNORED = {"run.threads", "output.checkpoint_interval", "output.keep_snapshots", "output.snapshot_contacts",
            "output.snapshot_interval", "scene.name"}
@@ -42,23 +51,36 @@ def fail(msg):
     sys.exit(2)
 
 
-def value(v):
-    """An HDF5 attribute as plain Python (bytes as text, numpy scalars as numbers)."""
-    if isinstance(v, bytes):
-        return v.decode()
-    return v.item() if hasattr(v, "item") else v
+def same_keys(have, want):
+    """Every scene key of `want` (plan --keys) equal in `have` (a run's keys), except IGNORED."""
+    return all(k in have and value(have[k]) == v for k, v in want["keys"].items() if k not in IGNORED)
 
 
 def same_run(f, want):
     if "parameters" not in f or value(f.attrs.get("packing_sha256", "")) != want["packing_sha256"]:
         return False
-    attrs = f["parameters"].attrs
-    for k, v in want["keys"].items():
-        if k in IGNORED:
-            continue
-        if k not in attrs or value(attrs[k]) != v:
-            return False
-    return True
+    return same_keys(f["parameters"].attrs, want)
+
+
+def kept_run(digest, want):
+    """A kept run's digest is the run `want` (plan --keys of the sweep's run) describes: the same
+    scene keys, and the same packing -- by content where the sweep's packing file exists (plan was
+    given --packing), else by the keys that define a packing (the fill is deterministic, so equal
+    keys and the same program give the same packing; the digest records both)."""
+    if not same_keys(digest.get("keys", {}), want):
+        return False
+    if want["packing_sha256"].startswith("none"):
+        return digest.get("packing_keys") == want["packing_keys"]
+    return digest.get("packing_sha256") == want["packing_sha256"]
+
+
+KEPT = ("calib.json", "digest.json")  # what a kept run holds, the digest last (its presence marks it complete)
+
+
+def keep(stem, to):
+    os.makedirs(to, exist_ok=True)
+    for ext in KEPT:
+        place(f"{stem}.{ext}", os.path.join(to, f"{os.path.basename(stem)}.{ext}"), link=False)
 
 
 def same_packing(f, want):
@@ -72,9 +94,12 @@ def candidates(dirs, out):
                 yield path
 
 
-def place(src, out):
+def place(src, out, link=True):
+    """src at out, atomically: hard-linked, or copied (link=False, or across file systems)."""
     tmp = f"{out}.partial-{os.getpid()}"
     try:
+        if not link:
+            raise OSError
         os.link(src, tmp)
     except OSError:
         shutil.copyfile(src, tmp)
@@ -82,6 +107,13 @@ def place(src, out):
 
 
 def main():
+    if sys.argv[1:2] == ["keep"]:
+        kp = argparse.ArgumentParser(prog="share.py keep", description="a run's calibration and digest into a keep folder")
+        kp.add_argument("stem", help="the run's path without extension (its .calib.json and .digest.json)")
+        kp.add_argument("--to", required=True, help="the keep folder")
+        k = kp.parse_args(sys.argv[2:])
+        keep(k.stem, k.to)
+        return 0
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("kind", choices=["run", "fill"])
     ap.add_argument("--bin", required=True)

@@ -10,6 +10,11 @@ rewritten only when they change, so make redoes a run exactly when its inputs ch
 On a shear-box scene (`[scene] type = "shear-box"`, docs/shear-box.md) a point of the grid is
 one box run per prescribed pressure (the sweep's `pressures`, P* in f_g/d_p^2) and their E8 fit
 (`wetshear-calibrate box`, runs/NAME.box.json); no fill, no packing, no continuum prediction.
+
+A ring sweep with a `keep` folder (the sweep file's `keep`, or --keep) copies each finished run's
+calibration and digest there (pipelines/share.py keep), and restores from it the runs whose run
+file is not here: a kept run that is the same run (share.kept_run) is neither run nor calibrated
+again. A sweep longer than one machine's stay goes on where the committed kept runs stopped.
 """
 import argparse
 import copy
@@ -321,6 +326,8 @@ def parse_args():
     ap.add_argument("--share", nargs="*", default=[],
                     help="results folders whose identical runs and packings are used instead of computing them "
                          "(pipelines/share.py), beside the sweep's own `share` list")
+    ap.add_argument("--keep", help="the folder of kept runs (calibration and digest per run), instead of the sweep's "
+                                   "`keep`; an empty value keeps nothing")
     ap.add_argument("--launcher", choices=("local", "slurm"), default="local",
                     help="how DEM runs and the fill start: local processes or Slurm jobs (docs/cluster.md)")
     a = ap.parse_args()
@@ -341,7 +348,7 @@ def read_sweep(path):
             sweep = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
         fail(f"{path}: {e}")
-    unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops", "laws", "share", "pressures"}
+    unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops", "laws", "share", "pressures", "keep"}
     if unknown:
         fail(f"{path}: unknown key(s) {sorted(unknown)}")
     return sweep
@@ -442,6 +449,52 @@ def share_folders(a, sweep):
     return [d for d in share if os.path.normpath(d) != os.path.normpath(a.out)]
 
 
+def keep_folder(a, sweep):
+    """The kept runs' folder: --keep, else the sweep's `keep` (a folder inside the repository, given
+    from its root); None: nothing kept."""
+    if a.keep is not None:
+        return check_path("--keep", a.keep) if a.keep else None
+    keep = sweep.get("keep")
+    if keep is None:
+        return None
+    if not isinstance(keep, str) or not PATH_RE.fullmatch(keep) or os.path.isabs(keep) or \
+            not inside_repository(os.path.join(ROOT, keep)):
+        fail(f"{a.sweep}: keep = {keep!r}: a folder inside the repository, given from its root (letters, digits, "
+             f"and _ . / + @ -)")
+    return os.path.relpath(os.path.join(ROOT, keep))
+
+
+def restore_kept(a, out, scene, runs, keep):
+    """Mark (r["kept"]) and restore the runs the keep folder holds and this machine does not: the
+    kept calibration and digest are copied into runs/ when the kept digest is this run
+    (share.kept_run: the same scene keys, the same packing)."""
+    import share  # pipelines/share.py imports this module
+    n = 0
+    for r in runs:
+        stem, kept = f"{out}/runs/{r['name']}", f"{keep}/{r['name']}"
+        if os.path.exists(f"{stem}.h5") or not all(os.path.exists(f"{kept}.{e}") for e in share.KEPT):
+            continue
+        pack = f"{out}/{r['packing']}.h5"
+        want = plan(a.bin, scene, r["sets"], ["--keys"] + (["--packing", pack] if os.path.exists(pack) else []))
+        try:
+            digest = json.load(open(f"{kept}.digest.json"))
+        except (OSError, ValueError) as e:
+            fail(f"{kept}.digest.json: {e}")
+        if not share.kept_run(digest, want):
+            print(f"sweep: {kept}.digest.json is another run than {r['name']} (a scene key or the packing differs): "
+                  f"computed again", file=sys.stderr)
+            continue
+        for e in share.KEPT:
+            if not os.path.exists(f"{stem}.{e}") or open(f"{stem}.{e}", "rb").read() != open(f"{kept}.{e}", "rb").read():
+                share.place(f"{kept}.{e}", f"{stem}.{e}", link=False)
+        r["kept"] = True
+        n += 1
+    if n:
+        print(f"sweep: {n} of {len(runs)} runs restored from {keep} (their calibration and digest; the run files are "
+              f"not on this machine)", file=sys.stderr)
+    return n
+
+
 def packing_rules(out, runs, fill_recipe):
     """The fills' rules (and their .args files); the packings as (stem, seed), the shared one first."""
     mk = []
@@ -479,19 +532,29 @@ def box_rules(out, points, pressures, run_recipe):
     return mk, fits
 
 
-def run_rules(out, runs, run_recipe, cal_args):
-    """Each run's rules (and its .args file): the DEM run, its calibration, E52 and the prediction."""
-    mk, calibs, preds = [], [], []
+def run_rules(out, runs, run_recipe, cal_args, keep=None):
+    """Each run's rules (and its .args file): the DEM run, its calibration and digest (and their copy
+    into the keep folder), E52 and the prediction; a kept run (restored) has E52 and the prediction
+    only. Returns the rules, the E52 documents, the predictions, the digests and the kept copies."""
+    mk, calibs, preds, digests, kept = [], [], [], [], []
     for r in runs:
         base = f"$(OUT)/runs/{r['name']}"
         args = [w for s in r["sets"] for w in ("--set", s)]
         write_if_changed(f"{out}/runs/{r['name']}.args", shlex.join(args) + "\n")
-        mk += ["", f"{base}.h5: $(OUT)/{r['packing']}.h5 $(SCENE) {base}.args",
-               run_recipe(base, r["packing"], args),
-               "\t-@$(PY) pipelines/sweep_progress.py $(OUT)",  # runs done of N, CPU time, ETA
-               f"{base}.calib.json: {base}.h5",
-               f"\t$(BIN)/wetshear-calibrate run {base}.h5 --out $@ {cal_args}",
-               # E52: the cohesion from the torque through the band model, beside c* and c_eq
+        if not r.get("kept"):
+            mk += ["", f"{base}.h5: $(OUT)/{r['packing']}.h5 $(SCENE) {base}.args",
+                   run_recipe(base, r["packing"], args),
+                   "\t-@$(PY) pipelines/sweep_progress.py $(OUT)",  # runs done of N, CPU time, ETA
+                   f"{base}.calib.json: {base}.h5",
+                   f"\t$(BIN)/wetshear-calibrate run {base}.h5 --out $@ {cal_args}",
+                   f"{base}.digest.json: {base}.h5 {base}.calib.json",
+                   f"\t$(PY) pipelines/run_stats.py digest {base}.h5 --calib {base}.calib.json "
+                   f"--packing $(OUT)/{r['packing']}.h5 --out $@"]
+            if keep:
+                mk += [f"$(KEEP)/{r['name']}.digest.json: {base}.digest.json",
+                       f"\t$(PY) pipelines/share.py keep {base} --to $(KEEP)"]
+                kept.append(f"$(KEEP)/{r['name']}.digest.json")
+        mk += [    # E52: the cohesion from the torque through the band model, beside c* and c_eq
                f"{base}.ct.json: {base}.calib.json",
                f"\t$(BIN)/wetshear-continuum invert {base}.calib.json --out $@",
                f"{base}.pred.json: {base}.ct.json $(OUT)/laws.json $(SCENE)",
@@ -499,7 +562,8 @@ def run_rules(out, runs, run_recipe, cal_args):
                f"--vb-nl {r['vb_nl']!r} --gamma {r['gamma']!r} --runs {base}.ct.json --out $@ --csv {base}"]
         calibs.append(f"{base}.ct.json")
         preds.append(f"{base}.pred.json")
-    return mk, calibs, preds
+        digests.append(f"{base}.digest.json")
+    return mk, calibs, preds, digests, kept
 
 
 def contact_rules(bin_dir, loops):
@@ -521,20 +585,22 @@ def contact_rules(bin_dir, loops):
     return mk, loop_files
 
 
-def makefile_head(a, out, scene, what=""):
+def makefile_head(a, out, scene, what="", keep=None):
     """The generated makefile's variables (and the Slurm launcher's)."""
     return ([f"# Generated by pipelines/sweep.py from {a.sweep}{what}: do not edit.",
-             f"BIN := {a.bin}", f"OUT := {out}", f"SCENE := {scene}", "PY := /usr/bin/python3",
+             f"BIN := {a.bin}", f"OUT := {out}", f"SCENE := {scene}", "PY := /usr/bin/python3"] +
+            ([f"KEEP := {keep}"] if keep else []) + [
              ".DELETE_ON_ERROR:", ".PHONY: all", ""] + (SLURM_MK if a.launcher == "slurm" else []))
 
 
-def makefile_tail(report_inputs, csv_inputs):
-    """The report and runs.csv beside laws.json (one row per run, pipelines/wetshear_io.py), and `all`."""
+def makefile_tail(report_inputs, csv_inputs, more=()):
+    """The report and runs.csv beside laws.json (one row per run, pipelines/wetshear_io.py), and `all`
+    (with `more`: the kept runs' copies)."""
     return ["", "$(OUT)/report/report.md: pipelines/report.py $(OUT)/manifest.json " + " ".join(report_inputs),
             "\t$(PY) pipelines/report.py $(OUT)",
             "", "$(OUT)/runs.csv: pipelines/wetshear_io.py $(OUT)/manifest.json " + " ".join(csv_inputs),
             "\t$(PY) pipelines/wetshear_io.py runs-csv $(OUT)",
-            "", "all: $(OUT)/report/report.md $(OUT)/runs.csv", ""]
+            "", " ".join(["all: $(OUT)/report/report.md $(OUT)/runs.csv", *more]), ""]
 
 
 def box_main(a, sweep, scene, scene_seed, out):
@@ -547,6 +613,9 @@ def box_main(a, sweep, scene, scene_seed, out):
     if sweep.get("share") or a.share:
         fail(f"{a.sweep}: share: sharing identical runs (pipelines/share.py) compares the ring's packings; a "
              f"shear-box sweep has none, so it shares nothing")
+    if keep_folder(a, sweep):
+        fail(f"{a.sweep}: keep: kept runs are a ring sweep's (a calibration and a digest per run); a shear-box "
+             f"sweep keeps nothing")
     loops = contact_loops(a.sweep, sweep)
     for d in ("runs", "contact", "report"):
         os.makedirs(f"{out}/{d}", exist_ok=True)
@@ -586,11 +655,13 @@ def main():
     os.makedirs(f"{out}/report", exist_ok=True)
     other = "yield" if basis == "torque" else "torque"
 
-    mk = makefile_head(a, out, scene)
+    keep = keep_folder(a, sweep)
+    restored = restore_kept(a, out, scene, runs, keep) if keep else 0
+    mk = makefile_head(a, out, scene, keep=keep)
     fill_recipe, run_recipe = dem_recipes(a.launcher, os.path.basename(os.path.normpath(out)), share_folders(a, sweep))
     lines, packings = packing_rules(out, runs, fill_recipe)
     mk += lines
-    lines, calibs, preds = run_rules(out, runs, run_recipe, cal_args)
+    lines, calibs, preds, digests, kept = run_rules(out, runs, run_recipe, cal_args, keep)
     mk += lines
     # The sweep file's [laws] table says which runs feed each law (wetshear-calibrate laws --select).
     mk += ["", f"$(OUT)/laws.json: {a.sweep} " + " ".join(calibs),
@@ -603,11 +674,15 @@ def main():
     manifest = {"sweep": a.sweep, "scene": scene, "runs": runs, "contact_gamma": loops.get("gamma", 0.02),
                 "laws_basis": basis, "laws_other": f"laws-{other}.json", "contact_vb_nl": loops.get("vb_nl", [14])}
     write_if_changed(f"{out}/manifest.json", json.dumps(manifest, indent=1) + "\n")
-    mk += makefile_tail(["$(OUT)/laws.json", f"$(OUT)/laws-{other}.json"] + preds + loop_files, preds)
+    mk += makefile_tail(["$(OUT)/laws.json", f"$(OUT)/laws-{other}.json"] + preds + digests + loop_files,
+                        preds + digests, kept)
     write_if_changed(f"{out}/sweep.mk", "\n".join(mk))
     print(f"sweep: {len(runs)} DEM runs from {len(packings)} packing(s) of {a.sweep} on {scene} -> {out}/sweep.mk",
           file=sys.stderr)
-    print(estimate(a.bin, scene, runs, packings), file=sys.stderr)
+    todo = [r for r in runs if not r.get("kept")]
+    if todo:
+        print(estimate(a.bin, scene, todo, {r["packing"] for r in todo}) +
+              (f" ({restored} kept runs restored, not counted)" if restored else ""), file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -5,8 +5,9 @@ in any log of make's output):
 
     sweep: 3 of 28 runs done (11 %), 312 CPU s spent; ETA 21 min at 104 CPU s per run, 2 at once
 
-Runs done: the manifest's DEM runs (a shear-box point's: one per pressure) whose run file is complete (wetshear_complete = 1); CPU time:
-their `cpu_time` attributes; ETA: the runs left times the mean CPU time per finished run,
+Runs done: the manifest's DEM runs (a shear-box point's: one per pressure) whose run file is complete
+(wetshear_complete = 1), and the kept runs restored from the sweep's keep folder (their digest's
+cost; pipelines/sweep.py); CPU time: their `cpu_time`; ETA: the runs left times the mean CPU time per finished run,
 divided by the runs make runs at once (its -j, from MAKEFLAGS; 1 without).
 
 Usage: sweep_progress.py RESULTS"""
@@ -17,7 +18,7 @@ import sys
 
 import h5py
 
-from wetshear_io import dem_run_names
+from wetshear_io import dem_run_names, run_digest
 
 
 def parallel_jobs(makeflags):
@@ -30,7 +31,12 @@ def progress(results, jobs):
     man = json.load(open(os.path.join(results, "manifest.json")))
     names = dem_run_names(man)  # a shear-box point: its box runs, one per pressure
     n, done, cpu = len(names), 0, 0.0
+    kept = {r["name"] for r in man["runs"] if r.get("kept")}
     for name in names:
+        if name in kept:
+            done += 1
+            cpu += float(run_digest(os.path.join(results, "runs", name))["cost"].get("cpu_time") or 0.0)
+            continue
         try:
             with h5py.File(os.path.join(results, "runs", name + ".h5"), "r") as f:
                 if f.attrs.get("wetshear_complete") == 1:

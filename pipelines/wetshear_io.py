@@ -126,6 +126,13 @@ def _get(d, *keys):
     return math.nan if d is None or isinstance(d, str) else d
 
 
+def run_digest(base):
+    """A sweep run's digest (runs/NAME.digest.json, pipelines/run_stats.py): what the pages read of
+    its run file, also where the run is a kept one whose run file is not here."""
+    with open(f"{base}.digest.json") as f:
+        return json.load(f)
+
+
 def _cost(f):
     """A run file's cost (wall_time, cpu_time [s], particle_steps_per_s) and its free particles."""
     cost = {k: float(f.attrs[k]) if k in f.attrs else math.nan for k in ("wall_time", "cpu_time", "particle_steps_per_s")}
@@ -142,12 +149,9 @@ def run_row(results, r):
     heights = [h for h in calib["band"].get("heights", []) if h.get("erf", {}).get("fitted")]
     top = max(heights, key=lambda h: h["z_m"]) if heights else {}
     p = ((pred.get("runs") or [{}])[0]).get("predicted", {})
-    with h5py.File(f"{base}.h5", "r") as f:
-        ts = f["timeseries"]
-        steady = ts["t"][:] >= t["t_steady_s"]
-        n_c = float(np.mean(ts["n_contacts"][:][steady])) if "n_contacts" in ts else math.nan
-        n_b = float(np.mean(ts["n_bridges"][:][steady])) if "n_bridges" in ts else math.nan
-        cost, n_free = _cost(f)
+    dg = run_digest(base)
+    n_c, n_b = dg["counts_steady"]["contacts_mean"], dg["counts_steady"]["bridges_mean"]
+    cost, n_free = {k: math.nan if v is None else v for k, v in dg["cost"].items()}, dg["n_free"]
     return {"run": r["name"], "family": calib["model"]["family"], "model": r["model"],
             "equivalence": r.get("equivalence", ""), "gamma_N_m": r["gamma"], "vb_nl": r["vb_nl"],
             "seed": r.get("seed", ""), "packing": r.get("packing", ""),

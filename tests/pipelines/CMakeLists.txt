@@ -99,6 +99,12 @@ add_test(NAME sweep_shares_identical_runs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/share_runs.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bin
                  ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/share-runs)
 set_tests_properties(sweep_shares_identical_runs PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
+# Kept runs (pipelines/sweep.py --keep): the tiny sweep restored from a keep folder alone computes
+# nothing and gives the same laws, runs.csv and report; a doctored key or packing is computed again.
+add_test(NAME sweep_restores_kept_runs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/kept_runs.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/bin
+                 ${CMAKE_CURRENT_BINARY_DIR}/smoke/results/tiny ${CMAKE_CURRENT_BINARY_DIR}/kept-runs)
+set_tests_properties(sweep_restores_kept_runs PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED smoke_results)
 # The box against the ring (pipelines/box_ring.py, issue 31) on the two smoke sweeps' shared points,
 # and its known answers from box documents made of the ring's own figures.
 set_tests_properties(pipeline_smoke_box_tiny PROPERTIES FIXTURES_SETUP box_smoke_results)
@@ -110,5 +116,5 @@ set_tests_properties(box_vs_ring_tiny PROPERTIES LABELS unit TIMEOUT 300 FIXTURE
 # Their imports: the pipelines' modules and checks.py by name (WS_PYTHONPATH, tests/CMakeLists.txt).
 set_tests_properties(pipeline_smoke_tiny pipeline_smoke_box_tiny accuracy_smoke_tiny user_files_h5py_xdmf_vtk report_curves_match_laws
                      readme_block_runs study_tools report_figures_and_tables wetshear_io_loads_results
-                     install_runs_preset messages_and_sweep_progress sweep_hostile_files sweep_shares_identical_runs box_vs_ring_tiny
+                     install_runs_preset messages_and_sweep_progress sweep_hostile_files sweep_shares_identical_runs sweep_restores_kept_runs box_vs_ring_tiny
                      PROPERTIES ENVIRONMENT "${WS_PYTHONPATH}")

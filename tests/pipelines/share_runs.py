@@ -13,17 +13,10 @@ import shutil
 import subprocess
 import sys
 
+from checks import check, finish, fresh
+
 src, bins, smoke, work = sys.argv[1:5]
-shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
-fails, checked = [], []
-
-
-def check(cond, what):
-    checked.append(what)
-    if not cond:
-        fails.append(what)
-        print(f"FAIL {what}")
+fresh(work)
 
 
 out = os.path.join(work, "tiny")
@@ -62,5 +55,4 @@ with open(copy, "r+b") as f:  # the same packing keys, another content: another 
     f.write(b"\0")
 other = subprocess.run(base + ["--packing", copy] + sets, cwd=src, capture_output=True)
 check(other.returncode == 1, "another packing file (other content): not shared")
-print(f"{len(checked) - len(fails)} passed, {len(fails)} failed")
-sys.exit(1 if fails else 0)
+finish("share_runs")
