@@ -10,11 +10,13 @@ bulk criterion that leaves heights near the walls out of the band. Each calibrat
 inverted through the band model (`wetshear-continuum invert`, E52: the cohesion at which the band
 model reproduces the measured torque), and E8's intercept is reported at a fixed mu as well
 (physics.md §7.2 after E42). Writes OUT/offsets.json and OUT/offsets.md; existing outputs are
-reused, so an interrupted study continues.
+reused while current (`made`: newer than their input, made by the same command and program
+version; a sidecar OUT.made records both), so an interrupted study continues.
 
     offsets.py --bin build/bin --out results/offsets --window 4,10 dry=RUN0.h5 liquid75=RUN1.h5
 """
 import argparse
+import functools
 import json
 import math
 import os
@@ -64,13 +66,34 @@ def estimate(doc, pointer):
     return node.get("value"), node.get("stderr")
 
 
+@functools.lru_cache(maxsize=None)
+def program_version(program):
+    return subprocess.run([program, "--version"], capture_output=True, text=True, check=True).stdout.strip()
+
+
+def made(out, source, cmd, say=None):
+    """Make `out` from `source` with `cmd`, unless an earlier `out` is still current: newer than its
+    source, and made by the same command and the same program version (its sidecar OUT.made); a
+    stale one (another program build, other options, a newer input) is made again."""
+    stamp = {"command": cmd, "version": program_version(cmd[0])}
+    side = f"{out}.made"
+    try:
+        if os.path.getmtime(out) >= os.path.getmtime(source) and json.load(open(side)) == stamp:
+            return
+    except (OSError, ValueError):
+        pass
+    if say:
+        print(say, flush=True)
+    run(cmd)
+    with open(side, "w") as f:
+        json.dump(stamp, f)
+
+
 def calibrate(bins, h5, name, args, out_dir):
     calib = os.path.join(out_dir, f"{name}.calib.json")
-    if not os.path.exists(calib):
-        run([f"{bins}/wetshear-calibrate", "run", h5, "--out", calib, "-q", *args])
+    made(calib, h5, [f"{bins}/wetshear-calibrate", "run", h5, "--out", calib, "-q", *args])
     ct = os.path.join(out_dir, f"{name}.ct.json")
-    if not os.path.exists(ct):
-        run([f"{bins}/wetshear-continuum", "invert", calib, "--out", ct, "-q"])
+    made(ct, calib, [f"{bins}/wetshear-continuum", "invert", calib, "--out", ct, "-q"])
     with open(ct) as f:
         return json.load(f)
 
@@ -165,9 +188,8 @@ def main():
     for name, h5 in runs.items():
         for w in widths:
             cg = os.path.join(a.out, f"{name}.w{w:g}.h5")
-            if not os.path.exists(cg):
-                print(f"offsets: {name}: coarse-graining at w = {w:g} d_p", flush=True)
-                run([f"{a.bin}/wetshear-dem", "cg", h5, "--width", f"{w:g}", "--window", a.window, "--out", cg, "-q"])
+            made(cg, h5, [f"{a.bin}/wetshear-dem", "cg", h5, "--width", f"{w:g}", "--window", a.window, "--out", cg, "-q"],
+                 f"offsets: {name}: coarse-graining at w = {w:g} d_p")
             for label, args in VARIANTS:
                 tag = f"{name}.w{w:g}." + label.replace(" ", "").replace("*", "").replace("%", "pc").replace(">", "gt").replace("=", "")
                 try:

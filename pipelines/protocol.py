@@ -14,12 +14,18 @@
         (the fit's own error for one run), and each group's difference from the first in per cent.
     protocol.py walls --bin build/bin --out DIR --group "RSA walls" dry=... --group "shell walls" dry=...
         the same for the wall build (`fill.walls`): a packing and its runs per replica.
+    protocol.py packing --out DIR --group "drag 20 1/s" packing=A.h5,B.h5 --group "drag 5 1/s" packing=C.h5
+        settled packings of one fill protocol each (pipelines/study/packing.sh): per packing the free
+        particles, their mass, the bed height, the solid fraction, the settling time and the
+        coordination (run_stats.coordination), the mean over the replicas of each group and each
+        group's difference from the first.
 
 Per run: E8's mu and c*, c_T* (E52) at the run's own mu, mu_T (E58: the friction at which the
 band model gives the run's torque with c = 0), c_T* at the dry runs' mu_T of the same window or
 group (the laws' default torque basis), and the net torque T [N m]. Writes DIR/protocol-KIND.json
 and DIR/protocol-KIND.md; with --page, the table goes between the page's <!-- protocol-KIND -->
-markers. Existing outputs are reused, so an interrupted study continues.
+markers. Existing outputs are reused while current (offsets.made: newer than their input, made by
+the same command and program version), so an interrupted study continues.
 """
 import argparse
 import json
@@ -30,6 +36,9 @@ import sys
 import offsets
 import page
 
+PACKING_QUANTITIES = [("n_free", "free particles", 0), ("mass_g", "free mass [g]", 2), ("bed_height_mm", "H_bed [mm]", 3),
+                      ("solid_fraction", "solid fraction", 4), ("settle_time_s", "settling [s]", 3),
+                      ("Z_mean", "Z", 3), ("rattlers_percent", "Z ≤ 1 [%]", 3)]
 QUANTITIES = [("mu", "mu", 4), ("c_star", "c*", 3), ("c_T_star", "c_T* (own mu)", 3), ("mu_T", "mu_T", 4),
               ("c_T_star_at_dry_mu_T", "c_T* (dry mu_T)", 3), ("torque_N_m", "T [N m]", 4)]
 
@@ -44,6 +53,25 @@ def analyse(a, h5, tag):
     r["torque_N_m"], r["torque_N_m_stderr"] = doc["torque"]["mean_N_m"], doc["torque"]["stderr_N_m"]
     r["c_T_star_at_dry_mu_T_stderr"] = r["c_T_star_stderr_from_torque"]
     return r
+
+
+def analyse_packing(a, h5, tag):
+    """A settled packing's numbers: its fill's attributes and the coordination of its particles."""
+    import h5py
+    import run_stats
+    with h5py.File(h5, "r") as f:
+        if run_stats.value(f.attrs.get("kind", "")) != "wetshear settled packing":
+            sys.exit(f"protocol: {h5}: not a settled packing (wetshear-dem fill)")
+        keys = dict(line.split("=", 1) for line in run_stats.value(f.attrs["packing_keys"]).splitlines() if "=" in line)
+        p = f["particles"]
+        z = run_stats.coordination(p, float(keys["geometry.phi_deg"]))
+        free = p["kind"][:] == 0
+        return {"packing": tag, "n_free": int(f.attrs["n_free"]), "mass_g": 1e3 * float(p["mass"][:][free].sum()),
+                "bed_height_mm": 1e3 * float(f.attrs["bed_height"]), "solid_fraction": float(f.attrs["solid_fraction"]),
+                "settle_time_s": float(f.attrs["settle_time"]), "hit_cap": int(f.attrs["hit_cap"]),
+                "cpu_s": float(f.attrs["cpu_time"]), "Z_mean": z["Z_mean"],
+                "rattlers_percent": 100 * (z["fraction_Z0"] + z["fraction_Z1"]),
+                "contacts_per_free_particle": z["contacts_per_free_particle"], "keys": keys}
 
 
 def at_dry_mu_t(rows, dry_mu_t):
@@ -93,15 +121,15 @@ def spec_runs(specs):
     return out
 
 
-def table(groups, label):
+def table(groups, label, quantities=QUANTITIES):
     """groups: [(group label, {kind: [rows]})]: one line per group and kind, difference from the first."""
-    head = f"| {label} | runs | n | " + " | ".join(t for _, t, _ in QUANTITIES) + " |"
+    head = f"| {label} | runs | n | " + " | ".join(t for _, t, _ in quantities) + " |"
     lines = [head, "|" + " --- |" * (head.count("|") - 1)]
     base = {}
     for gi, (g, kinds) in enumerate(groups):
         for kind, rows in kinds.items():
             cells = []
-            for q, _, d in QUANTITIES:
+            for q, _, d in quantities:
                 m, e = mean_of(rows, q)
                 cell = pm(m, e, d)
                 if gi == 0:
@@ -139,9 +167,8 @@ def window(a):
         kinds = {}
         for name, h5 in runs.items():
             cg = os.path.join(a.out, f"{name}.t{w.replace(',', '-')}.h5")
-            if not os.path.exists(cg):
-                print(f"protocol: {name}: coarse-graining over [{w}] s", flush=True)
-                offsets.run([f"{a.bin}/wetshear-dem", "cg", h5, "--window", w, "--out", cg, "-q"])
+            offsets.made(cg, h5, [f"{a.bin}/wetshear-dem", "cg", h5, "--window", w, "--out", cg, "-q"],
+                         f"protocol: {name}: coarse-graining over [{w}] s")
             kinds[name] = [analyse(a, cg, f"{name}.t{w.replace(',', '-')}")]
         if "dry" in kinds:
             at_dry_mu_t([r for rs in kinds.values() for r in rs], weighted(kinds["dry"], "mu_T")[0])
@@ -150,11 +177,12 @@ def window(a):
     finish(a, "window", doc, table(groups, "window"))
 
 
-GROUPED = {"rate": "rotation rate", "walls": "wall build"}  # kinds compared as groups of replicas
+GROUPED = {"rate": "rotation rate", "walls": "wall build", "packing": "fill protocol"}  # groups of replicas
 
 
 def grouped(a):
-    """rate, walls: one group per protocol variant, each with its replicas."""
+    """rate, walls, packing: one group per protocol variant, each with its replicas."""
+    one, quantities = (analyse_packing, PACKING_QUANTITIES) if a.kind == "packing" else (analyse, QUANTITIES)
     if len(a.group) < 1:
         sys.exit(f"protocol {a.kind}: give at least one --group LABEL NAME=RUNS...")
     groups, doc = [], {"schema": f"wetshear/protocol-{a.kind}/1", "result": {}}
@@ -162,13 +190,13 @@ def grouped(a):
         label, specs = g[0], spec_runs(g[1:])
         kinds = {}
         for name, files in specs.items():
-            kinds[name] = [analyse(a, h5, os.path.basename(h5)[:-3]) for h5 in files]
+            kinds[name] = [one(a, h5, os.path.basename(h5)[:-3]) for h5 in files]
         if "dry" in kinds:
             mt, _ = weighted(kinds["dry"], "mu_T")
             at_dry_mu_t([r for rs in kinds.values() for r in rs], mt)
         groups.append((label, kinds))
         doc["result"][label] = {"runs": specs, "rows": kinds}
-    finish(a, a.kind, doc, table(groups, GROUPED[a.kind]))
+    finish(a, a.kind, doc, table(groups, GROUPED[a.kind], quantities))
 
 
 def main():
@@ -176,7 +204,7 @@ def main():
     sub = ap.add_subparsers(dest="kind", required=True)
     for name in ("window", *GROUPED):
         p = sub.add_parser(name)
-        p.add_argument("--bin", required=True)
+        p.add_argument("--bin", required=name != "packing", help="the wetshear programs (not needed by packing)")
         p.add_argument("--out", required=True)
         p.add_argument("--page", help="put the table between the page's <!-- protocol-KIND --> markers")
         p.add_argument("--calibrate-args", default="", help="options for every `wetshear-calibrate run` "

@@ -8,10 +8,15 @@ and the run's digest: everything the sweep's pages need from a run file, in a sm
   the free particles in bins of 2 d_p in r and 8 sectors in phi, the top of each cell
   max(z + radius), averaged over the sectors that hold particles. A hump over the shear band
   shows as h(r) rising above the profile's ends;
+- coordination(particles, wedge_deg): the touching contacts of a static state (a packing's
+  /particles, a run's /final): per free particle the number of particles it overlaps (free or
+  wall, across the wedge's periodic faces), its mean Z, the fractions with none and with one
+  (rattlers), and the contacts counted once per pair per free particle (the time series'
+  n_contacts / n_free: Z/2 plus half the wall contacts);
 - digest(run, calib, packing): the run's digest (RUN.digest.json, schema wetshear/run-digest/1):
   the scene keys it ran with and its packing (for pipelines/share.py's kept runs), its cost and
   writer, the counts over the fields' window and over the calibration's steady state, the height
-  profile, and the torque time series in block means for the report's figure. The report,
+  profile, the coordination of the final state, and the torque time series in block means for the report's figure. The report,
   runs.csv and the reference-study page read the digest, not the run file, so that a sweep's
   kept runs (docs/run-file.md, "Kept runs") serve them without their HDF5.
 
@@ -72,6 +77,38 @@ def height_profile(f, d_p, sectors=8):
                           "wedge in phi, averaged over the cells of each r bin, at the end of the run (/final)"}
 
 
+def coordination(particles, wedge_deg):
+    from scipy.spatial import cKDTree
+    pos, rad, kind = particles["pos"][:], particles["radius"][:], particles["kind"][:]
+    free = kind == 0
+    n = len(rad)
+    # the periodic images: every particle rotated by +-the wedge about the z axis
+    w = math.radians(wedge_deg)
+    imgs = [pos]
+    for a in (w, -w):
+        c, s = math.cos(a), math.sin(a)
+        imgs.append(np.column_stack([c * pos[:, 0] - s * pos[:, 1], s * pos[:, 0] + c * pos[:, 1], pos[:, 2]]))
+    allpos, allrad = np.vstack(imgs), np.tile(rad, 3)
+    tree = cKDTree(allpos)
+    z = np.zeros(n, dtype=int)
+    wall_contacts = 0
+    for i in np.flatnonzero(free):
+        near = tree.query_ball_point(pos[i], rad[i] + 2.0 * rad.max())
+        near = [j for j in near if j % n != i]
+        d = np.linalg.norm(allpos[near] - pos[i], axis=1)
+        touching = [j % n for j, dj in zip(near, d) if dj < rad[i] + allrad[j]]
+        z[i] = len(touching)
+        wall_contacts += sum(1 for j in touching if kind[j] != 0)
+    zf = z[free]
+    n_free = int(free.sum())
+    pairs = (int(zf.sum()) - wall_contacts) / 2 + wall_contacts
+    return {"n_free": n_free, "Z_mean": float(zf.mean()), "Z_stdev": float(zf.std()),
+            "fraction_Z0": float(np.mean(zf == 0)), "fraction_Z1": float(np.mean(zf == 1)),
+            "wall_contacts": int(wall_contacts), "contacts_per_free_particle": pairs / n_free,
+            "definition": "Z: the particles a free particle overlaps (free or wall, periodic images included); "
+                          "contacts per free particle: touching pairs counted once, over the free particles"}
+
+
 def value(v):
     """An HDF5 attribute as plain Python (bytes as text, numpy scalars as numbers)."""
     if isinstance(v, bytes):
@@ -111,6 +148,7 @@ def digest(run_path, calib, packing_path=None):
             "counts_window": window_counts(f, float(fa["t_start"]), float(fa["t_end"])),
             "counts_steady": window_counts(f, t_steady, float(t[-1])),
             "height_profile": height_profile(f, float(f["parameters"].attrs["d_p"])),
+            "coordination_final": coordination(f["final"], float(f["parameters"].attrs["geometry.phi_deg"])),
             "timeseries": {"definition": f"block means of the run's /timeseries in at most {SERIES_BLOCKS} blocks",
                            "units": {"t": "s", "rotation_angle": "rad", "torque_net": "N m"},
                            **{k: block_means(ts[k][:], SERIES_BLOCKS) for k in ("t", "rotation_angle", "torque_net")}},

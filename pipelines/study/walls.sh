@@ -5,11 +5,9 @@
 # 0.02 N/m, in the quick cell as the default sweep runs them. Resumable (finished files are kept).
 #   pipelines/study/walls.sh BIN_DIR OUT_DIR     then protocol.py walls on OUT_DIR's runs
 set -euo pipefail
-[ $# -eq 2 ] || { echo "usage: $0 BIN_DIR OUT_DIR" >&2; exit 2; }
-B=$(realpath "$1")/wetshear-dem
-C=$(realpath "$(dirname "$0")/../scenes/quick.toml")
-[ -x "$B" ] || { echo "$0: $B: not an executable" >&2; exit 2; }
-mkdir -p "$2" && cd "$2"
+# shellcheck source=lib.sh
+source "$(dirname "$0")/lib.sh"
+study_setup quick "$@"
 for s in 1 2 3; do
   for w in rsa shells; do
     P=pack_${w}_s$s.h5 K="--set run.seed=$s --set fill.walls=$w"

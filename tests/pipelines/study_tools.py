@@ -13,6 +13,8 @@ import shutil
 import subprocess
 import sys
 
+import h5py
+
 src, bins, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
@@ -56,6 +58,17 @@ before = {f: os.path.getmtime(os.path.join(work, "o", f)) for f in os.listdir(os
 run("/usr/bin/python3", f"{src}/pipelines/offsets.py", "--bin", bins, "--out", "o", "--window", "0.2,0.4",
     "--widths", "0.5,1", "--calibrate-args", "--p-min 0", "dry=dry.h5")
 check(all(os.path.getmtime(os.path.join(work, "o", f)) == t for f, t in before.items()), "outputs reused")
+# a calibration made by another program build is stale: made again, the others still reused
+stale = os.path.join(work, "o", "dry.w1.default.calib.json")
+stamp = json.load(open(stale + ".made"))
+json.dump({**stamp, "version": "wetshear-calibrate 0.0.0 (git old)"}, open(stale + ".made", "w"))
+calib_times = {f: os.path.getmtime(os.path.join(work, "o", f)) for f in os.listdir(os.path.join(work, "o"))
+               if f.endswith(".calib.json")}
+run("/usr/bin/python3", f"{src}/pipelines/offsets.py", "--bin", bins, "--out", "o", "--window", "0.2,0.4",
+    "--widths", "0.5,1", "--calibrate-args", "--p-min 0", "dry=dry.h5")
+remade = {f for f, t in calib_times.items() if os.path.getmtime(os.path.join(work, "o", f)) != t}
+check(remade == {"dry.w1.default.calib.json"}, f"only the stale calibration is made again ({sorted(remade)})")
+check(json.load(open(stale + ".made"))["version"] == stamp["version"], "its sidecar names this build")
 
 # protocol.py (the window and the rate): two windows of the same run, and the run as two "groups"
 out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "window", "--bin", bins, "--out", "p",
@@ -79,6 +92,15 @@ out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "walls", "--bin", 
           "--calibrate-args=--p-min 0", "--group", "RSA", "dry=dry.h5", "--group", "shells", "dry=dry.h5")
 check("| wall build | runs | n |" in out and "| shells | dry | 1 |" in out
       and os.path.exists(os.path.join(work, "p", "protocol-walls.json")), "the wall-build table, its own file")
+out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "packing", "--out", "p",
+          "--group", "one", "packing=pack.h5", "--group", "again", "packing=pack.h5,pack.h5")
+pk = json.load(open(os.path.join(work, "p", "protocol-packing.json")))["result"]["one"]["rows"]["packing"][0]
+with h5py.File(os.path.join(work, "pack.h5")) as f:
+    n_free, phi = int(f.attrs["n_free"]), float(f.attrs["solid_fraction"])
+check(pk["n_free"] == n_free and pk["solid_fraction"] == phi and 3.0 < pk["Z_mean"] < 8.0
+      and 0 < pk["contacts_per_free_particle"] < pk["Z_mean"], f"the packing's fill numbers and coordination ({pk})")
+check("| fill protocol | runs | n |" in out and "| again | packing | 2 |" in out and "(+0.0 ± " in out,
+      "the fill-protocol table against the first group")
 
 # study_compare on the committed reference sweep: E12's p is 2.725 +- 0.187 against 2.1977 (+24 %,
 # +2.8 sigma); E17 there used each run's own P_avg (not the study's definition); mu 0.1447 +- 0.0015 is
