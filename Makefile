@@ -82,7 +82,7 @@ else
   PIPELINE_JOBS ?= $(JOBS)
 endif
 pipeline: build $(if $(filter slurm,$(LAUNCHER)),slurm-deps)
-	@/usr/bin/python3 pipelines/sweep.py pipelines/sweeps/$(SWEEP).toml --bin $(abspath $(BUILD))/bin --out $(RESULTS)/$(SWEEP) --launcher $(LAUNCHER) $(if $(SHARE),--share $(SHARE)) $(if $(KEEP),--keep $(KEEP))
+	@/usr/bin/python3 pipelines/sweep.py pipelines/sweeps/$(SWEEP).toml --bin $(abspath $(BUILD))/bin --out $(RESULTS)/$(SWEEP) --launcher $(LAUNCHER) $(if $(SHARE),--share $(SHARE)) $(if $(KEEP),--keep $(KEEP)) --jobs $(PIPELINE_JOBS)
 ifeq ($(LAUNCHER)$(if $(DRY),-dry),slurm-dry)
 	@$(MAKE) --no-print-directory -f $(RESULTS)/$(SWEEP)/sweep.mk -n all | /usr/bin/python3 pipelines/slurm/launch.py dry $(RESULTS)/$(SWEEP)/slurm-dry.jsonl
 else

@@ -328,12 +328,16 @@ def parse_args():
                          "(pipelines/share.py), beside the sweep's own `share` list")
     ap.add_argument("--keep", help="the folder of kept runs (calibration and digest per run), instead of the sweep's "
                                    "`keep`; an empty value keeps nothing")
+    ap.add_argument("--jobs", type=int, help="the runs make runs at once (its -j): with a keep folder, each "
+                                               "finished run is calibrated and kept before the next one starts")
     ap.add_argument("--launcher", choices=("local", "slurm"), default="local",
                     help="how DEM runs and the fill start: local processes or Slurm jobs (docs/cluster.md)")
     a = ap.parse_args()
     check_path("the sweep file", a.sweep)
     check_path("--bin", a.bin)
     check_path("--out", a.out)
+    if a.jobs is not None and a.jobs < 1:
+        fail(f"--jobs {a.jobs}: the runs make runs at once, at least 1")
     # A path written on the command line as absolute is the user's explicit choice; a relative
     # one (as `make pipeline SWEEP=NAME` gives) must not lead out of the repository.
     if not os.path.isabs(a.sweep) and not inside_repository(a.sweep):
@@ -532,17 +536,21 @@ def box_rules(out, points, pressures, run_recipe):
     return mk, fits
 
 
-def run_rules(out, runs, run_recipe, cal_args, keep=None):
+def run_rules(out, runs, run_recipe, cal_args, keep=None, jobs=None):
     """Each run's rules (and its .args file): the DEM run, its calibration and digest (and their copy
     into the keep folder), E52 and the prediction; a kept run (restored) has E52 and the prediction
-    only. Returns the rules, the E52 documents, the predictions, the digests and the kept copies."""
+    only. With a keep folder and `jobs` (make's -j), each run waits (order-only) for the copy of the
+    run `jobs` places before it, so that a finished run is calibrated and kept before the next run
+    starts (make would otherwise start every run before the first calibration). Returns the rules,
+    the E52 documents, the predictions, the digests and the kept copies."""
     mk, calibs, preds, digests, kept = [], [], [], [], []
     for r in runs:
         base = f"$(OUT)/runs/{r['name']}"
         args = [w for s in r["sets"] for w in ("--set", s)]
         write_if_changed(f"{out}/runs/{r['name']}.args", shlex.join(args) + "\n")
         if not r.get("kept"):
-            mk += ["", f"{base}.h5: $(OUT)/{r['packing']}.h5 $(SCENE) {base}.args",
+            after = f" | {kept[-jobs]}" if keep and jobs and len(kept) >= jobs else ""
+            mk += ["", f"{base}.h5: $(OUT)/{r['packing']}.h5 $(SCENE) {base}.args{after}",
                    run_recipe(base, r["packing"], args),
                    "\t-@$(PY) pipelines/sweep_progress.py $(OUT)",  # runs done of N, CPU time, ETA
                    f"{base}.calib.json: {base}.h5",
@@ -661,7 +669,7 @@ def main():
     fill_recipe, run_recipe = dem_recipes(a.launcher, os.path.basename(os.path.normpath(out)), share_folders(a, sweep))
     lines, packings = packing_rules(out, runs, fill_recipe)
     mk += lines
-    lines, calibs, preds, digests, kept = run_rules(out, runs, run_recipe, cal_args, keep)
+    lines, calibs, preds, digests, kept = run_rules(out, runs, run_recipe, cal_args, keep, a.jobs)
     mk += lines
     # The sweep file's [laws] table says which runs feed each law (wetshear-calibrate laws --select).
     mk += ["", f"$(OUT)/laws.json: {a.sweep} " + " ".join(calibs),

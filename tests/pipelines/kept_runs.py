@@ -25,8 +25,8 @@ def sweep(out, keep, *extra, dry=False):
     g = subprocess.run(["/usr/bin/python3", "pipelines/sweep.py", "pipelines/sweeps/tiny.toml", "--bin", bins, "--out", out,
                         "--keep", keep, *extra], cwd=src, capture_output=True, text=True)
     check(g.returncode == 0, f"sweep.py {out} ({g.stderr[-400:]})")
-    m = subprocess.run(["make", "--no-print-directory", "-f", os.path.join(out, "sweep.mk")] + (["-n"] if dry else []) +
-                       ["all"], cwd=src, capture_output=True, text=True)
+    m = subprocess.run(["make", "--no-print-directory", "-j2", "-f", os.path.join(out, "sweep.mk")] +
+                       (["-n"] if dry else []) + ["all"], cwd=src, capture_output=True, text=True)
     check(m.returncode == 0, f"make {out} ({m.stderr[-400:]})")
     return g.stderr, m.stdout
 
@@ -42,9 +42,21 @@ def report_body(path):  # the report less its date and the folder it names
 # 1. The smoke test's runs (shared, not computed) into a keep folder.
 keep = os.path.join(work, "keep")
 first = os.path.join(work, "first")
-sweep(first, keep, "--share", smoke)
+err, out = sweep(first, keep, "--share", smoke, "--jobs", "2")
 man = json.load(open(os.path.join(first, "manifest.json")))
 names = [r["name"] for r in man["runs"]]
+# with --jobs 2, run k starts after run k - 2 is calibrated and kept (make -j2 would start them all first)
+lines = out.splitlines()
+
+
+def first_line(text):
+    return next((i for i, ln in enumerate(lines) if text in ln), None)
+
+
+order = [(first_line(f"runs/{names[k - 2]} --to"), first_line(f"--out {first}/runs/{names[k]}.h5"))
+         for k in range(2, len(names))]
+check(order and all(a is not None and b is not None and a < b for a, b in order),
+      f"each run starts after the run two before it is kept ({order})")
 for n in names:
     for ext in ("calib.json", "digest.json"):
         k = os.path.join(keep, f"{n}.{ext}")

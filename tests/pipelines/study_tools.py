@@ -102,6 +102,34 @@ check(pk["n_free"] == n_free and pk["solid_fraction"] == phi and 3.0 < pk["Z_mea
 check("| fill protocol | runs | n |" in out and "| again | packing | 2 |" in out and "(+0.0 ± " in out,
       "the fill-protocol table against the first group")
 
+# band_torque.py: a field doctored to carry exactly the yield law mu P_hyd across the run's band gives
+# the law's torque above z_cut (ratio 1 within the bilinear interpolation), twice the stress twice it;
+# the bottom layer is the measured torque less the traction above
+import numpy as np  # noqa: E402
+import band_torque  # noqa: E402
+h5, ctp = os.path.join(work, "o", "dry.w1.h5"), os.path.join(work, "o", "dry.w1.default.ct.json")
+ct = json.load(open(ctp))
+doctored = os.path.join(work, "doctored.h5")
+shutil.copyfile(h5, doctored)
+with h5py.File(doctored, "r+") as f:
+    fl = f["fields"]
+    zg, h_bed = fl["z"][:], ct["geometry"]["H_bed_m"]
+    zz = np.linspace(0, h_bed, 801)
+    rb, _, _ = band_torque.surface(ct, ct["geometry"]["R_s_m"], zz)
+    slope = np.interp(zg, zz, np.gradient(rb, zz))
+    law = ct["yield"]["mu"]["value"] * ct["torque_cohesion"]["inputs"]["rho_bulk_kg_m3"] * float(f["parameters"].attrs["g"]) \
+        * np.maximum(h_bed - zg, 0) * np.sqrt(1 + slope ** 2)
+    fl["stress_rphi"][...] = np.broadcast_to(law, fl["stress_rphi"].shape)
+    fl["stress_phiz"][...] = 0.0
+one = band_torque.analyse(doctored, ctp)
+with h5py.File(doctored, "r+") as f:
+    f["fields"]["stress_rphi"][...] *= 2
+two = band_torque.analyse(doctored, ctp)
+check(abs(one["ratios"]["above"] - 1) < 0.03 and abs(two["ratios"]["above"] / one["ratios"]["above"] - 2) < 1e-9,
+      f"the law's own traction gives its torque above z_cut ({one['ratios']['above']:.4f}), twice it twice")
+check(abs(one["T_bottom_N_m"] - (one["T_DEM_N_m"] - one["T_traction_above_N_m"])) < 1e-15
+      and one["ratios"]["shape"] >= 1 - 1e-3, "the bottom is the rest of the measured torque; no surface beats the minimiser")
+
 # study_compare on the committed reference sweep: E12's p is 2.725 +- 0.187 against 2.1977 (+24 %,
 # +2.8 sigma); E17 there used each run's own P_avg (not the study's definition); mu 0.1447 +- 0.0015 is
 # inside the rounding of the study's 0.15 (0.145-0.155) once the 0.0003 below it is counted.
