@@ -49,8 +49,10 @@ PREFIX ?= /usr/local
 install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
 
+# The tests run $(JOBS) at once on as many cores: OpenMP threads that wait by sleeping, not spinning,
+# so that a multi-threaded test does not starve the ones beside it (unless the caller chose a policy).
 test: build
-	ctest --test-dir $(BUILD) -LE slow --output-on-failure -j $(JOBS) --timeout 900
+	OMP_WAIT_POLICY=$${OMP_WAIT_POLICY:-passive} ctest --test-dir $(BUILD) -LE slow --output-on-failure -j $(JOBS) --timeout 900
 
 FUZZ_CASES ?= 5000
 FUZZ_SEED  ?= 20261215

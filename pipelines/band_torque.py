@@ -97,7 +97,37 @@ def analyse(run, ct_path, z_cut_dp=2.0, n=801):
             "T_DEM_N_m": t_dem, "T_DEM_stderr_N_m": ct["torque"]["stderr_N_m"],
             "ratios": {"shape": (s_up + s_low) / t_model, "above": tr_up / s_up, "bottom": (t_dem - tr_up) / s_low,
                        "bottom_share": s_low / (s_up + s_low), "total": t_dem / t_model},
-            "bins_above": bins}
+            "bins_above": bins,
+            "profile": {"z_m": z[::8].tolist(), "law_N": (4 * math.pi * law[::8]).tolist(),
+                        "traction_N": (4 * math.pi * np.abs(traction[::8])).tolist(),
+                        "density_over_rho_b": (at["density"][::8] / rho_b).tolist()}}
+
+
+def plot(rows, path):
+    """Torque per unit height along the band (net footing): the law mu P_hyd on r_B against the
+    traction the field carries, and the field's density against rho_b, with z_cut marked."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.8), sharey=True, gridspec_kw={"width_ratios": [3, 1]})
+    for k, x in enumerate(rows):
+        p, c = x["profile"], f"C{k}"
+        zmm = 1e3 * np.asarray(p["z_m"])
+        ax.plot(p["traction_N"], zmm, color=c, lw=1.2, label=f"{x['run']}: traction of the field")
+        ax.plot(p["law_N"], zmm, color=c, lw=1, ls="--", label=f"{x['run']}: μ P_hyd (μ = {x['mu']:.4f})")
+        bx.plot(p["density_over_rho_b"], zmm, color=c, lw=1)
+    zc = 1e3 * rows[0]["z_cut_m"]
+    for a_ in (ax, bx):
+        a_.axhline(zc, color="grey", lw=0.8, ls=":")
+    ax.text(ax.get_xlim()[0] + 0.02 * np.diff(ax.get_xlim())[0], zc, "z_cut: below, the kernel reaches past the floor",
+            ha="left", va="bottom",
+            fontsize=8, color="grey")
+    ax.set(xlabel="dT_net/dz [N]  (2 × 2π r_B² × traction or law)", ylabel="height z [mm]",
+           title="Torque carried across the DEM band, per unit height")
+    bx.set(xlabel="ρ_CG / ρ_b on the band", title="field density")
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
 
 
 COLUMNS = (("shape", "shape: T_surface / T_model"), ("above", "above z_cut: traction / law"),
@@ -127,6 +157,7 @@ def main():
     ap.add_argument("--z-cut", type=float, default=2.0, help="the height [d_p] below which the field is not used")
     ap.add_argument("--json", help="write the rows as JSON")
     ap.add_argument("--out", help="write the table (Markdown) here")
+    ap.add_argument("--plot", help="write the torque-per-height figure (PNG) here")
     ap.add_argument("--page", help="also put the table between the page's <!-- band-torque --> markers")
     a = ap.parse_args()
     if len(a.pairs) % 2:
@@ -144,6 +175,8 @@ def main():
     if a.out:
         with open(a.out, "w") as f:
             f.write(md)
+    if a.plot:
+        plot(rows, a.plot)
     if a.page:
         page.fill_markers(a.page, {"band-torque": md.rstrip("\n").split("\n")})
     print(md, end="")
