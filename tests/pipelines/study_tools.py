@@ -102,10 +102,27 @@ check(pk["n_free"] == n_free and pk["solid_fraction"] == phi and 3.0 < pk["Z_mea
 check("| fill protocol | runs | n |" in out and "| again | packing | 2 |" in out and "(+0.0 ± " in out,
       "the fill-protocol table against the first group")
 
+# run_stats.coordination: a chain of three touching free spheres on a wall particle, and a pair that
+# touches only across the wedge's periodic face (each sees the other's rotated image)
+import math  # noqa: E402
+
+import numpy as np  # noqa: E402
+import run_stats  # noqa: E402
+R, rad = 0.05, 0.001
+def at(phi_deg, z):  # noqa: E306
+    return [R * math.cos(math.radians(phi_deg)), R * math.sin(math.radians(phi_deg)), z]
+dphi = math.degrees(1.98 * rad / R)  # centres 1.98 radii apart: overlapping
+parts = {"pos": np.array([at(10, 0.0), at(10, 1.98 * rad), at(10, 3.96 * rad), at(10, 5.94 * rad),
+                          at(0.5 * dphi, 0.02), at(30 - 0.5 * dphi, 0.02)]),
+         "radius": np.full(6, rad), "kind": np.array([1, 0, 0, 0, 0, 0])}
+z = run_stats.coordination(parts, 30.0)
+check(z["n_free"] == 5 and abs(z["Z_mean"] - (2 + 2 + 1 + 1 + 1) / 5) < 1e-12 and z["wall_contacts"] == 1
+      and abs(z["contacts_per_free_particle"] - 4 / 5) < 1e-12 and abs(z["fraction_Z1"] - 3 / 5) < 1e-12,
+      f"coordination: the chain on a wall and the pair across the periodic face ({z})")
+
 # band_torque.py: a field doctored to carry exactly the yield law mu P_hyd across the run's band gives
 # the law's torque above z_cut (ratio 1 within the bilinear interpolation), twice the stress twice it;
 # the bottom layer is the measured torque less the traction above
-import numpy as np  # noqa: E402
 import band_torque  # noqa: E402
 h5, ctp = os.path.join(work, "o", "dry.w1.h5"), os.path.join(work, "o", "dry.w1.default.ct.json")
 ct = json.load(open(ctp))
