@@ -96,7 +96,8 @@ def analyse(run, ct_path, z_cut_dp=2.0, n=801):
             "T_surface_below_N_m": s_low, "T_traction_above_N_m": tr_up, "T_bottom_N_m": t_dem - tr_up,
             "T_DEM_N_m": t_dem, "T_DEM_stderr_N_m": ct["torque"]["stderr_N_m"],
             "ratios": {"shape": (s_up + s_low) / t_model, "above": tr_up / s_up, "bottom": (t_dem - tr_up) / s_low,
-                       "bottom_share": s_low / (s_up + s_low), "total": t_dem / t_model},
+                       "bottom_share": s_low / (s_up + s_low), "total": t_dem / t_model,
+                       "first_bin": bins[0]["traction_over_law"]},
             "bins_above": bins,
             "profile": {"z_m": z[::8].tolist(), "law_N": (4 * math.pi * law[::8]).tolist(),
                         "traction_N": (4 * math.pi * np.abs(traction[::8])).tolist(),
@@ -130,19 +131,20 @@ def plot(rows, path):
     fig.savefig(path, dpi=110)
 
 
-COLUMNS = (("shape", "shape: T_surface / T_model"), ("above", "above z_cut: traction / law"),
+COLUMNS = (("shape", "shape: T_surface / T_model"), ("first_bin", "z_cut to 2 z_cut: traction / law"),
+           ("above", "above z_cut: traction / law"),
            ("bottom", "below z_cut: (T_DEM − traction above) / law"), ("bottom_share", "law's share below z_cut"),
            ("total", "T_DEM / T_model"))
 
 
-def table(rows):
+def table(rows, mean=True):
     md = ["| run | mu | T_model [N m] | T_DEM [N m] | ρ/ρ_b below z_cut | " + " | ".join(c for _, c in COLUMNS) + " |",
           "| --- | --- | --- | --- | --- |" + " --- |" * len(COLUMNS)]
     for x in rows:
         md.append(f"| {x['run']} | {x['mu']:.4f} | {x['T_model_N_m']:.4g} | {x['T_DEM_N_m']:.4g} ± "
                   f"{x['T_DEM_stderr_N_m']:.2g} | {x['bottom_density_over_rho_b']:.3f} | " +
                   " | ".join(f"{x['ratios'][k]:.4f}" for k, _ in COLUMNS) + " |")
-    if len(rows) > 1:
+    if mean and len(rows) > 1:
         cells = []
         for k, _ in COLUMNS:
             v = np.array([x["ratios"][k] for x in rows])
@@ -155,10 +157,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("pairs", nargs="+", help="RUN.h5 RUN.ct.json, one pair per run")
     ap.add_argument("--z-cut", type=float, default=2.0, help="the height [d_p] below which the field is not used")
+    ap.add_argument("--no-mean", action="store_true", help="no mean row (rows that are not replicas, e.g. widths)")
     ap.add_argument("--json", help="write the rows as JSON")
     ap.add_argument("--out", help="write the table (Markdown) here")
     ap.add_argument("--plot", help="write the torque-per-height figure (PNG) here")
-    ap.add_argument("--page", help="also put the table between the page's <!-- band-torque --> markers")
+    ap.add_argument("--page", help="also put the table between the page's <!-- MARKER --> markers")
+    ap.add_argument("--marker", default="band-torque", help="the page's markers (default band-torque)")
     a = ap.parse_args()
     if len(a.pairs) % 2:
         sys.exit("band_torque: give RUN.h5 RUN.ct.json pairs")
@@ -168,7 +172,7 @@ def main():
             rows.append(analyse(run, ct, a.z_cut))
         except (OSError, KeyError, ValueError) as e:
             sys.exit(f"band_torque: {run}: {e}")
-    md = table(rows)
+    md = table(rows, not a.no_mean)
     if a.json:
         with open(a.json, "w") as f:
             json.dump(rows, f, indent=1)
@@ -178,7 +182,7 @@ def main():
     if a.plot:
         plot(rows, a.plot)
     if a.page:
-        page.fill_markers(a.page, {"band-torque": md.rstrip("\n").split("\n")})
+        page.fill_markers(a.page, {a.marker: md.rstrip("\n").split("\n")})
     print(md, end="")
 
 
