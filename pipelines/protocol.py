@@ -156,7 +156,7 @@ def finish(a, kind, out_doc, md):
     with open(os.path.join(a.out, f"protocol-{kind}.md"), "w") as f:
         f.write(md)
     if a.page:
-        page.fill_markers(a.page, {f"protocol-{kind}": md.rstrip("\n").split("\n")})
+        page.fill_markers(a.page, {a.marker or f"protocol-{kind}": md.rstrip("\n").split("\n")})
     print(md)
 
 
@@ -207,6 +207,7 @@ def main():
         p.add_argument("--bin", required=name != "packing", help="the wetshear programs (not needed by packing)")
         p.add_argument("--out", required=True)
         p.add_argument("--page", help="put the table between the page's <!-- protocol-KIND --> markers")
+        p.add_argument("--marker", help="the page's markers instead of protocol-KIND")
         p.add_argument("--calibrate-args", default="", help="options for every `wetshear-calibrate run` "
                        "(e.g. '--p-min 0' for the shallow tiny cell)")
     sub.choices["window"].add_argument("--windows", required=True, help="t0,t1[:t0,t1...] [s]")
