@@ -468,12 +468,26 @@ def keep_folder(a, sweep):
     return os.path.relpath(os.path.join(ROOT, keep))
 
 
+def calibration_changed(version):
+    """Whether the calibration a kept run holds could differ from this checkout's: its version names
+    the commit it was built from ("wetshear-calibrate X (git HASH[-dirty])"), and git compares that
+    commit's calibrate/ and common/ with this working tree. True where they differ or where it
+    cannot tell (no commit in the version, not a git checkout, an unknown commit); uncommitted
+    changes of the build that made it ("-dirty") are not visible."""
+    m = re.search(r"\(git ([0-9a-f]{7,40})(?:-dirty)?\)", version)
+    if not m:
+        return True
+    r = subprocess.run(["git", "-C", ROOT, "diff", "--quiet", m.group(1), "--", "calibrate", "common"],
+                       capture_output=True)
+    return r.returncode != 0
+
+
 def restore_kept(a, out, scene, runs, keep):
     """Mark (r["kept"]) and restore the runs the keep folder holds and this machine does not: the
     kept calibration and digest are copied into runs/ when the kept digest is this run
     (share.kept_run: the same scene keys, the same packing)."""
     import share  # pipelines/share.py imports this module
-    n = 0
+    n, stale = 0, []
     for r in runs:
         stem, kept = f"{out}/runs/{r['name']}", f"{keep}/{r['name']}"
         if os.path.exists(f"{stem}.h5") or not all(os.path.exists(f"{kept}.{e}") for e in share.KEPT):
@@ -493,6 +507,13 @@ def restore_kept(a, out, scene, runs, keep):
                 share.place(f"{kept}.{e}", f"{stem}.{e}", link=False)
         r["kept"] = True
         n += 1
+        if calibration_changed(json.load(open(f"{stem}.calib.json")).get("version", "")):
+            stale.append(r["name"])
+    if stale:  # the calibration cannot be redone without the run file: say so, keep it
+        print(f"sweep: warning: {len(stale)} kept run(s) were calibrated by a program whose calibrate/ or common/ "
+              f"sources differ from this checkout's, or cannot be told apart from it: {', '.join(stale[:5])}"
+              f"{' ...' if len(stale) > 5 else ''}; their calibration is used as kept (remove the kept files to "
+              f"compute the runs again)", file=sys.stderr)
     if n:
         print(f"sweep: {n} of {len(runs)} runs restored from {keep} (their calibration and digest; the run files are "
               f"not on this machine)", file=sys.stderr)

@@ -78,6 +78,7 @@ check(report_body(os.path.join(first, "report", "report.md")) == report_body(os.
       "report.md: the same as from the run files")
 m2 = json.load(open(os.path.join(second, "manifest.json")))
 check(all(r.get("kept") for r in m2["runs"]), "the manifest marks the runs kept")
+check("kept run(s) were calibrated" not in err, "no warning for calibrations by this checkout's sources")
 
 # 3. A kept digest with one scene key changed, and a packing here with other content: computed again.
 doctored = os.path.join(work, "keep-doctored")
@@ -87,7 +88,13 @@ d = json.load(open(p))
 d["keys"]["drive.f_rot"] = 2 * d["keys"]["drive.f_rot"]
 json.dump(d, open(p, "w"))
 third = os.path.join(work, "third")
+p2 = os.path.join(doctored, f"{names[1]}.calib.json")  # a calibration by another build: restored, with a warning
+c2 = json.load(open(p2))
+c2["version"] = "wetshear-calibrate 0.0.0 (git old)"
+json.dump(c2, open(p2, "w"))
 err, out = sweep(third, doctored, dry=True)
+check("1 kept run(s) were calibrated by a program whose calibrate/" in err and names[1] in err,
+      f"a calibration of an unknown build is named ({err[-300:]})")
 check(f"{names[0]}.digest.json is another run" in err and f"{len(names) - 1} of {len(names)} runs restored" in err,
       f"the doctored run is not restored ({err[-300:]})")
 check(f"runs/{names[0]}.h5" in out and "wetshear-dem run" in out, "its run is planned")
