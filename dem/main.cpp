@@ -310,7 +310,7 @@ Command contact_command(CLI::App& app) {
 Command cg_command(CLI::App& app, const Common& c) {
   struct Args {
     std::string run, out, window, kernel = "gaussian";
-    double width = 1.0;
+    double width = 1.0, spacing = 0.0;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -319,18 +319,29 @@ Command cg_command(CLI::App& app, const Common& c) {
   cmd->add_option("--width", a->width, "kernel width w in units of d_p")->capture_default_str();
   cmd->add_option("--kernel", a->kernel, "gaussian | lucy")->capture_default_str();
   cmd->add_option("--window", a->window, "averaging window t0,t1 in s (time since the rotation started)")->required();
+  cmd->add_option("--spacing", a->spacing,
+                  "grid spacing in units of d_p over the run's (r, z) extent (default: the run's own grid, cg.spacing)");
   cmd->add_option("--out", a->out, "output file (default RUN.cg-w<W>.h5)");
   return {cmd, [a, &c] {
             const auto [t0, t1] = parse_window(a->window);
             std::vector<std::string> errors;
             check_like_key(errors, "--width", a->width, "cg.width");
+            if (a->spacing != 0.0) check_like_key(errors, "--spacing", a->spacing, "cg.spacing");
             if (!errors.empty()) throw ws::InputError(errors);
             double d_p = 0;
+            std::optional<ws::dem::cg::Grid> grid;
             {
               const ws::h5::Reader reader(a->run);
               if (!reader.root().has("parameters") || !reader.root().open_group("parameters").has_attr("d_p"))
                 throw ws::InputError(a->run + ": not a run file of `wetshear-dem run` (no /parameters with d_p)");
               d_p = reader.root().open_group("parameters").attr_real("d_p");
+              if (a->spacing != 0.0) {  // the run's grid extent, another node spacing
+                if (!reader.root().has("fields")) throw ws::InputError(a->run + ": no /fields to take the grid extent from");
+                const auto fg = reader.root().open_group("fields");
+                const std::vector<double> r = fg.read("r"), z = fg.read("z");
+                if (r.empty() || z.empty()) throw ws::InputError(a->run + ": /fields has no grid");
+                grid = ws::dem::cg::Grid{r.front(), r.back(), z.front(), z.back(), a->spacing * d_p};
+              }
             }
             ws::dem::cg::Options o;
             o.kernel = ws::dem::cg::kernel_from_name(a->kernel);
@@ -342,7 +353,7 @@ Command cg_command(CLI::App& app, const Common& c) {
               a->out = fmt::format("{}.cg-w{:g}.h5", stem, a->width);
             }
             const ws::OutputLock lock("--out", a->out, {a->run}, {ws::dem::io::xdmf_path(a->out)});
-            ws::dem::cg::recompute(a->run, o, t0, t1, a->out);
+            ws::dem::cg::recompute(a->run, o, t0, t1, a->out, grid);
             const auto xmf = ws::dem::io::write_fields_xdmf(a->out);
             if (!c.verb->quiet) std::cerr << "wrote " << a->out << " and " << xmf.string() << "\n";
             return 0;

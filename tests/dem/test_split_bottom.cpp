@@ -473,6 +473,31 @@ TEST(Scene, KeptSnapshotsRecomputeTheRunsFields) {
     ASSERT_GT(scale, 0.0) << name;
     for (std::size_t i = 0; i < va.size(); ++i) EXPECT_NEAR(va[i], vb[i], 1e-12 * scale) << name << "[" << i << "]";
   }
+  // --spacing 0.5: a grid twice as fine over the same extent; every other node is a node of the run's grid
+  // and holds the same value (a node's kernel sum does not depend on the other nodes).
+  const fs::path fine = workdir() / "kept.cg-fine.h5";
+  const std::string cmd_fine = bin + " cg " + out.string() + " --width 1 --spacing 0.5 --window 0.2,0.3 --out " +
+                               fine.string() + " -q";
+  ASSERT_EQ(std::system(cmd_fine.c_str()), 0);
+  {
+    ws::h5::Reader f(fine);
+    const auto ff = f.root().open_group("fields");
+    const auto ra = fa.read("r"), za = fa.read("z"), rf = ff.read("r"), zf = ff.read("z");
+    ASSERT_EQ(rf.size(), 2 * ra.size() - 1);
+    ASSERT_EQ(zf.size(), 2 * za.size() - 1);
+    EXPECT_NEAR(zf[1] - zf[0], 0.5 * (za[1] - za[0]), 1e-15);
+    for (const char* name : {"density", "P", "stress_rphi"}) {
+      const auto va = fa.read(name), vf = ff.read(name);
+      double scale = 0;
+      for (double x : va) scale = std::max(scale, std::abs(x));
+      for (std::size_t i = 0; i < ra.size(); ++i)
+        for (std::size_t j = 0; j < za.size(); ++j)
+          EXPECT_NEAR(vf[2 * i * zf.size() + 2 * j], va[i * za.size() + j], 1e-12 * scale) << name << " node " << i << "," << j;
+    }
+  }
+  const std::string bad_spacing = bin + " cg " + out.string() + " --spacing -1 --window 0.2,0.3 --out " +
+                                  (workdir() / "y.h5").string() + " 2>/dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad_spacing.c_str())), 2) << "a negative spacing is refused";
   // A run without kept snapshots is refused with exit code 2.
   const auto plain = run_tiny("liquid", {});
   const std::string bad = bin + " cg " + plain.string() + " --window 0.2,0.3 --out " + (workdir() / "x.h5").string() +
