@@ -31,6 +31,7 @@ import numpy as np  # noqa: E402
 
 from report_laws import (SYMBOL, curve, estimate_of, fit_quality, fitted, group_label,  # noqa: E402
                          label_of, law_entries, line_parameters, power_parameters, resolved, val)
+from run_stats import WRITER_KEYS  # noqa: E402
 from wetshear_io import run_digest  # noqa: E402
 
 plt.rcParams.update({"font.size": 11, "axes.titlesize": 11, "axes.labelsize": 11, "legend.fontsize": 9,
@@ -59,7 +60,7 @@ def load(out):
         if box:  # a shear-box point: its E8 fit has the model and yield sections of a ring run's calibration
             r["calib"], r["pred"] = json.load(open(f"{base}.box.json")), None
             with h5py.File(f"{out}/runs/{r['box_runs'][0]['name']}.h5") as f:
-                r["writer"] = {k: str(f.attrs[k]) for k in ("wetshear_version", "git", "git_hash") if k in f.attrs}
+                r["writer"] = {k: str(f.attrs[k]) for k in WRITER_KEYS if k in f.attrs}
         else:
             # RUN.ct.json is the calibration with the torque cohesion (E52) added; older sweeps have .calib.json only
             r["calib"] = json.load(open(f"{base}.ct.json" if os.path.exists(f"{base}.ct.json") else f"{base}.calib.json"))
@@ -675,7 +676,7 @@ def runs_table(ctx):
     total = 0.0
     for r in ctx.runs:
         cost = r["digest"]["cost"]
-        wall, rate = (math.nan if cost[k] is None else cost[k] for k in ("wall_time", "particle_steps_per_s"))
+        wall, rate = cost["wall_time"], cost["particle_steps_per_s"]
         total += wall
         c = r["calib"]
         md.append(f"| {r['name']} | {r['family']} | {r['gamma']} | {r['vb_nl']} | {c['yield']['mu']['value']:.4f} ± "

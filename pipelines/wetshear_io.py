@@ -128,9 +128,12 @@ def _get(d, *keys):
 
 def run_digest(base):
     """A sweep run's digest (runs/NAME.digest.json, pipelines/run_stats.py): what the pages read of
-    its run file, also where the run is a kept one whose run file is not here."""
+    its run file, also where the run is a kept one whose run file is not here. A cost the run file
+    did not record (null in the JSON) is NaN here."""
     with open(f"{base}.digest.json") as f:
-        return json.load(f)
+        dg = json.load(f)
+    dg["cost"] = {k: math.nan if v is None else v for k, v in dg["cost"].items()}
+    return dg
 
 
 def _cost(f):
@@ -151,7 +154,7 @@ def run_row(results, r):
     p = ((pred.get("runs") or [{}])[0]).get("predicted", {})
     dg = run_digest(base)
     n_c, n_b = dg["counts_steady"]["contacts_mean"], dg["counts_steady"]["bridges_mean"]
-    cost, n_free = {k: math.nan if v is None else v for k, v in dg["cost"].items()}, dg["n_free"]
+    cost, n_free = dg["cost"], dg["n_free"]
     return {"run": r["name"], "family": calib["model"]["family"], "model": r["model"],
             "equivalence": r.get("equivalence", ""), "gamma_N_m": r["gamma"], "vb_nl": r["vb_nl"],
             "seed": r.get("seed", ""), "packing": r.get("packing", ""),
