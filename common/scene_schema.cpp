@@ -41,6 +41,9 @@ const config::Schema& scene_schema() {
     s.real("liquid.gamma", "N/m", "0.020", Range::closed(0, 10), "surface tension gamma (E3)");
     s.real("liquid.vb_nl", "nl", "14", Range::closed(0, 1e5), "liquid bridge volume V_b in nanolitres (E4, E5)");
     s.real("liquid.theta_deg", "deg", "20", Range::closed_open(0, 90), "contact angle theta (E3, E4)");
+    s.choice("liquid.radius", {"effective", "reduced"}, "effective",
+             "the radius E5 uses: effective (E1's r, E5 as written) or reduced (r / 2 = r_i r_j / (r_i + r_j) in "
+             "the prefactor and in Sbar: E59, the variant E5r: half the contact force; an experiment, not a model)");
     s.real("linear.kc", "N/m", "1.0", Range::positive(), "adhesive stiffness k_c of the linear model (E6); inf: adhesion only while touching",
            {.allow_inf = true});
     s.real("linear.fmax", "N", "auto", Range::non_negative(),

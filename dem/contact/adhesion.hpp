@@ -75,21 +75,29 @@ class LiquidBridge {
  public:
   static constexpr bool kActive = true;
   LiquidBridge() : LiquidBridge(0.02, 20.0 * std::numbers::pi / 180.0, 14e-12) {}
-  /// gamma: surface tension [N/m]; theta: contact angle [rad]; vb: bridge volume [m^3].
-  LiquidBridge(double gamma, double theta, double vb)
-      : gamma_(gamma), theta_(theta), vb_(vb), two_pi_gamma_cos_(2.0 * std::numbers::pi * gamma * std::cos(theta)),
-        sc_(rupture_distance(vb, theta)), inv_vb_(vb > 0.0 ? 1.0 / vb : 0.0) {}
-  explicit LiquidBridge(const physics::Liquid& l) : LiquidBridge(l.gamma, l.theta, l.vb) {}
+  /// gamma: surface tension [N/m]; theta: contact angle [rad]; vb: bridge volume [m^3];
+  /// radius_scale: the factor on E1's r wherever E5 uses it, 1 (E5 as written) or 0.5 (the
+  /// E59 variant E5r, scene key liquid.radius = "reduced": r_i r_j / (r_i + r_j) in the prefactor
+  /// and in Sbar). Both factors are folded into the constants below; at 1 they are exactly
+  /// E5's, so the default law is bitwise unchanged.
+  LiquidBridge(double gamma, double theta, double vb, double radius_scale = 1.0)
+      : gamma_(gamma), theta_(theta), vb_(vb), radius_scale_(radius_scale),
+        two_pi_gamma_cos_(2.0 * std::numbers::pi * gamma * std::cos(theta) * radius_scale),
+        sc_(rupture_distance(vb, theta)), inv_vb_(vb > 0.0 ? radius_scale / vb : 0.0) {}
+  explicit LiquidBridge(const physics::Liquid& l, double radius_scale = 1.0)
+      : LiquidBridge(l.gamma, l.theta, l.vb, radius_scale) {}
   double gamma() const { return gamma_; }
   double theta() const { return theta_; }
   double vb() const { return vb_; }
+  double radius_scale() const { return radius_scale_; }
 
   /// E4 (pair independent).
   template <class T>
   T range(const T&) const {
     return T(sc_);
   }
-  /// f_max (2 r / d_p) of E5 = 2 pi r gamma cos(theta) (E3 with d = 2 r).
+  /// f_max (2 r / d_p) of E5 = 2 pi r gamma cos(theta) (E3 with d = 2 r); half of it in the
+  /// E59 variant (E5r).
   template <class T>
   T contact_force(const T& r) const {
     return two_pi_gamma_cos_ * r;
@@ -103,13 +111,13 @@ class LiquidBridge {
     T f = select(delta >= 0.0, f0, T(0.0));  // E5 at S = 0: constant while touching
     const M apart = on && delta < 0.0;
     if (vb_ > 0.0 && any(apart))
-      f = select(apart, f0 * willett_decay(-delta * sqrt(r * inv_vb_)), f);  // E5: Sbar = S sqrt(r / V_b)
+      f = select(apart, f0 * willett_decay(-delta * sqrt(r * inv_vb_)), f);  // E5: Sbar = S sqrt(r / V_b) (E59: r / 2)
     return select(on, f, T(0.0));
   }
 
  private:
-  double gamma_, theta_, vb_;
-  double two_pi_gamma_cos_, sc_, inv_vb_;
+  double gamma_, theta_, vb_, radius_scale_;
+  double two_pi_gamma_cos_, sc_, inv_vb_;  // E5's 2 pi gamma cos(theta) and 1 / V_b, each times radius_scale
 };
 
 /// §5.4: linear irreversible adhesive model (E6). By default (the reference study's law)

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -106,7 +107,8 @@ SceneParams read_keys(const config::Config& c) {
   const double fmax = c.is_auto("linear.fmax") ? law::bridge_max_force(s.d_p, liquid.gamma, liquid.theta)  // E3
                                                : c.real("linear.fmax");
   s.contact = make_contact(c.str("contact.model"), normal, tangential, liquid,
-                           {fmax, c.real("linear.kc"), s.d_p, c.boolean("linear.size_scaled")});
+                           {fmax, c.real("linear.kc"), s.d_p, c.boolean("linear.size_scaled")},
+                           c.str("liquid.radius") == "reduced" ? 0.5 : 1.0);  // E59 (E5r)
   s.omega_rot = 2.0 * std::numbers::pi * c.real("drive.f_rot");
   s.skin = c.real("neighbours.skin") * s.d_p;
   s.t_end = c.real("time.t_end");
@@ -252,9 +254,9 @@ SceneParams params_from(const config::Config& c) {
 
 AnyContact make_contact(const std::string& model, const law::NormalLinear& normal,
                         const law::TangentialSpring& tangential, const physics::Liquid& liquid,
-                        const law::LinearAdhesion& linear) {
+                        const law::LinearAdhesion& linear, double bridge_radius_scale) {
   if (model == "dry") return DryContact{normal, tangential, {}};
-  if (model == "liquid") return LiquidContact{normal, tangential, law::LiquidBridge(liquid)};
+  if (model == "liquid") return LiquidContact{normal, tangential, law::LiquidBridge(liquid, bridge_radius_scale)};
   if (model == "linear") return LinearContact{normal, tangential, linear};
   throw InputError(fmt::format("contact model '{}': expected dry, liquid or linear", model));
 }
@@ -291,14 +293,53 @@ bool may_change_on_resume(const std::string& key) {
   return key == "run.threads" || key == "output.checkpoint_interval";
 }
 
+bool unrecorded_value(const std::string& key, const std::string& text) {
+  return (key == "fill.walls" && text == "rsa") ||           // twelfth session; the walls built before it
+         (key == "liquid.radius" && text == "effective");    // fourteenth; E5 as every run before it
+}
+
 bool unrecorded_default(const config::Config& cfg, const std::string& key) {
-  return key == "fill.walls" && cfg.str(key) == "rsa";  // twelfth session; the walls built before it
+  return unrecorded_value(key, cfg.text(key));
 }
 
 std::string fingerprint(const config::Config& cfg, bool (*pick)(const std::string&)) {
   std::string s;
   for (const auto& [key, value] : cfg.values())
     if (pick(key) && !unrecorded_default(cfg, key)) s += key + "=" + cfg.text(key) + "\n";
+  return s;
+}
+
+/// The keys whose values differ between two fingerprints ("key=value" lines), with both
+/// values: "output.ts_interval (0.1 in the checkpoint, 0.05 now), ..."; empty if equal.
+std::string fingerprint_difference(const std::string& then, const std::string& now) {
+  const auto parse = [](const std::string& fp) {
+    std::map<std::string, std::string> m;
+    std::size_t start = 0;
+    while (start < fp.size()) {
+      auto end = fp.find('\n', start);
+      if (end == std::string::npos) end = fp.size();
+      const std::string line = fp.substr(start, end - start);
+      const auto eq = line.find('=');
+      if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 1);
+      start = end + 1;
+    }
+    return m;
+  };
+  const auto a = parse(then), b = parse(now);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : a)
+    if (b.contains(k) ? b.at(k) != v : !unrecorded_value(k, v)) keys.push_back(k);
+  for (const auto& [k, v] : b)
+    if (!a.contains(k) && !unrecorded_value(k, v)) keys.push_back(k);
+  std::string s;
+  for (const auto& k : keys) {
+    const auto shown = [](const std::map<std::string, std::string>& m, const std::string& key) {
+      const auto it = m.find(key);
+      if (it == m.end()) return std::string("not recorded");
+      return it->second.size() > 80 ? it->second.substr(0, 77) + "..." : it->second;
+    };
+    s += fmt::format("{}{} ({} in the checkpoint, {} now)", s.empty() ? "" : ", ", k, shown(a, k), shown(b, k));
+  }
   return s;
 }
 

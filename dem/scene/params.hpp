@@ -28,7 +28,7 @@ using AnyContact = std::variant<DryContact, LiquidContact, LinearContact>;
 /// after dispatches on the variant with std::visit.
 AnyContact make_contact(const std::string& model, const law::NormalLinear& normal,
                         const law::TangentialSpring& tangential, const physics::Liquid& liquid,
-                        const law::LinearAdhesion& linear);
+                        const law::LinearAdhesion& linear, double bridge_radius_scale = 1.0);
 
 struct SceneParams {
   CellGeometry geom;
@@ -77,11 +77,18 @@ bool defines_packing(const std::string& key);
 /// checkpoints). Every other key is in the checkpoint's fingerprint (docs/reliability.md).
 bool may_change_on_resume(const std::string& key);
 /// A key added after packings and run files were written, at the value those files were made
-/// with (fill.walls = "rsa"): left out of fingerprints, run files' keys and `plan --keys`, so
+/// with (fill.walls = "rsa", liquid.radius = "effective"): left out of fingerprints, run files' keys and `plan --keys`, so
 /// that the earlier packings, checkpoints and runs stay valid and shareable.
 bool unrecorded_default(const config::Config& cfg, const std::string& key);
+/// The same for a key's text as a fingerprint holds it: a fingerprint that records it at this value
+/// (written while it was recorded) and one that does not are the same run.
+bool unrecorded_value(const std::string& key, const std::string& text);
 /// "key=value" lines of the keys selected by `pick` (not the unrecorded defaults): fingerprints
 /// for packings and checkpoints.
 std::string fingerprint(const config::Config& cfg, bool (*pick)(const std::string&));
+/// The keys whose values differ between two fingerprints, with both values ("output.ts_interval
+/// (0.1 in the checkpoint, 0.05 now), ..."); empty if equal. A key one side lacks is no difference
+/// where the other holds it at its unrecorded value (unrecorded_value).
+std::string fingerprint_difference(const std::string& then, const std::string& now);
 
 }  // namespace ws::dem::scene

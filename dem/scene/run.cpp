@@ -353,40 +353,6 @@ struct FailedRunCleanup {
   }
 };
 
-/// The keys whose values differ between two fingerprints ("key=value" lines), with both
-/// values: "output.ts_interval (0.1 in the checkpoint, 0.05 now), ..."; empty if equal.
-std::string fingerprint_difference(const std::string& then, const std::string& now) {
-  const auto parse = [](const std::string& fp) {
-    std::map<std::string, std::string> m;
-    std::size_t start = 0;
-    while (start < fp.size()) {
-      auto end = fp.find('\n', start);
-      if (end == std::string::npos) end = fp.size();
-      const std::string line = fp.substr(start, end - start);
-      const auto eq = line.find('=');
-      if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 1);
-      start = end + 1;
-    }
-    return m;
-  };
-  const auto a = parse(then), b = parse(now);
-  std::vector<std::string> keys;
-  for (const auto& [k, v] : a)
-    if (!b.contains(k) || b.at(k) != v) keys.push_back(k);
-  for (const auto& [k, v] : b)
-    if (!a.contains(k)) keys.push_back(k);
-  std::string s;
-  for (const auto& k : keys) {
-    const auto shown = [](const std::map<std::string, std::string>& m, const std::string& key) {
-      const auto it = m.find(key);
-      if (it == m.end()) return std::string("not recorded");
-      return it->second.size() > 80 ? it->second.substr(0, 77) + "..." : it->second;
-    };
-    s += fmt::format("{}{} ({} in the checkpoint, {} now)", s.empty() ? "" : ", ", k, shown(a, k), shown(b, k));
-  }
-  return s;
-}
-
 cg::Grid cg_grid(const SceneParams& sp) {
   return {sp.geom.R_i + 0.5 * sp.cg_spacing, sp.geom.R_o, 0.0, sp.geom.H + sp.d_p, sp.cg_spacing};
 }

@@ -96,6 +96,38 @@ TEST(LiquidBridge, PolydispersePairUsesEffectiveRadius) {
   }
 }
 
+TEST(LiquidBridge, ReducedRadiusVariantE5r) {
+  // E59 (E5r): E5 with r / 2 = r_i r_j / (r_i + r_j) in the prefactor and in Sbar, written out here
+  // from the reduced radius itself; E4's S_c is unchanged.
+  const double ra = 1.0e-3, rb = 0.5e-3, vb = 75e-12, gamma = 0.02;
+  const double r_red = ra * rb / (ra + rb);
+  LiquidContact e5{kNormal, kTang, {gamma, kTheta, vb}};
+  LiquidContact e5r{kNormal, kTang, {gamma, kTheta, vb, 0.5}};
+  const double r = law::effective_radius(ra, rb);
+  EXPECT_EQ(e5r.range(r), e5.range(r));
+  PairHistory h, h_ref;
+  const auto touch = e5r.evaluate(at_separation(ra, rb, 0.0), h, 1e-6);
+  EXPECT_NEAR(-touch.f_normal, 2.0 * kPi * r_red * gamma * std::cos(kTheta), 1e-15);  // half of E5's
+  e5.evaluate(at_separation(ra, rb, 0.0), h_ref, 1e-6);
+  for (double s : {1e-6, 3e-5, 1e-4, 2e-4, 4e-4}) {
+    const double sbar = s * std::sqrt(r_red / vb);
+    const double expect = 2.0 * kPi * r_red * gamma * std::cos(kTheta) / (1.0 + 1.05 * sbar + 2.5 * sbar * sbar);
+    const double f = -e5r.evaluate(at_separation(ra, rb, s), h, 1e-6).f_normal;
+    EXPECT_NEAR(f, expect, 1e-10 * expect) << "s = " << s;
+    // slower decay than E5: more than half of E5's force at every separation
+    const double f5 = -e5.evaluate(at_separation(ra, rb, s), h_ref, 1e-6).f_normal;
+    EXPECT_GT(f, 0.5 * f5) << "s = " << s;
+    EXPECT_LT(f, f5) << "s = " << s;
+  }
+  // the default (scale 1) is E5 bitwise
+  LiquidContact one{kNormal, kTang, {gamma, kTheta, vb, 1.0}};
+  PairHistory h1, h2;
+  for (double s : {-1e-5, 0.0, 1e-5, 2e-4}) {
+    EXPECT_EQ(one.evaluate(at_separation(ra, rb, s), h1, 1e-6).f_normal,
+              e5.evaluate(at_separation(ra, rb, s), h2, 1e-6).f_normal);
+  }
+}
+
 TEST(LiquidBridge, Limits) {
   const double r = 1.1e-3;
   PairHistory h;

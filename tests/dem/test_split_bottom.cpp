@@ -163,6 +163,37 @@ TEST(Seam, PairStraddlingTheSeamFeelsExactlyTheRotatedForces) {
   }
 }
 
+TEST(Scene, BridgeRadiusKeySelectsE5OrE5r) {
+  // liquid.radius: "effective" (default) is E5 as written, "reduced" the E59 variant (E5r) at half the
+  // contact force; the rupture distance (E4) is the same in both.
+  const auto e5 = scene::params_from(tiny({"contact.model=liquid"}));
+  const auto e5r = scene::params_from(tiny({"contact.model=liquid", "liquid.radius=reduced"}));
+  EXPECT_EQ(std::get<LiquidContact>(e5.contact).adhesion.radius_scale(), 1.0);
+  EXPECT_EQ(std::get<LiquidContact>(e5r.contact).adhesion.radius_scale(), 0.5);
+  EXPECT_DOUBLE_EQ(e5r.f_max(), 0.5 * e5.f_max());
+  EXPECT_EQ(e5r.rupture(), e5.rupture());
+  EXPECT_THROW(scene::params_from(tiny({"liquid.radius=harmonic"})), ws::InputError);
+}
+
+TEST(Scene, KeysAddedLaterAtTheirOldValueAreNoFingerprintDifference) {
+  // A checkpoint written before liquid.radius existed (or while it was recorded at "effective")
+  // resumes under either; any other value, or another key, is a difference naming both values.
+  const std::string old = "contact.model=liquid\nliquid.vb_nl=75\n";
+  EXPECT_EQ(scene::fingerprint_difference(old, old + "liquid.radius=effective\n"), "");
+  EXPECT_EQ(scene::fingerprint_difference(old + "liquid.radius=effective\n", old), "");
+  EXPECT_EQ(scene::fingerprint_difference(old + "fill.walls=rsa\n", old), "");
+  EXPECT_EQ(scene::fingerprint_difference(old, old + "liquid.radius=reduced\n"),
+            "liquid.radius (not recorded in the checkpoint, reduced now)");
+  EXPECT_EQ(scene::fingerprint_difference(old, "contact.model=liquid\nliquid.vb_nl=14\n"),
+            "liquid.vb_nl (75 in the checkpoint, 14 now)");
+  // the new binary's fingerprint leaves the default out
+  const auto cfg = tiny({"contact.model=liquid"});
+  EXPECT_EQ(scene::fingerprint(cfg, [](const std::string&) { return true; }).find("liquid.radius"), std::string::npos);
+  const auto red = tiny({"contact.model=liquid", "liquid.radius=reduced"});
+  EXPECT_NE(scene::fingerprint(red, [](const std::string&) { return true; }).find("liquid.radius=reduced"),
+            std::string::npos);
+}
+
 TEST(Packing, SettledBedReachesHAndHasADensePackingFraction) {
   const auto cfg = tiny();
   const auto sp = scene::params_from(cfg);
