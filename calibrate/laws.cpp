@@ -56,7 +56,8 @@ struct Points {
   /// The same, judging the run as if its V_b were vb_nl (the dry run is the gamma* = 0 point
   /// of every V_b of E13).
   bool offer_as(const LawFilter& f, const RunSummary& r, double vb_nl, double xi, double yi, double si) {
-    const std::string why = f.refuses(r.family, r.gamma, vb_nl);
+    std::string why = f.refuses(r.family, r.gamma, vb_nl);
+    if (why.empty() && !r.c_undefined.empty() && !(std::isfinite(yi) && std::isfinite(si))) why = r.c_undefined;
     if (why.empty()) {
       add(xi, yi, si, r.source);
       return true;
@@ -571,11 +572,17 @@ RunSummary summary_from_json(const json& doc, const std::string& source, Cohesio
     if (!doc.contains("torque_cohesion"))
       throw InputError(fmt::format("{}: no torque_cohesion section: the torque basis needs `wetshear-continuum invert` "
                                    "output (RUN.ct.json)", source));
-    r.c = G("/torque_cohesion/c_T_star/value");  // E52
-    r.c_se = G("/torque_cohesion/c_T_star/stderr");
-    r.c_dmu = G("/torque_cohesion/sensitivity/dc_dmu_Pa") / G("/scales/stress_Pa");
-    r.c_se_torque = G("/torque_cohesion/c_T_star/stderr_from_torque");
     r.torque_basis = true;
+    if (doc["torque_cohesion"].value("status", "") == "no band solution") {
+      // E52 not defined (wetshear-continuum invert says why): every law leaves the run out.
+      r.c = r.c_se = r.c_dmu = r.c_se_torque = NAN;
+      r.c_undefined = doc["torque_cohesion"].value("warning", "c_T is not defined for this run (no band solution)");
+    } else {
+      r.c = G("/torque_cohesion/c_T_star/value");  // E52
+      r.c_se = G("/torque_cohesion/c_T_star/stderr");
+      r.c_dmu = G("/torque_cohesion/sensitivity/dc_dmu_Pa") / G("/scales/stress_Pa");
+      r.c_se_torque = G("/torque_cohesion/c_T_star/stderr_from_torque");
+    }
   }
   if (doc.contains(json::json_pointer("/yield/covariance/mu_mu"))) {
     const auto N = [&](const char* p) {

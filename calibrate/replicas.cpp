@@ -26,15 +26,31 @@ double mean_of(const std::vector<RunSummary>& runs, const std::vector<std::size_
 }
 
 /// E53: the pooled standard deviation of one quantity over every point with replicas
-/// (sum of squared deviations from each point's mean over the summed degrees of freedom).
-double pooled_spread(const std::vector<RunSummary>& runs, const ReplicaMerge& m,
+/// (sum of squared deviations from each point's mean over the summed degrees of freedom), over
+/// the members `use` keeps (all; for the cohesion, those where it is defined).
+double pooled_spread(const std::vector<RunSummary>& runs, const std::vector<std::vector<std::size_t>>& members,
                      const std::function<double(const RunSummary&)>& v) {
   double ss = 0;
-  for (const auto& idx : m.members) {
+  int dof = 0;
+  for (const auto& idx : members) {
+    if (idx.empty()) continue;
     const double mean = mean_of(runs, idx, v);
     for (auto i : idx) ss += (v(runs[i]) - mean) * (v(runs[i]) - mean);
+    dof += static_cast<int>(idx.size()) - 1;
   }
-  return m.dof > 0 ? std::sqrt(ss / m.dof) : NAN;
+  return dof > 0 ? std::sqrt(ss / dof) : NAN;
+}
+
+/// Each point's members whose cohesion is defined (the torque basis has none where the band
+/// model has no solution: RunSummary::c_undefined).
+std::vector<std::vector<std::size_t>> with_cohesion(const std::vector<RunSummary>& runs, const ReplicaMerge& m) {
+  std::vector<std::vector<std::size_t>> out;
+  for (const auto& idx : m.members) {
+    out.emplace_back();
+    for (auto i : idx)
+      if (runs[i].c_undefined.empty()) out.back().push_back(i);
+  }
+  return out;
 }
 
 /// E53: the error of the mean of n replicas: max(rms fit error, single-run spread) / sqrt(n).
@@ -59,8 +75,8 @@ ReplicaMerge merge_replicas(const std::vector<RunSummary>& runs) {
     m.members[k].push_back(i);
   }
   for (const auto& idx : m.members) m.dof += static_cast<int>(idx.size()) - 1;
-  m.spread_mu = pooled_spread(runs, m, [](const RunSummary& r) { return r.mu; });
-  m.spread_torque = pooled_spread(runs, m, [](const RunSummary& r) { return r.torque; });
+  m.spread_mu = pooled_spread(runs, m.members, [](const RunSummary& r) { return r.mu; });
+  m.spread_torque = pooled_spread(runs, m.members, [](const RunSummary& r) { return r.torque; });
   for (std::size_t k = 0; k < m.points.size(); ++k) {
     const auto& idx = m.members[k];
     RunSummary& p = m.points[k];
@@ -73,8 +89,7 @@ ReplicaMerge merge_replicas(const std::vector<RunSummary>& runs) {
       p.*f = mean_of(runs, idx, [f](const RunSummary& r) { return r.*f; });
     };
     for (auto f : {&RunSummary::mu, &RunSummary::torque, &RunSummary::p_avg, &RunSummary::solid_fraction,
-                   &RunSummary::M_star, &RunSummary::c_dmu, &RunSummary::cov_mu_mu, &RunSummary::cov_mu_c,
-                   &RunSummary::cov_c_c})
+                   &RunSummary::M_star, &RunSummary::cov_mu_mu, &RunSummary::cov_mu_c, &RunSummary::cov_c_c})
       avg(f);
     p.H_bed = mean_of(runs, idx, [](const RunSummary& r) { return r.H_bed; });
     p.mu_se = point_error(runs, idx, [](const RunSummary& r) { return r.mu_se; }, m.spread_mu);
@@ -85,12 +100,23 @@ ReplicaMerge merge_replicas(const std::vector<RunSummary>& runs) {
 }
 
 void remerge_cohesion(ReplicaMerge& m, const std::vector<RunSummary>& runs) {
-  m.spread_c = pooled_spread(runs, m, [](const RunSummary& r) { return r.c; });
+  // Over the members with a defined cohesion; a point with none keeps NaN and the first member's
+  // reason (every law leaves it out).
+  const auto members = with_cohesion(runs, m);
+  m.spread_c = pooled_spread(runs, members, [](const RunSummary& r) { return r.c; });
   for (std::size_t k = 0; k < m.points.size(); ++k) {
-    const auto& idx = m.members[k];
-    m.points[k].c = mean_of(runs, idx, [](const RunSummary& r) { return r.c; });
-    m.points[k].c_se = point_error(runs, idx, [](const RunSummary& r) { return r.c_se; }, m.spread_c);
-    m.points[k].c_se_torque = point_error(runs, idx, [](const RunSummary& r) { return r.c_se_torque; }, m.spread_c);
+    const auto& idx = members[k];
+    RunSummary& p = m.points[k];
+    if (idx.empty()) {
+      p.c = p.c_se = p.c_se_torque = p.c_dmu = NAN;
+      p.c_undefined = runs[m.members[k].front()].c_undefined;
+      continue;
+    }
+    p.c_undefined.clear();
+    p.c = mean_of(runs, idx, [](const RunSummary& r) { return r.c; });
+    p.c_dmu = mean_of(runs, idx, [](const RunSummary& r) { return r.c_dmu; });
+    p.c_se = point_error(runs, idx, [](const RunSummary& r) { return r.c_se; }, m.spread_c);
+    p.c_se_torque = point_error(runs, idx, [](const RunSummary& r) { return r.c_se_torque; }, m.spread_c);
   }
 }
 

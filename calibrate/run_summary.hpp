@@ -26,6 +26,10 @@ struct RunSummary {
   /// Torque basis only: dc_T*/dmu of the band model (E52) and c_T*'s error from the torque
   /// alone; the laws move every c_T* to the macroscopic mu with them (see fit_laws).
   double c_dmu = 0, c_se_torque = 0;
+  /// Torque basis: why c_T is not defined for this run (its document's torque_cohesion status is
+  /// "no band solution"; c, c_se NaN), else empty. A law offered a NaN point of it leaves it out
+  /// with this reason.
+  std::string c_undefined;
   /// E8's covariance (mu, c*) of the run's own fit, for E8's intercept at another fixed mu
   /// (c_star_at_mu); NaN where the per-run document has none.
   double cov_mu_mu = NAN, cov_mu_c = NAN, cov_c_c = NAN;

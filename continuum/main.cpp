@@ -216,7 +216,7 @@ int run_invert(const std::vector<std::string>& inv_files, const std::string& inv
     if (doc.contains("run_file") && doc["run_file"].is_string())  // relative to this document's folder
       doc["run_file"] = ws::path_in_document(ws::path_from_document(doc["run_file"], f), out);
     files.add_text(out, ws::json_text(doc));
-    if (!doc["torque_cohesion"]["compare"]["agree"].get<bool>())
+    if (doc["torque_cohesion"].contains("compare") && !doc["torque_cohesion"]["compare"]["agree"].get<bool>())
       std::cerr << "wetshear-continuum: note: " << f << ": "
                 << doc["torque_cohesion"]["compare"]["note"].get<std::string>() << '\n';
     if (doc["torque_cohesion"].contains("warning"))

@@ -107,8 +107,27 @@ nlohmann::json add_torque_cohesion(const nlohmann::json& doc, const std::string&
   const bool have_cov = doc.contains(cov_ptr) && doc.at(cov_ptr).is_number();
   const double cov_mu_c = have_cov ? doc.at(cov_ptr).get<double>() : 0.0;
 
-  const TorqueCohesion t = invert_torque(in, options);
   nlohmann::json out = doc;
+  TorqueCohesion t;
+  try {
+    t = invert_torque(in, options);
+  } catch (const NumericalError& e) {
+    // No band surface at all (it closes below the free surface at high cohesion, or reaches the
+    // surface inside the inner cylinder): E52 is not defined for this run. Recorded as such, so a
+    // sweep goes on and the laws leave the run out with this reason; any other failure is an error.
+    if (!dynamic_cast<const NoBandSurface*>(&e) && !dynamic_cast<const BandHitsInnerCylinder*>(&e)) throw;
+    out["torque_cohesion"] = {
+        {"law", "E52"},
+        {"source", cli::version_string("wetshear-continuum")},
+        {"c_T_Pa", {{"value", nullptr}, {"stderr", nullptr}}},
+        {"c_T_star", {{"value", nullptr}, {"stderr", nullptr}, {"stderr_from_torque", nullptr}}},
+        {"status", "no band solution"},
+        {"warning", fmt::format("c_T is not defined for this run: the band model has no surface for its torque "
+                                "({})", e.what())},
+        {"inputs", {{"torque_net_N_m", in.torque_net}, {"torque_stderr_N_m", in.torque_se}, {"mu", in.mu},
+                    {"mu_stderr", in.mu_se}, {"rho_bulk_kg_m3", in.rho_bulk}, {"H_bed_m", in.geometry.H}}}};
+    return out;
+  }
   const double cT = t.c / stress, cT_se = t.se / stress;
   // Difference c_T* - c*: both depend on mu (c_T through dc/dmu, c* through the fit's covariance).
   const double dcdmu_star = t.dc_dmu / stress;

@@ -40,7 +40,9 @@ TorqueCohesion invert_torque(const TorqueCohesionInput& in, const BandOptions& o
 
 /// The per-run document of `wetshear-calibrate run` with a "torque_cohesion" section added:
 /// c_T beside E8's c* and E16's c_eq, and whether c_T and c* agree within their combined
-/// error (with the mu-c* covariance of the yield fit when the document has it).
+/// error (with the mu-c* covariance of the yield fit when the document has it). Where the band
+/// model has no surface at all (NoBandSurface, BandHitsInnerCylinder) the section says so:
+/// status "no band solution", c_T null, the reason in "warning".
 nlohmann::json add_torque_cohesion(const nlohmann::json& calib_doc, const std::string& source,
                                    const BandOptions& options = {});
 

@@ -622,6 +622,37 @@ TEST(Laws, TorqueBasisAtTheDryRunsMuT) {
   EXPECT_THROW(ws::calib::parse_torque_mu("wet"), ws::InputError);
 }
 
+// A run whose c_T is not defined (wetshear-continuum invert: "no band solution") is left out of
+// every law with its reason; the laws are those of the other runs.
+TEST(Laws, TorqueBasisLeavesOutARunWithoutABandSolution) {
+  const Truth t;
+  auto runs = sweep(31, 0.0);
+  for (auto& r : runs) {
+    r.torque_basis = true;
+    r.c = r.gamma_star * (t.c0g + t.p * r.sc_star);
+    r.c_dmu = 0.0;  // the reference mu moves with the extra run's mu; c_T* must not move with it
+    r.c_se_torque = r.c_se = 0.004;
+  }
+  LawsOptions opt = all_runs();
+  opt.basis = ws::calib::CohesionBasis::torque;
+  const json ref = fit_laws(runs, opt);
+  RunSummary nb = runs[7];
+  nb.source = "flat.ct.json";
+  nb.gamma = 1.0;  // a point of its own (a replica's cohesion would be merged over the defined ones)
+  nb.gamma_star = 1.0 / ws::Scales{}.surface_tension();
+  nb.c = nb.c_se = nb.c_dmu = nb.c_se_torque = NAN;
+  nb.c_undefined = "c_T is not defined for this run: test";
+  runs.push_back(nb);
+  nb.source = "flat_v0.ct.json";  // and its V_b = 0 run (c0* at 1 N/m), as the study sweep has
+  nb.vb_nl = nb.sc_star = nb.energy_star = 0.0;
+  runs.push_back(nb);
+  const json doc = fit_laws(runs, opt);
+  EXPECT_EQ(doc["cohesion"]["p"]["value"].get<double>(), ref["cohesion"]["p"]["value"].get<double>());
+  EXPECT_EQ(doc["cohesion"]["c0_over_gamma"]["value"].get<double>(),
+            ref["cohesion"]["c0_over_gamma"]["value"].get<double>());
+  EXPECT_NE(doc.dump().find("c_T is not defined for this run: test"), std::string::npos);
+}
+
 namespace {
 
 /// A `wetshear-calibrate box` document (schema wetshear-calibrate/box/1) of one parameter point: E8's

@@ -107,3 +107,33 @@ TEST(TorqueCohesion, BadInputIsRefused) {
   in.rho_bulk = std::nan("");
   EXPECT_THROW(wc::invert_torque(in), ws::InputError);
 }
+
+namespace {
+
+/// The fields of a `wetshear-calibrate run` document that add_torque_cohesion reads.
+nlohmann::json calib_doc(double torque_net, double mu) {
+  return {{"schema", "wetshear-calibrate/run/1"},
+          {"geometry", {{"R_o_m", kCell.R_o}, {"R_i_m", kCell.R_i}, {"R_s_m", kCell.R_s}, {"H_bed_m", kCell.H}}},
+          {"solid_fraction", {{"value", 0.58}}},
+          {"scales", {{"rho_kg_m3", kRho / 0.58}, {"g_m_s2", kG}, {"stress_Pa", 22.6}}},
+          {"yield", {{"mu", {{"value", mu}, {"stderr", 0.002}}}, {"c_star", {{"value", 0.5}, {"stderr", 0.05}}}}},
+          {"torque", {{"mean_N_m", torque_net}, {"stderr_N_m", 0.001}}}};
+}
+
+}  // namespace
+
+TEST(TorqueCohesion, NoBandSurfaceIsRecordedNotThrown) {
+  // A torque the band model reaches with a moderate cohesion is solved; at a flat yield law
+  // (mu -> 0, as E8 gives at gamma = 1 N/m) with a large torque the minimum-torque surface closes
+  // below the free surface: c_T is not defined, and the section says so instead of failing the run.
+  const auto solved = wc::add_torque_cohesion(calib_doc(net_torque(kMu, kC), kMu), "ok.calib.json");
+  EXPECT_EQ(solved["torque_cohesion"]["status"], "solved");
+  EXPECT_NEAR(solved["torque_cohesion"]["c_T_Pa"]["value"].get<double>(), kC, 1e-6 * kC);
+  const auto none = wc::add_torque_cohesion(calib_doc(0.46, 0.0054), "flat.calib.json");
+  const auto& tc = none["torque_cohesion"];
+  EXPECT_EQ(tc["status"], "no band solution");
+  EXPECT_TRUE(tc["c_T_star"]["value"].is_null());
+  EXPECT_NE(tc["warning"].get<std::string>().find("no stationary band surface"), std::string::npos) << tc.dump();
+  EXPECT_FALSE(tc.contains("compare"));
+  EXPECT_EQ(none["yield"], calib_doc(0.46, 0.0054)["yield"]);  // the rest of the document as it was
+}
