@@ -14,6 +14,9 @@
         (the fit's own error for one run), and each group's difference from the first in per cent.
     protocol.py walls --bin build/bin --out DIR --group "RSA walls" dry=... --group "shell walls" dry=...
         the same for the wall build (`fill.walls`): a packing and its runs per replica.
+    protocol.py bridge --bin build/bin --out DIR --group "E5" dry=... v75=... --group "E59" dry=... v75=...
+        the same for the bridge force (`liquid.radius`, pipelines/study/bridge_radius.sh): the
+        study sweep's runs beside their E59 twins on the same packing.
     protocol.py packing --out DIR --group "drag 20 1/s" packing=A.h5,B.h5 --group "drag 5 1/s" packing=C.h5
         settled packings of one fill protocol each (pipelines/study/packing.sh): per packing the free
         particles, their mass, the bed height, the solid fraction, the settling time and the
@@ -177,7 +180,8 @@ def window(a):
     finish(a, "window", doc, table(groups, "window"))
 
 
-GROUPED = {"rate": "rotation rate", "walls": "wall build", "packing": "fill protocol"}  # groups of replicas
+GROUPED = {"rate": "rotation rate", "walls": "wall build", "packing": "fill protocol",
+           "bridge": "bridge force (E5, E59)"}  # groups of replicas
 
 
 def grouped(a):
