@@ -3,7 +3,8 @@
 """The issue-28 tools on small inputs: pipelines/offsets.py on a tiny run that kept its snapshots
 (every knob at two kernel widths, E8 at a fixed mu against the run's own), pipelines/protocol.py
 (two windows of that run; the run as two rate groups), and
-pipelines/study_compare.py on the committed reference sweep's laws.json (known differences).
+pipelines/study_compare.py on the committed reference sweep's laws.json (known differences),
+pipelines/study_extremes.py on a synthetic surface-tension series.
 
     study_tools.py SOURCE_DIR BIN_DIR WORK_DIR
 """
@@ -92,6 +93,10 @@ out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "walls", "--bin", 
           "--calibrate-args=--p-min 0", "--group", "RSA", "dry=dry.h5", "--group", "shells", "dry=dry.h5")
 check("| wall build | runs | n |" in out and "| shells | dry | 1 |" in out
       and os.path.exists(os.path.join(work, "p", "protocol-walls.json")), "the wall-build table, its own file")
+out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "bridge", "--bin", bins, "--out", "p",
+          "--calibrate-args=--p-min 0", "--group", "E5", "dry=dry.h5", "v0=dry.h5", "--group", "E59", "dry=dry.h5", "v0=dry.h5")
+check("| bridge force (E5, E59) | runs | n |" in out and "| E59 | v0 | 1 |" in out
+      and os.path.exists(os.path.join(work, "p", "protocol-bridge.json")), "the bridge-force table, its own file")
 out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "packing", "--out", "p",
           "--group", "one", "packing=pack.h5", "--group", "again", "packing=pack.h5,pack.h5")
 pk = json.load(open(os.path.join(work, "p", "protocol-packing.json")))["result"]["one"]["rows"]["packing"][0]
@@ -146,6 +151,37 @@ check(abs(one["ratios"]["above"] - 1) < 0.03 and abs(two["ratios"]["above"] / on
       f"the law's own traction gives its torque above z_cut ({one['ratios']['above']:.4f}), twice it twice")
 check(abs(one["T_bottom_N_m"] - (one["T_DEM_N_m"] - one["T_traction_above_N_m"])) < 1e-15
       and one["ratios"]["shape"] >= 1 - 1e-3, "the bottom is the rest of the measured torque; no surface beats the minimiser")
+
+# study_extremes.py on a synthetic series: two dry runs (their mean profile is the reference), a run
+# at 0.02 N/m whose surface is 1 mm above the dry bed everywhere (a level shift: no hump), and one at
+# 0.5 N/m with a 2 d_p bump at r = 70 mm; the table orders the dry bed first, then by V_b and gamma.
+ext = os.path.join(work, "extremes-in")
+os.makedirs(ext)
+d_p, r_bins = 2.2e-3, [0.02 + 0.0044 * i for i in range(20)]
+def put(name, family, gamma, vb, mu, c, h, bridges):  # noqa: E306
+    cal = {"model": {"family": family, "gamma_N_m": gamma, "gamma_star": gamma / 0.04972, "vb_nl": vb},
+           "yield": {"mu": {"value": mu, "stderr": 0.002}, "c_star": {"value": c, "stderr": 0.02}},
+           "torque": {"mean_N_m": 0.13}, "scales": {"d_p_m": d_p},
+           "band": {"heights": [{"erf": {"fitted": True, "centre_m": {"value": 0.07}}}, {"erf": {"fitted": False}}]}}
+    dg = {"counts_window": {"bridges_per_free_particle": bridges, "contacts_per_free_particle": 3.2},
+          "height_profile": {"r_m": r_bins, "h_m": h}}
+    json.dump(cal, open(os.path.join(ext, f"{name}.calib.json"), "w"))
+    json.dump(dg, open(os.path.join(ext, f"{name}.digest.json"), "w"))
+base = [0.039 + 0.0001 * math.sin(i) for i in range(20)]  # noqa: E305
+put("dry", "dry", 0.0, 14, 0.144, 0.09, [b + 1e-4 for b in base], 0.0)
+put("dry_s2", "dry", 0.0, 14, 0.140, 0.11, [b - 1e-4 for b in base], 0.0)
+put("liquid_g0.02_v75", "liquid", 0.02, 75, 0.150, 0.37, [b + 1e-3 for b in base], 4.3)
+put("liquid_g0.5_v75", "liquid", 0.5, 75, 0.193, 6.5,
+    [b + (2 * d_p if abs(r - 0.0684) < 1e-4 else 0.0) for b, r in zip(base, r_bins)], 4.1)
+run("/usr/bin/python3", f"{src}/pipelines/study_extremes.py", ext, "--out", "extremes", "--vb", "75")
+pts = json.load(open(os.path.join(work, "extremes", "extremes.json")))["points"]
+check([p["run"] for p in pts] == ["dry", "liquid_g0.02_v75", "liquid_g0.5_v75"], f"one point each, dry first ({[p['run'] for p in pts]})")
+check(abs(pts[1]["rise_over_dry"]["hump_d_p"]) < 1e-9, "a level shift is no hump")
+check(abs(pts[2]["rise_over_dry"]["hump_d_p"] - 2.0) < 1e-9 and abs(pts[2]["rise_over_dry"]["r_m"] - 0.0684) < 1e-9,
+      f"the bump: 2 d_p at 68 mm ({pts[2]['rise_over_dry']})")
+check(pts[2]["band_centre_top_m"] == 0.07 and pts[0]["bridges_per_particle"] == 0.0,
+      "the highest fitted band centre; a dry run has no bridges")
+check(os.path.exists(os.path.join(work, "extremes", "16_surface_tension_series.png")), "the figure")
 
 # study_compare on the committed reference sweep: E12's p is 2.725 +- 0.187 against 2.1977 (+24 %,
 # +2.8 sigma); E17 there used each run's own P_avg (not the study's definition); mu 0.1447 +- 0.0015 is
