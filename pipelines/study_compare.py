@@ -59,7 +59,16 @@ def used_points(laws, law):
     """(gamma, V_b) of every run the law used, from mu_by_run (replicas are one point)."""
     # a dry run (gamma = 0) is one point whatever its unused liquid.vb_nl says
     by_run = {r["run"]: (r["gamma_N_m"], r["vb_nl"] if r["gamma_N_m"] > 0 else 0.0) for r in laws.get("mu_by_run", [])}
-    return {by_run[r] for r in law.get("runs", []) if r in by_run}
+    pts = set()
+    for r in law.get("runs", []):
+        if r not in by_run:
+            continue
+        if by_run[r][0] == 0 and isinstance(law.get("vb_nl"), list):
+            # E13 with one t: the dry run is the gamma* = 0 point of every bridge volume of the law
+            pts |= {(0, v) for v in law["vb_nl"]}
+        else:
+            pts.add(by_run[r])
+    return pts
 
 
 def definition(name, laws, law):

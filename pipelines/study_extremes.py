@@ -101,7 +101,7 @@ def fmt(v, e=None, d=3):
 
 
 def table(rows):
-    t = ["| γ [N/m] | γ* | V_b [nl] | μ (E8) | c* (E8) | c_T* (E52) | bridges / particle | contacts / particle "
+    t = ["| γ [N/m] | γ* | V_b [nl] | μ (E8) | c* (E8) | c_T* (E52, at its own mu) | bridges / particle | contacts / particle "
          "| hump [d_p] at r [mm] | band centre at the top [mm] |",
          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
