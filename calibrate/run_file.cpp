@@ -71,6 +71,9 @@ RunParameters read_contact_parameters(const std::filesystem::path& path, const h
   if (par.has_attr("linear.equivalence")) p.equivalence = par.attr_string("linear.equivalence");
   if (p.equivalence == "none") p.equivalence.clear();  // the scene key's default: no stated equivalence
   p.family = p.model == "linear" && !p.equivalence.empty() ? "linear:" + p.equivalence : p.model;
+  // E59 (liquid.radius = reduced, an experiment): a family of its own, never pooled with E5's runs
+  const bool reduced = p.model == "liquid" && par.has_attr("liquid.radius") && par.attr_string("liquid.radius") == "reduced";
+  if (reduced) p.family = "liquid:reduced-radius";
   const auto R = [&](const std::string& n) { return real_attr(s, par, "parameters", n); };
   p.scales.d_p = R("d_p");
   p.scales.rho = R("rho");
@@ -88,8 +91,8 @@ RunParameters read_contact_parameters(const std::filesystem::path& path, const h
   p.f_max = p.model == "dry" ? 0.0 : R("f_max");
   p.s_c = p.model == "dry" ? 0.0 : R("S_c");
   p.kc = p.model == "linear" ? R("linear.kc") : std::numeric_limits<double>::infinity();
-  if (p.model == "liquid")  // E7 (docs/physics.md) for mean particles (r = d_p / 2, contact force f_max)
-    p.energy = physics::capillary_energy(0.5 * p.scales.d_p, p.liquid.vb, p.liquid.theta, p.f_max);
+  if (p.model == "liquid")  // E7 (docs/physics.md) for mean particles (r = d_p / 2, contact force f_max; E59: r / 2)
+    p.energy = physics::capillary_energy((reduced ? 0.25 : 0.5) * p.scales.d_p, p.liquid.vb, p.liquid.theta, p.f_max);
   else if (p.model == "linear")  // E6/E7: E_lin = f_max^2 / (2 k_c)
     p.energy = physics::linear_energy(p.f_max, p.kc);
   for (double v : {p.scales.d_p, p.scales.rho, p.scales.g})

@@ -27,6 +27,7 @@ inline std::filesystem::path temp_dir(const std::string& tag) {
 struct SyntheticRun {
   std::string model = "liquid";
   std::string equivalence;  ///< linear.equivalence attribute when non-empty
+  std::string bridge_radius;  ///< liquid.radius attribute when non-empty ("reduced": E59, f_max halved)
   double gamma = 0.02, vb_nl = 14.0, theta_deg = 20.0, kc = 1.0;
   double R_o = 0.110, R_i = 0.0147, R_s = 0.085, H = 0.040, phi_deg = 30.0;
   double d_p = 2.2e-3, rho = 2000.0, f_rot = 0.01;
@@ -76,6 +77,7 @@ inline void write_parameters(h5::Group& p, const SyntheticRun& s) {
   const double theta = s.theta_deg * std::numbers::pi / 180.0, omega_rot = 2.0 * std::numbers::pi * s.f_rot;
   p.attr("contact.model", s.model);
   if (!s.equivalence.empty()) p.attr("linear.equivalence", s.equivalence);
+  if (!s.bridge_radius.empty()) p.attr("liquid.radius", s.bridge_radius);
   p.attr("liquid.gamma", s.gamma, "N/m");
   p.attr("liquid.vb_nl", s.vb_nl, "nl");
   p.attr("liquid.theta_deg", s.theta_deg, "deg");
@@ -91,7 +93,7 @@ inline void write_parameters(h5::Group& p, const SyntheticRun& s) {
   p.attr("Phi", s.phi_deg * std::numbers::pi / 180.0, "rad");
   p.attr("omega_rot", omega_rot, "rad/s");
   p.attr("bed_height", s.H_bed, "m");
-  const double fmax = law::bridge_max_force(s.d_p, s.gamma, theta);
+  const double fmax = law::bridge_max_force(s.d_p, s.gamma, theta) * (s.bridge_radius == "reduced" ? 0.5 : 1.0);  // E3 (E59: half)
   p.attr("f_max", fmax, "N");
   p.attr("S_c", s.model == "linear" ? (std::isinf(s.kc) ? 0.0 : fmax / s.kc) : law::rupture_distance(s.vb_nl * kNanolitre, theta), "m");
 }

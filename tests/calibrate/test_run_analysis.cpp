@@ -115,3 +115,20 @@ TEST(RunAnalysis, StressMeasureSqrtJ2OrTheShearComponents) {
   s.shear_mu = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(analyse(s, "stress_missing", opt), ws::InputError);
 }
+
+TEST(RunAnalysis, ReducedRadiusRunsAreAFamilyOfTheirOwn) {
+  // E59 (liquid.radius = reduced) is an experiment: its runs never pool with E5's in the laws, and
+  // their adhesive energy is E7 of E59's force (E5 at r / 2 with the run's halved f_max).
+  test::SyntheticRun s;
+  s.vb_nl = 75.0;
+  const auto e5 = analyse(s, "e5")["model"];
+  s.bridge_radius = "reduced";
+  const auto e59 = analyse(s, "e59")["model"];
+  EXPECT_EQ(e5["family"], "liquid");
+  EXPECT_EQ(e59["family"], "liquid:reduced-radius");
+  EXPECT_NEAR(e59["f_max_N"].get<double>(), 0.5 * e5["f_max_N"].get<double>(), 1e-18);
+  const double d = s.d_p, vb = 75e-12, theta = s.theta_deg * M_PI / 180.0;
+  const double f0 = e59["f_max_N"].get<double>();
+  EXPECT_NEAR(e59["energy_J"].get<double>(), ws::physics::capillary_energy(0.25 * d, vb, theta, f0), 1e-22);
+  EXPECT_LT(e59["energy_J"].get<double>(), e5["energy_J"].get<double>());
+}
