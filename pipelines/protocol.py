@@ -17,6 +17,8 @@
     protocol.py bridge --bin build/bin --out DIR --group "E5" dry=... v75=... --group "E59" dry=... v75=...
         the same for the bridge force (`liquid.radius`, pipelines/study/bridge_radius.sh): the
         study sweep's runs beside their E59 twins on the same packing.
+    protocol.py timestep --bin build/bin --out DIR --group "0.1 t_col" dry=... --group "0.02 t_col" dry=...
+        the same for the time step (pipelines/study/timestep.sh).
     protocol.py packing --out DIR --group "drag 20 1/s" packing=A.h5,B.h5 --group "drag 5 1/s" packing=C.h5
         settled packings of one fill protocol each (pipelines/study/packing.sh): per packing the free
         particles, their mass, the bed height, the solid fraction, the settling time and the
@@ -181,7 +183,7 @@ def window(a):
 
 
 GROUPED = {"rate": "rotation rate", "walls": "wall build", "packing": "fill protocol",
-           "bridge": "bridge force (E5, E59)"}  # groups of replicas
+           "bridge": "bridge force (E5, E59)", "timestep": "time step"}  # groups of replicas
 
 
 def grouped(a):

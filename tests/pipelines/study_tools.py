@@ -97,6 +97,9 @@ out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "bridge", "--bin",
           "--calibrate-args=--p-min 0", "--group", "E5", "dry=dry.h5", "v0=dry.h5", "--group", "E59", "dry=dry.h5", "v0=dry.h5")
 check("| bridge force (E5, E59) | runs | n |" in out and "| E59 | v0 | 1 |" in out
       and os.path.exists(os.path.join(work, "p", "protocol-bridge.json")), "the bridge-force table, its own file")
+out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "timestep", "--bin", bins, "--out", "p",
+          "--calibrate-args=--p-min 0", "--group", "0.1 t_col", "dry=dry.h5", "--group", "0.02 t_col", "dry=dry.h5")
+check("| time step | runs | n |" in out and "| 0.02 t_col | dry | 1 |" in out, "the time-step table")
 out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "packing", "--out", "p",
           "--group", "one", "packing=pack.h5", "--group", "again", "packing=pack.h5,pack.h5")
 pk = json.load(open(os.path.join(work, "p", "protocol-packing.json")))["result"]["one"]["rows"]["packing"][0]
