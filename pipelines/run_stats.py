@@ -31,10 +31,11 @@ import sys
 import h5py
 import numpy as np
 
+from wetshear_io import run_cost
+
 DIGEST_SCHEMA = "wetshear/run-digest/1"
 SERIES_BLOCKS = 400  # the torque series' block means: enough for the figure, 20-30 KB of JSON
 WRITER_KEYS = ("wetshear_version", "git", "git_hash")
-COST_KEYS = ("wall_time", "cpu_time", "particle_steps_per_s")
 
 
 def window_counts(f, t0, t1):
@@ -142,7 +143,7 @@ def digest(run_path, calib, packing_path=None):
             "schema": DIGEST_SCHEMA, "run": os.path.basename(run_path),
             "keys": keys, "packing_sha256": sha,
             "writer": {k: value(f.attrs[k]) for k in WRITER_KEYS if k in f.attrs},
-            "cost": {k: float(f.attrs[k]) if k in f.attrs else None for k in COST_KEYS},
+            "cost": run_cost(f, None),
             "n_free": int(f["parameters"].attrs["n_free"]), "d_p_m": float(f["parameters"].attrs["d_p"]),
             "fields_window_s": [float(fa["t_start"]), float(fa["t_end"])],
             "counts_window": window_counts(f, float(fa["t_start"]), float(fa["t_end"])),

@@ -160,8 +160,24 @@ def expand_group(k, g, runs, bin_dir):
                                   f"linear.kc={kc}", "linear.fmax=auto", f"linear.equivalence={kind}"]})
 
 
+def checked_sets(where, extra):
+    """A `set` list (scene keys as --set KEY=VALUE): refused unless every entry is a scene key and a
+    value without control characters (docs/reliability.md, "Sweep files")."""
+    if not isinstance(extra, list) or not all(isinstance(e, str) and "=" in e for e in extra):
+        fail(f"{where}: set = {extra!r}; expected a list of \"key=value\" strings")
+    for e in extra:
+        key, value = e.split("=", 1)
+        if not SET_KEY_RE.fullmatch(key) or any(ord(c) < 32 or ord(c) == 127 for c in value) or len(e) > 4096:
+            fail(f"{where}: set entry {e!r}: expected KEY=VALUE with KEY a scene key (section.key) and "
+                 f"VALUE without control characters, at most 4096 characters in all")
+    return extra
+
+
 def expand(sweep, bin_dir, scene_seed, box=False):
     runs = []
+    # The sweep's own `set`: scene keys for every run (before each group's own, which may override
+    # them), e.g. a time step of the whole sweep; run names are unchanged (no tag: every run has it).
+    every = checked_sets("the sweep", sweep.get("set", []))
     allowed = {"model", "gamma", "vb_nl", "equivalence", "set", "tag", "seeds"}
     groups = sweep.get("group", [])
     if not isinstance(groups, list) or not all(isinstance(g, dict) for g in groups):
@@ -172,14 +188,7 @@ def expand(sweep, bin_dir, scene_seed, box=False):
             fail(f"group {k + 1}: unknown key(s) {sorted(unknown)}; allowed {sorted(allowed)}")
         # `set`: extra scene keys for every run of the group (KEY=VALUE, as --set); `tag`: a
         # suffix of the run names, so that groups differing only in `set` do not collide.
-        extra, tag = g.get("set", []), g.get("tag", "")
-        if not isinstance(extra, list) or not all(isinstance(e, str) and "=" in e for e in extra):
-            fail(f"group {k + 1}: set = {extra!r}; expected a list of \"key=value\" strings")
-        for e in extra:
-            key, value = e.split("=", 1)
-            if not SET_KEY_RE.fullmatch(key) or any(ord(c) < 32 or ord(c) == 127 for c in value) or len(e) > 4096:
-                fail(f"group {k + 1}: set entry {e!r}: expected KEY=VALUE with KEY a scene key (section.key) and "
-                     f"VALUE without control characters, at most 4096 characters in all")
+        extra, tag = checked_sets(f"group {k + 1}", g.get("set", [])), g.get("tag", "")
         if extra and not tag:
             fail(f"group {k + 1}: a group with `set` needs a `tag` (a suffix that keeps its run names apart)")
         if not isinstance(tag, str) or (tag and not re.fullmatch(r"[A-Za-z0-9-]{1,64}", tag)):
@@ -202,9 +211,9 @@ def expand(sweep, bin_dir, scene_seed, box=False):
                 r = copy.deepcopy(base)
                 if tag:
                     r["name"] += f"_{tag}"
-                r["sets"] += extra
-                if extra:
-                    r["set"] = extra
+                r["sets"] += every + extra
+                if every or extra:
+                    r["set"] = every + extra
                 if seed is not None and seed != scene_seed:
                     r["name"] += f"_s{seed}"
                     r["sets"].append(f"run.seed={seed}")
@@ -352,7 +361,8 @@ def read_sweep(path):
             sweep = tomllib.load(f)
     except (OSError, tomllib.TOMLDecodeError) as e:
         fail(f"{path}: {e}")
-    unknown = set(sweep) - {"scene", "calibrate", "group", "contact_loops", "laws", "share", "pressures", "keep"}
+    unknown = set(sweep) - {"scene", "set", "calibrate", "group", "contact_loops", "laws", "share", "pressures",
+                         "keep"}
     if unknown:
         fail(f"{path}: unknown key(s) {sorted(unknown)}")
     return sweep

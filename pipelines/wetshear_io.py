@@ -136,10 +136,18 @@ def run_digest(base):
     return dg
 
 
+COST_KEYS = ("wall_time", "cpu_time", "particle_steps_per_s")  # a run file's cost attributes ([s], [s], [1/s])
+
+
+def run_cost(f, missing=math.nan):
+    """A run file's cost (COST_KEYS), `missing` for what the file did not record (run_stats.py's
+    digest writes None)."""
+    return {k: float(f.attrs[k]) if k in f.attrs else missing for k in COST_KEYS}
+
+
 def _cost(f):
-    """A run file's cost (wall_time, cpu_time [s], particle_steps_per_s) and its free particles."""
-    cost = {k: float(f.attrs[k]) if k in f.attrs else math.nan for k in ("wall_time", "cpu_time", "particle_steps_per_s")}
-    return cost, (int(f["parameters"].attrs["n_free"]) if "n_free" in f["parameters"].attrs else "")
+    """A run file's cost (run_cost) and its free particles."""
+    return run_cost(f), (int(f["parameters"].attrs["n_free"]) if "n_free" in f["parameters"].attrs else "")
 
 
 def run_row(results, r):

@@ -1,25 +1,27 @@
 #!/bin/bash
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The time-step experiment of docs/reference-study.md ("The time step and the cohesion", issue 28):
-# the study sweep's dry run and its 75 nl bridge at 0.020 N/m again at the study's time step,
-# 0.02 t_col against the preset's 0.1 t_col, on the study sweep's packing, each calibrated (E8)
-# and inverted (c_T, E52) as the sweep does. Five times the steps of a sweep run (about 30 CPU min
-# each); both run at once; resumable (checkpoints; finished files are kept).
-#   pipelines/study/timestep.sh BIN_DIR OUT_DIR PACKING     PACKING: results/study/packing.h5
+# the study sweep's dry run and its 75 nl bridge at 0.020 N/m again at a smaller time step DT
+# [t_col] (default 0.02, the study's; 0.01 for the convergence check) against the preset's
+# 0.1 t_col, on the study sweep's packing, each calibrated (E8) and inverted (c_T, E52) as the
+# sweep does. 0.1/DT times the steps of a sweep run (about 30 CPU min each at 0.02, 60 at 0.01);
+# both run at once; resumable (checkpoints; finished files are kept). Files: dtDT_dry.*, dtDT_g0.02_v75.*
+#   pipelines/study/timestep.sh BIN_DIR OUT_DIR PACKING [DT]     PACKING: results/study/packing.h5
 set -euo pipefail
 # shellcheck source=lib.sh
 source "$(dirname "$0")/lib.sh"
-[ $# -eq 3 ] || { echo "usage: $0 BIN_DIR OUT_DIR PACKING" >&2; exit 2; }
+[ $# -eq 3 ] || [ $# -eq 4 ] || { echo "usage: $0 BIN_DIR OUT_DIR PACKING [DT]" >&2; exit 2; }
 PACK=$(realpath "$3")
+DT=${4:-0.02}
 study_setup reference "${@:1:2}"
 BIN=$(dirname "$B")
 one() {  # NAME, then the run's --set options
   local R=$1; shift
-  [ -f "$R.h5" ] || "$B" run --config "$C" --packing "$PACK" --set time.dt_over_tcol=0.02 "$@" --out "$R.h5" > "$R.log" 2>&1
+  [ -f "$R.h5" ] || "$B" run --config "$C" --packing "$PACK" --set time.dt_over_tcol=$DT "$@" --out "$R.h5" > "$R.log" 2>&1
   [ -f "$R.calib.json" ] || "$BIN/wetshear-calibrate" run "$R.h5" --out "$R.calib.json" > /dev/null
   [ -f "$R.ct.json" ] || "$BIN/wetshear-continuum" invert "$R.calib.json" --out "$R.ct.json" > /dev/null
   echo "$R: $(tail -1 "$R.log")"
 }
-one dt0.02_dry --set contact.model=dry --set liquid.gamma=0 &
-one dt0.02_g0.02_v75 --set contact.model=liquid --set liquid.gamma=0.02 --set liquid.vb_nl=75 &
+one dt${DT}_dry --set contact.model=dry --set liquid.gamma=0 &
+one dt${DT}_g0.02_v75 --set contact.model=liquid --set liquid.gamma=0.02 --set liquid.vb_nl=75 &
 wait

@@ -85,6 +85,8 @@ for i, p in enumerate(PAYLOADS):
          "scene.name=" + p),
         (f"set-key-{i}", sweep_text(group=f'model = "liquid"\ngamma = [0.02]\nvb_nl = [14]\n'
                                           f'set = [{toml_str(p + "=1")}]\ntag = "t"'), None),
+        (f"sweep-set-value-{i}", sweep_text(top=f'set = [{toml_str("scene.name=" + p)}]\n'), "scene.name=" + p),
+        (f"sweep-set-key-{i}", sweep_text(top=f'set = [{toml_str(p + "=1")}]\n'), None),
         (f"tag-{i}", sweep_text(group=f'model = "liquid"\ngamma = [0.02]\nvb_nl = [14]\ntag = {q}'), None),
         (f"gamma-{i}", sweep_text(group=f'model = "liquid"\ngamma = [{q}]\nvb_nl = [14]'), None),
         (f"vb-{i}", sweep_text(group=f'model = "liquid"\ngamma = [0.02]\nvb_nl = [{q}]'), None),
@@ -176,6 +178,28 @@ g = subprocess.run(["/usr/bin/python3", "pipelines/sweep.py", f"{scratch}/set-bl
                    capture_output=True, text=True)
 check(g.returncode == 0 and f"SCENE := {scratch}/elsewhere.toml" in open(f"{scratch}/explicit/sweep.mk").read(),
       f"--scene PATH given on the command line is used ({g.stderr[-160:]!r})")
+
+# The sweep's own `set` reaches every run, before a group's own (which therefore wins), and leaves
+# the run names alone.
+d = f"{scratch}/sweep-set-order"
+os.makedirs(d)
+with open(f"{d}/sweep.toml", "w") as f:
+    f.write(sweep_text(top='set = ["time.dt_over_tcol=0.03"]\n') +
+            '[[group]]\nmodel = "liquid"\ngamma = [0.02]\nvb_nl = [20]\nset = ["time.dt_over_tcol=0.04"]\ntag = "t"\n')
+g = subprocess.run(["/usr/bin/python3", "pipelines/sweep.py", f"{d}/sweep.toml", "--bin", bindir, "--out", f"{d}/results"],
+                   cwd=src, capture_output=True, text=True)
+if os.path.exists(LOG):
+    os.remove(LOG)
+real = subprocess.run(["make", "--no-print-directory", "-f", f"{d}/results/sweep.mk", "all", f"BIN={fake}", "PY=true"],
+                      cwd=src, capture_output=True, text=True)
+dem_runs = {a[a.index("--out") + 1].rsplit("/", 1)[-1]: [a[k + 1] for k in range(len(a) - 1) if a[k] == "--set"]
+            for a in (json.loads(line) for line in open(LOG)) if a[0].endswith("wetshear-dem") and a[1] == "run"} \
+    if g.returncode == 0 and os.path.exists(LOG) else {}
+dts = {n: [v for v in sets if v.startswith("time.dt_over_tcol=")] for n, sets in dem_runs.items()}
+check(dts == {"liquid_g0.02_v14.h5": ["time.dt_over_tcol=0.03"],
+              "liquid_g0.02_v20_t.h5": ["time.dt_over_tcol=0.03", "time.dt_over_tcol=0.04"]},
+      f"the sweep's set reaches every run, before the group's own, names unchanged ({dts}, rc {g.returncode} "
+      f"{g.stderr[-160:]!r})")
 
 print(f"{len(corpus)} hostile sweep files: {refused} refused, {accepted} accepted and run without the canary")
 check(refused > 0 and accepted > 0, "the corpus has both refused and accepted files")
