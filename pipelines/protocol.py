@@ -27,7 +27,8 @@
 
 Per run: E8's mu and c*, c_T* (E52) at the run's own mu, mu_T (E58: the friction at which the
 band model gives the run's torque with c = 0), c_T* at the dry runs' mu_T of the same window or
-group (the laws' default torque basis), and the net torque T [N m]. Writes DIR/protocol-KIND.json
+group (the laws' default torque basis; its error includes the dry mu_T's, which every run of the
+group shares), and the net torque T [N m]. Writes DIR/protocol-KIND.json
 and DIR/protocol-KIND.md; with --page, the table goes between the page's <!-- protocol-KIND -->
 markers. Existing outputs are reused while current (offsets.made: newer than their input, made by
 the same command and program version), so an interrupted study continues.
@@ -79,21 +80,29 @@ def analyse_packing(a, h5, tag):
                 "contacts_per_free_particle": z["contacts_per_free_particle"], "keys": keys}
 
 
-def at_dry_mu_t(rows, dry_mu_t):
-    """Each run's c_T* moved to the dry runs' mu_T along E52's sensitivity (E58)."""
+def at_dry_mu_t(rows, dry_mu_t, dry_mu_t_se):
+    """Each run's c_T* moved to the dry runs' mu_T along E52's sensitivity (E58). The dry mu_T's own
+    error moves every run of the group alike: it is kept apart (`..._shared_stderr`, |dc_T*/dmu|
+    times it), so that a group's mean carries it once beside the runs' scatter (mean_of)."""
     for r in rows:
         r["c_T_star_at_dry_mu_T"] = offsets.c_T_at_mu(r, dry_mu_t)
+        r["c_T_star_at_dry_mu_T_shared_stderr"] = abs(r["dc_T_dmu"]) * dry_mu_t_se
 
 
 def mean_of(rows, q):
-    """Mean over replicas and its standard error: their scatter / sqrt(n), the fit's own for one run."""
+    """Mean over replicas and its standard error: their scatter / sqrt(n), the fit's own for one run;
+    with an error all the rows share (the dry reference's, at_dry_mu_t) added in quadrature."""
     v = [r[q] for r in rows if r.get(q) is not None]
     if not v:
         return None, None
     m = sum(v) / len(v)
     if len(v) > 1:
-        return m, math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))
-    e = rows[0].get(f"{q}_stderr")
+        e = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v))
+    else:
+        e = rows[0].get(f"{q}_stderr")
+    shared = [r[f"{q}_shared_stderr"] for r in rows if r.get(f"{q}_shared_stderr") is not None]
+    if shared and e is not None:
+        e = math.hypot(e, sum(shared) / len(shared))
     return m, e
 
 
@@ -176,7 +185,7 @@ def window(a):
                          f"protocol: {name}: coarse-graining over [{w}] s")
             kinds[name] = [analyse(a, cg, f"{name}.t{w.replace(',', '-')}")]
         if "dry" in kinds:
-            at_dry_mu_t([r for rs in kinds.values() for r in rs], weighted(kinds["dry"], "mu_T")[0])
+            at_dry_mu_t([r for rs in kinds.values() for r in rs], *weighted(kinds["dry"], "mu_T"))
         groups.append((f"[{w}] s", kinds))
         doc["result"][w] = kinds
     finish(a, "window", doc, table(groups, "window"))
@@ -198,8 +207,7 @@ def grouped(a):
         for name, files in specs.items():
             kinds[name] = [one(a, h5, os.path.basename(h5)[:-3]) for h5 in files]
         if "dry" in kinds:
-            mt, _ = weighted(kinds["dry"], "mu_T")
-            at_dry_mu_t([r for rs in kinds.values() for r in rs], mt)
+            at_dry_mu_t([r for rs in kinds.values() for r in rs], *weighted(kinds["dry"], "mu_T"))
         groups.append((label, kinds))
         doc["result"][label] = {"runs": specs, "rows": kinds}
     finish(a, a.kind, doc, table(groups, GROUPED[a.kind], quantities))

@@ -9,6 +9,7 @@ pipelines/study_extremes.py on a synthetic surface-tension series.
     study_tools.py SOURCE_DIR BIN_DIR WORK_DIR
 """
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -100,6 +101,14 @@ check("| bridge force (E5, E59) | runs | n |" in out and "| E59 | v0 | 1 |" in o
 out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "timestep", "--bin", bins, "--out", "p",
           "--calibrate-args=--p-min 0", "--group", "0.1 t_col", "dry=dry.h5", "--group", "0.02 t_col", "dry=dry.h5")
 check("| time step | runs | n |" in out and "| 0.02 t_col | dry | 1 |" in out, "the time-step table")
+# c_T* at the dry mu_T carries the dry reference's error: |dc_T*/dmu| sigma(mu_T), shared by the group's runs
+ts = json.load(open(os.path.join(work, "p", "protocol-timestep.json")))["result"]["0.1 t_col"]["rows"]["dry"][0]
+shared = abs(ts["dc_T_dmu"]) * ts["mu_T_stderr"]
+cell = next(ln for ln in out.splitlines() if ln.startswith("| 0.1 t_col | dry | 1 |")).split(" | ")[7]
+check(abs(ts["c_T_star_at_dry_mu_T_shared_stderr"] - shared) < 1e-12 and shared > 0
+      and cell == f"{0.0:.3f} ± {math.hypot(ts['c_T_star_stderr_from_torque'], shared):.3f}"
+      and math.hypot(ts['c_T_star_stderr_from_torque'], shared) > 1.2 * ts['c_T_star_stderr_from_torque'],
+      f"c_T* at the dry mu_T: its own error and the dry mu_T's in quadrature ({cell}, shared {shared:.4f})")
 out = run("/usr/bin/python3", f"{src}/pipelines/protocol.py", "packing", "--out", "p",
           "--group", "one", "packing=pack.h5", "--group", "again", "packing=pack.h5,pack.h5")
 pk = json.load(open(os.path.join(work, "p", "protocol-packing.json")))["result"]["one"]["rows"]["packing"][0]
@@ -112,7 +121,6 @@ check("| fill protocol | runs | n |" in out and "| again | packing | 2 |" in out
 
 # run_stats.coordination: a chain of three touching free spheres on a wall particle, and a pair that
 # touches only across the wedge's periodic face (each sees the other's rotated image)
-import math  # noqa: E402
 
 import numpy as np  # noqa: E402
 import run_stats  # noqa: E402
