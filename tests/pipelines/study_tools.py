@@ -121,7 +121,6 @@ check("| fill protocol | runs | n |" in out and "| again | packing | 2 |" in out
 
 # run_stats.coordination: a chain of three touching free spheres on a wall particle, and a pair that
 # touches only across the wedge's periodic face (each sees the other's rotated image)
-
 import numpy as np  # noqa: E402
 import run_stats  # noqa: E402
 R, rad = 0.05, 0.001
