@@ -288,7 +288,9 @@ class Engine {
   /// without a bridge (the law's first return), evaluates the others N at a time (a lane
   /// would otherwise be wasted on each pair that does not interact), and the sink is then
   /// called for the block's pairs in order, so the sums the sinks form are the scalar path's.
-  template <bool Keep, class Sink>
+  /// Full: the lane kernel fills every field of a result; else only what a scatter reads
+  /// (force, torques, interacting: dispatch.hpp's lean kernel).
+  template <bool Keep, bool Full = Keep, class Sink>
   WS_HOT_INLINE void evaluate_range(std::size_t k0, std::size_t k1, Sink&& sink) {
     const Law law = law_;
     const double dt = s_.dt;
@@ -301,8 +303,8 @@ class Engine {
       std::array<std::uint32_t, kBlock> live;
       for (; k < k1; k += kBlock) {
         const std::size_t end = std::min(k + kBlock, k1);
-        const std::size_t m = kernel_(law, arrays, dt, static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(end),
-                                      live.data(), res.data());
+        const std::size_t m = (Full ? kernel_ : kernel_lean_)(law, arrays, dt, static_cast<std::uint32_t>(k),
+                                                              static_cast<std::uint32_t>(end), live.data(), res.data());
         std::size_t c = 0;
         for (std::size_t j = k; j < end; ++j) {
           if (c < m && live[c] == j) sink(j, res[c++]);
@@ -322,6 +324,7 @@ class Engine {
   void choose_kernel() {
     level_ = simd::resolve(s_.simd);
     kernel_ = simd::block_kernel<Law>(level_);
+    kernel_lean_ = simd::block_kernel<Law, false>(level_);
   }
 
   /// The image maps the lane kernel reads, as the boundary's map_image: the wedge's rotation
@@ -558,7 +561,8 @@ class Engine {
   /// called for each interacting one (Keep: the results stored too).
   template <bool Keep, class Visit = NoVisit>
   void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t, Visit&& visit = {}) {
-    evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
+    constexpr bool full = Keep || !std::is_same_v<std::remove_cvref_t<Visit>, NoVisit>;  // visits read it all
+    evaluate_range<Keep, full>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
       if constexpr (Keep) results_[k] = res;
       if (!res.interacting) return;
       const Pair& q = nl_.pairs[k];
@@ -626,6 +630,7 @@ class Engine {
   EngineSettings s_;
   simd::Level level_ = simd::Level::Scalar;
   simd::BlockFn<Law> kernel_ = nullptr;
+  simd::BlockFn<Law> kernel_lean_ = nullptr;
   LeesEdwards::Table shifts_{}, jumps_{};  ///< LeesEdwards: its images for the lane kernel (lane_images())
   NeighbourList nl_;
   std::vector<PairResult> results_;

@@ -69,7 +69,10 @@ struct PairArrays {
 /// go to live[0..m) in pair order. Pass 2 evaluates the law (Contact::evaluate, the one
 /// body) on the live pairs N at a time, gathering from the arrays, into res[0..m), and
 /// updates their histories. Returns m. Bitwise what the scalar path computes for each pair.
-template <class Law, int N>
+/// Full: every field of res[c] written; else (lean) only force, torque_a, torque_b and
+/// interacting, which is all a scatter that keeps no results and visits no pair reads
+/// (the others keep whatever they held: measured 0.94x the CPU time on the peers' bed).
+template <class Law, int N, bool Full>
 std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::uint32_t j0, std::uint32_t j1,
                            std::uint32_t* live, PairResult* res);
 
@@ -77,13 +80,13 @@ template <class Law>
 using BlockFn = std::size_t (*)(const Law&, const PairArrays&, double, std::uint32_t, std::uint32_t,
                                 std::uint32_t*, PairResult*);
 
-/// The lane kernel of a resolved vector level (nullptr for Scalar).
-template <class Law>
+/// The lane kernel of a resolved vector level (nullptr for Scalar), full or lean.
+template <class Law, bool Full = true>
 BlockFn<Law> block_kernel(Level level) {
   switch (level) {
-    case Level::SSE2: return &evaluate_block<Law, 2>;
-    case Level::AVX2: return &evaluate_block<Law, 4>;
-    case Level::AVX512: return &evaluate_block<Law, 8>;
+    case Level::SSE2: return &evaluate_block<Law, 2, Full>;
+    case Level::AVX2: return &evaluate_block<Law, 4, Full>;
+    case Level::AVX512: return &evaluate_block<Law, 8, Full>;
     default: return nullptr;
   }
 }

@@ -116,7 +116,7 @@ class LaneImage {
   LaneMask<N> seam_;
 };
 
-template <class Law, int N>
+template <class Law, int N, bool Full>
 std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::uint32_t j0, std::uint32_t j1,
                            std::uint32_t* live, PairResult* res) {
   using L = Lanes<N>;
@@ -167,16 +167,18 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
       PairResult& o = res[c + static_cast<std::size_t>(l)];
       double* f = reinterpret_cast<double*>(&o.force);  // force, torque_a, torque_b, contact_point
       const Vec3L<N>* v[4] = {&r.force, &r.torque_a, &r.torque_b, &r.contact_point};
-      for (int q = 0; q < 4; ++q) {
+      for (int q = 0; q < (Full ? 4 : 3); ++q) {
         f[3 * q] = v[q]->x[l];
         f[3 * q + 1] = v[q]->y[l];
         f[3 * q + 2] = v[q]->z[l];
       }
-      o.delta = r.delta[l];
-      o.f_normal = r.f_normal[l];
-      o.f_adhesive = r.f_adhesive[l];
-      o.touching = ((touching >> l) & 1u) != 0;
       o.interacting = ((interacting >> l) & 1u) != 0;
+      if constexpr (Full) {
+        o.delta = r.delta[l];
+        o.f_normal = r.f_normal[l];
+        o.f_adhesive = r.f_adhesive[l];
+        o.touching = ((touching >> l) & 1u) != 0;
+      }
     }
   }
   return m;
@@ -184,11 +186,15 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
 
 }  // namespace ws::dem::simd
 
-/// Instantiates the kernel for lane count N and one contact law (a Contact<Adhesion>).
-#define WS_DEM_LANE_KERNEL(LAW, N)                                                                                 \
-  template std::size_t ws::dem::simd::evaluate_block<LAW, N>(const LAW&, const ws::dem::simd::PairArrays&, double,  \
-                                                             std::uint32_t, std::uint32_t, std::uint32_t*,           \
-                                                             ws::dem::PairResult*)
+/// Instantiates the kernel for lane count N, one contact law (a Contact<Adhesion>) and Full = F.
+#define WS_DEM_LANE_KERNEL_F(LAW, N, F)                                                                           \
+  template std::size_t ws::dem::simd::evaluate_block<LAW, N, F>(const LAW&, const ws::dem::simd::PairArrays&,    \
+                                                                double, std::uint32_t, std::uint32_t,            \
+                                                                std::uint32_t*, ws::dem::PairResult*)
+/// Instantiates the kernel for lane count N and one contact law, full and lean.
+#define WS_DEM_LANE_KERNEL(LAW, N)    \
+  WS_DEM_LANE_KERNEL_F(LAW, N, true); \
+  WS_DEM_LANE_KERNEL_F(LAW, N, false)
 
 /// Instantiates the kernel for lane count N and the three contact laws.
 #define WS_DEM_LANE_KERNELS(N)                 \

@@ -99,15 +99,15 @@ struct Lanes {
 
   /// N 32-bit indices.
   using Index = typename vector_types<N>::i32;
-  /// Lane l = base[idx[l]].
+  /// Lane l = base[idx[l]]: on 2 and 4 lanes loaded one by one (on the AMD Zen 3, AVX2's
+  /// hardware gather took 1.05x the CPU time on the peers' bed), on 8 the AVX-512 gather.
   WS_HOT_INLINE static Lanes gather(const double* base, const Index& idx) {
     if constexpr (N == 2) {
       return Lanes(_mm_loadh_pd(_mm_load_sd(base + idx[0]), base + idx[1]));
     } else if constexpr (N == 4) {
-      // the masked form: the plain one leaves its pass-through operand undefined (a false
-      // -Wmaybe-uninitialized of GCC 12)
-      const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-      return Lanes(_mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, reinterpret_cast<__m128i>(idx), all, 8));
+      const __m128d lo = _mm_loadh_pd(_mm_load_sd(base + idx[0]), base + idx[1]);
+      const __m128d hi = _mm_loadh_pd(_mm_load_sd(base + idx[2]), base + idx[3]);
+      return Lanes(_mm256_insertf128_pd(_mm256_castpd128_pd256(lo), hi, 1));
     } else {
       return Lanes(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), __mmask8(0xff), reinterpret_cast<__m256i>(idx), base, 8));
     }

@@ -27,12 +27,13 @@ def problems(path: str) -> list[str]:
         if len(parts) < 3 or parts[1] not in "TtWwiu":
             continue
         name = parts[2]
-        if re.match(rf"(unsigned long )?ws::dem::simd::evaluate_block<ws::dem::Contact<[\w:]+>, {n}>\(", name):
+        if re.match(rf"(unsigned long )?ws::dem::simd::evaluate_block<ws::dem::Contact<[\w:]+>, {n}, (true|false)>\(", name):
             functions += 1
         else:
-            out.append(f"{path}: defines {name} (only evaluate_block<Law, {n}> may be compiled there)")
-    if functions != 3:
-        out.append(f"{path}: {functions} evaluate_block<Law, {n}> instantiations, expected 3 (dry, liquid, linear)")
+            out.append(f"{path}: defines {name} (only evaluate_block<Law, {n}, Full> may be compiled there)")
+    if functions != 6:
+        out.append(f"{path}: {functions} evaluate_block<Law, {n}, Full> instantiations, expected 6 "
+                   "(dry, liquid, linear; each full and lean)")
     dis = subprocess.run(["objdump", "-d", "--no-show-raw-insn", path], check=True, capture_output=True,
                          text=True).stdout
     fused = [line.strip() for line in dis.splitlines() if FMA.search(line.split("\t")[-1] if "\t" in line else "")]
