@@ -118,3 +118,9 @@ set_tests_properties(pipeline_smoke_tiny pipeline_smoke_box_tiny accuracy_smoke_
                      readme_block_runs study_tools report_figures_and_tables wetshear_io_loads_results
                      install_runs_preset messages_and_sweep_progress sweep_hostile_files sweep_shares_identical_runs sweep_restores_kept_runs box_vs_ring_tiny
                      PROPERTIES ENVIRONMENT "${WS_PYTHONPATH}")
+
+# Issue 29's benchmark tables: pipelines/bench/wedge_summary.py on made-up runs.
+add_test(NAME bench_tools
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bench_tools.py ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/bench-tools)
+set_tests_properties(bench_tools PROPERTIES LABELS unit TIMEOUT 60)
