@@ -289,15 +289,14 @@ class Engine {
   /// would otherwise be wasted on each pair that does not interact), and the sink is then
   /// called for the block's pairs in order, so the sums the sinks form are the scalar path's.
   /// Full: the lane kernel fills every field of a result; else only what a scatter reads
-  /// (force, torques, interacting: dispatch.hpp's lean kernel).
+  /// (force, torques, interacting: simd::Output::Lean).
   template <bool Keep, bool Full = Keep, class Sink>
   WS_HOT_INLINE void evaluate_range(std::size_t k0, std::size_t k1, Sink&& sink) {
     const Law law = law_;
     const double dt = s_.dt;
     std::size_t k = k0;
     if (kernel_ != nullptr) {
-      const simd::PairArrays arrays{p_.pos.data(),    p_.vel.data(),    p_.omega.data(), p_.radius.data(),
-                                    nl_.pairs.data(), nl_.history.data(), lane_images()};
+      const simd::PairArrays arrays = lane_arrays();
       static const PairResult kApart{};  // what the scalar path gives a pair that is apart
       std::array<PairResult, kBlock> res;
       std::array<std::uint32_t, kBlock> live;
@@ -323,8 +322,15 @@ class Engine {
   /// settings().simd resolved and its lane kernel (none for the scalar path).
   void choose_kernel() {
     level_ = simd::resolve(s_.simd);
-    kernel_ = simd::block_kernel<Law>(level_);
-    kernel_lean_ = simd::block_kernel<Law, false>(level_);
+    kernel_ = simd::block_kernel<Law, simd::Output::Full>(level_);
+    kernel_lean_ = simd::block_kernel<Law, simd::Output::Lean>(level_);
+    kernel_sums_ = simd::block_kernel<Law, simd::Output::Sums>(level_);
+  }
+
+  /// What the lane kernel reads and updates (the sums: for Output::Sums only).
+  simd::PairArrays lane_arrays(Vec3* force = nullptr, Vec3* torque = nullptr) {
+    return {p_.pos.data(),    p_.vel.data(),       p_.omega.data(), p_.radius.data(),
+            nl_.pairs.data(), nl_.history.data(), lane_images(),   force, torque};
   }
 
   /// The image maps the lane kernel reads, as the boundary's map_image: the wedge's rotation
@@ -562,6 +568,17 @@ class Engine {
   template <bool Keep, class Visit = NoVisit>
   void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t, Visit&& visit = {}) {
     constexpr bool full = Keep || !std::is_same_v<std::remove_cvref_t<Visit>, NoVisit>;  // visits read it all
+    if constexpr (!full) {
+      if (kernel_sums_ != nullptr) {  // nothing but the sums: the lane kernel adds the shares itself
+        const Law law = law_;
+        const simd::PairArrays arrays = lane_arrays(f, t);
+        std::array<std::uint32_t, kBlock> live;
+        for (std::size_t k = k0; k < k1; k += kBlock)
+          kernel_sums_(law, arrays, s_.dt, static_cast<std::uint32_t>(k),
+                       static_cast<std::uint32_t>(std::min(k + kBlock, k1)), live.data(), nullptr);
+        return;
+      }
+    }
     evaluate_range<Keep, full>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
       if constexpr (Keep) results_[k] = res;
       if (!res.interacting) return;
@@ -631,6 +648,7 @@ class Engine {
   simd::Level level_ = simd::Level::Scalar;
   simd::BlockFn<Law> kernel_ = nullptr;
   simd::BlockFn<Law> kernel_lean_ = nullptr;
+  simd::BlockFn<Law> kernel_sums_ = nullptr;
   LeesEdwards::Table shifts_{}, jumps_{};  ///< LeesEdwards: its images for the lane kernel (lane_images())
   NeighbourList nl_;
   std::vector<PairResult> results_;

@@ -33,7 +33,9 @@ constexpr double norm2(const Vec3& a) { return dot(a, a); }
 struct RotZ {
   double c = 1, s = 0;
   static RotZ angle(double phi) { return {std::cos(phi), std::sin(phi)}; }
-  constexpr Vec3 operator()(const Vec3& v) const { return {c * v.x - s * v.y, s * v.x + c * v.y, v.z}; }
+  // always inlined: the lane kernels call it (dem/contact/kernel.hpp), and no copy of it may be
+  // compiled there with their instruction set
+  WS_HOT_INLINE constexpr Vec3 operator()(const Vec3& v) const { return {c * v.x - s * v.y, s * v.x + c * v.y, v.z}; }
   constexpr RotZ inverse() const { return {c, -s}; }
 };
 

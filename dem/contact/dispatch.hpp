@@ -62,6 +62,16 @@ struct PairArrays {
   const Pair* pairs;
   PairHistory* history;
   ImageMaps images;
+  Vec3* force = nullptr;   ///< Output::Sums: the force sums the pairs' shares are added to
+  Vec3* torque = nullptr;  ///< Output::Sums: the torque sums
+};
+
+/// What the lane kernel makes of the live pairs' results.
+enum class Output : std::uint8_t {
+  Full,  ///< every field of res[c]
+  Lean,  ///< res[c]'s force, torque_a, torque_b and interacting only: what a scatter reads
+  Sums,  ///< no res: each interacting pair's shares for a and b added straight to
+         ///< PairArrays::force and torque, in pair order, as the engine's scatter adds them
 };
 
 /// Pairs [j0, j1) in two passes. Pass 1 classifies them N at a time: a pair that is apart
@@ -69,10 +79,10 @@ struct PairArrays {
 /// go to live[0..m) in pair order. Pass 2 evaluates the law (Contact::evaluate, the one
 /// body) on the live pairs N at a time, gathering from the arrays, into res[0..m), and
 /// updates their histories. Returns m. Bitwise what the scalar path computes for each pair.
-/// Full: every field of res[c] written; else (lean) only force, torque_a, torque_b and
-/// interacting, which is all a scatter that keeps no results and visits no pair reads
-/// (the others keep whatever they held: measured 0.94x the CPU time on the peers' bed).
-template <class Law, int N, bool Full>
+/// O: what is written of the results (Output; Lean leaves the other fields of res[c] as they
+/// were, Sums does not touch res at all). Measured on the peers' bed, one thread: Lean 0.94x
+/// the CPU time of Full (docs/performance.md, issue 29).
+template <class Law, int N, Output O>
 std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::uint32_t j0, std::uint32_t j1,
                            std::uint32_t* live, PairResult* res);
 
@@ -80,13 +90,13 @@ template <class Law>
 using BlockFn = std::size_t (*)(const Law&, const PairArrays&, double, std::uint32_t, std::uint32_t,
                                 std::uint32_t*, PairResult*);
 
-/// The lane kernel of a resolved vector level (nullptr for Scalar), full or lean.
-template <class Law, bool Full = true>
+/// The lane kernel of a resolved vector level (nullptr for Scalar) and output O.
+template <class Law, Output O>
 BlockFn<Law> block_kernel(Level level) {
   switch (level) {
-    case Level::SSE2: return &evaluate_block<Law, 2, Full>;
-    case Level::AVX2: return &evaluate_block<Law, 4, Full>;
-    case Level::AVX512: return &evaluate_block<Law, 8, Full>;
+    case Level::SSE2: return &evaluate_block<Law, 2, O>;
+    case Level::AVX2: return &evaluate_block<Law, 4, O>;
+    case Level::AVX512: return &evaluate_block<Law, 8, O>;
     default: return nullptr;
   }
 }

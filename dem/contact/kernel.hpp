@@ -116,7 +116,7 @@ class LaneImage {
   LaneMask<N> seam_;
 };
 
-template <class Law, int N, bool Full>
+template <class Law, int N, Output O>
 std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::uint32_t j0, std::uint32_t j1,
                            std::uint32_t* live, PairResult* res) {
   using L = Lanes<N>;
@@ -164,16 +164,46 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
       h[1] = xi.y[l];
       h[2] = xi.z[l];
       a.history[k].bridge = static_cast<std::uint8_t>((br >> l) & 1u);
+      if constexpr (O == Output::Sums) {
+        if (((interacting >> l) & 1u) == 0) continue;
+        // Engine::add_a, then add_b with the boundary's to_b: the same operations in the same
+        // order (a pair of a particle with its own image adds both shares to it, a's first)
+        const Vec3 fo{r.force.x[l], r.force.y[l], r.force.z[l]};
+        const Vec3 ta{r.torque_a.x[l], r.torque_a.y[l], r.torque_a.z[l]};
+        Vec3 fb = fo, tb{r.torque_b.x[l], r.torque_b.y[l], r.torque_b.z[l]};
+        if (ix.image[l] != 0 && a.images.rotation != nullptr) {  // the wedge's seam: rotation(-s)
+          const RotZ& back = a.images.rotation[-ix.image[l]];
+          fb = back(fb);
+          tb = back(tb);
+        }  // (the box's to_b is the identity)
+        Vec3& f_a = a.force[ix.a[l]];
+        Vec3& t_a = a.torque[ix.a[l]];
+        f_a.x += fo.x;
+        f_a.y += fo.y;
+        f_a.z += fo.z;
+        t_a.x += ta.x;
+        t_a.y += ta.y;
+        t_a.z += ta.z;
+        Vec3& f_b = a.force[ix.b[l]];
+        Vec3& t_b = a.torque[ix.b[l]];
+        f_b.x -= fb.x;
+        f_b.y -= fb.y;
+        f_b.z -= fb.z;
+        t_b.x += tb.x;
+        t_b.y += tb.y;
+        t_b.z += tb.z;
+        continue;
+      }
       PairResult& o = res[c + static_cast<std::size_t>(l)];
       double* f = reinterpret_cast<double*>(&o.force);  // force, torque_a, torque_b, contact_point
       const Vec3L<N>* v[4] = {&r.force, &r.torque_a, &r.torque_b, &r.contact_point};
-      for (int q = 0; q < (Full ? 4 : 3); ++q) {
+      for (int q = 0; q < (O == Output::Full ? 4 : 3); ++q) {
         f[3 * q] = v[q]->x[l];
         f[3 * q + 1] = v[q]->y[l];
         f[3 * q + 2] = v[q]->z[l];
       }
       o.interacting = ((interacting >> l) & 1u) != 0;
-      if constexpr (Full) {
+      if constexpr (O == Output::Full) {
         o.delta = r.delta[l];
         o.f_normal = r.f_normal[l];
         o.f_adhesive = r.f_adhesive[l];
@@ -186,15 +216,16 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
 
 }  // namespace ws::dem::simd
 
-/// Instantiates the kernel for lane count N, one contact law (a Contact<Adhesion>) and Full = F.
-#define WS_DEM_LANE_KERNEL_F(LAW, N, F)                                                                           \
-  template std::size_t ws::dem::simd::evaluate_block<LAW, N, F>(const LAW&, const ws::dem::simd::PairArrays&,    \
-                                                                double, std::uint32_t, std::uint32_t,            \
-                                                                std::uint32_t*, ws::dem::PairResult*)
-/// Instantiates the kernel for lane count N and one contact law, full and lean.
+/// Instantiates the kernel for lane count N, one contact law (a Contact<Adhesion>) and output O.
+#define WS_DEM_LANE_KERNEL_O(LAW, N, O)                                                                           \
+  template std::size_t ws::dem::simd::evaluate_block<LAW, N, ws::dem::simd::Output::O>(                        \
+      const LAW&, const ws::dem::simd::PairArrays&, double, std::uint32_t, std::uint32_t, std::uint32_t*,       \
+      ws::dem::PairResult*)
+/// Instantiates the kernel for lane count N and one contact law, for the three outputs.
 #define WS_DEM_LANE_KERNEL(LAW, N)    \
-  WS_DEM_LANE_KERNEL_F(LAW, N, true); \
-  WS_DEM_LANE_KERNEL_F(LAW, N, false)
+  WS_DEM_LANE_KERNEL_O(LAW, N, Full); \
+  WS_DEM_LANE_KERNEL_O(LAW, N, Lean); \
+  WS_DEM_LANE_KERNEL_O(LAW, N, Sums)
 
 /// Instantiates the kernel for lane count N and the three contact laws.
 #define WS_DEM_LANE_KERNELS(N)                 \
