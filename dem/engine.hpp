@@ -327,6 +327,15 @@ class Engine {
     kernel_sums_ = simd::block_kernel<Law, simd::Output::Sums>(level_);
   }
 
+  /// Pairs [k0, k1) through the lane kernel's Output::Sums, block by block.
+  void add_sums(const simd::PairArrays& arrays, std::size_t k0, std::size_t k1) {
+    const Law law = law_;
+    std::array<std::uint32_t, kBlock> live;
+    for (std::size_t k = k0; k < k1; k += kBlock)
+      kernel_sums_(law, arrays, s_.dt, static_cast<std::uint32_t>(k),
+                   static_cast<std::uint32_t>(std::min(k + kBlock, k1)), live.data(), nullptr);
+  }
+
   /// What the lane kernel reads and updates (the sums: for Output::Sums only).
   simd::PairArrays lane_arrays(Vec3* force = nullptr, Vec3* torque = nullptr) {
     return {p_.pos.data(),    p_.vel.data(),       p_.omega.data(), p_.radius.data(),
@@ -522,6 +531,16 @@ class Engine {
     const std::size_t k0 = cuts_[r], k1 = cuts_[r + 1];
     Vec3* f = p_.force.data();
     Vec3* t = p_.torque.data();
+    if constexpr (!Keep) {
+      if (kernel_sums_ != nullptr) {  // the same in the lane kernel (simd::Output::Sums)
+        simd::PairArrays arrays = lane_arrays(f, t);
+        arrays.first_pair = first_pair_.data();
+        arrays.owned_from = static_cast<std::uint32_t>(k0);
+        arrays.deferred = results_.data();
+        add_sums(arrays, k0, k1);
+        return;
+      }
+    }
     evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
       const Pair& q = nl_.pairs[k];
       const bool own_a = first_pair_[q.a] >= k0, own_b = first_pair_[q.b] >= k0;
@@ -570,12 +589,7 @@ class Engine {
     constexpr bool full = Keep || !std::is_same_v<std::remove_cvref_t<Visit>, NoVisit>;  // visits read it all
     if constexpr (!full) {
       if (kernel_sums_ != nullptr) {  // nothing but the sums: the lane kernel adds the shares itself
-        const Law law = law_;
-        const simd::PairArrays arrays = lane_arrays(f, t);
-        std::array<std::uint32_t, kBlock> live;
-        for (std::size_t k = k0; k < k1; k += kBlock)
-          kernel_sums_(law, arrays, s_.dt, static_cast<std::uint32_t>(k),
-                       static_cast<std::uint32_t>(std::min(k + kBlock, k1)), live.data(), nullptr);
+        add_sums(lane_arrays(f, t), k0, k1);
         return;
       }
     }

@@ -64,6 +64,13 @@ struct PairArrays {
   ImageMaps images;
   Vec3* force = nullptr;   ///< Output::Sums: the force sums the pairs' shares are added to
   Vec3* torque = nullptr;  ///< Output::Sums: the torque sums
+  /// Output::Sums in one range of the engine's ordered scatter (else nullptr): particle i is
+  /// the range's where first_pair[i] >= owned_from. A share for a particle that is not is
+  /// left out, and the pair's result (force, torques, interacting; interacting = false for a
+  /// pair that is apart) goes to deferred[k] for the engine to add after the barrier.
+  const std::uint32_t* first_pair = nullptr;
+  std::uint32_t owned_from = 0;
+  PairResult* deferred = nullptr;
 };
 
 /// What the lane kernel makes of the live pairs' results.
@@ -72,6 +79,7 @@ enum class Output : std::uint8_t {
   Lean,  ///< res[c]'s force, torque_a, torque_b and interacting only: what a scatter reads
   Sums,  ///< no res: each interacting pair's shares for a and b added straight to
          ///< PairArrays::force and torque, in pair order, as the engine's scatter adds them
+         ///< (in an ordered scatter's range: its own particles' shares, the rest deferred)
 };
 
 /// Pairs [j0, j1) in two passes. Pass 1 classifies them N at a time: a pair that is apart

@@ -136,8 +136,14 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
     const unsigned lanes = (1u << count) - 1u;
     const unsigned out = bits(apart) & lanes;
     for (unsigned b = out; b != 0; b &= b - 1) {
-      double* xi = reinterpret_cast<double*>(&a.history[j + static_cast<unsigned>(__builtin_ctz(b))]);
+      const unsigned l = static_cast<unsigned>(__builtin_ctz(b));
+      double* xi = reinterpret_cast<double*>(&a.history[j + l]);
       xi[0] = xi[1] = xi[2] = 0.0;  // the spring deleted (the law's first return)
+      if constexpr (O == Output::Sums) {
+        if (a.first_pair != nullptr &&
+            (a.first_pair[ix.a[l]] < a.owned_from || a.first_pair[ix.b[l]] < a.owned_from))
+          a.deferred[j + l].interacting = false;  // what the ordered scatter's deferral reads
+      }
     }
     for (unsigned b = ~out & lanes; b != 0; b &= b - 1) live[m++] = j + static_cast<unsigned>(__builtin_ctz(b));
   }
@@ -165,7 +171,20 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
       h[2] = xi.z[l];
       a.history[k].bridge = static_cast<std::uint8_t>((br >> l) & 1u);
       if constexpr (O == Output::Sums) {
-        if (((interacting >> l) & 1u) == 0) continue;
+        const bool on = ((interacting >> l) & 1u) != 0;
+        bool own_a = true, own_b = true;
+        if (a.first_pair != nullptr) {  // a range of the ordered scatter: defer the others' shares
+          own_a = a.first_pair[ix.a[l]] >= a.owned_from;
+          own_b = a.first_pair[ix.b[l]] >= a.owned_from;
+          if (!own_a || !own_b) {
+            PairResult& d = a.deferred[k];
+            d.interacting = on;
+            d.force = {r.force.x[l], r.force.y[l], r.force.z[l]};
+            d.torque_a = {r.torque_a.x[l], r.torque_a.y[l], r.torque_a.z[l]};
+            d.torque_b = {r.torque_b.x[l], r.torque_b.y[l], r.torque_b.z[l]};
+          }
+        }
+        if (!on) continue;
         // Engine::add_a, then add_b with the boundary's to_b: the same operations in the same
         // order (a pair of a particle with its own image adds both shares to it, a's first)
         const Vec3 fo{r.force.x[l], r.force.y[l], r.force.z[l]};
@@ -176,22 +195,26 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
           fb = back(fb);
           tb = back(tb);
         }  // (the box's to_b is the identity)
-        Vec3& f_a = a.force[ix.a[l]];
-        Vec3& t_a = a.torque[ix.a[l]];
-        f_a.x += fo.x;
-        f_a.y += fo.y;
-        f_a.z += fo.z;
-        t_a.x += ta.x;
-        t_a.y += ta.y;
-        t_a.z += ta.z;
-        Vec3& f_b = a.force[ix.b[l]];
-        Vec3& t_b = a.torque[ix.b[l]];
-        f_b.x -= fb.x;
-        f_b.y -= fb.y;
-        f_b.z -= fb.z;
-        t_b.x += tb.x;
-        t_b.y += tb.y;
-        t_b.z += tb.z;
+        if (own_a) {
+          Vec3& f_a = a.force[ix.a[l]];
+          Vec3& t_a = a.torque[ix.a[l]];
+          f_a.x += fo.x;
+          f_a.y += fo.y;
+          f_a.z += fo.z;
+          t_a.x += ta.x;
+          t_a.y += ta.y;
+          t_a.z += ta.z;
+        }
+        if (own_b) {
+          Vec3& f_b = a.force[ix.b[l]];
+          Vec3& t_b = a.torque[ix.b[l]];
+          f_b.x -= fb.x;
+          f_b.y -= fb.y;
+          f_b.z -= fb.z;
+          t_b.x += tb.x;
+          t_b.y += tb.y;
+          t_b.z += tb.z;
+        }
         continue;
       }
       PairResult& o = res[c + static_cast<std::size_t>(l)];
