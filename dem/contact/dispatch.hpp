@@ -26,8 +26,8 @@ enum class Level : std::uint8_t {
   AVX512,  ///< 8 lanes (AVX-512F)
 };
 
-/// What Auto runs without WETSHEAR_SIMD: AVX2 where the CPU has it (measured 1.2x faster
-/// than the scalar path on one thread, docs/performance.md, issue 29), else the scalar path
+/// What Auto runs without WETSHEAR_SIMD: AVX2 where the CPU has it (measured 1.5-1.8x faster
+/// than the scalar path on the paper wedge, docs/performance.md, issue 29), else the scalar path
 /// (SSE2's two lanes measured slower). AVX-512 runs on request only: untimed so far.
 Level default_level();
 
@@ -89,7 +89,7 @@ enum class Output : std::uint8_t {
 /// updates their histories. Returns m. Bitwise what the scalar path computes for each pair.
 /// O: what is written of the results (Output; Lean leaves the other fields of res[c] as they
 /// were, Sums does not touch res at all). Measured on the peers' bed, one thread: Lean 0.94x
-/// the CPU time of Full (docs/performance.md, issue 29).
+/// the CPU time of Full, Sums 0.84x Lean's (docs/performance.md, issue 29).
 template <class Law, int N, Output O>
 std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::uint32_t j0, std::uint32_t j1,
                            std::uint32_t* live, PairResult* res);
