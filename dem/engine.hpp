@@ -288,9 +288,9 @@ class Engine {
   /// without a bridge (the law's first return), evaluates the others N at a time (a lane
   /// would otherwise be wasted on each pair that does not interact), and the sink is then
   /// called for the block's pairs in order, so the sums the sinks form are the scalar path's.
-  /// Full: the lane kernel fills every field of a result; else only what a scatter reads
-  /// (force, torques, interacting: simd::Output::Lean).
-  template <bool Keep, bool Full = Keep, class Sink>
+  /// (Where the sink only forms the force sums, the lane kernel's Output::Sums does it all
+  /// instead: add_sums.)
+  template <bool Keep, class Sink>
   WS_HOT_INLINE void evaluate_range(std::size_t k0, std::size_t k1, Sink&& sink) {
     const Law law = law_;
     const double dt = s_.dt;
@@ -302,8 +302,8 @@ class Engine {
       std::array<std::uint32_t, kBlock> live;
       for (; k < k1; k += kBlock) {
         const std::size_t end = std::min(k + kBlock, k1);
-        const std::size_t m = (Full ? kernel_ : kernel_lean_)(law, arrays, dt, static_cast<std::uint32_t>(k),
-                                                              static_cast<std::uint32_t>(end), live.data(), res.data());
+        const std::size_t m = kernel_(law, arrays, dt, static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(end),
+                                      live.data(), res.data());
         std::size_t c = 0;
         for (std::size_t j = k; j < end; ++j) {
           if (c < m && live[c] == j) sink(j, res[c++]);
@@ -323,7 +323,6 @@ class Engine {
   void choose_kernel() {
     level_ = simd::resolve(s_.simd);
     kernel_ = simd::block_kernel<Law, simd::Output::Full>(level_);
-    kernel_lean_ = simd::block_kernel<Law, simd::Output::Lean>(level_);
     kernel_sums_ = simd::block_kernel<Law, simd::Output::Sums>(level_);
   }
 
@@ -586,14 +585,13 @@ class Engine {
   /// called for each interacting one (Keep: the results stored too).
   template <bool Keep, class Visit = NoVisit>
   void scatter_range(std::size_t k0, std::size_t k1, Vec3* f, Vec3* t, Visit&& visit = {}) {
-    constexpr bool full = Keep || !std::is_same_v<std::remove_cvref_t<Visit>, NoVisit>;  // visits read it all
-    if constexpr (!full) {
+    if constexpr (!Keep && std::is_same_v<std::remove_cvref_t<Visit>, NoVisit>) {
       if (kernel_sums_ != nullptr) {  // nothing but the sums: the lane kernel adds the shares itself
         add_sums(lane_arrays(f, t), k0, k1);
         return;
       }
     }
-    evaluate_range<Keep, full>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
+    evaluate_range<Keep>(k0, k1, [&](std::size_t k, const PairResult& res) __attribute__((always_inline)) {
       if constexpr (Keep) results_[k] = res;
       if (!res.interacting) return;
       const Pair& q = nl_.pairs[k];
@@ -661,7 +659,6 @@ class Engine {
   EngineSettings s_;
   simd::Level level_ = simd::Level::Scalar;
   simd::BlockFn<Law> kernel_ = nullptr;
-  simd::BlockFn<Law> kernel_lean_ = nullptr;
   simd::BlockFn<Law> kernel_sums_ = nullptr;
   LeesEdwards::Table shifts_{}, jumps_{};  ///< LeesEdwards: its images for the lane kernel (lane_images())
   NeighbourList nl_;

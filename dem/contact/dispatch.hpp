@@ -75,8 +75,7 @@ struct PairArrays {
 
 /// What the lane kernel makes of the live pairs' results.
 enum class Output : std::uint8_t {
-  Full,  ///< every field of res[c]
-  Lean,  ///< res[c]'s force, torque_a, torque_b and interacting only: what a scatter reads
+  Full,  ///< every field of res[c] (steps that keep their results or visit the pairs)
   Sums,  ///< no res: each interacting pair's shares for a and b added straight to
          ///< PairArrays::force and torque, in pair order, as the engine's scatter adds them
          ///< (in an ordered scatter's range: its own particles' shares, the rest deferred)
@@ -87,9 +86,9 @@ enum class Output : std::uint8_t {
 /// go to live[0..m) in pair order. Pass 2 evaluates the law (Contact::evaluate, the one
 /// body) on the live pairs N at a time, gathering from the arrays, into res[0..m), and
 /// updates their histories. Returns m. Bitwise what the scalar path computes for each pair.
-/// O: what is written of the results (Output; Lean leaves the other fields of res[c] as they
-/// were, Sums does not touch res at all). Measured on the peers' bed, one thread: Lean 0.94x
-/// the CPU time of Full, Sums 0.84x Lean's (docs/performance.md, issue 29).
+/// O: what becomes of the results (Output; Sums does not touch res). Measured on the peers'
+/// bed, one thread: Sums took 0.84x the CPU time of a round trip through res of the force and
+/// torques alone, which took 0.94x Full's (docs/performance.md, issue 29).
 template <class Law, int N, Output O>
 std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::uint32_t j0, std::uint32_t j1,
                            std::uint32_t* live, PairResult* res);

@@ -220,18 +220,16 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
       PairResult& o = res[c + static_cast<std::size_t>(l)];
       double* f = reinterpret_cast<double*>(&o.force);  // force, torque_a, torque_b, contact_point
       const Vec3L<N>* v[4] = {&r.force, &r.torque_a, &r.torque_b, &r.contact_point};
-      for (int q = 0; q < (O == Output::Full ? 4 : 3); ++q) {
+      for (int q = 0; q < 4; ++q) {
         f[3 * q] = v[q]->x[l];
         f[3 * q + 1] = v[q]->y[l];
         f[3 * q + 2] = v[q]->z[l];
       }
+      o.delta = r.delta[l];
+      o.f_normal = r.f_normal[l];
+      o.f_adhesive = r.f_adhesive[l];
+      o.touching = ((touching >> l) & 1u) != 0;
       o.interacting = ((interacting >> l) & 1u) != 0;
-      if constexpr (O == Output::Full) {
-        o.delta = r.delta[l];
-        o.f_normal = r.f_normal[l];
-        o.f_adhesive = r.f_adhesive[l];
-        o.touching = ((touching >> l) & 1u) != 0;
-      }
     }
   }
   return m;
@@ -244,10 +242,9 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
   template std::size_t ws::dem::simd::evaluate_block<LAW, N, ws::dem::simd::Output::O>(                        \
       const LAW&, const ws::dem::simd::PairArrays&, double, std::uint32_t, std::uint32_t, std::uint32_t*,       \
       ws::dem::PairResult*)
-/// Instantiates the kernel for lane count N and one contact law, for the three outputs.
+/// Instantiates the kernel for lane count N and one contact law, for both outputs.
 #define WS_DEM_LANE_KERNEL(LAW, N)    \
   WS_DEM_LANE_KERNEL_O(LAW, N, Full); \
-  WS_DEM_LANE_KERNEL_O(LAW, N, Lean); \
   WS_DEM_LANE_KERNEL_O(LAW, N, Sums)
 
 /// Instantiates the kernel for lane count N and the three contact laws.

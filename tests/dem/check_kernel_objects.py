@@ -28,13 +28,13 @@ def problems(path: str) -> list[str]:
             continue
         name = parts[2]
         if re.match(rf"(unsigned long )?ws::dem::simd::evaluate_block<ws::dem::Contact<[\w:]+>, {n}, "
-                    rf"\(ws::dem::simd::Output\)[012]>\(", name):
+                    rf"\(ws::dem::simd::Output\)[01]>\(", name):
             functions += 1
         else:
             out.append(f"{path}: defines {name} (only evaluate_block<Law, {n}, O> may be compiled there)")
-    if functions != 9:
-        out.append(f"{path}: {functions} evaluate_block<Law, {n}, O> instantiations, expected 9 "
-                   "(dry, liquid, linear; each for the three outputs)")
+    if functions != 6:
+        out.append(f"{path}: {functions} evaluate_block<Law, {n}, O> instantiations, expected 6 "
+                   "(dry, liquid, linear; each for both outputs)")
     dis = subprocess.run(["objdump", "-d", "--no-show-raw-insn", path], check=True, capture_output=True,
                          text=True).stdout
     fused = [line.strip() for line in dis.splitlines() if FMA.search(line.split("\t")[-1] if "\t" in line else "")]
