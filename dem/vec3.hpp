@@ -13,8 +13,10 @@ struct Vec3 {
   double x = 0, y = 0, z = 0;
   constexpr Vec3() = default;
   constexpr Vec3(double a, double b, double c) : x(a), y(b), z(c) {}
-  constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
+  // += and -= always inlined: the lane kernels add the pairs' shares with them
+  // (dem/contact/kernel.hpp), and no copy of them may be compiled there with their instruction set
+  WS_HOT_INLINE constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
+  WS_HOT_INLINE constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
   constexpr Vec3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
 };
 constexpr Vec3 operator+(Vec3 a, const Vec3& b) { return a += b; }

@@ -196,24 +196,12 @@ std::size_t evaluate_block(const Law& law, const PairArrays& a, double dt, std::
           tb = back(tb);
         }  // (the box's to_b is the identity)
         if (own_a) {
-          Vec3& f_a = a.force[ix.a[l]];
-          Vec3& t_a = a.torque[ix.a[l]];
-          f_a.x += fo.x;
-          f_a.y += fo.y;
-          f_a.z += fo.z;
-          t_a.x += ta.x;
-          t_a.y += ta.y;
-          t_a.z += ta.z;
+          a.force[ix.a[l]] += fo;
+          a.torque[ix.a[l]] += ta;
         }
         if (own_b) {
-          Vec3& f_b = a.force[ix.b[l]];
-          Vec3& t_b = a.torque[ix.b[l]];
-          f_b.x -= fb.x;
-          f_b.y -= fb.y;
-          f_b.z -= fb.z;
-          t_b.x += tb.x;
-          t_b.y += tb.y;
-          t_b.z += tb.z;
+          a.force[ix.b[l]] -= fb;
+          a.torque[ix.b[l]] += tb;
         }
         continue;
       }
