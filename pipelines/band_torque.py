@@ -5,6 +5,7 @@ model against the DEM torque"): the model's torque at the run's own mu and c = 0
 torque the run's own stress field carries across the run's own band, height by height.
 
     band_torque.py RUN.h5 RUN.ct.json [RUN2.h5 RUN2.ct.json ...] [--z-cut 2] [--json OUT.json] [--out OUT.md]
+    band_torque.py --increment DRY.h5 DRY.ct.json WET.h5 WET.ct.json [DRY2 ... WET2 ...] [--z-cut 2]
 
 Per run, all on the net footing of E9/E50 (twice the torque across one surface, the full ring):
 
@@ -21,6 +22,11 @@ Per run, all on the net footing of E9/E50 (twice the torque across one surface, 
   reported against the bulk density, rho_b), the field cannot measure the traction; the torque
   the bottom layer carries is the rest of the measured one, T_DEM (E9) minus the traction above,
   against T_surface's part below z_cut.
+
+With --increment the runs come as (reference, run) couples (a dry run and a wet run of the same
+packing): the run's extra torque T_DEM - T_DEM,ref is split the same way into the traction's increment
+above z_cut and the rest below it, beside the share of it that a cohesion uniform along the run's band
+would put below z_cut.
 
 Also per run, above z_cut: the mean coarse-grained pressure against P_hyd, and the stress ratio
 (traction over P) against E8's mu in height bins. The field is interpolated bilinearly on the
@@ -73,6 +79,7 @@ def analyse(run, ct_path, z_cut_dp=2.0, n=801):
         return 2 * 2 * math.pi * float(np.trapz(np.where(where, integrand, 0.0), z))
 
     law = mu * p_hyd * rb ** 2 * np.sqrt(1 + drb ** 2)  # E47's integrand on r_B
+    area = rb ** 2 * np.sqrt(1 + drb ** 2)  # a uniform cohesion's integrand on r_B (E47 with mu = 0)
     # the traction's phi component on r = r_B(z) (normal (1, -r_B') / sqrt(1 + r_B'^2)) times the lever
     # arm and the area: r^2 (sigma_rphi - r_B' sigma_phiz) dphi dz; its sign is the field's convention,
     # the magnitude is the torque the rotating side transmits
@@ -95,6 +102,7 @@ def analyse(run, ct_path, z_cut_dp=2.0, n=801):
             "T_model_N_m": t_model, "T_surface_N_m": s_up + s_low, "T_surface_above_N_m": s_up,
             "T_surface_below_N_m": s_low, "T_traction_above_N_m": tr_up, "T_bottom_N_m": t_dem - tr_up,
             "T_DEM_N_m": t_dem, "T_DEM_stderr_N_m": ct["torque"]["stderr_N_m"],
+            "uniform_share_below": net(area, low) / net(area, z >= 0),
             "ratios": {"shape": (s_up + s_low) / t_model, "above": tr_up / s_up, "bottom": (t_dem - tr_up) / s_low,
                        "bottom_share": s_low / (s_up + s_low), "total": t_dem / t_model,
                        "first_bin": bins[0]["traction_over_law"]},
@@ -153,6 +161,44 @@ def table(rows, mean=True):
     return "\n".join(md) + "\n"
 
 
+def increment(ref, run):
+    """Where a cohesive run's extra torque crosses the band: the run's measured torque T_DEM (E9) less
+    its reference's (the dry run of the same packing), split as above into the field's traction above
+    z_cut and the rest below it, set beside the share a cohesion uniform along the run's band would
+    put below z_cut (E47 with mu P replaced by c) and the reference's own share below z_cut."""
+    d_t = run["T_DEM_N_m"] - ref["T_DEM_N_m"]
+    if not d_t > 0:
+        raise ValueError(f"{run['run']}: no torque increment over {ref['run']} ({d_t:.4g} N m)")
+    d_up = run["T_traction_above_N_m"] - ref["T_traction_above_N_m"]
+    return {"run": run["run"], "reference": ref["run"], "z_cut_m": run["z_cut_m"], "dT_N_m": d_t,
+            "dT_stderr_N_m": math.hypot(run["T_DEM_stderr_N_m"], ref["T_DEM_stderr_N_m"]),
+            "dT_above_N_m": d_up, "dT_below_N_m": d_t - d_up, "share_below": (d_t - d_up) / d_t,
+            "uniform_share_below": run["uniform_share_below"],
+            "reference_share_below": ref["T_bottom_N_m"] / ref["T_DEM_N_m"]}
+
+
+INCREMENT_COLUMNS = (("share_below", "share of ΔT below z_cut"),
+                     ("uniform_share_below", "a uniform cohesion's share below z_cut"),
+                     ("reference_share_below", "the reference torque's share below z_cut"))
+
+
+def increment_table(rows, mean=True):
+    md = ["| run | reference | ΔT [N m] | ΔT above z_cut (traction) [N m] | ΔT below z_cut [N m] | "
+          + " | ".join(c for _, c in INCREMENT_COLUMNS) + " |",
+          "| --- | --- | --- | --- | --- |" + " --- |" * len(INCREMENT_COLUMNS)]
+    for x in rows:
+        md.append(f"| {x['run']} | {x['reference']} | {x['dT_N_m']:.4f} ± {x['dT_stderr_N_m']:.4f} | "
+                  f"{x['dT_above_N_m']:.4f} | {x['dT_below_N_m']:.4f} | "
+                  + " | ".join(f"{x[k]:.3f}" for k, _ in INCREMENT_COLUMNS) + " |")
+    if mean and len(rows) > 1:
+        cells = []
+        for k, _ in INCREMENT_COLUMNS:
+            v = np.array([x[k] for x in rows])
+            cells.append(f"{v.mean():.3f} ± {v.std(ddof=1) / math.sqrt(len(v)):.3f}")
+        md.append(f"| mean of {len(rows)} (± its standard error) | | | | | " + " | ".join(cells) + " |")
+    return "\n".join(md) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("pairs", nargs="+", help="RUN.h5 RUN.ct.json, one pair per run")
@@ -163,16 +209,28 @@ def main():
     ap.add_argument("--plot", help="write the torque-per-height figure (PNG) here")
     ap.add_argument("--page", help="also put the table between the page's <!-- MARKER --> markers")
     ap.add_argument("--marker", default="band-torque", help="the page's markers (default band-torque)")
+    ap.add_argument("--increment", action="store_true",
+                    help="the runs come as (reference, run) couples, e.g. the dry run and a wet run of one packing: "
+                         "tabulate where the run's torque increment over its reference crosses the band")
     a = ap.parse_args()
-    if len(a.pairs) % 2:
-        sys.exit("band_torque: give RUN.h5 RUN.ct.json pairs")
+    if len(a.pairs) % (4 if a.increment else 2):
+        sys.exit("band_torque: give RUN.h5 RUN.ct.json pairs" + (", two per (reference, run) couple" if a.increment else ""))
     rows = []
     for run, ct in zip(a.pairs[::2], a.pairs[1::2]):
         try:
             rows.append(analyse(run, ct, a.z_cut))
         except (OSError, KeyError, ValueError) as e:
             sys.exit(f"band_torque: {run}: {e}")
-    md = table(rows, not a.no_mean)
+    if a.increment:
+        try:
+            rows = [increment(ref, run) for ref, run in zip(rows[::2], rows[1::2])]
+        except ValueError as e:
+            sys.exit(f"band_torque: {e}")
+        md = increment_table(rows, not a.no_mean)
+    else:
+        md = table(rows, not a.no_mean)
+    if a.plot and a.increment:
+        sys.exit("band_torque: --plot draws single runs, not --increment couples")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(rows, f, indent=1)

@@ -161,6 +161,23 @@ check(abs(one["ratios"]["above"] - 1) < 0.03 and abs(two["ratios"]["above"] / on
       f"the law's own traction gives its torque above z_cut ({one['ratios']['above']:.4f}), twice it twice")
 check(abs(one["T_bottom_N_m"] - (one["T_DEM_N_m"] - one["T_traction_above_N_m"])) < 1e-15
       and one["ratios"]["shape"] >= 1 - 1e-3, "the bottom is the rest of the measured torque; no surface beats the minimiser")
+# --increment: a wet run 0.030 N m above its dry reference, 0.025 N m of it in the traction above z_cut,
+# puts 1/6 of its increment below z_cut; the reference's share is its own bottom over its torque; a run
+# with no increment is an error, not a share
+ref = {"run": "dry", "z_cut_m": 0.0044, "T_DEM_N_m": 0.130, "T_DEM_stderr_N_m": 0.0012, "T_traction_above_N_m": 0.091,
+       "T_bottom_N_m": 0.039, "uniform_share_below": 0.15}
+wet = dict(ref, run="wet", T_DEM_N_m=0.160, T_DEM_stderr_N_m=0.0016, T_traction_above_N_m=0.116, uniform_share_below=0.14)
+inc = band_torque.increment(ref, wet)
+check(abs(inc["dT_N_m"] - 0.030) < 1e-12 and abs(inc["dT_above_N_m"] - 0.025) < 1e-12
+      and abs(inc["share_below"] - 1 / 6) < 1e-12 and abs(inc["dT_stderr_N_m"] - 0.002) < 1e-12
+      and abs(inc["reference_share_below"] - 0.3) < 1e-12 and inc["uniform_share_below"] == 0.14,
+      f"the torque increment split at z_cut ({inc})")
+try:
+    band_torque.increment(wet, ref)
+    check(False, "a run below its reference is refused")
+except ValueError as e:
+    check("no torque increment" in str(e), f"a run below its reference is refused ({e})")
+check("| 0.167 | 0.140 | 0.300 |" in band_torque.increment_table([inc]), "the increment table's shares")
 
 # study_extremes.py on a synthetic series: two dry runs (their mean profile is the reference), a run
 # at 0.02 N/m whose surface is 1 mm above the dry bed everywhere (a level shift: no hump), and one at
