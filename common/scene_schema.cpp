@@ -81,7 +81,9 @@ const config::Schema& scene_schema() {
            "background viscous drag rate on free particles while settling (speeds up the fill; none during shear)");
     s.real("neighbours.skin", "d_p", "0.1", Range::open_closed(0, 2), "Verlet skin in units of d_p");
     s.integer("run.seed", "1", Range::closed(0, 4294967295.0), "random seed for insertion and diameters");
-    s.integer("run.threads", "1", Range::closed(0, 1024), "OpenMP threads (0 = all cores)");
+    s.integer("run.threads", "1", Range::closed(0, 1024),
+            "OpenMP threads (0 = all cores); on cores other processes share, set OMP_WAIT_POLICY=passive "
+            "(the default spinning policy took 8.8x the wall time there, docs/performance.md; the run warns)");
     s.boolean("run.deterministic", "true",
               "with several threads, sum pair forces in a fixed order: bitwise the one-thread result; false: "
               "per-thread sums, faster, differing by round-off between thread counts (docs/performance.md)");

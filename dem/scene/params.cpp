@@ -2,8 +2,14 @@
 #include "dem/scene/params.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <string>
@@ -341,6 +347,34 @@ std::string fingerprint_difference(const std::string& then, const std::string& n
     s += fmt::format("{}{} ({} in the checkpoint, {} now)", s.empty() ? "" : ", ", k, shown(a, k), shown(b, k));
   }
   return s;
+}
+
+std::string shared_cores_warning(int threads, int cores, double busy, const std::string& wait_policy) {
+  std::string policy = wait_policy;
+  std::transform(policy.begin(), policy.end(), policy.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  if (threads <= 1 || policy == "passive" || !(busy > cores - threads + 0.5)) return "";
+  return fmt::format("run.threads: {} threads on {} cores while other processes keep about {:.1f} of them busy: "
+                     "under OpenMP's default wait policy{} the threads spin at every barrier against them, which "
+                     "took 8.8x the wall time of OMP_WAIT_POLICY=passive in docs/performance.md; set "
+                     "OMP_WAIT_POLICY=passive or fewer threads (run.threads = 1)",
+                     threads, cores, busy, wait_policy.empty() ? "" : fmt::format(" (OMP_WAIT_POLICY={})", wait_policy));
+}
+
+void use_threads(int threads) {
+  if (threads > 0) omp_set_num_threads(threads);  // 0: OpenMP's own count (OMP_NUM_THREADS, else all cores)
+  const int cores = omp_get_num_procs(), n = omp_get_max_threads();
+  if (n <= 1) return;
+  // Other processes' load: the smaller of the 1-minute load average (which still holds a command
+  // that just ended, e.g. this program's own fill) and the threads runnable right now besides this one.
+  std::ifstream in("/proc/loadavg");
+  double load1 = 0, load5 = 0, load15 = 0;
+  long running = 0;
+  char slash = 0;
+  if (!(in >> load1 >> load5 >> load15 >> running >> slash) || slash != '/') return;
+  const double busy = std::min(load1, static_cast<double>(running - 1));
+  const char* policy = std::getenv("OMP_WAIT_POLICY");
+  if (const std::string w = shared_cores_warning(n, cores, busy, policy ? policy : ""); !w.empty())
+    std::cerr << "warning: " << w << "\n";
 }
 
 }  // namespace ws::dem::scene

@@ -62,6 +62,16 @@ struct SceneParams {
 /// Derive and cross-check; InputError lists every problem with the keys involved.
 SceneParams params_from(const config::Config& cfg);
 
+/// The warning for OpenMP threads that will share their cores with other processes, or "": more
+/// than one thread, a wait policy other than passive (OMP_WAIT_POLICY's text, "" when unset: the
+/// default spins at each barrier), and other processes keeping busy (`busy`, in cores) more than
+/// the cores leave free beside the threads. docs/performance.md measured 8.8x the wall time of
+/// OMP_WAIT_POLICY=passive for two spinning threads beside a sweep on two cores.
+std::string shared_cores_warning(int threads, int cores, double busy, const std::string& wait_policy);
+/// run.threads applied (0: OpenMP's own count, all cores unless OMP_NUM_THREADS says otherwise), with
+/// shared_cores_warning on stderr.
+void use_threads(int threads);
+
 /// What the engine runs with: the shear of the cell (time.dt_over_tcol, the rotation,
 /// run.deterministic), the settling of the fill (fill.dt_over_tcol, the fill's drag, nothing
 /// turning, always the deterministic sum: run.deterministic does not define a packing), or the

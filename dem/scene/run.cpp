@@ -651,7 +651,7 @@ RunStatus report_stop(int sig, const RunOptions& opts, double t, std::uint64_t s
 
 RunStatus run_split_bottom(const config::Config& cfg, const RunOptions& opts) {
   const SceneParams sp = params_from(cfg);
-  if (sp.threads > 0) omp_set_num_threads(sp.threads);
+  use_threads(sp.threads);
   return std::visit([&](const auto& law) { return shear(law, cfg, sp, opts); }, sp.contact);
 }
 
@@ -745,7 +745,7 @@ void check_resources(const config::Config& cfg, const std::optional<std::filesys
 
 void fill_split_bottom(const config::Config& cfg, const std::filesystem::path& out, bool progress) {
   const SceneParams sp = params_from(cfg);
-  if (sp.threads > 0) omp_set_num_threads(sp.threads);
+  use_threads(sp.threads);
   io::Progress pr("fill (settling, capped at fill.t_max)", progress, "sim s/s");
   const double cpu0 = io::process_cpu_seconds();
   const auto wall0 = std::chrono::steady_clock::now();

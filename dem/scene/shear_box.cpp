@@ -450,7 +450,7 @@ RunStatus shear_box(const Law& law, const config::Config& cfg, const SceneParams
 RunStatus run_shear_box(const config::Config& cfg, const RunOptions& opts) {
   const SceneParams sp = params_from(cfg);
   const BoxParams bp = box_params(cfg, sp);
-  if (sp.threads > 0) omp_set_num_threads(sp.threads);
+  use_threads(sp.threads);
   return std::visit([&](const auto& law) { return shear_box(law, cfg, sp, bp, opts); }, sp.contact);
 }
 

@@ -175,6 +175,23 @@ TEST(Scene, BridgeRadiusKeySelectsE5OrE5r) {
   EXPECT_THROW(scene::params_from(tiny({"liquid.radius=harmonic"})), ws::InputError);
 }
 
+TEST(Scene, ThreadsSharingTheirCoresUnderTheSpinningPolicyAreWarnedAbout) {
+  // Two threads on two cores beside a run that keeps one core busy: the default (spinning) wait
+  // policy is warned about, naming the numbers and the remedy; passive (any case), one thread, or
+  // cores left free for the threads are not.
+  const std::string w = scene::shared_cores_warning(2, 2, 1.0, "");
+  EXPECT_NE(w.find("2 threads on 2 cores"), std::string::npos) << w;
+  EXPECT_NE(w.find("about 1.0 of them busy"), std::string::npos) << w;
+  EXPECT_NE(w.find("OMP_WAIT_POLICY=passive"), std::string::npos) << w;
+  EXPECT_NE(scene::shared_cores_warning(2, 2, 1.0, "active").find("(OMP_WAIT_POLICY=active)"), std::string::npos);
+  EXPECT_EQ(scene::shared_cores_warning(2, 2, 1.0, "passive"), "");
+  EXPECT_EQ(scene::shared_cores_warning(2, 2, 1.0, "PASSIVE"), "");
+  EXPECT_EQ(scene::shared_cores_warning(1, 2, 1.9, ""), "");
+  EXPECT_EQ(scene::shared_cores_warning(2, 2, 0.3, ""), "");   // a quiet machine
+  EXPECT_EQ(scene::shared_cores_warning(4, 16, 8.0, ""), "");  // 8 cores left free beside 4 threads
+  EXPECT_NE(scene::shared_cores_warning(16, 16, 0.6, ""), "");  // all cores, one of them taken
+}
+
 TEST(Scene, KeysAddedLaterAtTheirOldValueAreNoFingerprintDifference) {
   // A checkpoint written before liquid.radius existed (or while it was recorded at "effective")
   // resumes under either; any other value, or another key, is a difference naming both values.
