@@ -218,6 +218,12 @@ TEST(H5, ReadOfAStringInAZeroedGlobalHeapObjectEndsWithExit2NamingTheFile) {
 }
 
 TEST(H5, ReadOfAStringOfAHugeSizeInTheGlobalHeapEndsWithExit2NamingTheFile) {
+#ifdef __SANITIZE_ADDRESS__
+  // What this tests is the guard catching libhdf5's own fault (H5HG_read copying past the
+  // collection); AddressSanitizer's memcpy check stops that copy first (memcpy-param-overlap)
+  // and aborts, so the guard cannot be reached in an instrumented build. The release build runs it.
+  GTEST_SKIP() << "AddressSanitizer stops libhdf5's overrun before the fault the guard handles";
+#endif
   expect_refused(damaged_heap_file("huge.h5", [](char* header) { header[15] ^= 0x20; }),
                  "reading it crashed the HDF5 library");
 }

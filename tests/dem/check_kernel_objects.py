@@ -21,12 +21,20 @@ def problems(path: str) -> list[str]:
     n = LANES[isa.group(1)]
     out = []
     nm = subprocess.run(["nm", "-C", "--defined-only", path], check=True, capture_output=True, text=True).stdout
+    undefined = subprocess.run(["nm", "--undefined-only", path], check=True, capture_output=True, text=True).stdout
+    # An AddressSanitizer build (WETSHEAR_SANITIZE) adds its module constructor and destructor to
+    # every object (GCC: _sub_I_00099_1, _sub_D_00099_0, calls into the ASan runtime and nothing
+    # else); they are allowed where the object is instrumented, and nowhere else: a static
+    # initialiser compiled for the kernel's instruction set would run on every CPU at start-up.
+    asan = re.search(r"\b__asan_init\b", undefined) is not None
     functions = 0
     for line in nm.splitlines():
         parts = line.split(" ", 2)
         if len(parts) < 3 or parts[1] not in "TtWwiu":
             continue
         name = parts[2]
+        if asan and re.fullmatch(r"_sub_[ID]_00099_\d+", name):
+            continue
         if re.match(rf"(unsigned long )?ws::dem::simd::evaluate_block<ws::dem::Contact<[\w:]+>, {n}, "
                     rf"\(ws::dem::simd::Output\)[01]>\(", name):
             functions += 1
