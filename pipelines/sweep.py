@@ -301,6 +301,22 @@ def estimate(bin_dir, scene, runs, packings):
             f" {fill_s:.0f} CPU s each (settling usually stops at a fraction of fill.t_max)")
 
 
+def measured_here(out, runs):
+    """What the runs of this sweep already in OUT/runs cost (their digests' cpu_time), as a clause for
+    the estimate's line, or "": the estimate's rate is one machine's and one scene's."""
+    cpu = []
+    for r in runs:
+        try:
+            with open(f"{out}/runs/{r['name']}.digest.json") as f:
+                cpu.append(float(json.load(f)["cost"]["cpu_time"]))
+        except (OSError, ValueError, KeyError, TypeError):
+            continue
+    if not cpu:
+        return ""
+    return (f"; {len(cpu)} of these runs are in {out}/runs already (make computes again only those whose inputs "
+            f"changed): they took {sum(cpu) / len(cpu):.0f} CPU s each on average ({min(cpu):.0f}-{max(cpu):.0f})")
+
+
 def box_estimate(bin_dir, scene, box_runs):
     """The box sweep's DEM cost: particles x steps of every box run from `wetshear-dem plan` (the steps
     depend on the pressure through the rate of E57) at the box's one-thread cost measured in
@@ -721,7 +737,8 @@ def main():
     todo = [r for r in runs if not r.get("kept")]
     if todo:
         print(estimate(a.bin, scene, todo, {r["packing"] for r in todo}) +
-              (f" ({restored} kept runs restored, not counted)" if restored else ""), file=sys.stderr)
+              (f" ({restored} kept runs restored, not counted)" if restored else "") + measured_here(out, todo),
+              file=sys.stderr)
 
 
 if __name__ == "__main__":

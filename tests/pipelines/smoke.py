@@ -34,6 +34,10 @@ r = make()
 check(r.returncode == 0, "the tiny pipeline runs: " + r.stderr[-2000:])
 man = json.load(open(os.path.join(out, "manifest.json")))
 check(len(man["runs"]) == 5, "five DEM runs in the tiny sweep (one a replica)")
+again = subprocess.run(["/usr/bin/python3", "pipelines/sweep.py", "pipelines/sweeps/tiny.toml", "--bin", bindir,
+                        "--out", out], cwd=src, check=True, capture_output=True, text=True)
+check("5 of these runs are in" in again.stderr and "CPU s each on average" in again.stderr,
+      "the estimate also gives what the runs already there took: " + again.stderr[-300:])
 for run in man["runs"]:
     base = os.path.join(out, "runs", run["name"])
     with h5py.File(base + ".h5") as f:
