@@ -228,7 +228,8 @@ def copy_report(ref, out):
 
 
 def sweep_cost(ref, manifest, rows, fill_cpu_s):
-    """The sweep's CPU time (runs, fills) and wall time."""
+    """The sweep's CPU time (runs, fills) and wall time (None where its runs were not all computed
+    between the start and the report: a resumed, restored or shared sweep)."""
     cpu_total = sum(r["cpu_s"] for r in rows)
     n_pack = len({r.get("packing", "packing") for r in manifest["runs"]})
     # The sweep's wall time: from started.epoch (if written) or the last generation of sweep.mk (a resumed
@@ -236,7 +237,11 @@ def sweep_cost(ref, manifest, rows, fill_cpu_s):
     started = os.path.join(ref, "started.epoch")
     t0 = float(open(started).read()) if os.path.exists(started) else os.path.getmtime(f"{ref}/sweep.mk")
     wall_total = None
-    if os.path.exists(f"{ref}/report/report.md"):
+    # Only a sweep whose every run file was written after that start has one wall time: runs restored
+    # from kept ones, shared from another folder or computed before a resumed make are not in the span.
+    in_span = all(os.path.exists(f) and os.path.getmtime(f) >= t0
+                  for f in (f"{ref}/runs/{r['run']}.h5" for r in rows))
+    if os.path.exists(f"{ref}/report/report.md") and in_span:
         wall_total = os.path.getmtime(f"{ref}/report/report.md") - t0
     return {"runs": len(rows), "packings": n_pack, "cpu_s_runs": cpu_total, "cpu_s_per_run_mean": cpu_total / len(rows),
             "cpu_s_per_run_min": min(r["cpu_s"] for r in rows), "cpu_s_per_run_max": max(r["cpu_s"] for r in rows),

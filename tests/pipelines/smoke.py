@@ -175,4 +175,12 @@ md = open(page + ".md").read()
 check("| shifted value ± stderr | shifted − ref [σ] |" in md and "+1.4 |" in md, "the page's table has the columns")
 check(len(doc["runs"]) == len(man["runs"]) and all(x["cpu_s"] > 0 for x in doc["runs"]),
       "per-run cost in the page's data")
+check(isinstance(doc["cost"]["wall_s_sweep"], float) and doc["cost"]["wall_s_sweep"] > 0,
+      "a sweep computed in one span has its wall time")
+mk = os.path.join(out, "sweep.mk")
+os.utime(mk, (os.path.getmtime(mk) + 3600,) * 2)  # as if generated again after the runs (a resumed sweep)
+r = subprocess.run(["/usr/bin/python3", "pipelines/reference_study.py", out, "--quick", out, "--out", page,
+                    "--doc", page], cwd=src, capture_output=True, text=True)
+check(r.returncode == 0 and json.load(open(page + ".json"))["cost"]["wall_s_sweep"] is None,
+      "a sweep whose runs predate its start has no wall time: " + r.stderr[-500:])
 finish("pipeline smoke")
