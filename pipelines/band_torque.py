@@ -145,6 +145,16 @@ COLUMNS = (("shape", "shape: T_surface / T_model"), ("first_bin", "z_cut to 2 z_
            ("total", "T_DEM / T_model"))
 
 
+def mean_row(rows, values, digits):
+    """The table's last row: over the runs, each column's mean and the standard error of that mean
+    (`values(x)`: a row's column values in order), or None for fewer than two runs."""
+    if len(rows) < 2:
+        return None
+    v = np.array([values(x) for x in rows])
+    cells = [f"{m:.{digits}f} ± {s:.{digits}f}" for m, s in zip(v.mean(axis=0), v.std(axis=0, ddof=1) / math.sqrt(len(v)))]
+    return f"| mean of {len(rows)} (± its standard error) | | | | | " + " | ".join(cells) + " |"
+
+
 def table(rows, mean=True):
     md = ["| run | mu | T_model [N m] | T_DEM [N m] | ρ/ρ_b below z_cut | " + " | ".join(c for _, c in COLUMNS) + " |",
           "| --- | --- | --- | --- | --- |" + " --- |" * len(COLUMNS)]
@@ -152,13 +162,8 @@ def table(rows, mean=True):
         md.append(f"| {x['run']} | {x['mu']:.4f} | {x['T_model_N_m']:.4g} | {x['T_DEM_N_m']:.4g} ± "
                   f"{x['T_DEM_stderr_N_m']:.2g} | {x['bottom_density_over_rho_b']:.3f} | " +
                   " | ".join(f"{x['ratios'][k]:.4f}" for k, _ in COLUMNS) + " |")
-    if mean and len(rows) > 1:
-        cells = []
-        for k, _ in COLUMNS:
-            v = np.array([x["ratios"][k] for x in rows])
-            cells.append(f"{v.mean():.4f} ± {v.std(ddof=1) / math.sqrt(len(v)):.4f}")
-        md.append(f"| mean of {len(rows)} (± its standard error) | | | | | " + " | ".join(cells) + " |")
-    return "\n".join(md) + "\n"
+    last = mean_row(rows, lambda x: [x["ratios"][k] for k, _ in COLUMNS], 4) if mean else None
+    return "\n".join(md + ([last] if last else [])) + "\n"
 
 
 def increment(ref, run):
@@ -190,13 +195,8 @@ def increment_table(rows, mean=True):
         md.append(f"| {x['run']} | {x['reference']} | {x['dT_N_m']:.4f} ± {x['dT_stderr_N_m']:.4f} | "
                   f"{x['dT_above_N_m']:.4f} | {x['dT_below_N_m']:.4f} | "
                   + " | ".join(f"{x[k]:.3f}" for k, _ in INCREMENT_COLUMNS) + " |")
-    if mean and len(rows) > 1:
-        cells = []
-        for k, _ in INCREMENT_COLUMNS:
-            v = np.array([x[k] for x in rows])
-            cells.append(f"{v.mean():.3f} ± {v.std(ddof=1) / math.sqrt(len(v)):.3f}")
-        md.append(f"| mean of {len(rows)} (± its standard error) | | | | | " + " | ".join(cells) + " |")
-    return "\n".join(md) + "\n"
+    last = mean_row(rows, lambda x: [x[k] for k, _ in INCREMENT_COLUMNS], 3) if mean else None
+    return "\n".join(md + ([last] if last else [])) + "\n"
 
 
 def main():
@@ -213,6 +213,8 @@ def main():
                     help="the runs come as (reference, run) couples, e.g. the dry run and a wet run of one packing: "
                          "tabulate where the run's torque increment over its reference crosses the band")
     a = ap.parse_args()
+    if a.plot and a.increment:
+        sys.exit("band_torque: --plot draws single runs, not --increment couples")
     if len(a.pairs) % (4 if a.increment else 2):
         sys.exit("band_torque: give RUN.h5 RUN.ct.json pairs" + (", two per (reference, run) couple" if a.increment else ""))
     rows = []
@@ -229,8 +231,6 @@ def main():
         md = increment_table(rows, not a.no_mean)
     else:
         md = table(rows, not a.no_mean)
-    if a.plot and a.increment:
-        sys.exit("band_torque: --plot draws single runs, not --increment couples")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(rows, f, indent=1)

@@ -21,6 +21,11 @@ import subprocess
 import struct
 import time
 
+# An AddressSanitizer build (tests/fuzz/CMakeLists.txt sets WETSHEAR_SANITIZED=1 for the fuzz and
+# regression tests): the cases an instrumented binary cannot run are skipped there, in the release
+# build they run (ASan starts under no `ulimit -v`, and stops libhdf5's own overruns before they fault).
+SANITIZED = os.environ.get("WETSHEAR_SANITIZED") == "1"
+
 SIGNATURES = (b"GCOL", b"OHDR", b"OCHK", b"FRHP", b"FHDB", b"FHIB", b"BTHD", b"BTIN", b"BTLF", b"FAHD", b"FADB",
               b"EAHD", b"EAIB", b"EADB", b"EASB", b"TREE", b"HEAP", b"SNOD")
 

@@ -29,10 +29,6 @@ BIN, S = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 DEM, CAL = f"{BIN}/wetshear-dem", f"{BIN}/wetshear-calibrate"
 SHORT = ["--set", "time.t_end=0.02", "--set", "cg.t_start=0", "--set", "cg.interval=0.01"]
 HANGS, CRASHED = "reading hangs", "reading it crashed the HDF5 library"  # the two refusals
-# In an AddressSanitizer build (tests/fuzz/CMakeLists.txt sets WETSHEAR_SANITIZED=1) libhdf5's overrun
-# on the huge-size heap object is stopped by ASan's memcpy check before it faults, so the guard that
-# turns the fault into exit 2 cannot be reached there: that case runs in the release build only.
-SANITIZED = os.environ.get("WETSHEAR_SANITIZED") == "1"
 LIMIT_S = 120  # wall time allowed for a refusal: the read deadline is 2 s of CPU time, on a loaded machine
 failures = []
 
@@ -79,7 +75,7 @@ for what, argv, bad, why in [
         ("run resumed from the checkpoint", [DEM, "run", "--config", TINY, "--packing", P, "--out", K, "--quiet"],
          K + ".ckpt", HANGS),
         ("cg", [DEM, "cg", FR, "--window", "0.1,0.3", "--out", f"{S}/o.h5"], FR, CRASHED)]:
-    if why == CRASHED and SANITIZED:
+    if why == CRASHED and faults.SANITIZED:
         print(f"skip {what} with a global heap object of a huge size: AddressSanitizer stops libhdf5's overrun first")
         continue
     t0 = time.time()

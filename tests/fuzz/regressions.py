@@ -29,9 +29,6 @@ DATA = os.path.join(ROOT, "tests", "continuum", "data")
 BIN, S = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 DEM, CAL, CON = f"{BIN}/wetshear-dem", f"{BIN}/wetshear-calibrate", f"{BIN}/wetshear-continuum"
 SHORT = ["--set", "time.t_end=0.02", "--set", "cg.t_start=0", "--set", "cg.interval=0.01"]
-# An AddressSanitizer build (tests/fuzz/CMakeLists.txt sets WETSHEAR_SANITIZED=1) cannot start under
-# `ulimit -v` (its shadow memory is terabytes of address space): that case runs in the release build.
-SANITIZED = os.environ.get("WETSHEAR_SANITIZED") == "1"
 failures = []
 
 
@@ -408,7 +405,7 @@ for what, argv, words in [
     rc, err, dt = run(argv, timeout=30)
     check(rc == 2 and all(w in err for w in words) and dt < 10 and os.listdir(d) == [],
           f"32.8 {what}: exit 2 with the estimate before any compute ({dt:.1f} s, rc {rc}) {err[-250:]}")
-if SANITIZED:
+if faults.SANITIZED:
     print("skip 32.8 an allocation that fails (ulimit -v): AddressSanitizer cannot start under ulimit -v")
 else:
     rc, err, dt = run(["bash", "-c", f"ulimit -v 150000; exec {DEM} fill --config {PAPER} --out {d}/big.h5 --quiet "
